@@ -1,0 +1,148 @@
+"""What every tether model offers the runners: the common state snapshot and stepping API.
+
+The ANCF-ALE model, the dumbbell and the analytic CW solution all implement
+:class:`TetherModel`, so the offline simulator, the dynamics node and the benchmarks
+drive them the same way: the winch command holds over one control period and the
+model is advanced to the period's end with :meth:`TetherModel.advance`.
+
+All quantities are SI and expressed in the orbital frame ``Oxyz`` (x flight
+direction, z nadir, y = z × x) unless a field says otherwise.
+"""
+
+from __future__ import annotations
+
+import abc
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+
+class SolverFailure(RuntimeError):
+    """The integrator could not advance (Newton failed down to the minimum step)."""
+
+
+@dataclass
+class BodyState:
+    """State of an end body.
+
+    Attributes
+    ----------
+    name : str
+        ``master`` or ``subsatellite``.
+    position : ndarray, shape (3,)
+        Centre of mass in the orbital frame [m].
+    velocity : ndarray, shape (3,)
+        Velocity relative to the orbital frame [m/s].
+    orientation_xyzw : ndarray, shape (4,)
+        Attitude of the body axes relative to the orbital frame, ``[x, y, z, w]``.
+    angular_velocity : ndarray, shape (3,)
+        Angular velocity of the body relative to the orbital frame, in orbital axes [rad/s].
+    """
+
+    name: str
+    position: np.ndarray
+    velocity: np.ndarray
+    orientation_xyzw: np.ndarray = field(default_factory=lambda: np.array([0.0, 0.0, 0.0, 1.0]))
+    angular_velocity: np.ndarray = field(default_factory=lambda: np.zeros(3))
+
+
+@dataclass
+class Snapshot:
+    """State of the whole system at one instant, as published on the ROS graph.
+
+    Attributes
+    ----------
+    t : float
+        Simulation time since the start of the scenario [s].
+    model : str
+        ``ancf``, ``dumbbell`` or ``analytic``.
+    deployed_length : float
+        Unstretched tether length paid out [m].
+    deployment_velocity : float
+        Winch pay-out velocity, positive deploys [m/s].
+    distance : float
+        Distance between the satellites' centres of mass [m].
+    in_plane_angle, out_of_plane_angle : float
+        Angles of the master→subsatellite vector, see :func:`relative_angles` [rad].
+    node_positions, node_velocities : ndarray, shape (n, 3)
+        Tether nodes from the winch exit (index 0) to the subsatellite [m], [m/s].
+    node_arc_length : ndarray, shape (n,)
+        Unstretched arc length of each node from the winch exit [m].
+    axial_force : ndarray, shape (n - 1,)
+        Axial force of each element (mean over its Gauss points) [N].
+    tension_master, tension_subsatellite : float
+        Axial force at the master end and at the subsatellite end [N].
+    slack_elements : int
+        Elements whose axial force is zero at one or more Gauss points.
+    master, subsatellite : BodyState
+    newton_iterations : int
+        Newton iterations since the start of the run (0 for explicit models).
+    constraint_residual : float
+        Largest absolute constraint violation at this instant [m] (0 if none).
+    """
+
+    t: float
+    model: str
+    deployed_length: float
+    deployment_velocity: float
+    distance: float
+    in_plane_angle: float
+    out_of_plane_angle: float
+    node_positions: np.ndarray
+    node_velocities: np.ndarray
+    node_arc_length: np.ndarray
+    axial_force: np.ndarray
+    tension_master: float
+    tension_subsatellite: float
+    slack_elements: int
+    master: BodyState
+    subsatellite: BodyState
+    newton_iterations: int = 0
+    constraint_residual: float = 0.0
+
+
+def relative_angles(rel: np.ndarray) -> tuple[float, float]:
+    """In-plane and out-of-plane angle of a master→subsatellite vector.
+
+    ``theta = atan2(x, z)`` from the local vertical (nadir), positive ahead in the
+    flight direction; ``phi = asin(y / |r|)`` out of the orbital plane (physics.md §2).
+
+    Parameters
+    ----------
+    rel : ndarray, shape (3,)
+        Relative position in the orbital frame [m].
+
+    Returns
+    -------
+    (theta, phi) : tuple of float
+        [rad]; both 0 for a zero vector.
+    """
+    d = float(np.linalg.norm(rel))
+    if d == 0.0:
+        return 0.0, 0.0
+    return math.atan2(rel[0], rel[2]), math.asin(max(-1.0, min(1.0, rel[1] / d)))
+
+
+class TetherModel(abc.ABC):
+    """A model of the tethered system that can be advanced under a winch command."""
+
+    name: str = "abstract"
+
+    @property
+    @abc.abstractmethod
+    def t(self) -> float:
+        """Current simulation time [s]."""
+
+    @abc.abstractmethod
+    def advance(self, t_end: float, velocity: float, acceleration: float = 0.0) -> None:
+        """Integrate from :attr:`t` to ``t_end``.
+
+        Over the interval the pay-out velocity is ``velocity + acceleration (t - t0)``
+        with ``t0`` the time at the call [m/s, m/s^2].  Raises :class:`SolverFailure`
+        when the integration cannot proceed.
+        """
+
+    @abc.abstractmethod
+    def snapshot(self) -> Snapshot:
+        """The current state."""

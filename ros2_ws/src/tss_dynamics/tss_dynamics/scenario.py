@@ -1,0 +1,339 @@
+"""The scenario settings tree: every parameter of a mission, with SI units and defaults.
+
+A scenario is one YAML document (see ``scenarios/default.yaml`` in this package for a
+copy with every key commented).  It may start with ``base: NAME`` to inherit another
+shipped scenario and override only what differs.  :func:`load_scenario` finds shipped
+scenarios by name (``share/tss_dynamics/scenarios/NAME.yaml`` of the install, or the
+source tree) or reads a file path, merges the ``base`` chain and validates the result
+into a :class:`Scenario`.
+
+Frames: the orbital frame ``Oxyz`` of ``physics.md`` §1 (x flight direction, z nadir,
+y = z × x).  Quaternions are ``[x, y, z, w]`` as in ``geometry_msgs``; angles in rad.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import List, Optional
+
+import yaml
+
+from tss_dynamics.settings import SettingsError, as_dict, build, deep_merge
+
+PACKAGE = "tss_dynamics"
+
+
+def _vec(default, **meta):
+    return field(default_factory=lambda: list(default), metadata={"length": 3, **meta})
+
+
+@dataclass
+class OrbitSettings:
+    """Reference circular orbit and the force field felt in the orbital frame."""
+
+    altitude_m: float = field(default=500e3, metadata={"gt": 0.0})
+    """Altitude of the reference orbit above the mean Earth radius 6 371 km [m]."""
+    field: str = field(default="hill", metadata={"choices": ("hill", "two_body", "uniform")})
+    """``hill``: linearised CW forces (default, the paper's); ``two_body``: exact
+    differential gravity in the rotating frame; ``uniform``: a constant acceleration
+    field and no frame rotation (ground rigs, laboratory checks)."""
+    uniform_acceleration_m_s2: List[float] = _vec([0.0, 0.0, 9.81])
+    """Acceleration of the ``uniform`` field in the orbital frame [m/s^2]."""
+
+
+@dataclass
+class BodySettings:
+    """An end body (master satellite with the winch, or the subsatellite)."""
+
+    mass_kg: float = field(default=500.0, metadata={"gt": 0.0})
+    inertia_kg_m2: List[float] = _vec([100.0, 100.0, 100.0], min=0.0)
+    """Principal moments of inertia about body axes x, y, z [kg m^2]."""
+    attachment_offset_m: List[float] = _vec([0.0, 0.0, 0.0])
+    """Tether attachment point in body axes, from the centre of mass [m]."""
+    attitude_xyzw: List[float] = field(
+        default_factory=lambda: [0.0, 0.0, 0.0, 1.0], metadata={"length": 4})
+    """Initial attitude quaternion of the body relative to the orbital frame."""
+    angular_velocity_rad_s: List[float] = _vec([0.0, 0.0, 0.0])
+    """Initial angular velocity relative to the orbital frame, orbital axes [rad/s]."""
+    rigid: bool = False
+    """Integrate the attitude (rigid body) instead of treating the body as a point mass."""
+
+    def validate(self):
+        q = self.attitude_xyzw
+        if abs(math.sqrt(sum(c * c for c in q)) - 1.0) > 1e-6:
+            raise ValueError(f"attitude_xyzw must be a unit quaternion, got {q}")
+
+
+def _master():
+    return BodySettings(mass_kg=500.0, inertia_kg_m2=[250.0, 250.0, 200.0])
+
+
+def _subsatellite():
+    return BodySettings(mass_kg=43.5, inertia_kg_m2=[4.0, 4.0, 3.0])
+
+
+@dataclass
+class TetherSettings:
+    """Tether material, cross-section and discretisation."""
+
+    diameter_m: float = field(default=1.0e-3, metadata={"gt": 0.0})
+    density_kg_m3: float = field(default=970.0, metadata={"gt": 0.0})
+    youngs_modulus_pa: float = field(default=1.0e11, metadata={"min": 0.0})
+    damping_n_s: float = field(default=100.0, metadata={"min": 0.0})
+    """Kelvin–Voigt coefficient c of the axial force ``N = EA eps + c eps_dot`` [N s]."""
+    bending: bool = True
+    """Include the bending term ``EJ kappa`` (J of a solid circular section)."""
+    material_law: str = field(default="tension_only",
+                              metadata={"choices": ("tension_only", "symmetric")})
+    slack_smoothing_strain: float = field(default=1e-7, metadata={"min": 0.0})
+    """Half-width of the strain band over which the tension-only kink is smoothed [-]."""
+    tension_ignored: bool = False
+    """Switch the tether's elastic and damping forces off (paper Sec. 5.1.1)."""
+    element_length_m: float = field(default=30.0, metadata={"gt": 0.0})
+    """Nominal length of every element but the winch element [m]."""
+    insert_length_m: float = field(default=45.0, metadata={"gt": 0.0})
+    """The winch element is split when it grows longer than this [m]."""
+    merge_length_m: float = field(default=1.0, metadata={"gt": 0.0})
+    """On retrieval the winch element is merged with its neighbour below this [m]."""
+    gauss_points: int = field(default=5, metadata={"min": 2, "max": 10})
+    """Gauss–Legendre points per element for mass, forces and reported tension."""
+
+    def validate(self):
+        if self.insert_length_m <= self.element_length_m:
+            raise ValueError("insert_length_m must exceed element_length_m")
+        if self.merge_length_m >= self.element_length_m:
+            raise ValueError("merge_length_m must be below element_length_m")
+
+
+@dataclass
+class InitialSettings:
+    """Initial configuration: the tether straight between the attachment points."""
+
+    length_m: float = field(default=10.0, metadata={"min": 0.0})
+    """Initial deployed (unstretched) tether length L0 [m]."""
+    in_plane_angle_rad: float = 0.0
+    """theta0, from the local vertical (z), positive ahead in flight direction [rad]."""
+    in_plane_rate_rad_s: float = 0.0
+    """theta0' relative to the orbital frame [rad/s]."""
+    out_of_plane_angle_rad: float = 0.0
+    out_of_plane_rate_rad_s: float = 0.0
+    separation_rate_m_s: Optional[float] = None
+    """Initial rate of change of the distance; ``null`` = the deployment velocity at t=0."""
+    origin: str = field(default="center_of_mass", metadata={"choices": ("center_of_mass", "master")})
+    """Where the orbital-frame origin O sits at t=0: the system's centre of mass (which
+    then stays at O under the Hill field) or the master's centre of mass."""
+
+
+@dataclass
+class DeploymentSettings:
+    """The winch pay-out velocity v(t) = -x1_dot (positive deploys)."""
+
+    kind: str = field(default="plan", metadata={"choices": ("constant", "table", "profile", "plan")})
+    """``constant``: ``velocity_m_s``; ``table``: piecewise linear in ``table``;
+    ``profile``: a CSV written by ``./tss plan``; ``plan``: solve the ``planner``
+    section at start."""
+    velocity_m_s: float = 0.0
+    table: List[List[float]] = field(default_factory=list)
+    """Rows ``[t_s, v_m_s]``, times increasing; held constant after the last row."""
+    profile_file: str = ""
+    """Path of a planner profile CSV (relative paths: to the scenario file)."""
+
+    def validate(self):
+        if self.kind == "table":
+            if len(self.table) < 1 or any(len(r) != 2 for r in self.table):
+                raise ValueError("table needs rows [t_s, v_m_s]")
+            ts = [r[0] for r in self.table]
+            if any(b <= a for a, b in zip(ts, ts[1:])):
+                raise ValueError("table times must increase")
+        if self.kind == "profile" and not self.profile_file:
+            raise ValueError("kind 'profile' needs profile_file")
+
+
+@dataclass
+class PlannerWeights:
+    """Weights of the planner objective (scaled time tau = w t, Lambda = L / Lf)."""
+
+    angle: float = field(default=1.0, metadata={"min": 0.0})
+    """Weight of theta^2 (the in-plane angle)."""
+    rate: float = field(default=1.0, metadata={"min": 0.0})
+    """Weight of (d theta / d tau)^2."""
+    acceleration: float = field(default=0.1, metadata={"min": 0.0})
+    """Weight of (d^2 Lambda / d tau^2)^2; used by the ``improved`` objective only."""
+
+
+@dataclass
+class PlannerSettings:
+    """Optimal deployment problem solved by the Gauss pseudospectral planner."""
+
+    objective: str = field(default="improved", metadata={"choices": ("optimal", "improved")})
+    final_length_m: float = field(default=600.0, metadata={"gt": 0.0})
+    duration_s: float = field(default=3000.0, metadata={"gt": 0.0})
+    tension_min_n: float = 0.0
+    tension_max_n: float = 0.4
+    initial_velocity_max_m_s: float = field(default=10.0, metadata={"min": 0.0})
+    monotone: bool = True
+    """Require L' >= 0 during deployment (L' <= 0 during retrieval)."""
+    final_angle_band_rad: float = field(default=0.0, metadata={"min": 0.0})
+    weights: PlannerWeights = field(default_factory=PlannerWeights)
+    intervals: int = field(default=8, metadata={"min": 1})
+    points_per_interval: int = field(default=12, metadata={"min": 2})
+    clustering_ratio: float = field(default=2.0, metadata={"min": 1.0})
+    """Geometric growth of interval lengths from the start of the mesh."""
+    tolerance_m: float = field(default=0.1, metadata={"gt": 0.0})
+    """Largest accepted final-state error of the verified plan [m]."""
+    sample_rate_hz: float = field(default=1.0, metadata={"gt": 0.0})
+
+    def validate(self):
+        if self.tension_min_n > self.tension_max_n:
+            raise ValueError("tension_min_n must not exceed tension_max_n")
+
+
+@dataclass
+class WinchSettings:
+    """Winch controller: command stream and actuator limits."""
+
+    control_period_s: float = field(default=0.1, metadata={"gt": 0.0})
+    velocity_max_m_s: float = field(default=10.0, metadata={"min": 0.0})
+    velocity_min_m_s: float = -10.0
+    acceleration_max_m_s2: float = field(default=1.0, metadata={"min": 0.0})
+
+
+@dataclass
+class IntegratorSettings:
+    """HHT-alpha for the index-3 DAE (physics.md §4)."""
+
+    step_s: float = field(default=0.05, metadata={"gt": 0.0})
+    alpha: float = field(default=-0.1, metadata={"min": -1.0 / 3.0, "max": 0.0})
+    newton_tolerance: float = field(default=1e-6, metadata={"gt": 0.0})
+    """Relative tolerance of the Newton correction."""
+    max_newton_iterations: int = field(default=15, metadata={"min": 1})
+    min_step_s: float = field(default=1e-5, metadata={"gt": 0.0})
+    """A step that fails to converge is halved down to this, then the run fails."""
+
+
+@dataclass
+class OutputSettings:
+    rate_hz: float = field(default=1.0, metadata={"gt": 0.0})
+    """Rate of the state topics in the bag / on the graph [Hz of simulation time]."""
+
+
+@dataclass
+class Scenario:
+    """A complete mission: the root of the settings tree."""
+
+    name: str = "unnamed"
+    description: str = ""
+    base: str = ""
+    """Name of a shipped scenario this one overrides (already merged when loaded)."""
+    model: str = field(default="ancf", metadata={"choices": ("ancf", "dumbbell", "analytic")})
+    end_time_s: float = field(default=10000.0, metadata={"gt": 0.0})
+    orbit: OrbitSettings = field(default_factory=OrbitSettings)
+    master: BodySettings = field(default_factory=_master)
+    subsatellite: BodySettings = field(default_factory=_subsatellite)
+    tether: TetherSettings = field(default_factory=TetherSettings)
+    initial: InitialSettings = field(default_factory=InitialSettings)
+    deployment: DeploymentSettings = field(default_factory=DeploymentSettings)
+    planner: PlannerSettings = field(default_factory=PlannerSettings)
+    winch: WinchSettings = field(default_factory=WinchSettings)
+    integrator: IntegratorSettings = field(default_factory=IntegratorSettings)
+    output: OutputSettings = field(default_factory=OutputSettings)
+    source: str = ""
+    """File the scenario was read from (set by the loader)."""
+
+    def to_dict(self) -> dict:
+        return as_dict(self)
+
+    def resolve_path(self, path: str) -> Path:
+        """A path written in the scenario, relative to the scenario file."""
+        p = Path(path).expanduser()
+        if not p.is_absolute() and self.source:
+            p = Path(self.source).parent / p
+        return p
+
+
+def scenario_dirs() -> list[Path]:
+    """Directories searched for scenarios by name, first match wins."""
+    dirs = []
+    extra = os.environ.get("TSS_SCENARIO_PATH")
+    if extra:
+        dirs += [Path(p) for p in extra.split(os.pathsep) if p]
+    try:
+        from ament_index_python.packages import get_package_share_directory
+        dirs.append(Path(get_package_share_directory(PACKAGE)) / "scenarios")
+    except Exception:  # not installed through colcon: fall back to the source tree
+        pass
+    dirs.append(Path(__file__).resolve().parent.parent / "scenarios")
+    return dirs
+
+
+def available_scenarios() -> list[str]:
+    names = set()
+    for d in scenario_dirs():
+        if d.is_dir():
+            names.update(p.stem for p in d.glob("*.yaml"))
+    return sorted(names)
+
+
+def find_scenario(name_or_path: str) -> Path:
+    """The file of a scenario given by name or path; :class:`SettingsError` if none."""
+    p = Path(name_or_path).expanduser()
+    if p.suffix in (".yaml", ".yml") or os.sep in name_or_path:
+        if not p.is_file():
+            raise SettingsError(f"scenario file not found: {p}")
+        return p.resolve()
+    for d in scenario_dirs():
+        cand = d / f"{name_or_path}.yaml"
+        if cand.is_file():
+            return cand
+    raise SettingsError(
+        f"no scenario named {name_or_path!r}; available: {', '.join(available_scenarios())}")
+
+
+def _read_chain(path: Path, seen: tuple = ()) -> dict:
+    if path in seen:
+        raise SettingsError(f"scenario base chain loops: {' -> '.join(map(str, seen + (path,)))}")
+    try:
+        doc = yaml.safe_load(path.read_text()) or {}
+    except yaml.YAMLError as exc:
+        raise SettingsError(f"{path}: not valid YAML: {exc}") from None
+    if not isinstance(doc, dict):
+        raise SettingsError(f"{path}: a scenario must be a mapping")
+    base = doc.get("base")
+    if base:
+        parent = _read_chain(find_scenario(base), seen + (path,))
+        doc = deep_merge(parent, doc)
+    return doc
+
+
+def load_scenario(name_or_path: str = "default", overrides: dict | None = None) -> Scenario:
+    """Load, merge and validate a scenario.
+
+    Parameters
+    ----------
+    name_or_path : str
+        A shipped scenario's name (``default``, ``smoke``, ...) or a YAML file path.
+    overrides : dict, optional
+        Nested values applied last (e.g. ``{"model": "dumbbell"}``).
+
+    Returns
+    -------
+    Scenario
+    """
+    path = find_scenario(name_or_path)
+    doc = _read_chain(path)
+    if overrides:
+        doc = deep_merge(doc, overrides)
+    doc["source"] = str(path)
+    doc.setdefault("name", path.stem)
+    return build(Scenario, doc)
+
+
+def scenario_from_dict(doc: dict) -> Scenario:
+    """Validate an in-memory scenario document (no ``base`` resolution unless given)."""
+    doc = dict(doc)
+    if doc.get("base"):
+        doc = deep_merge(_read_chain(find_scenario(doc["base"])), doc)
+    return build(Scenario, doc)
