@@ -1,0 +1,170 @@
+"""Bag I/O round trips: rclpy-serialized messages written by BagWriter must read back
+field for field through rosbags and, independently, through the mcap reader with CRC
+validation; damaged bags must be reported clearly and be recoverable."""
+
+import math
+import shutil
+
+import pytest
+
+from builtin_interfaces.msg import Time
+from geometry_msgs.msg import Point, PoseArray, Pose, Vector3
+from rosgraph_msgs.msg import Clock
+from rclpy.serialization import serialize_message
+from tss_msgs.msg import DeploymentProfile, SatelliteState, TetherState
+
+from tss_bringup.bagio import (BagError, BagWriter, bag_topics, read_messages,
+                               read_messages_mcap, recover_bag)
+
+serialize = serialize_message
+
+
+def tether_state(i):
+    m = TetherState()
+    m.header.stamp = Time(sec=i // 10, nanosec=(i % 10) * 100_000_000)
+    m.header.frame_id = "orbital"
+    m.model = "ancf"
+    m.deployed_length = 10.0 + 0.5 * i
+    m.deployment_velocity = 0.25 * math.sin(i)
+    m.distance = 9.5 + 0.5 * i
+    m.in_plane_angle = 0.01 * i
+    m.out_of_plane_angle = -0.001 * i
+    m.node_positions = [Point(x=0.1 * j, y=0.2 * i, z=3.0 * j) for j in range(6)]
+    m.node_velocities = [Vector3(x=1.0, y=-1.0 * j, z=0.5 * i) for j in range(6)]
+    m.node_arc_length = [2.0 * j for j in range(6)]
+    m.axial_force = [0.01 * (i + j) for j in range(5)]
+    m.tension_master = 0.1 + i
+    m.tension_subsatellite = 0.2 + i
+    m.slack_elements = i % 3
+    return m
+
+
+def satellite_state(i):
+    m = SatelliteState()
+    m.header.frame_id = "orbital"
+    m.name = "subsatellite"
+    m.pose.position = Point(x=float(i), y=2.0, z=3.0)
+    m.pose.orientation.x = 0.6
+    m.pose.orientation.w = 0.8
+    m.twist.angular.z = 1e-3 * i
+    return m
+
+
+def profile():
+    m = DeploymentProfile()
+    m.objective = "improved"
+    m.time = [0.0, 1.0, 2.0]
+    m.length = [10.0, 11.0, 13.0]
+    m.velocity = [1.0, 1.5, 2.0]
+    m.acceleration = [0.5, 0.5, 0.5]
+    m.tension = [0.01, 0.02, 0.03]
+    m.in_plane_angle = [0.0, 0.1, 0.2]
+    m.in_plane_rate = [0.0, 1e-3, 2e-3]
+    m.cost = 1.25
+    m.final_state_error = 1e-4
+    return m
+
+
+N = 300
+
+
+@pytest.fixture
+def bag(tmp_path):
+    path = tmp_path / "roundtrip"
+    with BagWriter(path, chunk_size=4096) as w:
+        w.add_topic("/tss/tether/state", "tss_msgs/msg/TetherState")
+        w.add_topic("/tss/subsatellite/state", "tss_msgs/msg/SatelliteState")
+        w.add_topic("/tss/plan", "tss_msgs/msg/DeploymentProfile", latched=True)
+        w.add_topic("/clock", "rosgraph_msgs/msg/Clock")
+        w.add_topic("/tss/tether/nodes", "geometry_msgs/msg/PoseArray")
+        w.write("/tss/plan", 0, serialize(profile()))
+        for i in range(N):
+            t = i * 100_000_000
+            w.write("/clock", t, serialize(Clock(clock=Time(sec=i // 10, nanosec=(i % 10) * 100_000_000))))
+            w.write("/tss/tether/state", t, serialize(tether_state(i)))
+            w.write("/tss/subsatellite/state", t, serialize(satellite_state(i)))
+            pa = PoseArray()
+            pa.header.frame_id = "orbital"
+            pa.poses = [Pose() for _ in range(3)]
+            w.write("/tss/tether/nodes", t, serialize(pa))
+    return path
+
+
+def _check_tether(got, i):
+    want = tether_state(i)
+    assert got.header.frame_id == "orbital"
+    assert (got.header.stamp.sec, got.header.stamp.nanosec) == (want.header.stamp.sec, want.header.stamp.nanosec)
+    for name in ("model", "deployed_length", "deployment_velocity", "distance", "in_plane_angle",
+                 "out_of_plane_angle", "tension_master", "tension_subsatellite", "slack_elements"):
+        assert getattr(got, name) == getattr(want, name), name
+    assert list(got.node_arc_length) == list(want.node_arc_length)
+    assert list(got.axial_force) == list(want.axial_force)
+    assert [(p.x, p.y, p.z) for p in got.node_positions] == [(p.x, p.y, p.z) for p in want.node_positions]
+    assert [(p.x, p.y, p.z) for p in got.node_velocities] == [(p.x, p.y, p.z) for p in want.node_velocities]
+
+
+@pytest.mark.parametrize("reader", [read_messages, read_messages_mcap], ids=["rosbags", "mcap-crc"])
+def test_round_trip_every_field(bag, reader):
+    msgs = list(reader(bag))
+    by_topic = {}
+    for m in msgs:
+        by_topic.setdefault(m.topic, []).append(m)
+    assert {k: len(v) for k, v in by_topic.items()} == {
+        "/tss/plan": 1, "/clock": N, "/tss/tether/state": N, "/tss/subsatellite/state": N, "/tss/tether/nodes": N}
+    for i, m in enumerate(by_topic["/tss/tether/state"]):
+        assert m.msgtype == "tss_msgs/msg/TetherState"
+        assert m.log_time_ns == i * 100_000_000
+        _check_tether(m.msg, i)
+    for i, m in enumerate(by_topic["/tss/subsatellite/state"]):
+        want = satellite_state(i)
+        assert m.msg.name == want.name
+        assert m.msg.pose.position.x == want.pose.position.x
+        assert (m.msg.pose.orientation.x, m.msg.pose.orientation.w) == (0.6, 0.8)
+        assert m.msg.twist.angular.z == want.twist.angular.z
+    p = by_topic["/tss/plan"][0].msg
+    want = profile()
+    for name in ("time", "length", "velocity", "acceleration", "tension", "in_plane_angle", "in_plane_rate"):
+        assert list(getattr(p, name)) == list(getattr(want, name)), name
+    assert (p.objective, p.cost, p.final_state_error) == (want.objective, want.cost, want.final_state_error)
+
+
+def test_metadata_counts_and_latched_qos(bag):
+    topics = bag_topics(bag)
+    assert topics["/tss/tether/state"].count == N
+    assert topics["/tss/plan"].latched and not topics["/clock"].latched
+    assert topics["/tss/tether/state"].msgtype == "tss_msgs/msg/TetherState"
+
+
+def test_truncated_mcap_is_reported_clearly_and_recovered(bag, tmp_path):
+    damaged = tmp_path / "damaged"
+    shutil.copytree(bag, damaged)
+    mcap = next(damaged.glob("*.mcap"))
+    data = mcap.read_bytes()
+    mcap.write_bytes(data[: len(data) // 2])
+    with pytest.raises(BagError, match="truncated"):
+        list(read_messages_mcap(damaged))
+    (damaged / "metadata.yaml").unlink()  # as a killed recorder leaves it
+    with pytest.raises(BagError, match="metadata.yaml"):
+        list(read_messages(damaged))
+    counts = recover_bag(damaged, tmp_path / "recovered")
+    assert 0 < counts["/tss/tether/state"] < N
+    msgs = [m for m in read_messages(tmp_path / "recovered", ["/tss/tether/state"])]
+    assert len(msgs) == counts["/tss/tether/state"]
+    for i, m in enumerate(msgs):  # what survived is intact and in order
+        _check_tether(m.msg, i)
+
+
+def test_writer_refuses_existing_bag_and_undeclared_topic(bag, tmp_path):
+    with pytest.raises(BagError, match="not empty"):
+        BagWriter(bag)
+    w = BagWriter(tmp_path / "x")
+    with pytest.raises(BagError, match="add_topic"):
+        w.write("/nope", 0, b"")
+    with pytest.raises(BagError, match="unknown message type"):
+        w.add_topic("/bad", "tss_msgs/msg/Nope")
+    w.close()
+
+
+def test_missing_bag_is_reported(tmp_path):
+    with pytest.raises(BagError, match="no bag"):
+        list(read_messages_mcap(tmp_path / "absent"))

@@ -1,0 +1,410 @@
+"""rosbag2 bags in MCAP storage, written and read without rosbag2 (no ROS imports).
+
+A bag is a directory holding ``metadata.yaml`` (rosbag2 metadata version 9, as
+Jazzy's rosbag2 writes it) and one ``<name>_0.mcap`` file: chunks compressed with
+zstd and CRC-checked, one ``ros2msg`` schema per message type carrying the full
+definition text, message encoding ``cdr``, channel metadata ``offered_qos_profiles``
+in the v9 YAML form, and the ``rosbag2`` metadata record, so ``ros2 bag play``,
+Foxglove and PlotJuggler open it without the package installed.
+
+Writing takes serialized (CDR) messages: the recorder forwards what it received raw,
+the offline simulator serializes with rclpy.  Chunks are flushed to disk as soon as
+they are complete, so a writer killed mid-run leaves a file readable up to its last
+complete chunk; :func:`recover_bag` turns such a file into a complete bag again.
+
+Reading goes through ``rosbags`` (:func:`read_messages`) or, independently, through
+the ``mcap`` reader with CRC validation and ``mcap_ros2`` decoding
+(:func:`read_messages_mcap`).  Any unreadable bag raises :class:`BagError` with a
+sentence saying what is wrong.
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+from functools import lru_cache
+from pathlib import Path
+from typing import Any, Iterable, Iterator
+
+import yaml
+from mcap.records import Channel, Message, Schema
+from mcap.stream_reader import StreamReader
+from mcap.writer import CompressionType, IndexType, Writer
+from rosbags.interfaces import Qos, QosDurability, QosHistory, QosLiveliness, QosReliability, QosTime
+from rosbags.rosbag2.metadata import dump_qos_v9
+from rosbags.typesys import Stores, get_types_from_msg, get_typestore
+
+MSG_PACKAGES = ("tss_msgs",)
+"""Project message packages registered into the typestore from their ``.msg`` files."""
+
+_INFINITE = QosTime(sec=9223372036, nsec=854775807)
+
+
+class BagError(RuntimeError):
+    """A bag cannot be written or read; the message says why in plain words."""
+
+
+def qos_profile(latched: bool = False, depth: int = 1000) -> Qos:
+    """The QoS a topic is recorded with: reliable, and transient-local when latched.
+
+    Parameters
+    ----------
+    latched : bool
+        ``True`` for topics published once and held (``/tss/plan``).
+    depth : int
+        History depth (keep-last).
+    """
+    return Qos(
+        history=QosHistory.KEEP_LAST,
+        depth=depth,
+        reliability=QosReliability.RELIABLE,
+        durability=QosDurability.TRANSIENT_LOCAL if latched else QosDurability.VOLATILE,
+        deadline=_INFINITE,
+        lifespan=_INFINITE,
+        liveliness=QosLiveliness.AUTOMATIC,
+        liveliness_lease_duration=_INFINITE,
+        avoid_ros_namespace_conventions=False,
+    )
+
+
+def _msg_dirs(package: str) -> list[Path]:
+    dirs = []
+    for prefix in os.environ.get("AMENT_PREFIX_PATH", "").split(os.pathsep):
+        if prefix:
+            dirs.append(Path(prefix) / "share" / package / "msg")
+    here = Path(__file__).resolve()
+    for parent in here.parents:
+        cand = parent / "src" / package / "msg"
+        if cand.is_dir():
+            dirs.append(cand)
+            break
+        cand = parent / package / "msg"
+        if cand.is_dir():
+            dirs.append(cand)
+            break
+    return dirs
+
+
+@lru_cache(maxsize=1)
+def typestore():
+    """A Jazzy typestore with the project's message types added from their ``.msg`` files."""
+    store = get_typestore(Stores.ROS2_JAZZY)
+    types: dict = {}
+    for package in MSG_PACKAGES:
+        for d in _msg_dirs(package):
+            if d.is_dir():
+                for f in sorted(d.glob("*.msg")):
+                    types.update(get_types_from_msg(f.read_text(), f"{package}/msg/{f.stem}"))
+                break
+        else:
+            raise BagError(f"message definitions of {package} not found (is the workspace built?)")
+    store.register(types)
+    return store
+
+
+@dataclass
+class _Topic:
+    channel_id: int
+    msgtype: str
+    qos: Qos
+    rihs01: str
+    count: int = 0
+
+
+class BagWriter:
+    """Write a rosbag2 MCAP bag from serialized messages.
+
+    Parameters
+    ----------
+    path : str or Path
+        Bag directory to create; it must not exist yet (or be empty).
+    chunk_size : int
+        Uncompressed chunk size [bytes]; a killed writer loses at most one chunk.
+    custom_data : dict, optional
+        Written to ``custom_data`` in ``metadata.yaml`` (strings only).
+    """
+
+    def __init__(self, path, *, chunk_size: int = 256 * 1024, custom_data: dict | None = None):
+        self.path = Path(path)
+        if self.path.exists() and any(self.path.iterdir()):
+            raise BagError(f"bag directory {self.path} exists and is not empty; choose a new name")
+        self.path.mkdir(parents=True, exist_ok=True)
+        self.mcap_path = self.path / f"{self.path.name}_0.mcap"
+        self._file = open(self.mcap_path, "wb")
+        self._writer = Writer(self._file, chunk_size=chunk_size, compression=CompressionType.ZSTD,
+                              index_types=IndexType.ALL, enable_crcs=True, enable_data_crcs=True)
+        self._writer.start(profile="ros2", library="tss_bringup.bagio")
+        self._topics: dict[str, _Topic] = {}
+        self._schemas: dict[str, int] = {}
+        self.custom_data = {str(k): str(v) for k, v in (custom_data or {}).items()}
+        self.start_ns: int | None = None
+        self.end_ns = 0
+        self.closed = False
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    def add_topic(self, topic: str, msgtype: str, *, latched: bool = False, depth: int = 1000) -> None:
+        """Declare a topic before writing to it.
+
+        Parameters
+        ----------
+        topic : str
+            Topic name, e.g. ``/tss/tether/state``.
+        msgtype : str
+            ``pkg/msg/Type``.
+        latched : bool
+            Record the QoS as transient-local (replayed as latched).
+        """
+        if topic in self._topics:
+            return
+        store = typestore()
+        if msgtype not in store.fielddefs:
+            raise BagError(f"unknown message type {msgtype!r} for topic {topic}")
+        if msgtype not in self._schemas:
+            msgdef, _ = store.generate_msgdef(msgtype, ros_version=2)
+            self._schemas[msgtype] = self._writer.register_schema(
+                name=msgtype, encoding="ros2msg", data=msgdef.encode())
+        qos = qos_profile(latched=latched, depth=depth)
+        qos_yaml = yaml.safe_dump(dump_qos_v9([qos]), default_flow_style=False, sort_keys=False)
+        cid = self._writer.register_channel(
+            topic=topic, message_encoding="cdr", schema_id=self._schemas[msgtype],
+            metadata={"offered_qos_profiles": qos_yaml})
+        self._topics[topic] = _Topic(cid, msgtype, qos, store.hash_rihs01(msgtype))
+
+    def write(self, topic: str, log_time_ns: int, data: bytes, publish_time_ns: int | None = None) -> None:
+        """Append one serialized (CDR) message.
+
+        Parameters
+        ----------
+        topic : str
+            A topic declared with :meth:`add_topic`.
+        log_time_ns : int
+            Receive time [ns]; drives replay timing.
+        data : bytes
+            CDR-serialized message.
+        publish_time_ns : int, optional
+            Send time [ns]; defaults to ``log_time_ns``.
+        """
+        if self.closed:
+            raise BagError(f"bag {self.path} is closed")
+        t = self._topics.get(topic)
+        if t is None:
+            raise BagError(f"topic {topic} was not declared with add_topic()")
+        before = self._file.tell()
+        self._writer.add_message(channel_id=t.channel_id, log_time=int(log_time_ns), data=bytes(data),
+                                 publish_time=int(publish_time_ns if publish_time_ns is not None else log_time_ns),
+                                 sequence=t.count)
+        if self._file.tell() != before:  # a chunk was completed: make it durable now
+            self._file.flush()
+        t.count += 1
+        self.start_ns = log_time_ns if self.start_ns is None else min(self.start_ns, log_time_ns)
+        self.end_ns = max(self.end_ns, log_time_ns)
+
+    def write_message(self, topic: str, log_time_ns: int, msg: Any) -> None:
+        """Serialize a rosbags message object with the typestore and append it."""
+        t = self._topics[topic]
+        self.write(topic, log_time_ns, typestore().serialize_cdr(msg, t.msgtype))
+
+    @property
+    def counts(self) -> dict[str, int]:
+        return {k: v.count for k, v in self._topics.items()}
+
+    def metadata(self) -> dict:
+        """The rosbag2 (version 9) metadata of what has been written so far."""
+        start = self.start_ns or 0
+        duration = max(0, self.end_ns - start)
+        total = sum(t.count for t in self._topics.values())
+        return {"rosbag2_bagfile_information": {
+            "version": 9,
+            "storage_identifier": "mcap",
+            "duration": {"nanoseconds": duration},
+            "starting_time": {"nanoseconds_since_epoch": start},
+            "message_count": total,
+            "topics_with_message_count": [
+                {"topic_metadata": {"name": name, "type": t.msgtype, "serialization_format": "cdr",
+                                    "offered_qos_profiles": dump_qos_v9([t.qos]),
+                                    "type_description_hash": t.rihs01},
+                 "message_count": t.count}
+                for name, t in self._topics.items()],
+            "compression_format": "",
+            "compression_mode": "",
+            "relative_file_paths": [self.mcap_path.name],
+            "files": [{"path": self.mcap_path.name,
+                       "starting_time": {"nanoseconds_since_epoch": start},
+                       "duration": {"nanoseconds": duration},
+                       "message_count": total}],
+            "custom_data": self.custom_data,
+            "ros_distro": "jazzy",
+        }}
+
+    def close(self) -> None:
+        """Finish the MCAP file (summary, metadata record) and write ``metadata.yaml``."""
+        if self.closed:
+            return
+        self.closed = True
+        meta = yaml.safe_dump(self.metadata(), default_flow_style=False, sort_keys=False)
+        self._writer.add_metadata("rosbag2", {"serialized_metadata": meta})
+        self._writer.finish()
+        self._file.close()
+        (self.path / "metadata.yaml").write_text(meta)
+
+
+# ----------------------------------------------------------------------------- reading
+
+@dataclass
+class BagMessage:
+    """One message read back: topic, type, receive time [ns] and the decoded message."""
+
+    topic: str
+    msgtype: str
+    log_time_ns: int
+    msg: Any
+
+
+@dataclass
+class TopicInfo:
+    name: str
+    msgtype: str
+    count: int
+    latched: bool
+
+
+def _mcap_file(path: Path) -> Path:
+    path = Path(path)
+    if path.is_file() and path.suffix == ".mcap":
+        return path
+    if not path.is_dir():
+        raise BagError(f"no bag at {path}")
+    files = sorted(path.glob("*.mcap"))
+    if not files:
+        raise BagError(f"{path} holds no .mcap file")
+    return files[0]
+
+
+def _explain(path: Path, exc: Exception) -> BagError:
+    return BagError(
+        f"bag {path} cannot be read ({type(exc).__name__}: {exc}). The file may be truncated, "
+        f"e.g. by a recorder that was killed; `./tss bag recover {path}` rebuilds it from the "
+        f"complete chunks.")
+
+
+def read_messages(path, topics: Iterable[str] | None = None) -> Iterator[BagMessage]:
+    """Messages of a bag in time order, decoded by ``rosbags`` (through metadata.yaml).
+
+    Parameters
+    ----------
+    path : str or Path
+        Bag directory.
+    topics : iterable of str, optional
+        Only these topics.
+    """
+    from rosbags.highlevel import AnyReader
+
+    path = Path(path)
+    if not (path / "metadata.yaml").is_file():
+        raise BagError(f"{path} has no metadata.yaml: not a closed bag (a killed recorder leaves "
+                       f"none; run `./tss bag recover {path}`)")
+    wanted = set(topics) if topics is not None else None
+    store = typestore()
+    try:
+        with AnyReader([path], default_typestore=store) as reader:
+            conns = [c for c in reader.connections if wanted is None or c.topic in wanted]
+            for conn, t, raw in reader.messages(connections=conns):
+                yield BagMessage(conn.topic, conn.msgtype, t, store.deserialize_cdr(raw, conn.msgtype))
+    except BagError:
+        raise
+    except Exception as exc:  # rosbags raises several error types for damaged files
+        raise _explain(path, exc) from None
+
+
+def read_messages_mcap(path, topics: Iterable[str] | None = None) -> Iterator[BagMessage]:
+    """Messages decoded independently of rosbags: ``mcap`` reader with CRC validation and
+    the ``mcap_ros2`` decoder (from the schemas embedded in the file)."""
+    from mcap.reader import make_reader
+    from mcap_ros2.decoder import DecoderFactory
+
+    f = _mcap_file(path)
+    wanted = set(topics) if topics is not None else None
+    try:
+        with open(f, "rb") as stream:
+            reader = make_reader(stream, validate_crcs=True, decoder_factories=[DecoderFactory()])
+            for schema, channel, message, decoded in reader.iter_decoded_messages(
+                    topics=list(wanted) if wanted is not None else None, log_time_order=True):
+                yield BagMessage(channel.topic, schema.name, message.log_time, decoded)
+    except Exception as exc:
+        raise _explain(f, exc) from None
+
+
+def bag_topics(path) -> dict[str, TopicInfo]:
+    """Topics of a closed bag with type, message count and whether latched (metadata.yaml)."""
+    path = Path(path)
+    try:
+        info = yaml.safe_load((path / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    except FileNotFoundError:
+        raise BagError(f"{path} has no metadata.yaml (run `./tss bag recover {path}`)") from None
+    except Exception as exc:
+        raise BagError(f"{path}/metadata.yaml is not rosbag2 metadata: {exc}") from None
+    out = {}
+    for entry in info["topics_with_message_count"]:
+        tm = entry["topic_metadata"]
+        qos = tm.get("offered_qos_profiles") or []
+        if isinstance(qos, str):
+            qos = yaml.safe_load(qos) or []
+        latched = any(q.get("durability") == "transient_local" for q in qos)
+        out[tm["name"]] = TopicInfo(tm["name"], tm["type"], int(entry["message_count"]), latched)
+    return out
+
+
+def recover_bag(path, out=None) -> dict[str, int]:
+    """Rebuild a complete bag from the readable records of a damaged or unfinished one.
+
+    Reads the ``.mcap`` sequentially up to the first damaged or missing record (the
+    chunk a killed writer was filling), and writes every complete message into a new
+    bag with summary and ``metadata.yaml``.
+
+    Parameters
+    ----------
+    path : str or Path
+        The damaged bag directory (or ``.mcap`` file).
+    out : str or Path, optional
+        Where to write the recovered bag; default ``<path>-recovered``.
+
+    Returns
+    -------
+    dict
+        Messages recovered per topic.
+    """
+    src = _mcap_file(path)
+    out = Path(out) if out else Path(str(Path(path)).rstrip("/") + "-recovered")
+    schemas: dict[int, Schema] = {}
+    channels: dict[int, Channel] = {}
+    messages: list[Message] = []
+    with open(src, "rb") as stream:
+        reader = StreamReader(stream, skip_magic=False, emit_chunks=False, validate_crcs=True)
+        try:
+            for record in reader.records:
+                if isinstance(record, Schema):
+                    schemas[record.id] = record
+                elif isinstance(record, Channel):
+                    channels[record.id] = record
+                elif isinstance(record, Message):
+                    messages.append(record)
+        except Exception:  # McapError, EOFError, ...: the end of the readable part
+            pass
+    if not channels:
+        raise BagError(f"{src}: no complete chunk with topic definitions; nothing to recover")
+    writer = BagWriter(out, custom_data={"recovered_from": str(src)})
+    for ch in channels.values():
+        sc = schemas[ch.schema_id]
+        qos = yaml.safe_load(ch.metadata.get("offered_qos_profiles", "") or "[]") or []
+        latched = any(q.get("durability") == "transient_local" for q in qos)
+        writer.add_topic(ch.topic, sc.name, latched=latched)
+    messages.sort(key=lambda m: m.log_time)
+    for m in messages:
+        writer.write(channels[m.channel_id].topic, m.log_time, m.data, m.publish_time)
+    writer.close()
+    return writer.counts
