@@ -1,0 +1,127 @@
+"""recorder_node: records every ``/tss/*`` topic and ``/clock`` into a rosbag2 MCAP bag.
+
+Subscriptions are raw (serialized CDR bytes go straight into the bag, nothing is
+deserialized), reliable, with deep queues; topics that appear later are picked up by a
+periodic graph scan.  The bag is closed on SIGINT / SIGTERM or when the node is shut
+down; a recorder killed with SIGKILL leaves a file readable up to its last complete
+chunk (``./tss bag recover``).
+
+Parameters
+----------
+bag : str
+    Bag directory to create.
+topics_prefix : str
+    Record topics starting with this (default ``/tss/``), plus ``/clock``.
+scan_period_s : float
+    Wall time between scans of the graph for new topics.
+chunk_size : int
+    MCAP chunk size [bytes] (the most a SIGKILL can lose).
+stats_file : str
+    If set, a JSON file with the messages recorded per topic, written at close.
+
+The log time of each message is the receive time on the simulation clock (the node
+runs with ``use_sim_time``), so replay follows simulation time.
+"""
+
+from __future__ import annotations
+
+import json
+import signal
+
+import rclpy
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+import importlib
+
+from tss_bringup.bagio import BagWriter
+
+LATCHED = ("/tss/plan",)
+
+
+def import_message_type(msgtype: str):
+    """The Python class of ``pkg/msg/Type``."""
+    pkg, kind, name = msgtype.split("/")
+    return getattr(importlib.import_module(f"{pkg}.{kind}"), name)
+
+
+def qos_for(topic: str) -> QoSProfile:
+    latched = topic in LATCHED
+    return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1 if latched else 10000,
+                      reliability=ReliabilityPolicy.RELIABLE,
+                      durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)
+
+
+class RecorderNode(Node):
+    """Raw-subscription recorder writing through :class:`tss_bringup.bagio.BagWriter`."""
+
+    def __init__(self):
+        super().__init__("recorder", parameter_overrides=[Parameter("use_sim_time", value=True)])
+        self.declare_parameter("bag", "bags/recording")
+        self.declare_parameter("topics_prefix", "/tss/")
+        self.declare_parameter("scan_period_s", 0.2)
+        self.declare_parameter("chunk_size", 256 * 1024)
+        self.declare_parameter("stats_file", "")
+        p = self.get_parameter
+        self.prefix = p("topics_prefix").value
+        self.writer = BagWriter(p("bag").value, chunk_size=int(p("chunk_size").value),
+                                custom_data={"producer": "tss recorder_node"})
+        self.subs = {}
+        self.scan()
+        self.timer = self.create_timer(float(p("scan_period_s").value), self.scan)
+        self.get_logger().info(f"recording {self.prefix}* and /clock into {self.writer.path}")
+
+    def scan(self) -> None:
+        """Subscribe to every matching topic not yet recorded."""
+        for topic, types in self.get_topic_names_and_types():
+            if topic in self.subs or not (topic.startswith(self.prefix) or topic == "/clock"):
+                continue
+            msgtype = types[0]
+            cls = import_message_type(msgtype)
+            self.writer.add_topic(topic, msgtype, latched=topic in LATCHED)
+            self.subs[topic] = self.create_subscription(
+                cls, topic, lambda data, topic=topic: self.on_message(topic, data), qos_for(topic), raw=True)
+
+    def on_message(self, topic: str, data: bytes) -> None:
+        self.writer.write(topic, self.get_clock().now().nanoseconds, data)
+
+    def close(self) -> None:
+        if self.writer.closed:
+            return
+        self.writer.close()
+        stats = self.get_parameter("stats_file").value
+        if stats:
+            with open(stats, "w") as f:
+                json.dump({"node": "recorder", "recorded": self.writer.counts}, f)
+        self.get_logger().info(f"bag closed: {self.writer.path} ({sum(self.writer.counts.values())} messages)")
+
+
+def main(args=None) -> int:
+    rclpy.init(args=args, signal_handler_options=rclpy.signals.SignalHandlerOptions.NO)
+    node = RecorderNode()
+
+    def stop(signum, frame):
+        raise KeyboardInterrupt
+
+    signal.signal(signal.SIGTERM, stop)
+    signal.signal(signal.SIGINT, stop)
+    try:
+        rclpy.spin(node)
+    except KeyboardInterrupt:
+        pass
+    finally:
+        # drain what already arrived, then close the bag
+        try:
+            for _ in range(50):
+                rclpy.spin_once(node, timeout_sec=0.0)
+        except Exception:
+            pass
+        node.close()
+        node.destroy_node()
+        if rclpy.ok():
+            rclpy.shutdown()
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

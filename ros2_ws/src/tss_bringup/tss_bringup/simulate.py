@@ -1,0 +1,126 @@
+"""``./tss simulate``: run a scenario offline (no DDS) into a rosbag2 MCAP bag.
+
+The bag holds the same topics and types as a mission on the ROS graph:
+``/clock``, ``/tss/tether/state``, ``/tss/tether/nodes``, ``/tss/tether/markers``,
+``/tss/master/state``, ``/tss/subsatellite/state``, ``/tss/winch/command`` and, when
+the deployment comes from a plan, ``/tss/plan`` (latched).  Messages are built by
+:mod:`tss_dynamics.convert` and serialized by rclpy, exactly as the dynamics node
+publishes them; log time = simulation time.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from rclpy.serialization import serialize_message
+
+from tss_bringup.bagio import BagWriter
+from tss_bringup.planning import resolve_deployment
+from tss_bringup.progress import Progress
+from tss_dynamics import convert
+from tss_dynamics.models import make_model
+from tss_dynamics.runner import run
+from tss_dynamics.scenario import SettingsError, load_scenario
+
+
+def default_bag_path(root: Path, scenario_name: str, model: str) -> Path:
+    base = root / "bags" / f"sim-{scenario_name}-{model}"
+    path, k = base, 1
+    while path.exists():
+        k += 1
+        path = Path(f"{base}-{k}")
+    return path
+
+
+def simulate(scenario, bag_path: Path, model_name: str | None = None, end_time: float | None = None,
+             progress=None) -> dict:
+    """Run ``scenario`` with the named model and write everything into ``bag_path``.
+
+    Returns
+    -------
+    dict
+        Summary: bag path, messages per topic, final length, peak tension, slack
+        events, wall time, and the failure message if the solver failed.
+    """
+    model_name = model_name or scenario.model
+    scenario, plan_msg = resolve_deployment(scenario, bag_path.parent / f"{bag_path.name}-plan.csv")
+    model = make_model(scenario, model_name)
+    writer = BagWriter(bag_path, custom_data={"scenario": scenario.name, "model": model_name,
+                                              "producer": "tss simulate"})
+    try:
+        for topic, msgtype in convert.TOPICS.items():
+            if topic == "/tss/plan" and plan_msg is None:
+                continue
+            writer.add_topic(topic, msgtype, latched=topic in convert.LATCHED_TOPICS)
+        if plan_msg is not None:
+            writer.write("/tss/plan", 0, serialize_message(plan_msg))
+
+        def on_command(t, velocity, acceleration):
+            ns = convert.time_ns(t)
+            writer.write("/clock", ns, serialize_message(convert.clock(t)))
+            writer.write("/tss/winch/command", ns,
+                         serialize_message(convert.winch_command(t, velocity, acceleration)))
+
+        def on_snapshot(snap):
+            ns = convert.time_ns(snap.t)
+            for topic, msg in convert.snapshot_messages(snap):
+                writer.write(topic, ns, serialize_message(msg))
+
+        summary = run(scenario, model=model, on_snapshot=on_snapshot, on_command=on_command,
+                      progress=progress, end_time=end_time)
+    finally:
+        writer.close()
+    out = summary_dict(summary)
+    out.update({"bag": str(bag_path), "scenario": scenario.name, "model": model_name,
+                "messages": writer.counts})
+    return out
+
+
+def summary_dict(summary) -> dict:
+    keys = ("final_length", "peak_tension", "slack_events", "wall_time", "steps", "failure", "end_time")
+    return {k: getattr(summary, k) for k in keys if hasattr(summary, k)}
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="tss simulate", description=__doc__.split("\n")[0])
+    ap.add_argument("--scenario", default="default", help="shipped scenario name or YAML file")
+    ap.add_argument("--model", choices=("ancf", "dumbbell", "analytic"), help="default: the scenario's")
+    ap.add_argument("--out", type=Path, help="bag directory to create (default bags/sim-<scenario>-<model>)")
+    ap.add_argument("--end-time", type=float, help="override the scenario's end time [s]")
+    ap.add_argument("--json", action="store_true", help="print the summary as one JSON object")
+    args = ap.parse_args(argv)
+    try:
+        scenario = load_scenario(args.scenario)
+    except SettingsError as exc:
+        print(f"tss simulate: {exc}", file=sys.stderr)
+        return 2
+    model = args.model or scenario.model
+    import os
+    root = Path(os.environ.get("TSS_ROOT", "."))
+    bag = args.out or default_bag_path(root, scenario.name, model)
+    prog = Progress(f"simulate {scenario.name} ({model})")
+    try:
+        out = simulate(scenario, bag, model, args.end_time, progress=prog)
+    except (SettingsError, ValueError, RuntimeError) as exc:
+        print(f"\ntss simulate: {exc}", file=sys.stderr)
+        return 1
+    prog.done(f"t = {out.get('end_time', 0):.1f} s")
+    if args.json:
+        print(json.dumps(out))
+    else:
+        print(f"bag: {out['bag']}")
+        for topic, n in sorted(out["messages"].items()):
+            print(f"  {topic:28s} {n:8d}")
+        for k in ("final_length", "peak_tension", "slack_events", "wall_time"):
+            if k in out:
+                print(f"{k}: {out[k]}")
+        if out.get("failure"):
+            print(f"run ended early: {out['failure']}")
+    return 1 if out.get("failure") else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

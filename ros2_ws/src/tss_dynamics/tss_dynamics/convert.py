@@ -1,0 +1,183 @@
+"""Snapshot -> ROS 2 messages: the one place where core states become messages.
+
+Used by the dynamics node (publishing) and by the offline simulator (serializing into a
+bag), so both produce the same messages on the same topics.  All frames are
+``orbital`` (x flight direction, z nadir, y = z × x).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from builtin_interfaces.msg import Duration, Time
+from geometry_msgs.msg import Point, Pose, PoseArray, Quaternion, Vector3
+from rosgraph_msgs.msg import Clock
+from std_msgs.msg import ColorRGBA, Header
+from tss_msgs.msg import SatelliteState, TetherState, WinchCommand
+from visualization_msgs.msg import Marker, MarkerArray
+
+from tss_dynamics.interface import BodyState, Snapshot
+
+FRAME = "orbital"
+
+#: Topic names and types shared by the dynamics node, the simulator and the recorder.
+TOPICS = {
+    "/clock": "rosgraph_msgs/msg/Clock",
+    "/tss/tether/state": "tss_msgs/msg/TetherState",
+    "/tss/tether/nodes": "geometry_msgs/msg/PoseArray",
+    "/tss/tether/markers": "visualization_msgs/msg/MarkerArray",
+    "/tss/master/state": "tss_msgs/msg/SatelliteState",
+    "/tss/subsatellite/state": "tss_msgs/msg/SatelliteState",
+    "/tss/winch/command": "tss_msgs/msg/WinchCommand",
+    "/tss/plan": "tss_msgs/msg/DeploymentProfile",
+}
+LATCHED_TOPICS = ("/tss/plan",)
+
+
+def to_time(t: float) -> Time:
+    """Simulation time [s] -> builtin_interfaces/Time (non-negative)."""
+    ns = int(round(max(0.0, t) * 1e9))
+    return Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
+
+
+def time_ns(t: float) -> int:
+    """Simulation time [s] -> integer nanoseconds (bag log time)."""
+    return int(round(max(0.0, t) * 1e9))
+
+
+def header(t: float) -> Header:
+    return Header(stamp=to_time(t), frame_id=FRAME)
+
+
+def clock(t: float) -> Clock:
+    return Clock(clock=to_time(t))
+
+
+def _point(p) -> Point:
+    return Point(x=float(p[0]), y=float(p[1]), z=float(p[2]))
+
+
+def _vec(v) -> Vector3:
+    return Vector3(x=float(v[0]), y=float(v[1]), z=float(v[2]))
+
+
+def tether_state(s: Snapshot) -> TetherState:
+    """TetherState of a snapshot (every field, orbital frame)."""
+    m = TetherState()
+    m.header = header(s.t)
+    m.model = s.model
+    m.deployed_length = float(s.deployed_length)
+    m.deployment_velocity = float(s.deployment_velocity)
+    m.distance = float(s.distance)
+    m.in_plane_angle = float(s.in_plane_angle)
+    m.out_of_plane_angle = float(s.out_of_plane_angle)
+    m.node_positions = [_point(p) for p in s.node_positions]
+    m.node_velocities = [_vec(v) for v in s.node_velocities]
+    m.node_arc_length = [float(x) for x in s.node_arc_length]
+    m.axial_force = [float(f) for f in s.axial_force]
+    m.tension_master = float(s.tension_master)
+    m.tension_subsatellite = float(s.tension_subsatellite)
+    m.slack_elements = int(s.slack_elements)
+    return m
+
+
+def satellite_state(t: float, b: BodyState) -> SatelliteState:
+    """SatelliteState of one body: pose and twist relative to the orbital frame."""
+    m = SatelliteState()
+    m.header = header(t)
+    m.name = b.name
+    m.pose.position = _point(b.position)
+    q = b.orientation_xyzw
+    m.pose.orientation = Quaternion(x=float(q[0]), y=float(q[1]), z=float(q[2]), w=float(q[3]))
+    m.twist.linear = _vec(b.velocity)
+    m.twist.angular = _vec(b.angular_velocity)
+    return m
+
+
+def _tangent_quaternion(d: np.ndarray) -> Quaternion:
+    """Quaternion turning the x axis onto the direction ``d`` (shortest arc)."""
+    n = float(np.linalg.norm(d))
+    if n == 0.0:
+        return Quaternion(w=1.0)
+    u = d / n
+    c = u[0]  # cos of the angle between x and u
+    if c < -1.0 + 1e-12:
+        return Quaternion(x=0.0, y=0.0, z=1.0, w=0.0)
+    axis = np.array([0.0, -u[2], u[1]])  # x × u
+    w = math.sqrt(0.5 * (1.0 + c))
+    s = 0.5 / w
+    return Quaternion(x=float(axis[0] * s), y=float(axis[1] * s), z=float(axis[2] * s), w=w)
+
+
+def node_poses(s: Snapshot) -> PoseArray:
+    """Tether nodes as poses; each orientation turns x onto the local tangent."""
+    m = PoseArray()
+    m.header = header(s.t)
+    p = np.asarray(s.node_positions, dtype=float)
+    n = len(p)
+    for i in range(n):
+        if n < 2:
+            d = np.array([0.0, 0.0, 1.0])
+        else:
+            d = p[min(i + 1, n - 1)] - p[max(i - 1, 0)]
+        m.poses.append(Pose(position=_point(p[i]), orientation=_tangent_quaternion(d)))
+    return m
+
+
+def markers(s: Snapshot) -> MarkerArray:
+    """RViz / Foxglove view: the tether as a line strip and the two satellites as cubes."""
+    st = header(s.t)
+    line = Marker(header=st, ns="tss", id=0, type=Marker.LINE_STRIP, action=Marker.ADD)
+    line.pose.orientation.w = 1.0
+    line.scale.x = 0.5
+    slack = s.slack_elements > 0
+    line.color = ColorRGBA(r=1.0, g=0.3 if slack else 0.8, b=0.1, a=1.0)
+    line.points = [_point(p) for p in s.node_positions]
+    line.lifetime = Duration(sec=0)
+    out = MarkerArray(markers=[line])
+    for i, (b, size) in enumerate(((s.master, 4.0), (s.subsatellite, 2.0)), start=1):
+        q = b.orientation_xyzw
+        cube = Marker(header=st, ns="tss", id=i, type=Marker.CUBE, action=Marker.ADD)
+        cube.pose = Pose(position=_point(b.position),
+                         orientation=Quaternion(x=float(q[0]), y=float(q[1]), z=float(q[2]), w=float(q[3])))
+        cube.scale = Vector3(x=size, y=size, z=size)
+        cube.color = ColorRGBA(r=0.6, g=0.7, b=1.0, a=1.0)
+        out.markers.append(cube)
+    return out
+
+
+def winch_command(t: float, velocity: float, acceleration: float) -> WinchCommand:
+    m = WinchCommand()
+    m.header = header(t)
+    m.velocity = float(velocity)
+    m.acceleration = float(acceleration)
+    return m
+
+
+def snapshot_messages(s: Snapshot) -> list[tuple[str, object]]:
+    """(topic, message) pairs published for one snapshot, in publication order."""
+    return [
+        ("/tss/tether/state", tether_state(s)),
+        ("/tss/tether/nodes", node_poses(s)),
+        ("/tss/tether/markers", markers(s)),
+        ("/tss/master/state", satellite_state(s.t, s.master)),
+        ("/tss/subsatellite/state", satellite_state(s.t, s.subsatellite)),
+    ]
+
+
+def profile_message(t_stamp: float, objective: str, time, length, velocity, acceleration,
+                    tension, theta, theta_dot, cost: float, final_state_error: float):
+    """DeploymentProfile from sampled arrays (SI: s, m, m/s, m/s^2, N, rad, rad/s)."""
+    from tss_msgs.msg import DeploymentProfile
+
+    m = DeploymentProfile()
+    m.header = header(t_stamp)
+    m.objective = objective
+    for name, values in (("time", time), ("length", length), ("velocity", velocity),
+                         ("acceleration", acceleration), ("tension", tension),
+                         ("in_plane_angle", theta), ("in_plane_rate", theta_dot)):
+        setattr(m, name, [float(v) for v in values])
+    m.cost = float(cost)
+    m.final_state_error = float(final_state_error)
+    return m

@@ -1,0 +1,227 @@
+"""dynamics_node: integrates the tethered system and publishes its state.
+
+Parameters (defaults in ``config/dynamics.yaml``)
+-------------------------------------------------
+scenario : str
+    Shipped scenario name or YAML path.
+model : str
+    ``ancf`` | ``dumbbell`` | ``analytic``; empty = the scenario's.
+publish_rate_hz : float
+    State publication rate in simulation time; 0 = the scenario's ``output.rate_hz``.
+real_time_factor : float
+    Simulated seconds per wall second; 0 = as fast as possible.
+lockstep : bool
+    Wait at the start of every control period for the winch command stamped for it
+    (deterministic runs faster than real time).
+command_timeout_s : float
+    Wall time a lockstep period may wait for its command before the run ends.
+end_time_s : float
+    0 = the scenario's ``end_time_s``.
+exit_at_end : bool
+    Shut the node down when the end time is reached (missions); else keep serving.
+stats_file : str
+    If set, a JSON file with the number of messages published per topic, at exit.
+min_subscribers : int
+    Start only when every state publisher has this many subscribers (e.g. the
+    recorder), so that nothing is published before it can be recorded.
+
+Publishes ``/clock``, ``/tss/tether/state``, ``/tss/tether/nodes``,
+``/tss/tether/markers``, ``/tss/master/state``, ``/tss/subsatellite/state``;
+subscribes ``/tss/winch/command``.  Topic names can be remapped with ``--ros-args -r``.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import time
+from collections import Counter
+
+import rclpy
+from rclpy.executors import ExternalShutdownException
+from rclpy.duration import Duration
+from rclpy.node import Node
+from rclpy.qos import QoSProfile, ReliabilityPolicy, HistoryPolicy, DurabilityPolicy
+from rosgraph_msgs.msg import Clock
+from geometry_msgs.msg import PoseArray
+from tss_msgs.msg import SatelliteState, TetherState, WinchCommand
+from visualization_msgs.msg import MarkerArray
+
+from tss_dynamics import convert
+from tss_dynamics.interface import SolverFailure
+from tss_dynamics.models import make_model
+from tss_dynamics.scenario import SettingsError, load_scenario
+from tss_dynamics.deployment import WinchLimiter
+
+STATE_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=5000,
+                       reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
+
+
+class DynamicsNode(Node):
+    """Thin ROS wrapper of a :class:`~tss_dynamics.interface.TetherModel`."""
+
+    def __init__(self, qos: QoSProfile = STATE_QOS, **node_kwargs):
+        super().__init__("dynamics", **node_kwargs)
+        self.declare_parameter("scenario", "default")
+        self.declare_parameter("model", "")
+        self.declare_parameter("publish_rate_hz", 0.0)
+        self.declare_parameter("real_time_factor", 0.0)
+        self.declare_parameter("lockstep", True)
+        self.declare_parameter("command_timeout_s", 10.0)
+        self.declare_parameter("end_time_s", 0.0)
+        self.declare_parameter("exit_at_end", True)
+        self.declare_parameter("stats_file", "")
+        self.declare_parameter("min_subscribers", 0)
+
+        p = self.get_parameter
+        self.scenario = load_scenario(p("scenario").value)
+        self.model = make_model(self.scenario, p("model").value or None)
+        self.period = self.scenario.winch.control_period_s
+        rate = p("publish_rate_hz").value or self.scenario.output.rate_hz
+        self.publish_every = max(1, int(round(1.0 / (rate * self.period))))
+        self.rtf = float(p("real_time_factor").value)
+        self.lockstep = bool(p("lockstep").value)
+        self.timeout = float(p("command_timeout_s").value)
+        self.end_time = p("end_time_s").value or self.scenario.end_time_s
+        self.n_periods = int(math.ceil(self.end_time / self.period - 1e-9))
+        self.limiter = WinchLimiter(self.scenario.winch)
+
+        self.pub = {
+            "/clock": self.create_publisher(Clock, "/clock", qos),
+            "/tss/tether/state": self.create_publisher(TetherState, "/tss/tether/state", qos),
+            "/tss/tether/nodes": self.create_publisher(PoseArray, "/tss/tether/nodes", qos),
+            "/tss/tether/markers": self.create_publisher(MarkerArray, "/tss/tether/markers", qos),
+            "/tss/master/state": self.create_publisher(SatelliteState, "/tss/master/state", qos),
+            "/tss/subsatellite/state": self.create_publisher(SatelliteState, "/tss/subsatellite/state", qos),
+        }
+        self.create_subscription(WinchCommand, "/tss/winch/command", self.on_command, qos)
+        self.counts: Counter = Counter()
+        self.commands: dict[int, tuple[float, float]] = {}
+        self.current = (0.0, 0.0)
+        self.k = 0                       # next control period to integrate
+        self.waiting_since = None
+        self.wall_start = None
+        self.finished = False
+        self.failure = ""
+        self.last_clock_wall = 0.0
+        self.get_logger().info(
+            f"scenario '{self.scenario.name}', model {self.model.name}, {self.n_periods} control periods of "
+            f"{self.period} s, lockstep={self.lockstep}, real_time_factor={self.rtf}")
+        self.started = False
+        self.timer = self.create_timer(0.001, self.on_tick)
+
+    # -- callbacks -----------------------------------------------------------------
+    def on_command(self, msg: WinchCommand) -> None:
+        """Store a winch command for the period its stamp falls in (checked first)."""
+        t = msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec
+        reason = self.limiter.check(msg.velocity, msg.acceleration, self.period)
+        if reason:
+            self.get_logger().error(f"winch command at t = {t:.3f} s rejected: {reason}")
+            return
+        k = int(round(t / self.period))
+        self.commands[k] = (msg.velocity, msg.acceleration)
+
+    def on_tick(self) -> None:
+        """Advance one control period when its command (lockstep) and the wall clock allow."""
+        if self.finished:
+            return
+        now = time.monotonic()
+        if not self.started:
+            self._start(now)
+            return
+        if self.k >= self.n_periods:
+            self._finish("end time reached")
+            return
+        if self.rtf > 0.0 and now < self.wall_start + self.k * self.period / self.rtf:
+            return
+        if self.k in self.commands:
+            self.current = self.commands.pop(self.k)
+        elif self.lockstep:
+            if self.waiting_since is None:
+                self.waiting_since = now
+            elif now - self.waiting_since > self.timeout:
+                self._finish(f"no winch command for t = {self.k * self.period:.3f} s within "
+                             f"{self.timeout} s (lockstep); is the winch controller running?", error=True)
+            elif now - self.last_clock_wall > 0.5:   # late joiners: repeat the clock
+                self._publish("/clock", convert.clock(self.k * self.period))
+                self.last_clock_wall = now
+            return
+        self.waiting_since = None
+        t_end = min((self.k + 1) * self.period, self.end_time)
+        try:
+            self.model.advance(t_end, *self.current)
+        except SolverFailure as exc:
+            self._finish(f"solver failure at t = {self.model.t:.3f} s: {exc}", error=True)
+            return
+        self.k += 1
+        if self.k % self.publish_every == 0 or self.k >= self.n_periods:
+            self._publish_state()
+        self._publish("/clock", convert.clock(self.k * self.period))
+        self.last_clock_wall = now
+
+    # -- helpers -------------------------------------------------------------------
+    def _start(self, now: float) -> None:
+        """Publish the initial state once the required subscribers are matched."""
+        need = int(self.get_parameter("min_subscribers").value)
+        if self.waiting_since is None:
+            self.waiting_since = now
+        if any(pub.get_subscription_count() < need for pub in self.pub.values()):
+            if now - self.waiting_since > self.timeout:
+                self._finish(f"fewer than {need} subscriber(s) on the state topics after {self.timeout} s",
+                             error=True)
+            return
+        self.started = True
+        self.waiting_since = None
+        self.wall_start = now
+        self._publish("/clock", convert.clock(0.0))
+        self._publish_state()
+        self.last_clock_wall = now
+
+    def _publish(self, topic: str, msg) -> None:
+        self.pub[topic].publish(msg)
+        self.counts[topic] += 1
+
+    def _publish_state(self) -> None:
+        for topic, msg in convert.snapshot_messages(self.model.snapshot()):
+            self._publish(topic, msg)
+
+    def _finish(self, why: str, error: bool = False) -> None:
+        self.finished = True
+        self.failure = why if error else ""
+        (self.get_logger().error if error else self.get_logger().info)(
+            f"run ended at t = {self.model.t:.3f} s: {why}")
+        stats = self.get_parameter("stats_file").value
+        if stats:
+            with open(stats, "w") as f:
+                json.dump({"node": "dynamics", "published": dict(self.counts), "failure": self.failure,
+                           "t_end": self.model.t}, f)
+        for pub in self.pub.values():  # deliver everything before going away
+            pub.wait_for_all_acked(Duration(seconds=5.0))
+        if self.get_parameter("exit_at_end").value:
+            raise SystemExit(1 if error else 0)
+
+
+def main(args=None) -> int:
+    rclpy.init(args=args)
+    code = 0
+    node = None
+    try:
+        node = DynamicsNode()
+        rclpy.spin(node)
+    except SystemExit as exc:
+        code = int(exc.code or 0)
+    except SettingsError as exc:
+        print(f"dynamics_node: {exc}")
+        code = 2
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        if node is not None:
+            node.destroy_node()
+        if rclpy.ok():
+            rclpy.shutdown()
+    return code
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

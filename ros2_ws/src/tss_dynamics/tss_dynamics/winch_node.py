@@ -1,0 +1,229 @@
+"""winch_controller_node: streams the deployment profile to the winch, one command per period.
+
+At start it obtains the deployment law: from the planner service (``source: planner``,
+objective and constraints from the scenario's ``planner`` section, the objective
+overridable by a parameter), from a profile CSV (``source: profile``) or from the
+scenario's own ``deployment`` section (``source: scenario``).  A profile is published
+latched on ``/tss/plan``.  Then, whenever ``/clock`` enters control period k, it sends
+the command of period k on ``/tss/winch/command`` (stamped ``k * period``), so the
+stream runs at a fixed rate in simulation time and a lockstep dynamics node is
+deterministic.  Commands outside the velocity/acceleration limits or not finite are
+refused and logged, never sent; the hold command goes out instead.
+
+Parameters (defaults in ``config/winch.yaml``)
+-----------------------------------------------
+scenario, source, objective, profile_file, service_name, service_timeout_s,
+control_period_s, velocity_min_m_s, velocity_max_m_s, acceleration_max_m_s2
+(defaults: the scenario's ``winch`` section), min_subscribers, stats_file.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import time
+
+import rclpy
+from rclpy.duration import Duration
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rosgraph_msgs.msg import Clock
+from tss_msgs.msg import DeploymentProfile, WinchCommand
+from tss_msgs.srv import PlanDeployment
+
+from tss_dynamics import convert
+from tss_dynamics.deployment import DeploymentError, ProfileLaw, WinchController, make_law
+from tss_dynamics.scenario import SettingsError, load_scenario
+
+COMMAND_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=5000,
+                         reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
+LATCHED_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
+                         reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+
+class WinchNode(Node):
+    """Thin ROS wrapper of :class:`tss_dynamics.deployment.WinchController`."""
+
+    def __init__(self, **node_kwargs):
+        super().__init__("winch_controller", **node_kwargs)
+        self.declare_parameter("scenario", "default")
+        self.scenario = load_scenario(self.get_parameter("scenario").value)
+        w = self.scenario.winch
+        self.declare_parameter("source", "planner")
+        self.declare_parameter("objective", "")
+        self.declare_parameter("profile_file", "")
+        self.declare_parameter("service_name", "/tss/plan_deployment")
+        self.declare_parameter("service_timeout_s", 60.0)
+        self.declare_parameter("control_period_s", w.control_period_s)
+        self.declare_parameter("velocity_min_m_s", w.velocity_min_m_s)
+        self.declare_parameter("velocity_max_m_s", w.velocity_max_m_s)
+        self.declare_parameter("acceleration_max_m_s2", w.acceleration_max_m_s2)
+        self.declare_parameter("min_subscribers", 0)
+        self.declare_parameter("stats_file", "")
+        p = self.get_parameter
+        self.winch = dataclasses.replace(
+            w, control_period_s=p("control_period_s").value, velocity_min_m_s=p("velocity_min_m_s").value,
+            velocity_max_m_s=p("velocity_max_m_s").value, acceleration_max_m_s2=p("acceleration_max_m_s2").value)
+
+        self.cmd_pub = self.create_publisher(WinchCommand, "/tss/winch/command", COMMAND_QOS)
+        self.plan_pub = self.create_publisher(DeploymentProfile, "/tss/plan", LATCHED_QOS)
+        self.create_subscription(Clock, "/clock", self.on_clock, COMMAND_QOS)
+        self.controller: WinchController | None = None
+        self.sent: dict[int, object] = {}
+        self.pending_k: int | None = None
+        self.published = 0
+        self.refused = 0
+        self.failure = ""
+        self.client = None
+        self.future = None
+        self.request_started = None
+        self.plans_published = 0
+        self.timer = self.create_timer(0.05, self.on_setup)
+
+    # -- obtaining the profile -------------------------------------------------------
+    def on_setup(self) -> None:
+        """Build the controller once (asynchronously when the planner service is used)."""
+        if self.controller is not None:
+            return
+        source = self.get_parameter("source").value
+        try:
+            if source == "planner":
+                self._request_plan()
+            elif source == "profile":
+                path = self.get_parameter("profile_file").value or self.scenario.deployment.profile_file
+                law = ProfileLaw.read_csv(self.scenario.resolve_path(path))
+                self._use(law, self._profile_msg_from_law(law))
+            elif source == "scenario":
+                law = make_law(self.scenario)
+                self._use(law, self._profile_msg_from_law(law) if isinstance(law, ProfileLaw) else None)
+            else:
+                self._fail(f"unknown source {source!r}: use planner, profile or scenario")
+        except DeploymentError as exc:
+            self._fail(str(exc))
+
+    def _request_plan(self) -> None:
+        now = time.monotonic()
+        if self.client is None:
+            self.client = self.create_client(PlanDeployment, self.get_parameter("service_name").value)
+            self.request_started = now
+        if self.future is not None:
+            return
+        if not self.client.service_is_ready():
+            if now - self.request_started > self.get_parameter("service_timeout_s").value:
+                self._fail("the planner service did not appear; is planner_node running?")
+            return
+        pl = self.scenario.planner
+        req = PlanDeployment.Request(
+            initial_length=self.scenario.initial.length_m, final_length=pl.final_length_m,
+            duration=pl.duration_s, tension_min=pl.tension_min_n, tension_max=pl.tension_max_n,
+            objective=self.get_parameter("objective").value or pl.objective, collocation_points=0)
+        self.get_logger().info(f"requesting a '{req.objective}' plan {req.initial_length} m -> "
+                               f"{req.final_length} m in {req.duration} s")
+        self.future = self.client.call_async(req)
+        self.future.add_done_callback(self.on_plan)
+
+    def on_plan(self, future) -> None:
+        res = future.result()
+        if res is None or not res.success:
+            self._fail(f"the planner refused: {res.message if res else 'no answer'}")
+            return
+        prof = res.profile
+        law = ProfileLaw(list(prof.time), list(prof.velocity), list(prof.acceleration),
+                         metadata={"objective": prof.objective}, source="planner service")
+        self.get_logger().info(f"plan received: cost {res.cost:.6g}, final-state error "
+                               f"{res.final_state_error:.3g} m, solved in {res.solve_time:.2f} s")
+        self._use(law, prof)
+
+    def _profile_msg_from_law(self, law: ProfileLaw):
+        c = law.columns
+        n = len(law.times)
+        zeros = [0.0] * n
+
+        def col(name):
+            return c.get(name, zeros)
+
+        return convert.profile_message(0.0, str(law.metadata.get("objective", "")), law.times,
+                                       col("length_m"), law.velocities, law.accelerations,
+                                       col("tension_n"), col("theta_rad"), col("theta_dot_rad_s"),
+                                       float(law.metadata.get("cost", "nan")),
+                                       float(law.metadata.get("final_state_error_m", "nan")))
+
+    def _use(self, law, profile_msg) -> None:
+        self.controller = WinchController(law, self.winch)
+        if profile_msg is not None:
+            self.plan_pub.publish(profile_msg)
+            self.plans_published += 1
+        self.get_logger().info(f"streaming commands every {self.winch.control_period_s} s of simulation time")
+        if self.pending_k is not None:
+            self._send(self.pending_k)
+
+    # -- streaming -------------------------------------------------------------------
+    def on_clock(self, msg: Clock) -> None:
+        """Send the command of the control period the clock has entered."""
+        t = msg.clock.sec + 1e-9 * msg.clock.nanosec
+        period = self.winch.control_period_s
+        k = int(t / period + 1e-9)
+        if self.controller is None:
+            self.pending_k = k
+            return
+        self._send(k)
+
+    def _send(self, k: int) -> None:
+        need = int(self.get_parameter("min_subscribers").value)
+        if self.cmd_pub.get_subscription_count() < need:
+            self.pending_k = k
+            return
+        self.pending_k = None
+        cmd = self.sent.get(k)
+        if cmd is None:
+            cmd = self.controller.command(k)
+            if not cmd.accepted:
+                self.refused += 1
+                self.get_logger().error(
+                    f"command for t = {cmd.t:.3f} s refused ({cmd.reason}); sending hold "
+                    f"velocity {cmd.velocity:.6g} m/s instead")
+            self.sent = {k: cmd}  # keep only the latest (repeat requests for it)
+        self.cmd_pub.publish(convert.winch_command(cmd.t, cmd.velocity, cmd.acceleration))
+        self.published += 1
+
+    def _fail(self, why: str) -> None:
+        self.failure = why
+        self.get_logger().error(why)
+        raise SystemExit(1)
+
+    def write_stats(self) -> None:
+        stats = self.get_parameter("stats_file").value
+        if stats:
+            with open(stats, "w") as f:
+                json.dump({"node": "winch", "published": {"/tss/winch/command": self.published,
+                                                          "/tss/plan": self.plans_published},
+                           "refused": self.refused, "failure": self.failure}, f)
+        self.cmd_pub.wait_for_all_acked(Duration(seconds=2.0))
+
+
+def main(args=None) -> int:
+    rclpy.init(args=args)
+    node = None
+    code = 0
+    try:
+        node = WinchNode()
+        rclpy.spin(node)
+    except SystemExit as exc:
+        code = int(exc.code or 0)
+    except SettingsError as exc:
+        print(f"winch_controller_node: {exc}")
+        code = 2
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        if node is not None:
+            node.write_stats()
+            node.destroy_node()
+        if rclpy.ok():
+            rclpy.shutdown()
+    return code
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

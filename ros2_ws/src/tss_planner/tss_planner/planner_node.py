@@ -1,0 +1,94 @@
+"""planner_node: serves ``tss_msgs/srv/PlanDeployment`` with the Gauss pseudospectral planner.
+
+Parameters (defaults in ``config/planner.yaml``)
+-------------------------------------------------
+scenario : str
+    Scenario that supplies the physical parameters (orbit, masses) and the planner
+    defaults (weights, mesh, tolerance).
+service_name : str
+    Name of the service (default ``/tss/plan_deployment``).
+
+Requests are served one at a time in arrival order: a request that arrives while a
+solve runs is queued (single-threaded executor), never dropped.  Bad or infeasible
+requests return ``success: false`` with the reason; the node keeps serving.
+"""
+
+from __future__ import annotations
+
+import rclpy
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from tss_msgs.srv import PlanDeployment
+
+from tss_dynamics import convert
+from tss_dynamics.scenario import SettingsError, load_scenario
+from tss_planner.planner import plan_request
+
+
+class PlannerNode(Node):
+    """Thin ROS wrapper of :func:`tss_planner.planner.plan_request`."""
+
+    def __init__(self, **node_kwargs):
+        super().__init__("planner", **node_kwargs)
+        self.declare_parameter("scenario", "default")
+        self.declare_parameter("service_name", "/tss/plan_deployment")
+        self.scenario = load_scenario(self.get_parameter("scenario").value)
+        name = self.get_parameter("service_name").value
+        self.srv = self.create_service(PlanDeployment, name, self.on_request)
+        self.served = 0
+        self.get_logger().info(f"serving {name} for scenario '{self.scenario.name}' "
+                               f"(requests are queued and solved one at a time)")
+
+    def on_request(self, request: PlanDeployment.Request, response: PlanDeployment.Response):
+        """Solve one request; never raises (a failure is a ``success: false`` response)."""
+        self.served += 1
+        try:
+            result = plan_request(self.scenario, request.initial_length, request.final_length,
+                                  request.duration, request.tension_min, request.tension_max,
+                                  request.objective or None, int(request.collocation_points))
+        except Exception as exc:  # a bug must not take the service down
+            self.get_logger().error(f"planner crashed on request {self.served}: {exc!r}")
+            response.success = False
+            response.message = f"internal planner error: {exc}"
+            return response
+        response.success = bool(result.success)
+        response.message = result.message
+        response.cost = float(result.cost)
+        response.final_state_error = float(result.final_state_error_m)
+        response.solve_time = float(result.solve_time_s)
+        response.iterations = int(result.iterations)
+        if result.success and result.profile is not None:
+            p = result.profile
+            response.profile = convert.profile_message(
+                0.0, result.objective, p.t, p.length, p.velocity, p.acceleration, p.tension,
+                p.theta, p.theta_dot, result.cost, result.final_state_error_m)
+        log = self.get_logger().info if result.success else self.get_logger().warning
+        log(f"request {self.served} ({result.objective or request.objective}): success={result.success}, "
+            f"status {result.solver_status}, cost {result.cost:.6g}, final-state error "
+            f"{result.final_state_error_m:.3g} m, {result.iterations} iterations, "
+            f"{result.solve_time_s:.3f} s, {result.collocation_points} points: {result.message}")
+        return response
+
+
+def main(args=None) -> int:
+    rclpy.init(args=args)
+    node = None
+    code = 0
+    try:
+        node = PlannerNode()
+        rclpy.spin(node)
+    except SettingsError as exc:
+        print(f"planner_node: {exc}")
+        code = 2
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        if node is not None:
+            node.destroy_node()
+        if rclpy.ok():
+            rclpy.shutdown()
+    return code
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

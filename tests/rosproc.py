@@ -1,0 +1,67 @@
+"""Helpers of the integration tests: node processes with the same environment as
+``./tss`` on a private ROS domain, and polling waits (never sleep-and-hope)."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def node_env(domain: int) -> dict:
+    env = dict(os.environ)
+    env["ROS_DOMAIN_ID"] = str(domain)
+    env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+    env.pop("_ROS_WHEELS_BOOTSTRAP_COMPLETE", None)
+    return env
+
+
+class NodeProcess:
+    """A node run as ``python -m module --ros-args ...`` with its output in a log file."""
+
+    def __init__(self, module: str, params: dict, domain: int, log: Path):
+        cmd = [sys.executable, "-m", module, "--ros-args"]
+        for k, v in params.items():
+            v = ("true" if v else "false") if isinstance(v, bool) else v
+            cmd += ["-p", f"{k}:={v}"]
+        self.log_path = log
+        self.proc = subprocess.Popen(cmd, env=node_env(domain), stdout=open(log, "w"),
+                                     stderr=subprocess.STDOUT, start_new_session=True)
+
+    def log(self) -> str:
+        return self.log_path.read_text()
+
+    def stop(self, timeout: float = 10.0) -> int:
+        if self.proc.poll() is None:
+            self.proc.send_signal(2)
+            try:
+                self.proc.wait(timeout)
+            except subprocess.TimeoutExpired:
+                self.proc.kill()
+                self.proc.wait()
+        return self.proc.returncode
+
+
+def wait_until(pred, timeout: float, step: float = 0.05) -> bool:
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        if pred():
+            return True
+        time.sleep(step)
+    return pred()
+
+
+def wait_for_service(client, proc: NodeProcess, timeout: float = 60.0) -> None:
+    """Wait for a service while its node process lives; fail with the node's log otherwise."""
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        if client.wait_for_service(timeout_sec=0.5):
+            return
+        if proc.proc.poll() is not None:
+            raise AssertionError(f"node exited with {proc.proc.returncode}:\n{proc.log()}")
+    raise AssertionError(f"service not available after {timeout} s:\n{proc.log()}")
+
