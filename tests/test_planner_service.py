@@ -3,6 +3,7 @@ a valid request is answered with a verified profile, each bad request with
 success false and a reason, and the node keeps serving afterwards."""
 
 import math
+import time
 
 import pytest
 import rclpy
@@ -12,7 +13,8 @@ from tss_msgs.srv import PlanDeployment
 from rosproc import wait_for_service
 
 
-def call(node, client, executor, **fields):
+def call(planner, **fields):
+    node, client, executor, proc = planner
     req = PlanDeployment.Request()
     base = dict(initial_length=10.0, final_length=600.0, duration=3000.0, tension_min=0.0,
                 tension_max=0.4, objective="improved", collocation_points=0)
@@ -20,7 +22,10 @@ def call(node, client, executor, **fields):
     for k, v in base.items():
         setattr(req, k, v)
     future = client.call_async(req)
-    executor.spin_until_future_complete(future, timeout_sec=120.0)
+    end = time.monotonic() + 120.0
+    while not future.done() and time.monotonic() < end:
+        executor.spin_once(timeout_sec=0.2)
+        assert proc.proc.poll() is None, "planner node died:\n" + proc.log()
     assert future.done(), "planner did not answer within 120 s"
     return future.result()
 
@@ -38,8 +43,8 @@ def planner(start_node, ros_context):
 
 
 def test_round_trip_and_bad_requests_keep_the_node_serving(planner):
-    node, client, executor, proc = planner
-    ok = call(node, client, executor)
+    proc = planner[3]
+    ok = call(planner)
     assert ok.success, ok.message
     prof = ok.profile
     assert prof.objective == "improved" and len(prof.time) > 100
@@ -57,10 +62,10 @@ def test_round_trip_and_bad_requests_keep_the_node_serving(planner):
         dict(final_length=60000.0, duration=300.0, tension_max=0.01),  # unreachable
     ]
     for fields in bad:
-        r = call(node, client, executor, **fields)
+        r = call(planner, **fields)
         assert not r.success, fields
         assert len(r.message) > 20, (fields, r.message)
         assert len(r.profile.time) == 0
-    again = call(node, client, executor, objective="optimal")
+    again = call(planner, objective="optimal")
     assert again.success, again.message
     assert proc.proc.poll() is None, "planner node died:\n" + proc.log()

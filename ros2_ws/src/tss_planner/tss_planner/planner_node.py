@@ -46,28 +46,36 @@ class PlannerNode(Node):
             result = plan_request(self.scenario, request.initial_length, request.final_length,
                                   request.duration, request.tension_min, request.tension_max,
                                   request.objective or None, int(request.collocation_points))
+            fill_response(response, result)
         except Exception as exc:  # a bug must not take the service down
             self.get_logger().error(f"planner crashed on request {self.served}: {exc!r}")
             response.success = False
             response.message = f"internal planner error: {exc}"
             return response
-        response.success = bool(result.success)
-        response.message = result.message
-        response.cost = float(result.cost)
-        response.final_state_error = float(result.final_state_error_m)
-        response.solve_time = float(result.solve_time_s)
-        response.iterations = int(result.iterations)
-        if result.success and result.profile is not None:
-            p = result.profile
-            response.profile = convert.profile_message(
-                0.0, result.objective, p.t, p.length, p.velocity, p.acceleration, p.tension,
-                p.theta, p.theta_dot, result.cost, result.final_state_error_m)
-        log = self.get_logger().info if result.success else self.get_logger().warning
-        log(f"request {self.served} ({result.objective or request.objective}): success={result.success}, "
-            f"status {result.solver_status}, cost {result.cost:.6g}, final-state error "
-            f"{result.final_state_error_m:.3g} m, {result.iterations} iterations, "
-            f"{result.solve_time_s:.3f} s, {result.collocation_points} points: {result.message}")
+        text = (f"request {self.served} ({result.objective or request.objective}): "
+                f"success={result.success}, status {result.solver_status}, cost {result.cost:.6g}, "
+                f"final-state error {result.final_state_error_m:.3g} m, {result.iterations} iterations, "
+                f"{result.solve_time_s:.3f} s, {result.collocation_points} points: {result.message}")
+        if result.success:
+            self.get_logger().info(text)
+        else:
+            self.get_logger().warning(text)
         return response
+
+
+def fill_response(response: PlanDeployment.Response, result) -> None:
+    """Copy a :class:`~tss_planner.planner.PlanResult` into the service response."""
+    response.success = bool(result.success)
+    response.message = result.message
+    response.cost = float(result.cost)
+    response.final_state_error = float(result.final_state_error_m)
+    response.solve_time = float(result.solve_time_s)
+    response.iterations = int(result.iterations)
+    if result.success and result.profile is not None:
+        p = result.profile
+        response.profile = convert.profile_message(
+            0.0, result.objective, p.t, p.length, p.velocity, p.acceleration, p.tension,
+            p.theta, p.theta_dot, result.cost, result.final_state_error_m)
 
 
 def main(args=None) -> int:

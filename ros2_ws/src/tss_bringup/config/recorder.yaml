@@ -1,0 +1,8 @@
+# Parameters of recorder_node (copy and pass with --ros-args --params-file FILE).
+recorder:
+  ros__parameters:
+    bag: bags/recording      # bag directory to create (must not exist)
+    topics_prefix: /tss/     # record topics under this prefix, plus /clock
+    scan_period_s: 0.2       # wall time between graph scans for new topics [s]
+    chunk_size: 262144       # MCAP chunk size [bytes]: the most a SIGKILL can lose
+    stats_file: ""           # JSON with the messages recorded per topic, written at close

@@ -1,0 +1,16 @@
+# Parameters of winch_controller_node (copy and pass with --ros-args --params-file FILE).
+winch_controller:
+  ros__parameters:
+    scenario: default               # scenario name or YAML path
+    source: planner                 # planner (service) | profile (CSV) | scenario (its deployment)
+    objective: ""                   # optimal | improved; "" = the scenario's planner.objective
+    profile_file: ""                # profile CSV for source=profile ("" = scenario deployment.profile_file)
+    service_name: /tss/plan_deployment
+    service_timeout_s: 60.0         # wall time to wait for the planner [s]
+    # limits; defaults are the scenario's winch section (shown: the shipped default)
+    control_period_s: 0.1           # one command per period of simulation time [s]
+    velocity_min_m_s: -10.0         # most negative (retrieving) pay-out velocity [m/s]
+    velocity_max_m_s: 10.0          # largest pay-out velocity [m/s]
+    acceleration_max_m_s2: 1.0      # largest |feed-forward acceleration| [m/s^2]
+    min_subscribers: 0              # send only when the command topic has this many subscribers
+    stats_file: ""                  # JSON with the messages published, written at exit
