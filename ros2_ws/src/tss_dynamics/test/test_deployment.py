@@ -1,0 +1,202 @@
+"""Deployment laws and the winch limiter/controller.
+
+References: hand-computed linear interpolation, an analytic smooth profile sampled into
+a CSV (its exact velocity, acceleration and integral), ``scipy.integrate.quad`` for the
+paid-out length, and the winch limits of the scenario.
+"""
+
+import math
+import sys
+import types
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+from scipy.integrate import quad
+
+from tss_dynamics.deployment import (ConstantLaw, DeploymentError, ProfileLaw, TableLaw,
+                                     WinchController, WinchLimiter, make_law)
+from tss_dynamics.scenario import load_scenario
+
+
+def test_constant_law():
+    law = ConstantLaw(0.2)
+    assert law.velocity(12.0) == 0.2 and law.acceleration(12.0) == 0.0
+    np.testing.assert_allclose(law.velocity(np.array([0.0, 5.0])), [0.2, 0.2])
+    assert law.displacement(100.0) == pytest.approx(20.0)
+    with pytest.raises(DeploymentError, match="finite"):
+        ConstantLaw(float("inf"))
+
+
+def test_table_interpolation_and_held_ends():
+    law = TableLaw([[10.0, 0.0], [20.0, 1.0], [40.0, 0.5]])
+    assert law.velocity(5.0) == 0.0          # before the first row: first value
+    assert law.velocity(15.0) == pytest.approx(0.5)
+    assert law.velocity(30.0) == pytest.approx(0.75)
+    assert law.velocity(100.0) == pytest.approx(0.5)  # after the last row: held
+    assert law.acceleration(15.0) == pytest.approx(0.1)
+    assert law.acceleration(20.0) == pytest.approx(-0.025)  # right derivative at a kink
+    assert law.acceleration(50.0) == 0.0 and law.acceleration(0.0) == 0.0
+    for t in (3.0, 15.0, 27.0, 40.0, 55.0):
+        exact, _ = quad(lambda s: law.velocity(s), 0.0, t, points=[10, 20, 40], limit=200)
+        assert law.displacement(t) == pytest.approx(exact, rel=1e-10, abs=1e-12)
+    with pytest.raises(DeploymentError, match="increase"):
+        TableLaw([[0.0, 1.0], [0.0, 2.0]])
+
+
+def smooth_profile(t, duration=600.0, length=90.0):
+    """L = L0 + length * (s - sin(2 pi s)/(2 pi)), s = t/duration: v = length/duration (1 - cos)."""
+    s = np.clip(t / duration, 0.0, 1.0)
+    v = length / duration * (1.0 - np.cos(2 * np.pi * s))
+    a = length / duration ** 2 * 2 * np.pi * np.sin(2 * np.pi * s)
+    disp = length * (s - np.sin(2 * np.pi * s) / (2 * np.pi))
+    return disp, v, a
+
+
+def write_csv(path, times, duration=600.0, extra_meta=""):
+    disp, v, a = smooth_profile(times, duration)
+    lines = ["# objective: improved", "# cost: 0.125", extra_meta,
+             "t_s,length_m,velocity_m_s,acceleration_m_s2,tension_n,theta_rad,theta_dot_rad_s"]
+    for t, d, vv, aa in zip(times, disp, v, a):
+        lines.append(f"{t:.12g},{10.0 + d:.12g},{vv:.12g},{aa:.12g},0.05,0.1,0.0")
+    path.write_text("\n".join(x for x in lines if x) + "\n")
+    return path
+
+
+def test_profile_csv_read_and_hermite_interpolation(tmp_path):
+    times = np.arange(0.0, 601.0, 10.0)  # coarse on purpose: 10 s between rows
+    law = ProfileLaw.read_csv(write_csv(tmp_path / "p.csv", times))
+    assert law.metadata == {"objective": "improved", "cost": "0.125"}
+    assert set(law.columns) >= {"t_s", "length_m", "tension_n"}
+    tm = np.linspace(0.0, 600.0, 1777)
+    _, v, a = smooth_profile(tm)
+    # cubic Hermite: error ~ h^4 v''''/384 = 1e4 * 1.5e-10 / 384 ~ 4e-9 m/s
+    assert np.abs(law.velocity(tm) - v).max() < 1e-7
+    assert np.abs(law.acceleration(tm) - a).max() < 1e-7
+    np.testing.assert_allclose(law.velocity(times), smooth_profile(times)[1], atol=1e-11)
+    # the paid-out length is the integral of the interpolated velocity ...
+    exact, _ = quad(lambda s: law.velocity(s), 0.0, 437.0, points=list(times[1:44]), limit=200)
+    assert law.displacement(437.0) == pytest.approx(exact, rel=1e-10)
+    # ... and agrees with the exact length to the Hermite quadrature error
+    # sum h^5 max|v''''| / 720 = 600 s * 1e4 s^4 * 1.8e-9 m/s^5 / 720 ~ 1.5e-5 m
+    disp, _, _ = smooth_profile(tm)
+    assert np.abs(law.displacement(tm) - disp).max() < 1.5e-5
+    # after the last row the last velocity (0: a finished deployment) holds
+    assert law.velocity(900.0) == pytest.approx(0.0, abs=1e-11) and law.acceleration(900.0) == 0.0
+    assert law.end_time == 600.0
+
+
+def test_profile_after_last_row_holds_a_non_zero_velocity(tmp_path):
+    times = np.arange(0.0, 301.0, 10.0)  # stops mid-deployment at v = 2 * 90 / 600
+    law = ProfileLaw.read_csv(write_csv(tmp_path / "half.csv", times))
+    assert law.velocity(1000.0) == pytest.approx(0.3)
+    assert law.displacement(400.0) == pytest.approx(45.0 + 0.3 * 100.0, rel=1e-6)
+
+
+@pytest.mark.parametrize("body,match", [
+    ("t_s,velocity_m_s\n0,1\n", "acceleration_m_s2"),
+    ("t_s,velocity_m_s,acceleration_m_s2\n0,1,0\n1,x,0\n", ":3: not a number"),
+    ("t_s,velocity_m_s,acceleration_m_s2\n0,1,0\n0,1,0\n", "increase"),
+    ("t_s,velocity_m_s,acceleration_m_s2\n0,1\n", "2 values for 3 columns"),
+    ("# only: comments\n", "no header"),
+    ("t_s,velocity_m_s,acceleration_m_s2\n", "no rows"),
+])
+def test_bad_profile_csv(tmp_path, body, match):
+    path = tmp_path / "bad.csv"
+    path.write_text(body)
+    with pytest.raises(DeploymentError, match=match):
+        ProfileLaw.read_csv(path)
+    with pytest.raises(DeploymentError, match="cannot read"):
+        ProfileLaw.read_csv(tmp_path / "missing.csv")
+
+
+def test_make_law_profile_path_is_relative_to_the_scenario(tmp_path):
+    write_csv(tmp_path / "prof.csv", np.arange(0.0, 601.0, 5.0))
+    (tmp_path / "mine.yaml").write_text(
+        "base: smoke\ndeployment:\n  kind: profile\n  profile_file: prof.csv\n")
+    law = make_law(load_scenario(str(tmp_path / "mine.yaml")))
+    assert isinstance(law, ProfileLaw)
+    assert law.velocity(300.0) == pytest.approx(2 * 90.0 / 600.0, rel=1e-9)
+    assert isinstance(make_law(load_scenario("smoke")), TableLaw)
+    assert isinstance(make_law(load_scenario("paper-5.1.1")), ConstantLaw)
+
+
+def fake_planner(monkeypatch, result):
+    module = types.ModuleType("tss_planner.planner")
+    calls = []
+
+    def plan(scenario):
+        calls.append(scenario.name)
+        return result
+
+    module.plan = plan
+    monkeypatch.setitem(sys.modules, "tss_planner.planner", module)
+    return calls
+
+
+def test_plan_law_calls_the_planner_and_reports_failure(monkeypatch):
+    t = np.arange(0.0, 601.0, 10.0)
+    _, v, a = smooth_profile(t)
+    good = SimpleNamespace(success=True, message="ok",
+                           profile=SimpleNamespace(t=t, velocity=v, acceleration=a, length=t))
+    calls = fake_planner(monkeypatch, good)
+    law = make_law(load_scenario("default"))
+    assert calls == ["default"] and isinstance(law, ProfileLaw)
+    assert law.velocity(300.0) == pytest.approx(0.3, rel=1e-9)
+    fake_planner(monkeypatch, SimpleNamespace(success=False, message="IPOPT: infeasible",
+                                              profile=None))
+    with pytest.raises(DeploymentError, match="plan failed: IPOPT: infeasible"):
+        make_law(load_scenario("default"))
+
+
+def winch(**kw):
+    base = dict(control_period_s=0.1, velocity_max_m_s=2.0, velocity_min_m_s=-1.0,
+                acceleration_max_m_s2=0.5)
+    base.update(kw)
+    return SimpleNamespace(**base)
+
+
+@pytest.mark.parametrize("v,a,match", [
+    (float("nan"), 0.0, "velocity nan is not a finite number"),
+    (0.1, float("inf"), "acceleration inf is not a finite number"),
+    (2.5, 0.0, "exceeds winch.velocity_max_m_s"),
+    (-1.5, 0.0, "below winch.velocity_min_m_s"),
+    (0.1, 0.6, "exceeds winch.acceleration_max_m_s2"),
+    (1.99, 0.4, "end-of-period velocity 2.03 m/s exceeds"),
+])
+def test_limiter_refuses_and_the_previous_command_holds(v, a, match):
+    lim = WinchLimiter(winch(), velocity=0.3)
+    first = lim.submit(0.0, 0.5, 0.2, 0.1)
+    assert first.accepted and first.reason == "" and first.velocity == 0.5
+    assert match in lim.check(v, a, 0.1)
+    refused = lim.submit(0.1, v, a, 0.1)
+    assert not refused.accepted and match in refused.reason
+    # never applied: the winch keeps the velocity the previous command had reached
+    assert refused.velocity == pytest.approx(0.5 + 0.2 * 0.1) and refused.acceleration == 0.0
+    again = lim.submit(0.2, float("nan"), 0.0, 0.1)
+    assert again.velocity == pytest.approx(0.52) and lim.rejected == 2
+    assert lim.check(0.5, 0.2, 0.1) == ""
+
+
+def test_refused_first_command_holds_the_initial_velocity():
+    lim = WinchLimiter(winch(), velocity=0.3)
+    cmd = lim.submit(0.0, 9.0, 0.0, 0.1)
+    assert not cmd.accepted and cmd.velocity == 0.3 and cmd.requested_velocity == 9.0
+
+
+def test_controller_commands_follow_the_law_continuously():
+    law = TableLaw([[0.0, 0.72], [250.0, 0.0]])
+    ctl = WinchController(law, winch())
+    end = None
+    for k in range(0, 2600, 7):
+        cmd = ctl.command(k)
+        assert cmd.accepted and cmd.t == pytest.approx(0.1 * k)
+        assert cmd.velocity == pytest.approx(law.velocity(0.1 * k), abs=1e-12)
+        # secant acceleration: meets the law at the end of the period
+        assert cmd.end_velocity == pytest.approx(law.velocity(0.1 * (k + 1)), abs=1e-12)
+        end = cmd
+    assert end.velocity == 0.0 and end.acceleration == 0.0
+    assert ctl.period_index(0.3) == 3 and ctl.period_index(0.3 - 1e-12) == 3
+    last = ctl.command(3, end_time=0.35)
+    assert last.duration == pytest.approx(0.05)
+    assert math.isclose(ctl.requested(0)[1], -0.72 / 250.0)

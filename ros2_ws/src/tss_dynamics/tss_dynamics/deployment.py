@@ -1,0 +1,614 @@
+"""Deployment velocity laws v(t) and the winch command logic shared by runner and ROS node.
+
+A *law* (:class:`DeploymentLaw`) is the pay-out velocity the mission asks for,
+``v(t) = -x1_dot`` of physics.md §3 (positive deploys), with its derivative.  It is
+built from ``scenario.deployment`` by :func:`make_law`:
+
+``constant``
+    ``v = deployment.velocity_m_s``.
+``table``
+    piecewise linear through the rows ``[t_s, v_m_s]``; the first velocity holds
+    before the first row, the last one after the last row.
+``profile``
+    a planner profile CSV (format in :meth:`ProfileLaw.read_csv`): velocity by cubic
+    Hermite interpolation of the velocity and acceleration columns (so the velocity is
+    C1 and the acceleration continuous and equal to the planned L'' at the rows); the
+    last velocity holds after the last row (zero for a finished deployment).
+``plan``
+    solves ``scenario.planner`` with :func:`tss_planner.planner.plan` (imported only
+    then) and follows the resulting profile like ``profile``.
+
+The winch turns a law into one command per control period ``[k P, (k + 1) P)``
+(:class:`WinchController`): the velocity ``v(k P)`` and the feed-forward acceleration
+``(v((k + 1) P) - v(k P)) / P`` (the secant, so that the commanded velocity is
+continuous and meets the law at every period boundary).  Every command passes the
+:class:`WinchLimiter`, which refuses non-finite values and values outside
+``scenario.winch``; a refused command is never applied, the winch keeps the velocity it
+had reached (zero acceleration) and the reason is reported.
+"""
+
+from __future__ import annotations
+
+import abc
+import csv
+import io
+import logging
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+LOG = logging.getLogger(__name__)
+
+PROFILE_COLUMNS = ("t_s", "length_m", "velocity_m_s", "acceleration_m_s2", "tension_n",
+                   "theta_rad", "theta_dot_rad_s")
+"""Header of a planner profile CSV, in order."""
+
+
+class DeploymentError(ValueError):
+    """A deployment law cannot be built (bad profile file, failed plan, ...)."""
+
+
+class DeploymentLaw(abc.ABC):
+    """Pay-out velocity as a function of time (positive deploys)."""
+
+    kind: str = "abstract"
+
+    @abc.abstractmethod
+    def velocity(self, t):
+        """Pay-out velocity [m/s] at ``t`` [s] (float or array)."""
+
+    @abc.abstractmethod
+    def acceleration(self, t):
+        """d velocity / dt [m/s^2] at ``t`` [s] (right derivative at a kink)."""
+
+    @abc.abstractmethod
+    def displacement(self, t):
+        """Length paid out since t = 0, ``integral_0^t v dt`` [m] (negative ``t``: 0)."""
+
+    @property
+    @abc.abstractmethod
+    def end_time(self) -> float:
+        """Time after which the velocity is constant [s]."""
+
+
+def _as_array(t):
+    tt = np.asarray(t, dtype=float)
+    return tt, tt.ndim == 0
+
+
+def _out(values, scalar):
+    return float(values) if scalar else values
+
+
+class ConstantLaw(DeploymentLaw):
+    """``v(t) = v0``.
+
+    Parameters
+    ----------
+    velocity : float
+        [m/s]
+    """
+
+    kind = "constant"
+
+    def __init__(self, velocity: float):
+        velocity = float(velocity)
+        if not math.isfinite(velocity):
+            raise DeploymentError(f"deployment velocity must be finite, got {velocity!r}")
+        self.v0 = velocity
+
+    def velocity(self, t):
+        if isinstance(t, (int, float)):
+            return self.v0
+        tt, scalar = _as_array(t)
+        return _out(np.full(tt.shape, self.v0), scalar)
+
+    def acceleration(self, t):
+        tt, scalar = _as_array(t)
+        return _out(np.zeros(tt.shape), scalar)
+
+    def displacement(self, t):
+        tt, scalar = _as_array(t)
+        return _out(self.v0 * np.maximum(tt, 0.0), scalar)
+
+    @property
+    def end_time(self) -> float:
+        return 0.0
+
+
+class _PiecewiseLaw(DeploymentLaw):
+    """Common part of the table and profile laws: sorted knots, held ends."""
+
+    def __init__(self, times, velocities, source: str):
+        t = np.asarray(times, dtype=float)
+        v = np.asarray(velocities, dtype=float)
+        if t.ndim != 1 or t.size < 1 or v.shape != t.shape:
+            raise DeploymentError(f"{source}: needs matching 1-D times and velocities")
+        if not (np.all(np.isfinite(t)) and np.all(np.isfinite(v))):
+            raise DeploymentError(f"{source}: times and velocities must be finite")
+        if np.any(np.diff(t) <= 0.0):
+            raise DeploymentError(f"{source}: times must increase strictly")
+        self.times, self.velocities, self.source = t, v, source
+        self._cum = None
+
+    @property
+    def end_time(self) -> float:
+        return float(self.times[-1])
+
+    def _segments(self, tt):
+        """Segment index (clipped to the interior) and local coordinate of each time."""
+        t = self.times
+        i = np.clip(np.searchsorted(t, tt, side="right") - 1, 0, max(t.size - 2, 0))
+        h = t[i + 1] - t[i] if t.size > 1 else np.ones_like(tt)
+        return i, h
+
+    def _segment_integrals(self):
+        """Integral of v over each knot interval [m]."""
+        raise NotImplementedError
+
+    def _partial(self, i, s, h):
+        """Integral of v from knot i to ``t_i + s h`` [m]."""
+        raise NotImplementedError
+
+    def _antiderivative(self, tt):
+        """``F(t) = integral_{t_0}^{t} v``, with the held end values outside the knots."""
+        if self._cum is None:
+            self._cum = np.concatenate([[0.0], np.cumsum(self._segment_integrals())])
+        t0, t1 = self.times[0], self.times[-1]
+        out = np.empty(tt.shape)
+        lo, hi = tt <= t0, tt >= t1
+        mid = ~(lo | hi)
+        out[lo] = self.velocities[0] * (tt[lo] - t0)
+        out[hi] = self._cum[-1] + self.velocities[-1] * (tt[hi] - t1)
+        if np.any(mid):
+            i, h = self._segments(tt[mid])
+            out[mid] = self._cum[i] + self._partial(i, (tt[mid] - self.times[i]) / h, h)
+        return out
+
+    def displacement(self, t):
+        tt, scalar = _as_array(t)
+        tt = np.maximum(np.atleast_1d(tt), 0.0)
+        out = self._antiderivative(tt) - self._antiderivative(np.zeros(1))[0]
+        return float(out[0]) if scalar else out
+
+
+class TableLaw(_PiecewiseLaw):
+    """Piecewise-linear velocity through ``(t_i, v_i)``; end values held outside.
+
+    Parameters
+    ----------
+    rows : sequence of [t_s, v_m_s]
+        Times [s] strictly increasing, velocities [m/s].
+    """
+
+    kind = "table"
+
+    def __init__(self, rows):
+        rows = np.asarray(rows, dtype=float)
+        if rows.ndim != 2 or rows.shape[1] != 2 or rows.shape[0] < 1:
+            raise DeploymentError("deployment.table: needs rows [t_s, v_m_s]")
+        super().__init__(rows[:, 0], rows[:, 1], "deployment.table")
+
+    def velocity(self, t):
+        tt, scalar = _as_array(t)
+        return _out(np.interp(tt, self.times, self.velocities), scalar)
+
+    def acceleration(self, t):
+        tt, scalar = _as_array(t)
+        tt = np.atleast_1d(tt)
+        if self.times.size < 2:
+            return 0.0 if scalar else np.zeros(tt.shape)
+        slope = np.diff(self.velocities) / np.diff(self.times)
+        i, _ = self._segments(tt)
+        a = slope[i]
+        a[(tt < self.times[0]) | (tt >= self.times[-1])] = 0.0
+        return float(a[0]) if scalar else a
+
+    def _segment_integrals(self):
+        return 0.5 * np.diff(self.times) * (self.velocities[:-1] + self.velocities[1:])
+
+    def _partial(self, i, s, h):
+        v0, v1 = self.velocities[i], self.velocities[i + 1]
+        return h * (v0 * s + 0.5 * (v1 - v0) * s * s)
+
+
+class ProfileLaw(_PiecewiseLaw):
+    """Cubic Hermite velocity through planned ``(t_i, v_i, a_i)``; last velocity held.
+
+    On ``[t_i, t_i+1]`` with ``h = t_i+1 - t_i`` and ``s = (t - t_i) / h``:
+
+        v = h00(s) v_i + h h10(s) a_i + h01(s) v_i+1 + h h11(s) a_i+1
+
+    (``h00 = 2s^3 - 3s^2 + 1``, ``h10 = s^3 - 2s^2 + s``, ``h01 = 3s^2 - 2s^3``,
+    ``h11 = s^3 - s^2``); the acceleration is its time derivative and equals ``a_i`` at
+    the rows.  Before the first row the first velocity holds, after the last row the
+    last one, both with zero acceleration.
+
+    Parameters
+    ----------
+    times, velocities, accelerations : array_like, shape (n,)
+        [s], [m/s], [m/s^2]
+    metadata : dict, optional
+        ``key: value`` pairs of the file header.
+    columns : dict, optional
+        All columns by name (e.g. ``length_m`` for a consistency check).
+    source : str
+        Where the profile came from, for messages.
+    """
+
+    kind = "profile"
+
+    def __init__(self, times, velocities, accelerations, metadata=None, columns=None,
+                 source="profile"):
+        super().__init__(times, velocities, source)
+        a = np.asarray(accelerations, dtype=float)
+        if a.shape != self.times.shape or not np.all(np.isfinite(a)):
+            raise DeploymentError(f"{source}: accelerations must be finite and match the times")
+        self.accelerations = a
+        self.metadata = dict(metadata or {})
+        self.columns = dict(columns or {})
+
+    @classmethod
+    def read_csv(cls, path) -> "ProfileLaw":
+        """Read a planner profile CSV.
+
+        Format: lines starting with ``#`` are comments, ``# key: value`` ones become
+        :attr:`metadata`; then the header
+        ``t_s,length_m,velocity_m_s,acceleration_m_s2,tension_n,theta_rad,theta_dot_rad_s``
+        (columns may come in any order; ``t_s``, ``velocity_m_s`` and
+        ``acceleration_m_s2`` are required) and one row per sample, SI units.
+
+        Parameters
+        ----------
+        path : str or Path
+
+        Returns
+        -------
+        ProfileLaw
+
+        Raises
+        ------
+        DeploymentError
+            Missing file, missing column, non-numeric value or non-increasing time,
+            with the file and line in the message.
+        """
+        path = Path(path)
+        try:
+            text = path.read_text()
+        except OSError as exc:
+            raise DeploymentError(f"cannot read deployment profile {path}: {exc.strerror}") from None
+        metadata, body = {}, []
+        for lineno, line in enumerate(text.splitlines(), start=1):
+            stripped = line.strip()
+            if not stripped:
+                continue
+            if stripped.startswith("#"):
+                item = stripped[1:].strip()
+                if ":" in item:
+                    key, value = item.split(":", 1)
+                    metadata[key.strip()] = value.strip()
+                continue
+            body.append((lineno, line))
+        if not body:
+            raise DeploymentError(f"{path}: no header line and no rows")
+        head_no, head = body[0]
+        header = [h.strip() for h in next(csv.reader(io.StringIO(head)))]
+        for need in ("t_s", "velocity_m_s", "acceleration_m_s2"):
+            if need not in header:
+                raise DeploymentError(f"{path}:{head_no}: header lacks column {need!r} "
+                                      f"(expected {','.join(PROFILE_COLUMNS)})")
+        rows = []
+        for lineno, line in body[1:]:
+            cells = next(csv.reader(io.StringIO(line)))
+            if len(cells) != len(header):
+                raise DeploymentError(f"{path}:{lineno}: {len(cells)} values for "
+                                      f"{len(header)} columns")
+            try:
+                rows.append([float(c) for c in cells])
+            except ValueError:
+                raise DeploymentError(f"{path}:{lineno}: not a number in {line.strip()!r}") from None
+        if not rows:
+            raise DeploymentError(f"{path}: the profile has a header but no rows")
+        data = np.array(rows)
+        columns = {name: data[:, j] for j, name in enumerate(header)}
+        return cls(columns["t_s"], columns["velocity_m_s"], columns["acceleration_m_s2"],
+                   metadata=metadata, columns=columns, source=str(path))
+
+    @classmethod
+    def from_plan(cls, result) -> "ProfileLaw":
+        """Law of a successful :class:`tss_planner.planner.PlanResult`.
+
+        Parameters
+        ----------
+        result : PlanResult
+            ``result.profile`` exposes arrays ``t``, ``velocity``, ``acceleration``
+            (attributes or mapping keys) and optionally ``length``, ``tension``,
+            ``theta``, ``theta_dot``.
+
+        Raises
+        ------
+        DeploymentError
+            When the plan failed (with the planner's message).
+        """
+        if not getattr(result, "success", False):
+            raise DeploymentError(f"the deployment plan failed: {getattr(result, 'message', '?')}")
+        prof = result.profile
+
+        def col(name):
+            if isinstance(prof, dict):
+                return prof.get(name)
+            return getattr(prof, name, None)
+
+        columns = {k: np.asarray(col(k), dtype=float)
+                   for k in ("t", "length", "velocity", "acceleration", "tension", "theta",
+                             "theta_dot") if col(k) is not None}
+        for need in ("t", "velocity", "acceleration"):
+            if need not in columns:
+                raise DeploymentError(f"the plan's profile lacks {need!r}")
+        return cls(columns["t"], columns["velocity"], columns["acceleration"],
+                   metadata={"message": getattr(result, "message", "")}, columns=columns,
+                   source="plan")
+
+    def _hermite(self, tt):
+        i, h = self._segments(tt)
+        if self.times.size < 2:
+            return (np.full(tt.shape, self.velocities[0]), np.zeros(tt.shape))
+        s = np.clip((tt - self.times[i]) / h, 0.0, 1.0)
+        v0, v1 = self.velocities[i], self.velocities[i + 1]
+        a0, a1 = self.accelerations[i], self.accelerations[i + 1]
+        s2, s3 = s * s, s * s * s
+        v = ((2 * s3 - 3 * s2 + 1) * v0 + h * (s3 - 2 * s2 + s) * a0
+             + (3 * s2 - 2 * s3) * v1 + h * (s3 - s2) * a1)
+        a = ((6 * s2 - 6 * s) * v0 / h + (3 * s2 - 4 * s + 1) * a0
+             + (6 * s - 6 * s2) * v1 / h + (3 * s2 - 2 * s) * a1)
+        outside_lo = tt < self.times[0]
+        outside_hi = tt >= self.times[-1]
+        v[outside_lo] = self.velocities[0]
+        v[outside_hi] = self.velocities[-1]
+        a[outside_lo | outside_hi] = 0.0
+        return v, a
+
+    def velocity(self, t):
+        tt, scalar = _as_array(t)
+        v, _ = self._hermite(np.atleast_1d(tt))
+        return float(v[0]) if scalar else v
+
+    def acceleration(self, t):
+        tt, scalar = _as_array(t)
+        _, a = self._hermite(np.atleast_1d(tt))
+        return float(a[0]) if scalar else a
+
+    def _segment_integrals(self):
+        h = np.diff(self.times)
+        v, a = self.velocities, self.accelerations
+        return h * (0.5 * (v[:-1] + v[1:]) + h * (a[:-1] - a[1:]) / 12.0)
+
+    def _partial(self, i, s, h):
+        v0, v1 = self.velocities[i], self.velocities[i + 1]
+        a0, a1 = self.accelerations[i], self.accelerations[i + 1]
+        s2, s3, s4 = s * s, s ** 3, s ** 4
+        return h * (v0 * (s - s3 + 0.5 * s4) + h * a0 * (0.5 * s2 - 2.0 * s3 / 3.0 + 0.25 * s4)
+                    + v1 * (s3 - 0.5 * s4) + h * a1 * (0.25 * s4 - s3 / 3.0))
+
+
+def plan_law(scenario) -> ProfileLaw:
+    """Solve ``scenario.planner`` and return the planned law (``deployment.kind: plan``).
+
+    Raises
+    ------
+    DeploymentError
+        When ``tss_planner`` is not importable or the plan failed.
+    """
+    try:
+        from tss_planner.planner import plan
+    except ImportError as exc:
+        raise DeploymentError(f"deployment.kind 'plan' needs the tss_planner package "
+                              f"(tss_planner.planner.plan): {exc}") from None
+    return ProfileLaw.from_plan(plan(scenario))
+
+
+def make_law(scenario) -> DeploymentLaw:
+    """The deployment law of ``scenario.deployment`` (module docstring).
+
+    Parameters
+    ----------
+    scenario : Scenario
+
+    Returns
+    -------
+    DeploymentLaw
+
+    Raises
+    ------
+    DeploymentError
+        When the profile cannot be read or the plan fails.
+    """
+    dep = scenario.deployment
+    if dep.kind == "constant":
+        return ConstantLaw(dep.velocity_m_s)
+    if dep.kind == "table":
+        return TableLaw(dep.table)
+    if dep.kind == "profile":
+        return ProfileLaw.read_csv(scenario.resolve_path(dep.profile_file))
+    if dep.kind == "plan":
+        return plan_law(scenario)
+    raise DeploymentError(f"deployment.kind {dep.kind!r} is unknown")
+
+
+@dataclass(frozen=True)
+class WinchCommand:
+    """One command of the winch, valid over ``[t, t + duration)``.
+
+    Attributes
+    ----------
+    t : float
+        Start of the control period [s].
+    duration : float
+        Length of the period [s].
+    velocity : float
+        Applied pay-out velocity at ``t`` [m/s].
+    acceleration : float
+        Applied feed-forward acceleration [m/s^2]; the velocity is
+        ``velocity + acceleration (t' - t)`` during the period.
+    requested_velocity, requested_acceleration : float
+        What was asked for [m/s], [m/s^2].
+    accepted : bool
+        False when the limiter refused the request and the hold command was applied.
+    reason : str
+        Why it was refused ('' when accepted).
+    """
+
+    t: float
+    duration: float
+    velocity: float
+    acceleration: float
+    requested_velocity: float
+    requested_acceleration: float
+    accepted: bool = True
+    reason: str = ""
+
+    def velocity_at(self, t: float) -> float:
+        """Velocity of this command at time ``t`` [m/s]."""
+        return self.velocity + self.acceleration * (t - self.t)
+
+    @property
+    def end_velocity(self) -> float:
+        """Velocity at the end of the period [m/s]."""
+        return self.velocity + self.acceleration * self.duration
+
+
+class WinchLimiter:
+    """Refuses unsafe winch commands and holds the previous state instead.
+
+    Parameters
+    ----------
+    winch : WinchSettings
+        ``velocity_min_m_s`` .. ``velocity_max_m_s`` bound the velocity at both ends of
+        a period, ``acceleration_max_m_s2`` bounds ``|acceleration|``.
+    velocity : float
+        Winch velocity before the first command [m/s] (held if the first is refused).
+    """
+
+    def __init__(self, winch, velocity: float = 0.0):
+        if winch.velocity_min_m_s > winch.velocity_max_m_s:
+            raise ValueError(f"winch.velocity_min_m_s = {winch.velocity_min_m_s} exceeds "
+                             f"winch.velocity_max_m_s = {winch.velocity_max_m_s}")
+        self.winch = winch
+        self._velocity = float(velocity)
+        self.last: WinchCommand | None = None
+        """The last applied command."""
+        self.rejected = 0
+        """Number of refused commands."""
+
+    def check(self, velocity: float, acceleration: float, duration: float = 0.0) -> str:
+        """Why a command is unacceptable, or ``''`` if it is acceptable.
+
+        Parameters
+        ----------
+        velocity : float
+            Velocity at the start of the period [m/s].
+        acceleration : float
+            Feed-forward acceleration [m/s^2].
+        duration : float
+            Period length [s]; the velocity at its end is checked too.
+
+        Returns
+        -------
+        str
+        """
+        w = self.winch
+        if not (isinstance(velocity, (int, float, np.floating)) and math.isfinite(velocity)):
+            return f"velocity {velocity!r} is not a finite number"
+        if not (isinstance(acceleration, (int, float, np.floating)) and math.isfinite(acceleration)):
+            return f"acceleration {acceleration!r} is not a finite number"
+        if abs(acceleration) > w.acceleration_max_m_s2:
+            return (f"acceleration {acceleration:.6g} m/s^2 exceeds winch.acceleration_max_m_s2 "
+                    f"= {w.acceleration_max_m_s2:g} m/s^2")
+        for label, v in (("velocity", velocity), ("end-of-period velocity",
+                                                  velocity + acceleration * duration)):
+            if v > w.velocity_max_m_s:
+                return (f"{label} {v:.6g} m/s exceeds winch.velocity_max_m_s = "
+                        f"{w.velocity_max_m_s:g} m/s")
+            if v < w.velocity_min_m_s:
+                return (f"{label} {v:.6g} m/s is below winch.velocity_min_m_s = "
+                        f"{w.velocity_min_m_s:g} m/s")
+        return ""
+
+    def hold_velocity(self, t: float) -> float:
+        """Velocity the winch holds at ``t`` after a refusal [m/s]: the velocity the last
+        applied command had reached (its end-of-period velocity), else the initial one."""
+        if self.last is None:
+            return self._velocity
+        return self.last.velocity_at(min(t, self.last.t + self.last.duration))
+
+    def submit(self, t: float, velocity, acceleration, duration: float) -> WinchCommand:
+        """Check a command and return what is applied over ``[t, t + duration)``.
+
+        Parameters
+        ----------
+        t : float
+            Start of the period [s].
+        velocity, acceleration : float
+            Requested command [m/s], [m/s^2].
+        duration : float
+            Period length [s].
+
+        Returns
+        -------
+        WinchCommand
+            The request itself when acceptable, else ``(hold_velocity(t), 0)`` with
+            ``accepted = False`` and the reason.
+        """
+        reason = self.check(velocity, acceleration, duration)
+        if reason:
+            self.rejected += 1
+            cmd = WinchCommand(float(t), float(duration), self.hold_velocity(t), 0.0,
+                               velocity, acceleration, False, reason)
+            LOG.warning("winch command at t = %.6g s refused (%s); holding %.6g m/s",
+                        t, reason, cmd.velocity)
+        else:
+            cmd = WinchCommand(float(t), float(duration), float(velocity), float(acceleration),
+                               float(velocity), float(acceleration))
+        self.last = cmd
+        return cmd
+
+
+class WinchController:
+    """Commands of a deployment law, one per control period, through a :class:`WinchLimiter`.
+
+    Parameters
+    ----------
+    law : DeploymentLaw
+    winch : WinchSettings
+        ``control_period_s`` and the limits.
+    """
+
+    def __init__(self, law: DeploymentLaw, winch):
+        self.law = law
+        self.period = float(winch.control_period_s)
+        self.limiter = WinchLimiter(winch, velocity=float(law.velocity(0.0)))
+
+    @classmethod
+    def from_scenario(cls, scenario) -> "WinchController":
+        """Controller of ``scenario.deployment`` (may run the planner) and ``scenario.winch``."""
+        return cls(make_law(scenario), scenario.winch)
+
+    def period_index(self, t: float) -> int:
+        """Index k of the control period containing ``t`` [s] (round-off tolerant)."""
+        return int(math.floor(t / self.period + 1e-9))
+
+    def requested(self, k: int) -> tuple[float, float]:
+        """Velocity ``v(k P)`` and secant acceleration ``(v((k+1) P) - v(k P)) / P`` of period k."""
+        t0, t1 = k * self.period, (k + 1) * self.period
+        v0 = float(self.law.velocity(t0))
+        v1 = float(self.law.velocity(t1))
+        return v0, (v1 - v0) / self.period
+
+    def command(self, k: int, end_time: float | None = None) -> WinchCommand:
+        """The applied command of period ``k`` (shortened to end at ``end_time``)."""
+        t0 = k * self.period
+        duration = self.period if end_time is None else min(self.period, end_time - t0)
+        v, a = self.requested(k)
+        return self.limiter.submit(t0, v, a, duration)

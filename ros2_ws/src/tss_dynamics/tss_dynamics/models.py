@@ -1,0 +1,61 @@
+"""Model factory: a :class:`~tss_dynamics.interface.TetherModel` by name.
+
+``ancf`` (the ANCF-ALE flexible tether, :mod:`tss_dynamics.ancf`, imported only when
+asked for), ``dumbbell`` (:mod:`tss_dynamics.dumbbell`) and ``analytic``
+(:mod:`tss_dynamics.analytic`).
+"""
+
+from __future__ import annotations
+
+import importlib
+import inspect
+
+from tss_dynamics.interface import TetherModel
+
+MODELS = {
+    "ancf": ("tss_dynamics.ancf", "AncfModel"),
+    "dumbbell": ("tss_dynamics.dumbbell", "DumbbellModel"),
+    "analytic": ("tss_dynamics.analytic", "AnalyticModel"),
+}
+"""Model name -> (module, class)."""
+
+
+def model_class(name: str) -> type:
+    """The class of model ``name``.
+
+    Raises
+    ------
+    ValueError
+        For an unknown name, or when the model's module cannot be imported.
+    """
+    if name not in MODELS:
+        raise ValueError(f"unknown model {name!r}; choose one of {sorted(MODELS)}")
+    module, cls = MODELS[name]
+    try:
+        return getattr(importlib.import_module(module), cls)
+    except (ImportError, AttributeError) as exc:
+        raise ValueError(f"model {name!r} is not available ({module}.{cls}): {exc}") from None
+
+
+def make_model(scenario, name: str | None = None, **options) -> TetherModel:
+    """Build the tether model of a scenario.
+
+    Parameters
+    ----------
+    scenario : Scenario
+    name : str, optional
+        ``ancf``, ``dumbbell`` or ``analytic``; default ``scenario.model``.
+    **options
+        Keyword arguments for the model's constructor.  Those a constructor does not
+        accept (e.g. ``initial_velocity`` [m/s] for a model that takes only the
+        scenario) are dropped, so callers can pass what they know to any model.
+
+    Returns
+    -------
+    TetherModel
+    """
+    cls = model_class(name or scenario.model)
+    params = inspect.signature(cls).parameters
+    if not any(p.kind is inspect.Parameter.VAR_KEYWORD for p in params.values()):
+        options = {k: v for k, v in options.items() if k in params}
+    return cls(scenario, **options)
