@@ -1,0 +1,350 @@
+"""Gauss pseudospectral transcription of the deployment problem (physics.md §5).
+
+On each mesh interval ``[tau_a, tau_b]`` (length ``h``, local abscissa
+``s = 2 (tau - tau_a) / h - 1``) the scaled state ``X = (Lambda, Lambda', theta,
+theta')`` is the Lagrange polynomial through the support points ``s_0 = -1`` and the N
+Legendre–Gauss points ``s_1..s_N``; the control ``u`` (scaled tension) is the Lagrange
+polynomial of degree N - 1 through its values at the LG points.  The NLP
+(Benson, Huntington, Rao et al.):
+
+* collocation at the LG points: ``D X = (h / 2) f(X_k, u_k)``, D of
+  :func:`tss_planner.collocation.gpm_differentiation_matrix`;
+* end state by Gauss quadrature: ``X_b = X_0 + (h / 2) sum_k w_k f(X_k, u_k)``, which is
+  also the next interval's start (continuity);
+* cost by Gauss quadrature: ``J = sum (h / 2) sum_k w_k g(X_k, u_k)``
+  (:func:`tss_planner.problem.running_cost`);
+* path constraints at the LG points: ``Tmin <= T <= Tmax``, monotone pay-out.
+
+Besides the LG points the tension bound is also imposed, as linear constraints, on the
+Bernstein coefficients of the control polynomial (default; or at the points of
+:func:`check_points`), so that the interpolated tension that the verification
+integrates, and the profile reports, stays within the bounds between collocation
+points too.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+
+from tss_planner.collocation import (bernstein_from_values, gpm_differentiation_matrix,
+                                     interpolation_matrix, legendre_gauss, support_points)
+from tss_planner.mesh import Mesh
+from tss_planner.problem import DeploymentProblem, running_cost, scaled_dynamics
+from tss_planner.transcription import Program, Solution, Transcription
+
+
+def check_points(nodes: np.ndarray, density: int) -> np.ndarray:
+    """Where the tension polynomial is bounded besides the LG points [-].
+
+    The interval ends and ``density - 1`` equally spaced points inside every gap
+    between consecutive support abscissae ``-1, s_1, ..., s_N, 1``.
+    """
+    knots = np.concatenate(([-1.0], nodes, [1.0]))
+    frac = np.arange(1, density) / density
+    inner = (knots[:-1, None] + np.diff(knots)[:, None] * frac[None, :]).ravel()
+    return np.sort(np.concatenate(([-1.0, 1.0], inner)))
+
+
+@dataclass
+class _Interval:
+    """One solved interval, scaled: support states X (4, N+1), controls U (N), end XF."""
+
+    tau_a: float
+    tau_b: float
+    X: np.ndarray
+    U: np.ndarray
+    XF: np.ndarray
+
+    @property
+    def n(self) -> int:
+        return self.U.size
+
+    def local(self, tau: np.ndarray) -> np.ndarray:
+        return 2.0 * (np.asarray(tau, dtype=float) - self.tau_a) / (self.tau_b - self.tau_a) - 1.0
+
+
+class GPMSolution(Solution):
+    """Solution of the Gauss pseudospectral NLP (scaled internally, SI outside)."""
+
+    def __init__(self, problem: DeploymentProblem, mesh: Mesh, intervals: list, *,
+                 status: str, success: bool, iterations: int, cost: float):
+        self.problem = problem
+        self.mesh = mesh
+        self.pieces = intervals
+        self.status = status
+        self.success = success
+        self.iterations = iterations
+        self.cost = cost
+        p = problem
+        self._state_scale = np.array([p.final_length_m, p.velocity_scale_m_s, 1.0,
+                                      p.orbit_rate_rad_s])
+        self._legendre = []
+        for piece in intervals:
+            nodes, _ = legendre_gauss(piece.n)
+            vander = np.polynomial.legendre.legvander(nodes, piece.n - 1)
+            self._legendre.append(np.linalg.solve(vander, piece.U))
+
+    @property
+    def breaks_s(self) -> np.ndarray:
+        w = self.problem.orbit_rate_rad_s
+        return np.array([pc.tau_a for pc in self.pieces] + [self.pieces[-1].tau_b]) / w
+
+    def scaled_control(self, k: int, tau: np.ndarray) -> np.ndarray:
+        """Scaled tension polynomial of interval ``k`` at scaled times ``tau`` [-]."""
+        return np.polynomial.legendre.legval(self.pieces[k].local(tau), self._legendre[k])
+
+    def tension(self, k: int, t: np.ndarray) -> np.ndarray:
+        tau = self.problem.orbit_rate_rad_s * np.asarray(t, dtype=float)
+        return self.scaled_control(k, tau) * self.problem.tension_scale_n
+
+    def tension_coefficients(self, k: int) -> tuple[float, float, np.ndarray]:
+        """``(t_a [s], t_b [s], c)``: tension of interval k is ``T_scale * legval(s, c)``."""
+        w = self.problem.orbit_rate_rad_s
+        pc = self.pieces[k]
+        return pc.tau_a / w, pc.tau_b / w, self._legendre[k] * self.problem.tension_scale_n
+
+    def interval_states(self, k: int) -> tuple[np.ndarray, np.ndarray]:
+        pc = self.pieces[k]
+        return pc.X[:, 0] * self._state_scale, pc.XF * self._state_scale
+
+    def scaled_state(self, tau: np.ndarray) -> np.ndarray:
+        """Collocation polynomial of the scaled state at scaled times, shape (m, 4)."""
+        tau = np.atleast_1d(np.asarray(tau, dtype=float))
+        out = np.empty((tau.size, 4))
+        w = self.problem.orbit_rate_rad_s
+        ks = self.interval_of(tau / w)
+        for k in np.unique(ks):
+            sel = ks == k
+            pc = self.pieces[int(k)]
+            E = interpolation_matrix(support_points(pc.n), pc.local(tau[sel]))
+            out[sel] = E @ pc.X.T
+        return out
+
+    def state(self, t: np.ndarray) -> np.ndarray:
+        tau = self.problem.orbit_rate_rad_s * np.atleast_1d(np.asarray(t, dtype=float))
+        return self.scaled_state(tau) * self._state_scale
+
+    def scaled_control_at(self, tau: np.ndarray) -> np.ndarray:
+        """Scaled tension anywhere in the horizon [-]."""
+        tau = np.atleast_1d(np.asarray(tau, dtype=float))
+        out = np.empty_like(tau)
+        ks = self.interval_of(tau / self.problem.orbit_rate_rad_s)
+        for k in np.unique(ks):
+            sel = ks == k
+            out[sel] = self.scaled_control(int(k), tau[sel])
+        return out
+
+
+class GaussPseudospectral(Transcription):
+    """Legendre–Gauss pseudospectral transcription on a multi-interval mesh.
+
+    Parameters
+    ----------
+    mesh : Mesh
+        Intervals and LG points per interval.
+    ipopt_options : dict, optional
+        Overrides of :data:`tss_planner.transcription.DEFAULT_IPOPT_OPTIONS`.
+    control_bounds : {"bernstein", "dense", "lg"}
+        Where the tension bounds hold: ``lg`` at the LG points only (plain GPM);
+        ``dense`` also at the points of :func:`check_points` (``density``
+        subdivisions per gap); ``bernstein`` (default) on the Bernstein coefficients
+        of the tension polynomial, which by the convex-hull property keeps the
+        polynomial within the bounds everywhere on the interval.
+    density : int
+        Subdivisions per gap for ``dense``.
+    cache : bool
+        Reuse a solver built earlier for the same mesh and objective.
+    """
+
+    name = "gpm"
+
+    def __init__(self, mesh: Mesh, ipopt_options: dict | None = None,
+                 control_bounds: str = "bernstein", density: int = 4, cache: bool = True):
+        super().__init__(mesh, ipopt_options, cache)
+        if control_bounds not in ("bernstein", "dense", "lg"):
+            raise ValueError(f"control_bounds must be 'bernstein', 'dense' or 'lg', "
+                             f"got {control_bounds!r}")
+        self.control_bounds = control_bounds
+        self.density = int(density)
+
+    def _bound_matrix(self, nodes: np.ndarray) -> np.ndarray | None:
+        """Linear map from LG tension values to the extra bounded quantities."""
+        if nodes.size < 2 or self.control_bounds == "lg":
+            return None
+        if self.control_bounds == "dense":
+            return interpolation_matrix(nodes, check_points(nodes, self.density))
+        return bernstein_from_values(nodes)
+
+    def cache_key(self, problem: DeploymentProblem) -> tuple:
+        return (self.name, self.mesh, problem.objective, self.control_bounds, self.density)
+
+    # ------------------------------------------------------------------ build
+    def structure(self, objective: str):
+        """Symbolic NLP on this mesh; parameters ``(tau_f, a, r, c)``.
+
+        Nothing here depends on lengths, tensions or bounds, which enter through the
+        variable and constraint bounds (:meth:`bounds`), so the solver is reused
+        across requests on the same mesh and objective.
+        """
+        mesh = self.mesh
+        par = ca.SX.sym("par", 4)
+        tau_f, weights = par[0], [par[1], par[2], par[3]]
+        fractions = mesh.fractions()
+        xs, g, kinds = [], [], []
+        cost = 0
+        layout = {"intervals": [], "g": []}
+        offset = 0
+        prev_end = None
+        for k, n in enumerate(mesh.points):
+            h = fractions[k] * tau_f
+            nodes, quad = legendre_gauss(n)
+            D = ca.DM(gpm_differentiation_matrix(n))
+            X = ca.SX.sym(f"X{k}", 4, n + 1)
+            U = ca.SX.sym(f"U{k}", 1, n)
+            xs += [ca.vec(X), ca.vec(U)]
+            layout["intervals"].append({"X": offset, "U": offset + 4 * (n + 1), "n": n})
+            offset += 5 * n + 4
+            rows = [X[i, 1:] for i in range(4)]
+            F = ca.vertcat(*scaled_dynamics(rows, U, ca.sin, ca.cos))
+            G = running_cost(rows, U, objective, weights, ca.sin, ca.cos)
+            # collocation at the LG points: D X = (h / 2) f
+            g.append(ca.vec(ca.mtimes(X, D.T) - 0.5 * h * F))
+            kinds.append(("zero", 4 * n))
+            # continuity with the previous interval's quadrature end state
+            if prev_end is not None:
+                g.append(X[:, 0] - prev_end)
+                kinds.append(("zero", 4))
+            prev_end = X[:, 0] + 0.5 * h * ca.mtimes(F, ca.DM(quad))
+            cost = cost + 0.5 * h * ca.mtimes(G, ca.DM(quad))
+            # tension polynomial between LG points
+            E = self._bound_matrix(nodes)
+            if E is not None:
+                g.append(ca.mtimes(ca.DM(E), U.T))
+                kinds.append(("tension", E.shape[0]))
+        g.append(prev_end)  # terminal conditions on the quadrature end state
+        kinds.append(("final", 4))
+        layout["g"] = kinds
+        layout["size"] = offset
+        return ca.vertcat(*xs), par, cost, ca.vertcat(*g), layout
+
+    def parameters(self, p: DeploymentProblem) -> np.ndarray:
+        w = p.weights
+        return np.array([p.tau_final, w.angle, w.rate, w.acceleration], dtype=float)
+
+    def bounds(self, p: DeploymentProblem, layout: dict):
+        """Variable and constraint bounds of ``p`` (physics.md §5, DeploymentProblem)."""
+        umin = p.tension_min_n / p.tension_scale_n
+        umax = p.tension_max_n / p.tension_scale_n
+        v0_lo, v0_hi = p.initial_velocity_bounds()
+        band = p.final_angle_band_rad
+        inf = np.inf
+        lbx, ubx = [], []
+        for k, info in enumerate(layout["intervals"]):
+            n = info["n"]
+            lo = np.full((4, n + 1), -inf)
+            hi = np.full((4, n + 1), inf)
+            lo[0, :] = p.lambda_floor()  # keep away from the L = 0 singularity
+            if p.monotone and p.direction > 0:  # monotone pay-out
+                lo[1, :] = 0.0
+            elif p.monotone and p.direction < 0:
+                hi[1, :] = 0.0
+            elif p.monotone:
+                lo[1, :] = hi[1, :] = 0.0
+            if k == 0:  # initial state
+                lo[:, 0] = hi[:, 0] = [p.lambda_initial, 0.0, 0.0, 0.0]
+                lo[1, 0], hi[1, 0] = v0_lo, v0_hi
+                if p.monotone and p.direction == 0:
+                    lo[1, 0] = hi[1, 0] = 0.0
+            lbx += [lo.ravel(order="F"), np.full(n, umin)]
+            ubx += [hi.ravel(order="F"), np.full(n, umax)]
+        lbg, ubg = [], []
+        for kind, size in layout["g"]:
+            if kind == "zero":
+                lbg.append(np.zeros(size))
+                ubg.append(np.zeros(size))
+            elif kind == "tension":
+                lbg.append(np.full(size, umin))
+                ubg.append(np.full(size, umax))
+            else:  # final: Lambda = 1, Lambda' = 0, |theta|, |theta'| <= band
+                lbg.append(np.array([1.0, 0.0, -band, -band]))
+                ubg.append(np.array([1.0, 0.0, band, band]))
+        return (np.concatenate(lbx), np.concatenate(ubx), np.concatenate(lbg),
+                np.concatenate(ubg))
+
+    # ------------------------------------------------------------------ guesses
+    def default_guess(self, p: DeploymentProblem, layout: dict, kind: str = "smooth") -> np.ndarray:
+        """Initial point: length ramp, zero angle, tension balancing the ramp's acceleration.
+
+        ``kind`` ``smooth``: ``Lambda = L0' + (1 - L0') (3 z^2 - 2 z^3)``, z = tau / tau_f
+        (starts and ends at rest); ``linear``: a constant pay-out velocity.
+        """
+        if kind not in ("smooth", "linear"):
+            raise ValueError(f"unknown initial guess {kind!r}; use 'smooth' or 'linear'")
+        x0 = np.zeros(layout["size"])
+        lam0 = p.lambda_initial
+        tf = p.tau_final
+        umin = p.tension_min_n / p.tension_scale_n
+        umax = p.tension_max_n / p.tension_scale_n
+        view = _LayoutView(layout, self.mesh, np.asarray(self.mesh.breaks) * tf)
+        for k, info in enumerate(layout["intervals"]):
+            n = info["n"]
+            z = view.support_taus(k) / tf
+            X = np.zeros((4, n + 1))
+            if kind == "smooth":
+                X[0] = lam0 + (1.0 - lam0) * (3 * z ** 2 - 2 * z ** 3)
+                X[1] = (1.0 - lam0) * (6 * z - 6 * z ** 2) / tf
+                ddlam = (1.0 - lam0) * (6 - 12 * z[1:]) / tf ** 2
+            else:
+                X[0] = lam0 + (1.0 - lam0) * z
+                X[1] = (1.0 - lam0) / tf
+                ddlam = np.zeros(n)
+            x0[info["X"]:info["X"] + 4 * (n + 1)] = X.ravel(order="F")
+            x0[info["U"]:info["U"] + n] = np.clip(3.0 * X[0, 1:] - ddlam, umin, umax)
+        return x0
+
+    def guess_from(self, program: Program, solution: Solution) -> np.ndarray:
+        """Interpolate any solution's state and tension onto this program's points."""
+        p = program.problem
+        view = _LayoutView(program.layout, self.mesh, np.asarray(self.mesh.breaks) * p.tau_final)
+        x0 = np.zeros(program.layout["size"])
+        scale = np.array([p.final_length_m, p.velocity_scale_m_s, 1.0, p.orbit_rate_rad_s])
+        w = p.orbit_rate_rad_s
+        for k, info in enumerate(program.layout["intervals"]):
+            n = info["n"]
+            tau = view.support_taus(k)
+            X = (solution.state(tau / w) / scale).T
+            U = solution.control(tau[1:] / w) / p.tension_scale_n
+            x0[info["X"]:info["X"] + 4 * (n + 1)] = X.ravel(order="F")
+            x0[info["U"]:info["U"] + n] = U
+        return x0
+
+    # ------------------------------------------------------------------ unpack
+    def unpack(self, program: Program, x: np.ndarray, **info) -> GPMSolution:
+        p = program.problem
+        breaks = np.asarray(self.mesh.breaks) * p.tau_final
+        pieces = []
+        for k, lay in enumerate(program.layout["intervals"]):
+            n = lay["n"]
+            X = x[lay["X"]:lay["X"] + 4 * (n + 1)].reshape((4, n + 1), order="F")
+            U = x[lay["U"]:lay["U"] + n].copy()
+            h = breaks[k + 1] - breaks[k]
+            _, weights = legendre_gauss(n)
+            F = np.array(scaled_dynamics([X[i, 1:] for i in range(4)], U, np.sin, np.cos))
+            XF = X[:, 0] + 0.5 * h * F @ weights
+            pieces.append(_Interval(float(breaks[k]), float(breaks[k + 1]), X.copy(), U, XF))
+        return GPMSolution(p, self.mesh, pieces, **info)
+
+
+@dataclass
+class _LayoutView:
+    layout: dict
+    mesh: Mesh
+    breaks_tau: np.ndarray
+
+    def support_taus(self, k: int) -> np.ndarray:
+        n = self.layout["intervals"][k]["n"]
+        a, b = self.breaks_tau[k], self.breaks_tau[k + 1]
+        return a + 0.5 * (b - a) * (support_points(n) + 1.0)

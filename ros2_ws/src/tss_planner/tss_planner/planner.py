@@ -1,0 +1,352 @@
+"""The planner facade: ``plan(...) -> PlanResult`` and the ROS service entry point.
+
+``plan`` validates the request, transcribes it with the Gauss pseudospectral method
+(:mod:`tss_planner.gpm`), solves it with IPOPT, verifies it by forward integration
+(:mod:`tss_planner.verify`) and, while the verified final-state error exceeds the
+tolerance, refines the mesh where the per-interval defect is largest and re-solves
+warm-started.  A plan whose verified error exceeds ``tolerance_m`` is a failure
+whatever IPOPT said.  Bad input never raises out of :func:`plan` or
+:func:`plan_request`: the result says ``success=False`` and why, in a sentence.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from tss_planner import verify
+from tss_planner.gpm import GaussPseudospectral
+from tss_planner.mesh import Mesh, geometric_mesh, ph_refinement
+from tss_planner.problem import OBJECTIVES, DeploymentProblem
+from tss_planner.profile import Profile, profile_metrics, sample_times
+
+INFEASIBLE_STATUSES = {"Infeasible_Problem_Detected", "Restoration_Failed",
+                       "Error_In_Step_Computation", "Not_Enough_Degrees_Of_Freedom",
+                       "Search_Direction_Becomes_Too_Small"}
+
+
+@dataclass
+class PlanResult:
+    """Outcome of a planning request.
+
+    Attributes
+    ----------
+    success : bool
+        True only if IPOPT converged and the verified error is within tolerance.
+    message : str
+        A sentence for users.
+    objective : str
+        ``optimal`` or ``improved``.
+    cost : float
+        Objective value of the last solve, scaled time (dimensionless; NaN if none).
+    final_state_error_m : float
+        Verified final-state error [m] (:mod:`tss_planner.verify`; NaN if none).
+    solve_time_s : float
+        NLP build plus IPOPT time over every pass [s].
+    iterations : int
+        IPOPT iterations over every pass.
+    collocation_points : int
+        LG points of the last mesh.
+    solver_status : str
+        IPOPT's return status of the last solve, or ``invalid_input``.
+    profile : Profile or None
+        The verified trajectory sampled at ``sample_rate_hz``.
+    intervals : int
+        Mesh intervals of the last solve.
+    refinements : int
+        Mesh refinements performed.
+    verify_time_s : float
+        Time spent in forward integration [s].
+    metrics : dict
+        :func:`tss_planner.profile.profile_metrics` of the profile.
+    problem : DeploymentProblem or None
+    solution : tss_planner.transcription.Solution or None
+    mesh : Mesh or None
+    """
+
+    success: bool
+    message: str
+    objective: str
+    cost: float = math.nan
+    final_state_error_m: float = math.nan
+    solve_time_s: float = 0.0
+    iterations: int = 0
+    collocation_points: int = 0
+    solver_status: str = ""
+    profile: Profile | None = None
+    intervals: int = 0
+    refinements: int = 0
+    verify_time_s: float = 0.0
+    metrics: dict = field(default_factory=dict)
+    problem: DeploymentProblem | None = None
+    solution: Any = None
+    mesh: Mesh | None = None
+
+    def summary(self) -> dict:
+        """The JSON summary (non-finite numbers become ``None``)."""
+        def num(v):
+            return float(v) if v is not None and math.isfinite(v) else None
+        return {
+            "success": bool(self.success),
+            "message": self.message,
+            "objective": self.objective,
+            "cost": num(self.cost),
+            "final_state_error_m": num(self.final_state_error_m),
+            "solve_time_s": num(self.solve_time_s),
+            "iterations": int(self.iterations),
+            "collocation_points": int(self.collocation_points),
+        }
+
+    def metadata(self) -> dict:
+        """``key: value`` pairs for the profile CSV header."""
+        meta = {"created_by": "tss_planner (Gauss pseudospectral, dumbbell)",
+                "scenario": self.problem.scenario_name if self.problem else "",
+                **self.summary(), "solver_status": self.solver_status,
+                "intervals": self.intervals, "refinements": self.refinements}
+        if self.problem is not None:
+            p = self.problem
+            meta.update(initial_length_m=p.initial_length_m, final_length_m=p.final_length_m,
+                        duration_s=p.duration_s, tension_min_n=p.tension_min_n,
+                        tension_max_n=p.tension_max_n, reduced_mass_kg=p.reduced_mass_kg,
+                        orbit_rate_rad_s=p.orbit_rate_rad_s, tolerance_m=p.tolerance_m,
+                        sample_rate_hz=p.sample_rate_hz)
+        return meta
+
+
+def resolve_scenario(name_or_path: str = "default"):
+    """Load a scenario; the name ``default`` falls back to ``Scenario()`` if no file exists.
+
+    Parameters
+    ----------
+    name_or_path : str
+        Shipped scenario name or YAML path.
+
+    Returns
+    -------
+    tss_dynamics.scenario.Scenario
+    """
+    from tss_dynamics.scenario import Scenario, SettingsError, find_scenario, load_scenario
+    if name_or_path in ("", "default"):
+        try:
+            find_scenario("default")
+        except SettingsError:
+            return Scenario(name="default")
+        return load_scenario("default")
+    return load_scenario(name_or_path)
+
+
+def _refused(message: str, objective: Any, status: str = "invalid_input", **kw) -> PlanResult:
+    obj = objective if isinstance(objective, str) else str(objective)
+    return PlanResult(success=False, message=message, objective=obj, solver_status=status, **kw)
+
+
+def _problem_from(source, objective, overrides) -> DeploymentProblem:
+    if isinstance(source, DeploymentProblem):
+        problem = source
+    elif source is None or isinstance(source, str):
+        problem = DeploymentProblem.from_scenario(resolve_scenario(source or "default"))
+    else:
+        problem = DeploymentProblem.from_scenario(source)
+    changes = dict(overrides)
+    if objective is not None:
+        changes["objective"] = objective
+    return problem.with_changes(**changes) if changes else problem
+
+
+def _infeasible_sentence(p: DeploymentProblem, status: str) -> str:
+    kind = "retrieval" if p.direction < 0 else "deployment"
+    return (f"No {kind} satisfies the constraints (IPOPT, from two initial guesses: {status}): "
+            f"the tether cannot go "
+            f"from {p.initial_length_m:g} m to {p.final_length_m:g} m and come to rest on the "
+            f"local vertical in {p.duration_s:g} s with the tension between "
+            f"{p.tension_min_n:g} N and {p.tension_max_n:g} N and a start velocity of at most "
+            f"{p.initial_velocity_max_m_s:g} m/s; widen the tension range, lengthen the "
+            f"duration or relax the final angle band.")
+
+
+REFINE_SAFETY = 10.0
+"""Local errors amplify on their way to tf; intervals aim at tolerance / (10 K)."""
+
+
+def _refine(mesh: Mesh, errors: np.ndarray, problem: DeploymentProblem) -> Mesh:
+    """ph refinement aiming each interval's defect at ``tolerance / (10 K)``."""
+    m = problem.mesh
+    target = problem.tolerance_m / (REFINE_SAFETY * mesh.intervals)
+    n_min = min(m.points_per_interval, m.max_points_per_interval)
+    new = ph_refinement(mesh, errors, target, n_min, m.max_points_per_interval)
+    if new is mesh:  # every interval meets its share yet the sum does not: refine the worst
+        worst = int(np.argmax(np.where(np.isfinite(errors), errors, np.inf)))
+        new = ph_refinement(mesh, np.where(np.arange(errors.size) == worst, np.inf, 0.0),
+                            target, n_min, m.max_points_per_interval)
+    return new
+
+
+def plan(source=None, *, objective: str | None = None, mesh: Mesh | None = None,
+         transcription_options: dict | None = None, **overrides) -> PlanResult:
+    """Plan a deployment (or retrieval) profile and verify it.
+
+    Parameters
+    ----------
+    source : Scenario, DeploymentProblem, str or None
+        A scenario object, a ready problem, a scenario name/path, or ``None`` for the
+        default scenario.
+    objective : {"optimal", "improved"}, optional
+        Overrides the scenario's objective.
+    mesh : Mesh, optional
+        First mesh; default the problem's geometric mesh.
+    transcription_options : dict, optional
+        Keyword arguments of :class:`~tss_planner.gpm.GaussPseudospectral`.
+    **overrides
+        Fields of :class:`~tss_planner.problem.DeploymentProblem` (SI units).
+
+    Returns
+    -------
+    PlanResult
+        Never raises for bad input; ``success`` is False with a message instead.
+    """
+    try:
+        problem = _problem_from(source, objective, overrides)
+    except Exception as exc:  # bad scenario, unknown override, wrong type
+        return _refused(f"The plan request was refused: {exc}", objective or "")
+    issues = problem.problems()
+    if issues:
+        return _refused("The plan request was refused: " + " ".join(issues),
+                        problem.objective, problem=problem)
+    issues = problem.feasibility_problems()
+    if issues:
+        return _refused("The plan request was refused: " + " ".join(issues),
+                        problem.objective, status="infeasible", problem=problem)
+    try:
+        return _solve_verified(problem, mesh, transcription_options or {})
+    except Exception as exc:  # solver or integrator exceptions must not escape
+        return _refused(f"The planner failed unexpectedly: {type(exc).__name__}: {exc}",
+                        problem.objective, status="exception", problem=problem)
+
+
+def _solve_verified(problem: DeploymentProblem, mesh: Mesh | None, options: dict) -> PlanResult:
+    m = problem.mesh
+    mesh = mesh or geometric_mesh(m.intervals, m.points_per_interval, m.clustering_ratio)
+    solve_time = verify_time = 0.0
+    iterations = 0
+    guess = None
+    for refinement in range(m.max_refinements + 1):
+        program = GaussPseudospectral(mesh, **options).transcribe(problem)
+        sol, elapsed = program.solve(guess)
+        solve_time += program.build_time_s + elapsed
+        iterations += sol.iterations
+        if not sol.success and guess is None:  # a second opinion before calling it infeasible
+            sol, elapsed = program.solve("linear")
+            solve_time += elapsed
+            iterations += sol.iterations
+        common = dict(objective=problem.objective, cost=sol.cost, solve_time_s=solve_time,
+                      iterations=iterations, collocation_points=mesh.total_points,
+                      solver_status=sol.status, intervals=mesh.intervals,
+                      refinements=refinement, problem=problem, solution=sol, mesh=mesh)
+        if not sol.success:
+            if sol.status in INFEASIBLE_STATUSES or guess is None:
+                text = (_infeasible_sentence(problem, sol.status)
+                        if sol.status in INFEASIBLE_STATUSES else
+                        f"IPOPT stopped without a plan ({sol.status}) from two initial "
+                        f"guesses; the request may be infeasible or badly scaled.")
+            else:
+                text = f"IPOPT failed ({sol.status}) on the refined mesh of pass {refinement + 1}."
+            return PlanResult(False, text, verify_time_s=verify_time, **common)
+        start = time.perf_counter()
+        traj = verify.integrate(sol)
+        verify_time += time.perf_counter() - start
+        err = traj.final_state_error_m
+        if err <= problem.tolerance_m or refinement == m.max_refinements or not traj.complete:
+            break
+        start = time.perf_counter()
+        errors = verify.local_errors(sol)
+        verify_time += time.perf_counter() - start
+        mesh = _refine(mesh, errors, problem)
+        guess = sol
+    profile = None
+    metrics = {}
+    if traj.complete:
+        profile = Profile(**traj.sample(sample_times(problem.duration_s, problem.sample_rate_hz)))
+        metrics = profile_metrics(profile)
+    ok = traj.complete and err <= problem.tolerance_m
+    p = problem
+    if ok:
+        text = (f"Planned an {p.objective} {'retrieval' if p.direction < 0 else 'deployment'} "
+                f"from {p.initial_length_m:g} m to {p.final_length_m:g} m in {p.duration_s:g} s; "
+                f"the verified final-state error is {err:.2g} m (tolerance {p.tolerance_m:g} m).")
+    elif not traj.complete:
+        text = f"The plan did not survive forward integration ({traj.message})."
+    else:
+        text = (f"IPOPT converged but the verified final-state error {err:.3g} m exceeds the "
+                f"tolerance {p.tolerance_m:g} m after {refinement} mesh refinements; "
+                f"raise the mesh size or the tolerance.")
+    result = PlanResult(ok, text, final_state_error_m=err, profile=profile, metrics=metrics,
+                        verify_time_s=verify_time, **common)
+    if profile is not None:
+        profile.metadata.update(result.metadata())
+    return result
+
+
+def _mesh_for_points(problem: DeploymentProblem, points: int) -> dict:
+    """Mesh settings giving at least ``points`` LG points (intervals kept if possible)."""
+    k = max(1, min(problem.mesh.intervals, points // 2))
+    return {"intervals": k, "points_per_interval": max(2, math.ceil(points / k))}
+
+
+def plan_request(scenario=None, initial_length=None, final_length=None, duration=None,
+                 tension_min=None, tension_max=None, objective=None,
+                 collocation_points: int = 0) -> PlanResult:
+    """Entry point of the ROS planning service: a scenario plus explicit overrides.
+
+    Parameters
+    ----------
+    scenario : Scenario, str or None
+        Scenario object, name or path; ``None`` or ``""`` for the default.
+    initial_length, final_length : float, optional
+        L0 and Lf [m]; ``None`` keeps the scenario's.
+    duration : float, optional
+        tf [s]; ``None`` keeps the scenario's.
+    tension_min, tension_max : float, optional
+        Tension bounds [N]; ``None`` keeps the scenario's.
+    objective : {"optimal", "improved"}, optional
+        ``None`` or ``""`` keeps the scenario's.
+    collocation_points : int
+        Total LG points of the first mesh; 0 is the planner default.
+
+    Returns
+    -------
+    PlanResult
+        Never raises; a refused request has ``success=False`` and a message.
+    """
+    objective = objective or None
+    if objective is not None and objective not in OBJECTIVES:
+        return _refused(f"The plan request was refused: the objective must be one of "
+                        f"{', '.join(OBJECTIVES)}, got {objective!r}.", objective)
+    if (isinstance(collocation_points, bool) or not isinstance(collocation_points, (int, np.integer))
+            or collocation_points < 0):
+        return _refused(f"The plan request was refused: collocation_points must be an integer "
+                        f">= 0 (0 = planner default), got {collocation_points!r}.",
+                        objective or "")
+    if 0 < collocation_points < 2:
+        return _refused("The plan request was refused: at least 2 collocation points are "
+                        "needed (0 = planner default).", objective or "")
+    values = {"initial_length_m": initial_length, "final_length_m": final_length,
+              "duration_s": duration, "tension_min_n": tension_min, "tension_max_n": tension_max}
+    overrides = {}
+    for key, value in values.items():
+        if value is None:
+            continue
+        if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)):
+            return _refused(f"The plan request was refused: {key} must be a number, got "
+                            f"{value!r}.", objective or "")
+        overrides[key] = float(value)
+    try:
+        problem = _problem_from(scenario if scenario != "" else None, objective, overrides)
+    except Exception as exc:
+        return _refused(f"The plan request was refused: {exc}", objective or "")
+    if collocation_points:
+        problem = problem.with_changes(mesh=_mesh_for_points(problem, int(collocation_points)))
+    return plan(problem)

@@ -1,0 +1,228 @@
+"""The sampled deployment profile and its CSV file (read by the dynamics).
+
+CSV format (keep it exactly; ``tss_dynamics`` reads it for ``deployment.kind:
+profile``): lines starting with ``# `` hold ``key: value`` metadata (objective, cost,
+final_state_error_m, scenario, ...), then the header line
+
+    t_s,length_m,velocity_m_s,acceleration_m_s2,tension_n,theta_rad,theta_dot_rad_s
+
+then one row per sample, times increasing.  ``velocity_m_s`` is the pay-out velocity
+L' (positive deploys).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+COLUMNS = ("t_s", "length_m", "velocity_m_s", "acceleration_m_s2", "tension_n",
+           "theta_rad", "theta_dot_rad_s")
+HEADER = ",".join(COLUMNS)
+_ATTRS = ("t", "length", "velocity", "acceleration", "tension", "theta", "theta_dot")
+_TEXT_KEYS = {"objective", "scenario", "message", "solver_status", "created_by", "model"}
+
+
+@dataclass
+class Profile:
+    """A deployment profile sampled in time.
+
+    Attributes
+    ----------
+    t : ndarray
+        Sample times from 0 [s].
+    length : ndarray
+        Tether length L [m].
+    velocity : ndarray
+        Pay-out velocity L' [m/s].
+    acceleration : ndarray
+        L'' [m/s^2].
+    tension : ndarray
+        Tether tension T [N].
+    theta : ndarray
+        In-plane angle from the local vertical [rad].
+    theta_dot : ndarray
+        theta' [rad/s].
+    metadata : dict
+        ``key: value`` pairs written as ``# key: value`` comment lines.
+    """
+
+    t: np.ndarray
+    length: np.ndarray
+    velocity: np.ndarray
+    acceleration: np.ndarray
+    tension: np.ndarray
+    theta: np.ndarray
+    theta_dot: np.ndarray
+    metadata: dict = field(default_factory=dict)
+
+    def __post_init__(self):
+        arrays = [np.asarray(getattr(self, a), dtype=float) for a in _ATTRS]
+        n = arrays[0].size
+        if any(a.ndim != 1 or a.size != n for a in arrays):
+            raise ValueError("every profile column must be a 1-D array of the same length")
+        if n == 0:
+            raise ValueError("a profile needs at least one sample")
+        if np.any(np.diff(arrays[0]) <= 0):
+            raise ValueError("profile times must increase strictly")
+        for name, a in zip(_ATTRS, arrays):
+            setattr(self, name, a)
+
+    def __len__(self) -> int:
+        return self.t.size
+
+    def columns(self) -> np.ndarray:
+        """The samples as an array of shape (n, 7) in :data:`COLUMNS` order."""
+        return np.column_stack([getattr(self, a) for a in _ATTRS])
+
+    def velocity_at(self, t: np.ndarray) -> np.ndarray:
+        """Pay-out velocity linearly interpolated at times ``t`` [s] -> [m/s]."""
+        return np.interp(t, self.t, self.velocity)
+
+
+def sample_times(duration_s: float, rate_hz: float) -> np.ndarray:
+    """Times ``0, 1/f, 2/f, ...`` up to and including ``duration_s`` [s]."""
+    n = int(math.floor(duration_s * rate_hz + 1e-9))
+    t = np.arange(n + 1) / rate_hz
+    if duration_s - t[-1] > 1e-9 * max(1.0, duration_s):
+        t = np.append(t, duration_s)
+    else:
+        t[-1] = duration_s
+    return t
+
+
+def profile_metrics(profile: Profile) -> dict:
+    """Figures of physics.md §7 for a profile (compare with its table).
+
+    Returns
+    -------
+    dict
+        ``peak_swing_m`` (max |L sin theta|), ``peak_angle_deg`` (max |theta|),
+        ``start_velocity_m_s``, ``tension_min_n``, ``tension_max_n``,
+        ``final_tension_n``, ``peak_acceleration_m_s2`` (max |L''|).
+    """
+    p = profile
+    return {
+        "peak_swing_m": float(np.max(np.abs(p.length * np.sin(p.theta)))),
+        "peak_angle_deg": float(np.degrees(np.max(np.abs(p.theta)))),
+        "start_velocity_m_s": float(p.velocity[0]),
+        "tension_min_n": float(np.min(p.tension)),
+        "tension_max_n": float(np.max(p.tension)),
+        "final_tension_n": float(p.tension[-1]),
+        "peak_acceleration_m_s2": float(np.max(np.abs(p.acceleration))),
+    }
+
+
+def _text(value) -> str:
+    if isinstance(value, float):
+        return repr(value)
+    return " ".join(str(value).split())
+
+
+def write_profile_csv(path, result_or_profile) -> Path:
+    """Write a profile (or a :class:`~tss_planner.planner.PlanResult`'s) as CSV.
+
+    Parameters
+    ----------
+    path : str or Path
+        Output file; parent folders are created.
+    result_or_profile : Profile or PlanResult
+        A result contributes its summary to the metadata.
+
+    Returns
+    -------
+    Path
+        The file written.
+    """
+    profile = getattr(result_or_profile, "profile", result_or_profile)
+    if not isinstance(profile, Profile):
+        raise ValueError("there is no profile to write (the plan failed or the object is not "
+                         "a Profile)")
+    meta = dict(profile.metadata)
+    meta_of = getattr(result_or_profile, "metadata", None)
+    if callable(meta_of):
+        meta.update(meta_of())
+    lines = [f"# {k}: {_text(v)}" for k, v in meta.items()]
+    lines.append(HEADER)
+    for row in profile.columns():
+        lines.append(",".join(f"{v:.12g}" for v in row))
+    out = Path(path)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text("\n".join(lines) + "\n")
+    return out
+
+
+def _parse_value(key: str, text: str):
+    if key in _TEXT_KEYS:
+        return text
+    low = text.lower()
+    if low in ("true", "false"):
+        return low == "true"
+    try:
+        return int(text)
+    except ValueError:
+        pass
+    try:
+        return float(text)
+    except ValueError:
+        return text
+
+
+def read_profile_csv(path) -> Profile:
+    """Read a profile CSV written by :func:`write_profile_csv`.
+
+    Parameters
+    ----------
+    path : str or Path
+
+    Returns
+    -------
+    Profile
+        Metadata values are numbers or booleans where they parse as such (text keys
+        such as ``objective`` and ``scenario`` stay strings).
+
+    Raises
+    ------
+    ValueError
+        If the file is missing the header, has rows of the wrong width, non-numeric
+        entries or times that do not increase.
+    """
+    p = Path(path)
+    if not p.is_file():
+        raise ValueError(f"profile file not found: {p}")
+    meta: dict = {}
+    rows = []
+    header_seen = False
+    for num, line in enumerate(p.read_text().splitlines(), start=1):
+        if not line.strip():
+            continue
+        if not header_seen:
+            if line.startswith("#"):
+                body = line[1:].strip()
+                if ":" in body:
+                    key, _, value = body.partition(":")
+                    meta[key.strip()] = _parse_value(key.strip(), value.strip())
+                continue
+            if line.strip() != HEADER:
+                raise ValueError(f"{p}:{num}: expected the header line {HEADER!r}, got {line!r}")
+            header_seen = True
+            continue
+        parts = line.split(",")
+        if len(parts) != len(COLUMNS):
+            raise ValueError(f"{p}:{num}: expected {len(COLUMNS)} comma-separated values, "
+                             f"got {len(parts)}")
+        try:
+            rows.append([float(v) for v in parts])
+        except ValueError:
+            raise ValueError(f"{p}:{num}: not a number in {line!r}") from None
+    if not header_seen:
+        raise ValueError(f"{p}: no header line {HEADER!r} found; not a profile CSV")
+    if not rows:
+        raise ValueError(f"{p}: the profile has no samples")
+    data = np.array(rows)
+    try:
+        return Profile(*(data[:, i] for i in range(len(COLUMNS))), metadata=meta)
+    except ValueError as exc:
+        raise ValueError(f"{p}: {exc}") from None
