@@ -1,0 +1,69 @@
+"""Benchmark: ``python -m tss_planner.bench [--json] [--scenario NAME]``.
+
+For the default scenario (physics.md §7 calibration: 10 m -> 600 m in 3000 s, 500 km)
+and both objectives it reports the build + solve time of a cold call (solver built
+from scratch) and of a warm call (solver reused from the cache), the verified
+final-state error and the §7 comparison figures.  Target: cold build plus solve under
+1 s at a verified error under 0.1 m; the exit code is 1 if a target is missed.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+TARGET_TIME_S = 1.0
+TARGET_ERROR_M = 0.1
+
+
+def run(scenario: str = "default") -> list[dict]:
+    """Plan both objectives cold and warm; one dict of figures per objective."""
+    from tss_planner.planner import plan, resolve_scenario
+    from tss_planner.transcription import clear_solver_cache
+    sc = resolve_scenario(scenario)
+    rows = []
+    for objective in ("optimal", "improved"):
+        clear_solver_cache()
+        cold = plan(sc, objective=objective)
+        warm = plan(sc, objective=objective)
+        row = {"objective": objective, "success": cold.success,
+               "cold_solve_time_s": cold.solve_time_s, "warm_solve_time_s": warm.solve_time_s,
+               "verify_time_s": cold.verify_time_s,
+               "final_state_error_m": cold.final_state_error_m, "cost": cold.cost,
+               "iterations": cold.iterations, "collocation_points": cold.collocation_points,
+               "refinements": cold.refinements, **cold.metrics}
+        row["meets_target"] = bool(cold.success and cold.solve_time_s < TARGET_TIME_S
+                                   and cold.final_state_error_m < TARGET_ERROR_M)
+        rows.append(row)
+    return rows
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m tss_planner.bench", description=__doc__.split("\n")[0])
+    ap.add_argument("--json", action="store_true", help="print one JSON object")
+    ap.add_argument("--scenario", default="default")
+    args = ap.parse_args(argv)
+    rows = run(args.scenario)
+    ok = all(r["meets_target"] for r in rows)
+    if args.json:
+        print(json.dumps({"scenario": args.scenario, "target_time_s": TARGET_TIME_S,
+                          "target_error_m": TARGET_ERROR_M, "meets_target": ok, "runs": rows}))
+    else:
+        print(f"scenario {args.scenario}: target build+solve < {TARGET_TIME_S} s, "
+              f"verified error < {TARGET_ERROR_M} m")
+        for r in rows:
+            print(f"  {r['objective']:9s} cold {r['cold_solve_time_s']:.3f} s  warm "
+                  f"{r['warm_solve_time_s']:.3f} s  error {r['final_state_error_m']:.2e} m  "
+                  f"cost {r['cost']:.6g}  iter {r['iterations']}  points "
+                  f"{r['collocation_points']}  {'OK' if r['meets_target'] else 'MISSED'}")
+            if "peak_swing_m" in r:
+                print(f"            swing {r['peak_swing_m']:.1f} m  angle "
+                      f"{r['peak_angle_deg']:.1f} deg  v0 {r['start_velocity_m_s']:.2f} m/s  "
+                      f"T {r['tension_min_n']:.4f}..{r['tension_max_n']:.4f} N  final "
+                      f"{r['final_tension_n']:.4f} N  max|L''| {r['peak_acceleration_m_s2']:.2e}")
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
