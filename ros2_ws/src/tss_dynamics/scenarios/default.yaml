@@ -1,0 +1,101 @@
+# Default mission: the paper's deployment (Zhang et al. 2022, Sec. 5.2.2) with the
+# improved optimal profile, 10 m -> 600 m in 3000 s, then station keeping to 10 000 s,
+# simulated with the ANCF-ALE flexible tether.  Every key of the scenario tree is
+# listed here with its unit and meaning; other scenarios start with `base: NAME`
+# and override only what differs.  SI units throughout; angles in rad.
+# Frame: orbital frame Oxyz (x flight direction, z nadir, y = z x x), physics.md §1.
+# Parameter set: physics.md §7 (the paper's Table 1 is lost; 500 km, m ~ 40 kg).
+
+# name: not set here on purpose: a scenario without `name` is named after its file
+# (scenario name, used in bag and file names), so files based on this one do not
+# inherit the name "default".
+description: "Paper Sec. 5.2.2: improved optimal deployment 10 m -> 600 m in 3000 s, station keeping to 10 000 s (ANCF-ALE)"  # one line for listings
+base: ""                     # shipped scenario to inherit from ("" = none)
+model: ancf                  # ancf (ANCF-ALE flexible tether) | dumbbell (rigid massless rod) | analytic (tension-free CW)
+end_time_s: 10000.0          # simulated duration [s]
+
+orbit:
+  altitude_m: 500000.0       # reference circular orbit above the 6371 km mean Earth radius [m]; period ~5670 s
+  field: hill                # hill: linearised CW forces (the paper's) | two_body: exact differential gravity | uniform: constant field, no frame rotation
+  uniform_acceleration_m_s2: [0.0, 0.0, 9.81]   # field of `uniform` in the orbital frame [m/s^2] (unused by hill/two_body)
+
+master:                      # master satellite S1, carries the winch
+  mass_kg: 500.0             # [kg]
+  inertia_kg_m2: [250.0, 250.0, 200.0]     # principal moments about body x, y, z [kg m^2]
+  attachment_offset_m: [0.0, 0.0, 0.0]     # tether exit point in body axes from the centre of mass [m] (paper Sec. 5.3: [0, 0, 0.2])
+  attitude_xyzw: [0.0, 0.0, 0.0, 1.0]      # initial attitude quaternion relative to the orbital frame [x, y, z, w]
+  angular_velocity_rad_s: [0.0, 0.0, 0.0]  # initial angular velocity relative to the orbital frame, orbital axes [rad/s]
+  rigid: false               # integrate the attitude (rigid body) instead of a point mass
+
+subsatellite:                # subsatellite S2 at the free end; reduced mass m1 m2/(m1+m2) = 40.0 kg
+  mass_kg: 43.5              # [kg]
+  inertia_kg_m2: [4.0, 4.0, 3.0]           # principal moments about body x, y, z [kg m^2]
+  attachment_offset_m: [0.0, 0.0, 0.0]     # tether attachment in body axes from the centre of mass [m] (paper Sec. 5.3: [0, 0, -0.2])
+  attitude_xyzw: [0.0, 0.0, 0.0, 1.0]      # initial attitude quaternion relative to the orbital frame [x, y, z, w]
+  angular_velocity_rad_s: [0.0, 0.0, 0.0]  # initial angular velocity relative to the orbital frame, orbital axes [rad/s]
+  rigid: false               # integrate the attitude (rigid body) instead of a point mass
+
+tether:
+  diameter_m: 0.001          # diameter of the solid circular section [m]
+  density_kg_m3: 970.0       # material density [kg/m^3] (UHMWPE); 0.76 g/m
+  youngs_modulus_pa: 1.0e+11 # Young's modulus E [Pa]
+  damping_n_s: 100.0         # Kelvin-Voigt coefficient c of N = EA eps + c eps_dot [N s]
+  bending: true              # include the bending term EJ kappa (J of the solid section)
+  material_law: tension_only # tension_only: N = max(0, EA eps + c eps_dot) (physical) | symmetric: the tether may push
+  slack_smoothing_strain: 1.0e-07   # half-width of the strain band smoothing the tension-only kink [-]
+  tension_ignored: false     # switch the tether forces off (paper Sec. 5.1.1 verification)
+  element_length_m: 30.0     # nominal length of every element but the winch element [m]
+  insert_length_m: 45.0      # the winch element is split when longer than this [m]
+  merge_length_m: 1.0        # on retrieval the winch element merges with its neighbour below this [m]
+  gauss_points: 5            # Gauss-Legendre points per element (mass, forces, reported tension)
+
+initial:                     # the tether starts straight and unstretched between the attachment points
+  length_m: 10.0             # deployed length L0 at t = 0 [m]
+  in_plane_angle_rad: 0.0    # theta0 from the local vertical (z), positive ahead in the flight direction [rad]
+  in_plane_rate_rad_s: 0.0   # theta0' relative to the orbital frame [rad/s]
+  out_of_plane_angle_rad: 0.0   # phi0 out of the orbital plane [rad]
+  out_of_plane_rate_rad_s: 0.0  # phi0' [rad/s]
+  separation_rate_m_s: null  # initial rate of change of the distance [m/s]; null = the deployment velocity at t = 0
+  origin: center_of_mass     # O at t = 0: center_of_mass (stays at O under the hill field) | master
+  static_pretension: false   # ancf only: start stretched to the quasi-static tension instead of at zero strain
+
+deployment:                  # winch pay-out velocity v(t), positive deploys
+  kind: plan                 # constant: velocity_m_s | table: piecewise linear | profile: a planner CSV | plan: solve `planner` at start
+  velocity_m_s: 0.0          # velocity of kind `constant` [m/s]
+  table: []                  # rows [t_s, v_m_s] of kind `table`, times increasing; first/last value held outside
+  profile_file: ""           # planner profile CSV of kind `profile` (relative to this file)
+
+planner:                     # optimal deployment by the Gauss pseudospectral method on the planar dumbbell (physics.md §5, §7)
+  objective: improved        # optimal: theta and theta' penalised (paper Eq. 47) | improved: plus the rate of the tether velocity
+  final_length_m: 600.0      # Lf [m]
+  duration_s: 3000.0         # deployment time tf [s]; the velocity is held at its final value (0) afterwards
+  tension_min_n: 0.0         # lower tension bound Tmin [N]
+  tension_max_n: 0.4         # upper tension bound Tmax [N]
+  initial_velocity_max_m_s: 10.0   # the initial pay-out velocity is free in [0, this] [m/s]
+  monotone: true             # require L' >= 0 while deploying (<= 0 while retrieving)
+  final_angle_band_rad: 0.0  # |theta(tf)| may be up to this instead of exactly 0 [rad]
+  weights:                   # objective weights in scaled time tau = w t, Lambda = L / Lf [-]
+    angle: 1.0               # weight of theta^2
+    rate: 1.0                # weight of (d theta / d tau)^2
+    acceleration: 0.1        # weight of (d^2 Lambda / d tau^2)^2 (improved objective only)
+  intervals: 8               # mesh intervals [-]
+  points_per_interval: 12    # Legendre-Gauss points per interval [-]
+  clustering_ratio: 2.0      # geometric growth of the interval lengths from the start [-]
+  tolerance_m: 0.1           # largest accepted final-state error of the verified plan [m]
+  sample_rate_hz: 1.0        # sampling of the written profile [Hz]
+
+winch:                       # winch controller: one command per control period, limits
+  control_period_s: 0.1      # control period P [s]: the command (velocity, feed-forward acceleration) holds over [kP, (k+1)P)
+  velocity_max_m_s: 10.0     # largest pay-out velocity [m/s]
+  velocity_min_m_s: -10.0    # smallest (most negative = fastest retrieval) velocity [m/s]
+  acceleration_max_m_s2: 1.0 # largest |feed-forward acceleration| [m/s^2]
+
+integrator:                  # HHT-alpha for the index-3 DAE of the ANCF-ALE model (physics.md §4)
+  step_s: 0.05               # nominal time step [s]
+  alpha: -0.1                # HHT alpha in [-1/3, 0]; beta = (1 - alpha)^2/4, gamma = (1 - 2 alpha)/2
+  newton_tolerance: 1.0e-06  # relative tolerance of the Newton correction [-]
+  max_newton_iterations: 15  # Newton iterations before the step is halved [-]
+  min_step_s: 1.0e-05        # a failing step is halved down to this, then the run fails [s]
+
+output:
+  rate_hz: 1.0               # rate of the state snapshots / topics [Hz of simulation time]

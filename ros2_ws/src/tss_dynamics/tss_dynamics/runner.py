@@ -1,0 +1,235 @@
+"""Offline mission runner: the ROS graph's lockstep sequence without ROS.
+
+:func:`run` steps a :class:`~tss_dynamics.interface.TetherModel` one winch control
+period ``[k P, (k + 1) P)`` at a time with the command of that period
+(:class:`~tss_dynamics.deployment.WinchController`: law, feed-forward acceleration,
+limiter), exactly as the winch-controller and dynamics nodes do in lockstep.  State
+snapshots go to a callback at ``scenario.output.rate_hz`` of simulation time (t = 0
+included, and the final time); an output time inside a control period splits that
+period's advance there (same command, velocity continued), which never happens when the
+output interval is a multiple of ``P`` (the shipped scenarios).
+
+The run's figures (peak tension, slack events) are sampled at every control-period
+boundary, not only at the output rate.  A
+:class:`~tss_dynamics.interface.SolverFailure` ends the run cleanly: the summary
+carries the message and everything up to the last good state has been emitted.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import time
+from dataclasses import dataclass, field
+
+from tss_dynamics.deployment import WinchController, make_law
+from tss_dynamics.interface import SolverFailure
+from tss_dynamics.models import make_model
+
+LOG = logging.getLogger(__name__)
+
+_TIME_TOL = 1e-9
+"""Times closer than this fraction of the control period are the same instant."""
+PROGRESS_INTERVAL_S = 0.5
+"""Least wall time between two progress reports [s]."""
+_clock = time.monotonic
+"""Wall clock of the progress throttle (replaceable in tests)."""
+
+
+@dataclass
+class RunSummary:
+    """Outcome of :func:`run`.
+
+    Attributes
+    ----------
+    scenario, model : str
+        Names.
+    success : bool
+        False when a :class:`SolverFailure` ended the run early.
+    message : str
+        The failure message ('' on success).
+    start_time, end_time : float
+        Simulation time at the start and the requested end [s].
+    final_time : float
+        Simulation time reached [s].
+    final_length : float
+        Deployed length at ``final_time`` [m].
+    final_distance : float
+        Distance between the satellites at ``final_time`` [m].
+    peak_tension : float
+        Largest axial force sampled at the control-period boundaries [N].
+    peak_tension_time : float
+        When it occurred [s].
+    slack_events : int
+        Number of taut -> slack transitions (``slack_elements`` going from 0 to > 0).
+    steps : int
+        Control periods advanced (= commands applied).
+    snapshots : int
+        Snapshots emitted.
+    rejected_commands : int
+        Commands refused by the limiter (never applied).
+    wall_time_s : float
+        Wall-clock duration of the run [s].
+    """
+
+    scenario: str
+    model: str
+    success: bool = True
+    message: str = ""
+    start_time: float = 0.0
+    end_time: float = 0.0
+    final_time: float = 0.0
+    final_length: float = math.nan
+    final_distance: float = math.nan
+    peak_tension: float = -math.inf
+    peak_tension_time: float = math.nan
+    slack_events: int = 0
+    steps: int = 0
+    snapshots: int = 0
+    rejected_commands: int = 0
+    wall_time_s: float = 0.0
+    rejections: list = field(default_factory=list)
+    """The refused :class:`~tss_dynamics.deployment.WinchCommand` objects (first 100)."""
+
+    @property
+    def wall_time(self) -> float:
+        """Alias of :attr:`wall_time_s` [s]."""
+        return self.wall_time_s
+
+    @property
+    def failure(self) -> str:
+        """The failure message, '' on success (alias of :attr:`message`)."""
+        return "" if self.success else self.message
+
+
+class _Throttle:
+    def __init__(self, callback, interval):
+        self.callback, self.interval = callback, interval
+        self.last = _clock()
+
+    def __call__(self, fraction, text, force=False):
+        if self.callback is None:
+            return
+        now = _clock()
+        if force or now - self.last >= self.interval:
+            self.last = now
+            self.callback(fraction, text)
+
+
+def run(scenario, model=None, on_snapshot=None, on_command=None, progress=None, end_time=None,
+        on_reject=None, law=None) -> RunSummary:
+    """Simulate ``scenario`` from the model's current time to ``end_time``.
+
+    Parameters
+    ----------
+    scenario : Scenario
+    model : TetherModel, optional
+        Default: :func:`~tss_dynamics.models.make_model` of ``scenario.model``, given
+        the law's velocity at t = 0 as ``initial_velocity``.
+    on_snapshot : callable(Snapshot), optional
+        Called at every output time.
+    on_command : callable(t, velocity, acceleration), optional
+        Called for every applied command before the model is advanced with it
+        [s, m/s, m/s^2].
+    progress : callable(fraction, text), optional
+        Called at most every :data:`PROGRESS_INTERVAL_S` of wall time, and once at the end.
+    end_time : float, optional
+        Final simulation time [s]; default ``scenario.end_time_s``.
+    on_reject : callable(WinchCommand), optional
+        Called for every command the limiter refuses (also logged as a warning).
+    law : DeploymentLaw, optional
+        Default :func:`~tss_dynamics.deployment.make_law` (runs the planner for
+        ``deployment.kind: plan``).
+
+    Returns
+    -------
+    RunSummary
+
+    Raises
+    ------
+    ValueError
+        On a bad end time; model construction and law errors propagate.
+    """
+    wall0 = time.perf_counter()
+    t_final = float(scenario.end_time_s if end_time is None else end_time)
+    law = make_law(scenario) if law is None else law
+    controller = WinchController(law, scenario.winch)
+    if model is None:
+        model = make_model(scenario, initial_velocity=float(law.velocity(0.0)),
+                           initial_acceleration=float(law.acceleration(0.0)))
+    t_start = float(model.t)
+    if not (math.isfinite(t_final) and t_final > t_start):
+        raise ValueError(f"end time {t_final!r} s must be finite and after the model's time "
+                         f"{t_start} s")
+    period = controller.period
+    tol = _TIME_TOL * period
+    out_dt = 1.0 / scenario.output.rate_hz
+    summary = RunSummary(scenario=scenario.name, model=model.name, start_time=t_start,
+                         end_time=t_final)
+    report = _Throttle(progress, PROGRESS_INTERVAL_S)
+    state = {"slack": None, "last_emit": -math.inf}
+
+    def sample(snap, emit):
+        tension = max(float(snap.tension_master), float(snap.tension_subsatellite),
+                      float(snap.axial_force.max()) if snap.axial_force.size else -math.inf)
+        if tension > summary.peak_tension:
+            summary.peak_tension, summary.peak_tension_time = tension, snap.t
+        slack = snap.slack_elements > 0
+        if state["slack"] is False and slack:
+            summary.slack_events += 1
+        state["slack"] = slack
+        summary.final_time = snap.t
+        summary.final_length, summary.final_distance = snap.deployed_length, snap.distance
+        if emit:
+            state["last_emit"] = snap.t
+            summary.snapshots += 1
+            if on_snapshot is not None:
+                on_snapshot(snap)
+
+    j = int(math.floor(t_start / out_dt + _TIME_TOL)) + 1  # next output index after t_start
+    sample(model.snapshot(), True)
+    k = controller.period_index(t_start)
+    try:
+        while model.t < t_final - tol:
+            t0 = max(k * period, model.t)
+            t1 = min((k + 1) * period, t_final)
+            if t1 - t0 <= tol:
+                k += 1
+                continue
+            cmd = controller.command(k, end_time=t_final)
+            if not cmd.accepted:
+                summary.rejected_commands += 1
+                if len(summary.rejections) < 100:
+                    summary.rejections.append(cmd)
+                if on_reject is not None:
+                    on_reject(cmd)
+            if on_command is not None:
+                on_command(cmd.t, cmd.velocity, cmd.acceleration)
+            while True:
+                t_out = j * out_dt
+                if t_out < t1 - tol:
+                    if t_out > model.t + tol:
+                        model.advance(t_out, cmd.velocity_at(model.t), cmd.acceleration)
+                        sample(model.snapshot(), True)
+                    j += 1
+                    continue
+                break
+            model.advance(t1, cmd.velocity_at(model.t), cmd.acceleration)
+            summary.steps += 1
+            on_output = abs(j * out_dt - t1) <= tol
+            if on_output:
+                j += 1
+            is_last = t1 >= t_final - tol
+            sample(model.snapshot(), on_output or is_last)
+            report((model.t - t_start) / (t_final - t_start),
+                   f"t = {model.t:.1f} / {t_final:.1f} s, L = {summary.final_length:.3f} m")
+            k += 1
+    except SolverFailure as exc:
+        summary.success = False
+        summary.message = str(exc)
+        LOG.error("run of %s ended at t = %.6g s: %s", scenario.name, model.t, exc)
+    summary.wall_time_s = time.perf_counter() - wall0
+    report((summary.final_time - t_start) / (t_final - t_start),
+           ("done" if summary.success else "failed") + f" at t = {summary.final_time:.1f} s",
+           force=True)
+    return summary
