@@ -74,6 +74,10 @@ def test_profile_csv_read_and_hermite_interpolation(tmp_path):
     assert np.abs(law.velocity(tm) - v).max() < 1e-7
     assert np.abs(law.acceleration(tm) - a).max() < 1e-7
     np.testing.assert_allclose(law.velocity(times), smooth_profile(times)[1], atol=1e-11)
+    # the scalar path (used by the winch every period) equals the array path
+    for t in (-5.0, 0.0, 3.3, 10.0, 333.3, 599.99, 600.0, 700.0):
+        assert law.velocity(t) == pytest.approx(law.velocity(np.array([t]))[0], abs=1e-15)
+        assert law.acceleration(t) == pytest.approx(law.acceleration(np.array([t]))[0], abs=1e-15)
     # the paid-out length is the integral of the interpolated velocity ...
     exact, _ = quad(lambda s: law.velocity(s), 0.0, 437.0, points=list(times[1:44]), limit=200)
     assert law.displacement(437.0) == pytest.approx(exact, rel=1e-10)

@@ -30,6 +30,7 @@ had reached (zero acceleration) and the reason is reported.
 from __future__ import annotations
 
 import abc
+import bisect
 import csv
 import io
 import logging
@@ -192,6 +193,8 @@ class TableLaw(_PiecewiseLaw):
         super().__init__(rows[:, 0], rows[:, 1], "deployment.table")
 
     def velocity(self, t):
+        if isinstance(t, (int, float)):
+            return float(np.interp(float(t), self.times, self.velocities))
         tt, scalar = _as_array(t)
         return _out(np.interp(tt, self.times, self.velocities), scalar)
 
@@ -247,6 +250,8 @@ class ProfileLaw(_PiecewiseLaw):
         if a.shape != self.times.shape or not np.all(np.isfinite(a)):
             raise DeploymentError(f"{source}: accelerations must be finite and match the times")
         self.accelerations = a
+        self._times_list = self.times.tolist()
+        self._v_list, self._a_list = self.velocities.tolist(), a.tolist()
         self.metadata = dict(metadata or {})
         self.columns = dict(columns or {})
 
@@ -323,9 +328,11 @@ class ProfileLaw(_PiecewiseLaw):
         Parameters
         ----------
         result : PlanResult
-            ``result.profile`` exposes arrays ``t``, ``velocity``, ``acceleration``
-            (attributes or mapping keys) and optionally ``length``, ``tension``,
-            ``theta``, ``theta_dot``.
+            ``result.profile`` exposes arrays ``t`` [s], ``velocity`` [m/s],
+            ``acceleration`` [m/s^2] (attributes or mapping keys) and optionally
+            ``length``, ``tension``, ``theta``, ``theta_dot``; the profile's
+            ``metadata`` and ``result.metadata()`` (when present) become
+            :attr:`metadata`.
 
         Raises
         ------
@@ -347,9 +354,13 @@ class ProfileLaw(_PiecewiseLaw):
         for need in ("t", "velocity", "acceleration"):
             if need not in columns:
                 raise DeploymentError(f"the plan's profile lacks {need!r}")
+        metadata = dict(getattr(prof, "metadata", None) or {})
+        extra = getattr(result, "metadata", None)
+        if callable(extra):
+            metadata.update(extra())
+        metadata.setdefault("message", getattr(result, "message", ""))
         return cls(columns["t"], columns["velocity"], columns["acceleration"],
-                   metadata={"message": getattr(result, "message", "")}, columns=columns,
-                   source="plan")
+                   metadata=metadata, columns=columns, source="plan")
 
     def _hermite(self, tt):
         i, h = self._segments(tt)
@@ -370,12 +381,35 @@ class ProfileLaw(_PiecewiseLaw):
         a[outside_lo | outside_hi] = 0.0
         return v, a
 
+    def _hermite_scalar(self, t: float):
+        """Scalar :meth:`_hermite` (the winch asks twice per control period)."""
+        times = self.times
+        if t < times[0] or times.size < 2:
+            return float(self.velocities[0]), 0.0
+        if t >= times[-1]:
+            return float(self.velocities[-1]), 0.0
+        i = bisect.bisect_right(self._times_list, t) - 1
+        h = self._times_list[i + 1] - self._times_list[i]
+        s = (t - self._times_list[i]) / h
+        v0, v1 = self._v_list[i], self._v_list[i + 1]
+        a0, a1 = self._a_list[i], self._a_list[i + 1]
+        s2, s3 = s * s, s * s * s
+        v = ((2 * s3 - 3 * s2 + 1) * v0 + h * (s3 - 2 * s2 + s) * a0
+             + (3 * s2 - 2 * s3) * v1 + h * (s3 - s2) * a1)
+        a = ((6 * s2 - 6 * s) * v0 / h + (3 * s2 - 4 * s + 1) * a0
+             + (6 * s - 6 * s2) * v1 / h + (3 * s2 - 2 * s) * a1)
+        return v, a
+
     def velocity(self, t):
+        if isinstance(t, (int, float)):
+            return self._hermite_scalar(float(t))[0]
         tt, scalar = _as_array(t)
         v, _ = self._hermite(np.atleast_1d(tt))
         return float(v[0]) if scalar else v
 
     def acceleration(self, t):
+        if isinstance(t, (int, float)):
+            return self._hermite_scalar(float(t))[1]
         tt, scalar = _as_array(t)
         _, a = self._hermite(np.atleast_1d(tt))
         return float(a[0]) if scalar else a

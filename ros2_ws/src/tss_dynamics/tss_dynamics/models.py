@@ -34,7 +34,7 @@ def model_class(name: str) -> type:
     try:
         return getattr(importlib.import_module(module), cls)
     except (ImportError, AttributeError) as exc:
-        raise ValueError(f"model {name!r} is not available ({module}.{cls}): {exc}") from None
+        raise ValueError(f"model {name!r} is not available ({module}.{cls}): {exc}") from exc
 
 
 def make_model(scenario, name: str | None = None, **options) -> TetherModel:
