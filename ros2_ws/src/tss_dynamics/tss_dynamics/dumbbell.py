@@ -70,9 +70,10 @@ refuses ``L0 <= min_length_m`` (default 1 mm) and raises
 ``|cos(phi)| < 1e-6`` (paper Sec. 5.1.1: the dumbbell fails near ``t = 5685 s`` where the
 tension-free distance returns to zero).  Integration: the explicit Runge–Kutta 8(5,3)
 pair of Dormand & Prince (DOP853, the tableau of :class:`scipy.integrate.DOP853`, with
-scipy's error norm and step control), compiled with Numba so that a 10 000 s mission
-at 10 Hz commands costs about a second; ``rtol = 1e-10``, ``atol = 1e-12``.  The step
-size is carried from one advance to the next.
+scipy's error norm and step control), compiled with Numba: 100 000 advances of 0.1 s (a 10 000 s
+mission at 10 Hz commands) take about 0.3 s, ~4 s through the runner with its
+per-period snapshot; ``rtol = 1e-10``, ``atol = 1e-12``.  The step size is carried
+from one advance to the next.
 """
 
 from __future__ import annotations
