@@ -19,7 +19,8 @@ Besides the LG points the tension bound is also imposed, as linear constraints, 
 Bernstein coefficients of the control polynomial (default; or at the points of
 :func:`check_points`), so that the interpolated tension that the verification
 integrates, and the profile reports, stays within the bounds between collocation
-points too.
+points too.  Likewise a monotone request bounds the Bernstein coefficients of the
+pay-out velocity polynomial ``Lambda'``, so the winch never reverses between points.
 """
 
 from __future__ import annotations
@@ -152,7 +153,9 @@ class GaussPseudospectral(Transcription):
         ``dense`` also at the points of :func:`check_points` (``density``
         subdivisions per gap); ``bernstein`` (default) on the Bernstein coefficients
         of the tension polynomial, which by the convex-hull property keeps the
-        polynomial within the bounds everywhere on the interval.
+        polynomial within the bounds everywhere on the interval.  Except for ``lg``
+        the monotone pay-out is bounded on the velocity polynomial's Bernstein
+        coefficients too.
     density : int
         Subdivisions per gap for ``dense``.
     cache : bool
@@ -224,6 +227,11 @@ class GaussPseudospectral(Transcription):
             if E is not None:
                 g.append(ca.mtimes(ca.DM(E), U.T))
                 kinds.append(("tension", E.shape[0]))
+            # pay-out velocity polynomial between support points (monotone requests)
+            if self.control_bounds != "lg":
+                B = bernstein_from_values(support_points(n))
+                g.append(ca.mtimes(ca.DM(B), X[1, :].T))
+                kinds.append(("velocity", n + 1))
         g.append(prev_end)  # terminal conditions on the quadrature end state
         kinds.append(("final", 4))
         layout["g"] = kinds
@@ -268,6 +276,9 @@ class GaussPseudospectral(Transcription):
             elif kind == "tension":
                 lbg.append(np.full(size, umin))
                 ubg.append(np.full(size, umax))
+            elif kind == "velocity":  # free unless a monotone deployment or retrieval
+                lbg.append(np.full(size, 0.0 if p.monotone and p.direction > 0 else -inf))
+                ubg.append(np.full(size, 0.0 if p.monotone and p.direction < 0 else inf))
             else:  # final: Lambda = 1, Lambda' = 0, |theta|, |theta'| <= band
                 lbg.append(np.array([1.0, 0.0, -band, -band]))
                 ubg.append(np.array([1.0, 0.0, band, band]))
