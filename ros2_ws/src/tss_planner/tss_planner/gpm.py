@@ -259,13 +259,9 @@ class GaussPseudospectral(Transcription):
                 lo[1, :] = 0.0
             elif p.monotone and p.direction < 0:
                 hi[1, :] = 0.0
-            elif p.monotone:
-                lo[1, :] = hi[1, :] = 0.0
             if k == 0:  # initial state
                 lo[:, 0] = hi[:, 0] = [p.lambda_initial, 0.0, 0.0, 0.0]
                 lo[1, 0], hi[1, 0] = v0_lo, v0_hi
-                if p.monotone and p.direction == 0:
-                    lo[1, 0] = hi[1, 0] = 0.0
             lbx += [lo.ravel(order="F"), np.full(n, umin)]
             ubx += [hi.ravel(order="F"), np.full(n, umax)]
         lbg, ubg = [], []

@@ -274,7 +274,8 @@ def _solve_verified(problem: DeploymentProblem, mesh: Mesh | None, options: dict
     ok = traj.complete and err <= problem.tolerance_m
     p = problem
     if ok:
-        text = (f"Planned an {p.objective} {'retrieval' if p.direction < 0 else 'deployment'} "
+        kind = {1: "deployment", -1: "retrieval", 0: "station keeping"}[p.direction]
+        text = (f"Planned an {p.objective} {kind} "
                 f"from {p.initial_length_m:g} m to {p.final_length_m:g} m in {p.duration_s:g} s; "
                 f"the verified final-state error is {err:.2g} m (tolerance {p.tolerance_m:g} m).")
     elif not traj.complete:

@@ -110,7 +110,10 @@ class DeploymentProblem:
     ``[0, initial_velocity_max]`` (``[-initial_velocity_max, 0]`` for retrieval,
     ``[-v, v]`` if L0 = Lf), ``L(tf) = Lf``, ``L'(tf) = 0``, ``|theta(tf)| <= band`` and
     ``|d theta/d tau (tf)| <= band`` (equalities for band 0),
-    ``Tmin <= T <= Tmax`` and, if ``monotone``, ``L' >= 0`` (``L' <= 0`` in retrieval).
+    ``Tmin <= T <= Tmax`` and, if ``monotone``, ``L' >= 0`` (``L' <= 0`` in retrieval;
+    with L0 = Lf ``monotone`` has no direction and the length is left free: the
+    zero-cost optimum is then station keeping, since theta = 0 throughout forces
+    L' = 0 by the theta equation).
 
     Attributes are SI; see :meth:`problems` for what is accepted.
     """
