@@ -40,6 +40,7 @@ def run(scenario: str = "default") -> list[dict]:
 
 
 def main(argv=None) -> int:
+    """Run the benchmark and print it; exit code 1 if a target is missed."""
     ap = argparse.ArgumentParser(prog="python -m tss_planner.bench", description=__doc__.split("\n")[0])
     ap.add_argument("--json", action="store_true", help="print one JSON object")
     ap.add_argument("--scenario", default="default")

@@ -16,6 +16,7 @@ from tss_planner.problem import OBJECTIVES
 
 
 def build_parser() -> argparse.ArgumentParser:
+    """Argument parser of the command line (see the module docstring)."""
     ap = argparse.ArgumentParser(
         prog="python -m tss_planner.cli",
         description="Plan a tether deployment profile with the Gauss pseudospectral method "

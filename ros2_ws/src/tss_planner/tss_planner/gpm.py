@@ -38,10 +38,19 @@ from tss_planner.transcription import Program, Solution, Transcription
 
 
 def check_points(nodes: np.ndarray, density: int) -> np.ndarray:
-    """Where the tension polynomial is bounded besides the LG points [-].
+    """Where the ``dense`` option bounds the tension polynomial besides the LG points.
 
-    The interval ends and ``density - 1`` equally spaced points inside every gap
-    between consecutive support abscissae ``-1, s_1, ..., s_N, 1``.
+    Parameters
+    ----------
+    nodes : ndarray, shape (N,)
+        LG points of the interval [-].
+    density : int
+        Subdivisions of every gap between consecutive abscissae ``-1, s_1..s_N, 1``.
+
+    Returns
+    -------
+    ndarray
+        The interval ends and ``density - 1`` equally spaced points inside every gap [-].
     """
     knots = np.concatenate(([-1.0], nodes, [1.0]))
     frac = np.arange(1, density) / density
@@ -61,9 +70,11 @@ class _Interval:
 
     @property
     def n(self) -> int:
+        """Number of LG points N."""
         return self.U.size
 
     def local(self, tau: np.ndarray) -> np.ndarray:
+        """Local abscissa ``s = 2 (tau - tau_a) / h - 1`` of scaled times [-]."""
         return 2.0 * (np.asarray(tau, dtype=float) - self.tau_a) / (self.tau_b - self.tau_a) - 1.0
 
 
@@ -90,6 +101,7 @@ class GPMSolution(Solution):
 
     @property
     def breaks_s(self) -> np.ndarray:
+        """Interval boundaries [s]."""
         w = self.problem.orbit_rate_rad_s
         return np.array([pc.tau_a for pc in self.pieces] + [self.pieces[-1].tau_b]) / w
 
@@ -98,16 +110,12 @@ class GPMSolution(Solution):
         return np.polynomial.legendre.legval(self.pieces[k].local(tau), self._legendre[k])
 
     def tension(self, k: int, t: np.ndarray) -> np.ndarray:
+        """Tension polynomial of interval ``k`` at times ``t`` [s] -> [N]."""
         tau = self.problem.orbit_rate_rad_s * np.asarray(t, dtype=float)
         return self.scaled_control(k, tau) * self.problem.tension_scale_n
 
-    def tension_coefficients(self, k: int) -> tuple[float, float, np.ndarray]:
-        """``(t_a [s], t_b [s], c)``: tension of interval k is ``T_scale * legval(s, c)``."""
-        w = self.problem.orbit_rate_rad_s
-        pc = self.pieces[k]
-        return pc.tau_a / w, pc.tau_b / w, self._legendre[k] * self.problem.tension_scale_n
-
     def interval_states(self, k: int) -> tuple[np.ndarray, np.ndarray]:
+        """Collocated start state and Gauss-quadrature end state of interval ``k``, SI."""
         pc = self.pieces[k]
         return pc.X[:, 0] * self._state_scale, pc.XF * self._state_scale
 
@@ -125,18 +133,9 @@ class GPMSolution(Solution):
         return out
 
     def state(self, t: np.ndarray) -> np.ndarray:
+        """State polynomials at times ``t`` [s], SI ``(L, L', theta, theta')``, shape (m, 4)."""
         tau = self.problem.orbit_rate_rad_s * np.atleast_1d(np.asarray(t, dtype=float))
         return self.scaled_state(tau) * self._state_scale
-
-    def scaled_control_at(self, tau: np.ndarray) -> np.ndarray:
-        """Scaled tension anywhere in the horizon [-]."""
-        tau = np.atleast_1d(np.asarray(tau, dtype=float))
-        out = np.empty_like(tau)
-        ks = self.interval_of(tau / self.problem.orbit_rate_rad_s)
-        for k in np.unique(ks):
-            sel = ks == k
-            out[sel] = self.scaled_control(int(k), tau[sel])
-        return out
 
 
 class GaussPseudospectral(Transcription):
@@ -182,6 +181,7 @@ class GaussPseudospectral(Transcription):
         return bernstein_from_values(nodes)
 
     def cache_key(self, problem: DeploymentProblem) -> tuple:
+        """The NLP structure depends on the mesh, the objective and the bound option."""
         return (self.name, self.mesh, problem.objective, self.control_bounds, self.density)
 
     # ------------------------------------------------------------------ build
@@ -239,6 +239,7 @@ class GaussPseudospectral(Transcription):
         return ca.vertcat(*xs), par, cost, ca.vertcat(*g), layout
 
     def parameters(self, p: DeploymentProblem) -> np.ndarray:
+        """``(tau_f [rad], angle, rate, acceleration weights)`` of ``p``."""
         w = p.weights
         return np.array([p.tau_final, w.angle, w.rate, w.acceleration], dtype=float)
 
@@ -330,6 +331,7 @@ class GaussPseudospectral(Transcription):
 
     # ------------------------------------------------------------------ unpack
     def unpack(self, program: Program, x: np.ndarray, **info) -> GPMSolution:
+        """Split the decision vector into intervals; end states by Gauss quadrature."""
         p = program.problem
         breaks = np.asarray(self.mesh.breaks) * p.tau_final
         pieces = []
@@ -347,11 +349,14 @@ class GaussPseudospectral(Transcription):
 
 @dataclass
 class _LayoutView:
+    """Scaled support times of each interval of a layout."""
+
     layout: dict
     mesh: Mesh
     breaks_tau: np.ndarray
 
     def support_taus(self, k: int) -> np.ndarray:
+        """Scaled times of the support points ``-1, s_1..s_N`` of interval ``k``."""
         n = self.layout["intervals"][k]["n"]
         a, b = self.breaks_tau[k], self.breaks_tau[k + 1]
         return a + 0.5 * (b - a) * (support_points(n) + 1.0)

@@ -185,7 +185,7 @@ def _refine(mesh: Mesh, errors: np.ndarray, problem: DeploymentProblem) -> Mesh:
     return new
 
 
-def plan(source=None, *, objective: str | None = None, mesh: Mesh | None = None,
+def plan(source=None, *, objective: str | None = None, initial_mesh: Mesh | None = None,
          transcription_options: dict | None = None, **overrides) -> PlanResult:
     """Plan a deployment (or retrieval) profile and verify it.
 
@@ -196,12 +196,14 @@ def plan(source=None, *, objective: str | None = None, mesh: Mesh | None = None,
         default scenario.
     objective : {"optimal", "improved"}, optional
         Overrides the scenario's objective.
-    mesh : Mesh, optional
-        First mesh; default the problem's geometric mesh.
+    initial_mesh : Mesh, optional
+        First mesh; default the geometric mesh of the problem's ``mesh`` options.
     transcription_options : dict, optional
         Keyword arguments of :class:`~tss_planner.gpm.GaussPseudospectral`.
     **overrides
-        Fields of :class:`~tss_planner.problem.DeploymentProblem` (SI units).
+        Fields of :class:`~tss_planner.problem.DeploymentProblem` (SI units);
+        ``mesh`` may be a :class:`~tss_planner.problem.MeshOptions` or a dict of its
+        fields.
 
     Returns
     -------
@@ -221,7 +223,7 @@ def plan(source=None, *, objective: str | None = None, mesh: Mesh | None = None,
         return _refused("The plan request was refused: " + " ".join(issues),
                         problem.objective, status="infeasible", problem=problem)
     try:
-        return _solve_verified(problem, mesh, transcription_options or {})
+        return _solve_verified(problem, initial_mesh, transcription_options or {})
     except Exception as exc:  # solver or integrator exceptions must not escape
         return _refused(f"The planner failed unexpectedly: {type(exc).__name__}: {exc}",
                         problem.objective, status="exception", problem=problem)
