@@ -45,17 +45,22 @@ def check_points(nodes: np.ndarray, density: int) -> np.ndarray:
     nodes : ndarray, shape (N,)
         LG points of the interval [-].
     density : int
-        Subdivisions of every gap between consecutive abscissae ``-1, s_1..s_N, 1``.
+        Subdivisions of every gap between consecutive abscissae ``-1, s_1..s_N, 1``
+        (``nodes`` may already contain -1).
 
     Returns
     -------
     ndarray
         The interval ends and ``density - 1`` equally spaced points inside every gap [-].
     """
-    knots = np.concatenate(([-1.0], nodes, [1.0]))
+    knots = np.unique(np.concatenate(([-1.0], nodes, [1.0])))
     frac = np.arange(1, density) / density
     inner = (knots[:-1, None] + np.diff(knots)[:, None] * frac[None, :]).ravel()
     return np.sort(np.concatenate(([-1.0, 1.0], inner)))
+
+
+BERNSTEIN_MAX_POINTS = 17
+"""Largest polynomial (number of values) whose bounds go on Bernstein coefficients."""
 
 
 @dataclass
@@ -152,9 +157,10 @@ class GaussPseudospectral(Transcription):
         ``dense`` also at the points of :func:`check_points` (``density``
         subdivisions per gap); ``bernstein`` (default) on the Bernstein coefficients
         of the tension polynomial, which by the convex-hull property keeps the
-        polynomial within the bounds everywhere on the interval.  Except for ``lg``
-        the monotone pay-out is bounded on the velocity polynomial's Bernstein
-        coefficients too.
+        polynomial within the bounds everywhere on the interval (intervals of more than
+        :data:`BERNSTEIN_MAX_POINTS` points fall back to ``dense``).  Except for
+        ``lg`` the monotone pay-out is bounded the same way on the velocity
+        polynomial.
     density : int
         Subdivisions per gap for ``dense``.
     cache : bool
@@ -172,13 +178,18 @@ class GaussPseudospectral(Transcription):
         self.control_bounds = control_bounds
         self.density = int(density)
 
-    def _bound_matrix(self, nodes: np.ndarray) -> np.ndarray | None:
-        """Linear map from LG tension values to the extra bounded quantities."""
-        if nodes.size < 2 or self.control_bounds == "lg":
+    def _bound_matrix(self, points: np.ndarray) -> np.ndarray | None:
+        """Linear map from a polynomial's values at ``points`` to the bounded quantities.
+
+        Bernstein coefficients up to :data:`BERNSTEIN_MAX_POINTS` points; beyond, the
+        Bernstein basis is too ill-conditioned (the map grows like 2^m) and the
+        values at the :func:`check_points` are bounded instead.
+        """
+        if points.size < 2 or self.control_bounds == "lg":
             return None
-        if self.control_bounds == "dense":
-            return interpolation_matrix(nodes, check_points(nodes, self.density))
-        return bernstein_from_values(nodes)
+        if self.control_bounds == "dense" or points.size > BERNSTEIN_MAX_POINTS:
+            return interpolation_matrix(points, check_points(points, self.density))
+        return bernstein_from_values(points)
 
     def cache_key(self, problem: DeploymentProblem) -> tuple:
         """The NLP structure depends on the mesh, the objective and the bound option."""
@@ -228,10 +239,10 @@ class GaussPseudospectral(Transcription):
                 g.append(ca.mtimes(ca.DM(E), U.T))
                 kinds.append(("tension", E.shape[0]))
             # pay-out velocity polynomial between support points (monotone requests)
-            if self.control_bounds != "lg":
-                B = bernstein_from_values(support_points(n))
+            B = self._bound_matrix(support_points(n))
+            if B is not None:
                 g.append(ca.mtimes(ca.DM(B), X[1, :].T))
-                kinds.append(("velocity", n + 1))
+                kinds.append(("velocity", B.shape[0]))
         g.append(prev_end)  # terminal conditions on the quadrature end state
         kinds.append(("final", 4))
         layout["g"] = kinds

@@ -157,15 +157,15 @@ def _problem_from(source, objective, overrides) -> DeploymentProblem:
     return problem.with_changes(**changes) if changes else problem
 
 
-def _infeasible_sentence(p: DeploymentProblem, status: str) -> str:
+def _infeasible_sentence(p: DeploymentProblem, status: str, mesh: Mesh) -> str:
     kind = "retrieval" if p.direction < 0 else "deployment"
-    return (f"No {kind} satisfies the constraints (IPOPT, from two initial guesses: {status}): "
-            f"the tether cannot go "
+    return (f"No {kind} satisfies the constraints (IPOPT, from two initial guesses on a mesh "
+            f"of {mesh.total_points} collocation points: {status}): the tether cannot go "
             f"from {p.initial_length_m:g} m to {p.final_length_m:g} m and come to rest on the "
             f"local vertical in {p.duration_s:g} s with the tension between "
             f"{p.tension_min_n:g} N and {p.tension_max_n:g} N and a start velocity of at most "
             f"{p.initial_velocity_max_m_s:g} m/s; widen the tension range, lengthen the "
-            f"duration or relax the final angle band.")
+            f"duration or relax the final angle band (or, on a very coarse mesh, add points).")
 
 
 REFINE_SAFETY = 10.0
@@ -250,7 +250,7 @@ def _solve_verified(problem: DeploymentProblem, mesh: Mesh | None, options: dict
                       refinements=refinement, problem=problem, solution=sol, mesh=mesh)
         if not sol.success:
             if sol.status in INFEASIBLE_STATUSES or guess is None:
-                text = (_infeasible_sentence(problem, sol.status)
+                text = (_infeasible_sentence(problem, sol.status, mesh)
                         if sol.status in INFEASIBLE_STATUSES else
                         f"IPOPT stopped without a plan ({sol.status}) from two initial "
                         f"guesses; the request may be infeasible or badly scaled.")

@@ -97,8 +97,9 @@ class MeshOptions:
     the start, where the short tether makes the libration fast."""
     max_refinements: int = 5
     """Re-solves allowed when the verified error exceeds the tolerance."""
-    max_points_per_interval: int = 20
-    """Above this an interval is split instead of raised in degree."""
+    max_points_per_interval: int = 16
+    """Above this an interval is split instead of raised in degree (16 keeps every
+    refined interval within the Bernstein bound of :mod:`tss_planner.gpm`)."""
 
 
 @dataclass(frozen=True)
