@@ -125,6 +125,11 @@ class InitialSettings:
     origin: str = field(default="center_of_mass", metadata={"choices": ("center_of_mass", "master")})
     """Where the orbital-frame origin O sits at t=0: the system's centre of mass (which
     then stays at O under the Hill field) or the master's centre of mass."""
+    static_pretension: bool = False
+    """ANCF model only: start the tether stretched to the quasi-static tension of the
+    initial motion (the dumbbell's ``T = m L (3 w^2 u_z^2 - w^2 u_y^2 - 2 w theta'
+    cos^2 phi + |u'|^2)`` plus the tether's own share) instead of at zero strain, so
+    a station-keeping start does not begin with a tension transient."""
 
 
 @dataclass
@@ -212,6 +217,12 @@ class IntegratorSettings:
     max_newton_iterations: int = field(default=15, metadata={"min": 1})
     min_step_s: float = field(default=1e-5, metadata={"gt": 0.0})
     """A step that fails to converge is halved down to this, then the run fails."""
+    jacobian_reuse_steps: int = field(default=50, metadata={"min": 0})
+    """ANCF model: the factorised (exact) Newton Jacobian is kept for up to this many
+    steps while every correction cuts the residual at least tenfold, and re-evaluated
+    otherwise (as Negrut et al. 2007 keep the iteration matrix); 0 = full Newton, a
+    fresh Jacobian at every iteration.  Accuracy is set by ``newton_tolerance`` on the
+    true residual either way; this only trades Jacobians for iterations."""
 
 
 @dataclass

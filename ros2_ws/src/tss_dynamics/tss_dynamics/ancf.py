@@ -1,0 +1,389 @@
+"""The ANCF-ALE model of the tethered system (physics.md §3, §4; paper Secs. 2–3).
+
+:class:`AncfModel` assembles the orbit (:mod:`tss_dynamics.orbit`), the chain of
+ANCF-ALE elements (:mod:`tss_dynamics.element`, :mod:`tss_dynamics.tether`), the end
+bodies (:mod:`tss_dynamics.satellite`) and the HHT-alpha integrator
+(:mod:`tss_dynamics.integrator`) from a :class:`~tss_dynamics.scenario.Scenario` and
+implements :class:`~tss_dynamics.interface.TetherModel`.
+
+Initial state (``scenario.initial``): the tether straight from the master's attachment
+point along ``u = (cos phi sin theta, sin phi, cos phi cos theta)``, deployed length
+``L0`` split by :func:`tss_dynamics.tether.initial_lengths` (full elements from the
+subsatellite end), at zero strain, or stretched to the quasi-static tension with
+``initial.static_pretension``.  Velocities: the relative motion ``L' u + L u'``
+(``L'`` = ``separation_rate_m_s`` or the pay-out velocity at t = 0, ``u'`` from
+``theta0'``, ``phi0'``); the tether material moves along ``u`` at the pay-out velocity
+at the exit and at ``L'`` at the subsatellite, linearly in between.  ``origin``:
+``center_of_mass`` puts the system's centre of mass (bodies and tether) at O at rest,
+``master`` the master's centre of mass.
+
+Reported tension: ``axial_force`` of an element is the mean of ``N`` over its Gauss
+points; ``tension_master`` / ``tension_subsatellite`` are ``N`` at the Gauss point
+nearest to the winch exit / the subsatellite (not extrapolated).  ``slack_elements``
+counts elements with ``N = 0`` at one or more Gauss points.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from tss_dynamics.banded import LDAB
+from tss_dynamics.element import gauss_legendre_01, tether_parameters
+from tss_dynamics.integrator import (FP_ACMD, FP_TCMD, FP_VCMD, STATUS_FAILED, STATUS_INSERT,
+                                     STATUS_MERGE, STATUS_RETRIEVED, ST_ITERS, ST_JACOBIANS, ST_PHI, ST_PIVOTED,
+                                     ST_STEPS, HHTAlpha, assemble_system,
+                                     consistent_accelerations, hht_steps)
+from tss_dynamics.interface import BodyState, Snapshot, SolverFailure, TetherModel, relative_angles
+from tss_dynamics.orbit import Orbit
+from tss_dynamics.satellite import PointMass
+from tss_dynamics.tether import (MIN_WINCH_LENGTH_M, Layout, chain_integrals, chain_workspace,
+                                 initial_lengths,
+                                 merge_winch_element, split_winch_element)
+
+_TIME_EPS = 1e-9
+
+
+def _initial_velocity(scenario) -> float:
+    dep = scenario.deployment
+    if dep.kind == "constant":
+        return float(dep.velocity_m_s)
+    if dep.kind in ("table", "profile"):
+        from tss_dynamics.deployment import make_law  # cheap for these kinds
+        return float(make_law(scenario).velocity(0.0))
+    return 0.0
+
+
+class AncfModel(TetherModel):
+    """Flexible tether of ANCF-ALE cable elements between two point-mass satellites.
+
+    Parameters
+    ----------
+    scenario : tss_dynamics.scenario.Scenario
+        Every section but ``planner``, ``winch`` and ``output`` is used.
+    initial_velocity : float, optional
+        Pay-out velocity at t = 0 [m/s], the default separation rate; by default the
+        scenario's ``constant`` velocity or the value of its ``table`` / ``profile``
+        law at t = 0 (0 for ``plan``: runners pass the planned value).
+
+    Attributes
+    ----------
+    orbit : Orbit
+    master, subsatellite : PointMass
+    integrator : HHTAlpha
+    layout : tss_dynamics.tether.Layout
+    lengths : ndarray
+        Unstretched element lengths, winch element first [m].
+    """
+
+    name = "ancf"
+
+    def __init__(self, scenario, initial_velocity: float | None = None):
+        for body in ("master", "subsatellite"):
+            if getattr(scenario, body).rigid:
+                raise ValueError(f"{body}.rigid = true: rigid-body attitude is not implemented "
+                                 "in the ANCF model yet; set rigid: false (point mass)")
+        self.scenario = scenario
+        self.orbit = Orbit(scenario.orbit)
+        self.master = PointMass("master", scenario.master)
+        self.subsatellite = PointMass("subsatellite", scenario.subsatellite)
+        self.integrator = HHTAlpha(scenario.integrator)
+        ts = scenario.tether
+        self._ts = ts
+        self._tp, self._ti = tether_parameters(ts)
+        self._gx, self._gw = gauss_legendre_01(ts.gauss_points)
+        self._fcode, self._fpar = self.orbit.kernel_parameters()
+        self._kinds = np.array([self.master.kind, self.subsatellite.kind], dtype=np.int64)
+        self._bpar = np.vstack([self.master.parameters(), self.subsatellite.parameters()])
+        self._ip = np.array([self._fcode, self._kinds[0], self._kinds[1],
+                             self.integrator.max_iterations,
+                             self.integrator.jacobian_reuse_steps], dtype=np.int64)
+        self._fp = np.array([self.integrator.alpha, self.integrator.tolerance,
+                             ts.insert_length_m, ts.merge_length_m, 0.5 * MIN_WINCH_LENGTH_M,
+                             0.0, 0.0, 0.0])
+        self._stats = np.zeros(7)
+        self._ws = chain_workspace(len(self._gx))   # residual-only evaluations: no tables
+        v0 = _initial_velocity(scenario) if initial_velocity is None else float(initial_velocity)
+        if not math.isfinite(v0):
+            raise ValueError(f"initial pay-out velocity must be finite, got {v0}")
+        self._t = 0.0
+        self._v = v0
+        self._vd = 0.0
+        self._h = self.integrator.step
+        self.newton_iterations = 0
+        self.jacobian_evaluations = 0
+        self.pivoted_factorisations = 0
+        self.steps = 0
+        self.constraint_residual = 0.0
+        self.insertions = 0
+        self.merges = 0
+        self._build_initial_state(v0)
+
+    # ------------------------------------------------------------------ set-up
+    def _build_initial_state(self, v0: float):
+        sc = self.scenario
+        ini = sc.initial
+        ts = self._ts
+        lengths = initial_lengths(ini.length_m, ts.element_length_m, ts.merge_length_m)
+        L = float(lengths.sum())
+        nn = len(lengths) + 1
+        lay = Layout(nn)
+        th, ph = ini.in_plane_angle_rad, ini.out_of_plane_angle_rad
+        thd, phd = ini.in_plane_rate_rad_s, ini.out_of_plane_rate_rad_s
+        u = np.array([math.cos(ph) * math.sin(th), math.sin(ph), math.cos(ph) * math.cos(th)])
+        du_th = np.array([math.cos(ph) * math.cos(th), 0.0, -math.cos(ph) * math.sin(th)])
+        du_ph = np.array([-math.sin(ph) * math.sin(th), math.cos(ph), -math.sin(ph) * math.cos(th)])
+        ud = thd * du_th + phd * du_ph
+        Ld = v0 if ini.separation_rate_m_s is None else float(ini.separation_rate_m_s)
+        rhoA, EA = self._tp[0], self._tp[1]
+        m1, m2 = self.master.mass, self.subsatellite.mass
+        s_nodes = np.concatenate([[0.0], np.cumsum(lengths)])
+        # strain along the tether
+        if ini.static_pretension and self._ti[1] and EA > 0.0:
+            w = self.orbit.w if self.orbit.rotating else 0.0
+            k = (w * w * (3.0 * u[2] ** 2 - u[1] ** 2) - 2.0 * w * thd * math.cos(ph) ** 2
+                 + float(ud @ ud))
+            k = max(k, 0.0)
+            mred = m1 * m2 / (m1 + m2)
+
+            def strain(s):
+                return k * (mred * L + 0.5 * rhoA * (L * L - s * s)) / EA
+        else:
+            def strain(s):
+                return 0.0 * s
+        # stretched distance d(s) = int_0^s (1 + eps) ds (fine trapezoid)
+        sf = np.linspace(0.0, L, 2001)
+        ef = strain(sf)
+        df = np.concatenate([[0.0], np.cumsum(0.5 * (2.0 + ef[1:] + ef[:-1]) * np.diff(sf))])
+        d_nodes = np.interp(s_nodes, sf, df)
+        eps_nodes = strain(s_nodes)
+        dL = float(df[-1])
+        D = float(np.trapezoid(df, sf))                     # int_0^L d(s) ds
+        # master at the origin and at rest first, then shift to the requested origin
+        anchor = self.master.offset.copy()                   # attachment point
+        q = np.zeros(lay.size)
+        qd = np.zeros(lay.size)
+        nodes, nodes_d = lay.nodes(q), lay.nodes(qd)
+        along = v0 + (Ld - v0) * d_nodes / dL                # material speed along u
+        nodes[:, :3] = anchor + d_nodes[:, None] * u
+        nodes[:, 3:] = (1.0 + eps_nodes)[:, None] * u
+        nodes_d[:, :3] = along[:, None] * u + d_nodes[:, None] * ud
+        nodes_d[0, :3] = 0.0                                 # Eulerian node: the exit point
+        nodes_d[:, 3:] = ((Ld - v0) / dL) * u + (1.0 + eps_nodes)[:, None] * ud
+        r_sub = nodes[-1, :3] - self.subsatellite.offset
+        v_sub = nodes_d[-1, :3].copy()
+        mt = rhoA * L
+        if ini.origin == "center_of_mass":
+            first = m2 * r_sub + rhoA * (L * anchor + D * u)
+            mom = m2 * v_sub + rhoA * (u * (v0 * L + (Ld - v0) * D / dL) + ud * D)
+            mtot = m1 + m2 + mt
+            shift, vshift = -first / mtot, -mom / mtot
+        else:
+            shift, vshift = np.zeros(3), np.zeros(3)
+        nodes[:, :3] += shift
+        nodes_d[:, :3] += vshift
+        q[lay.master:lay.master + 3] = shift
+        qd[lay.master:lay.master + 3] = vshift
+        q[lay.sub:lay.sub + 3] = r_sub + shift
+        qd[lay.sub:lay.sub + 3] = v_sub + vshift
+        self.layout = lay
+        self.lengths = lengths
+        self.q, self.qd, self.qdd = q, qd, np.zeros(lay.size)
+        self.fn = np.zeros(lay.size)
+        self._reinitialise_accelerations()
+
+    def _new_factor_storage(self):
+        n = self.layout.size
+        self._ab = np.zeros((LDAB, n))
+        self._ipiv = np.zeros(n, dtype=np.int64)
+        self._jinfo = np.zeros(4)
+
+    def _ngp(self):
+        return np.zeros((self.layout.n_elements, len(self._gx)))
+
+    def _reinitialise_accelerations(self):
+        lay = self.layout
+        self._new_factor_storage()
+        self._dyn = lay.dynamic_mask()
+        self._lay = lay.kernel_array()
+        info = consistent_accelerations(self._lay, self._dyn, self.q, self.qd, self.qdd,
+                                        self.lengths, self._v, self._vd, self._tp, self._ti,
+                                        self._gx, self._gw, self._fcode, self._fpar,
+                                        self._kinds, self._bpar, self.fn, self._ngp())
+        if info != 0:
+            raise SolverFailure(f"singular system at t = {self._t:.6g} s (pivot {info}) "
+                                "while computing consistent accelerations")
+
+    def _evaluate(self):
+        """Force vector F, constraint residual and Gauss-point axial forces of the state."""
+        lay = self.layout
+        n = lay.size
+        fin, fout, phi = np.zeros(n), np.zeros(n), np.zeros(n)
+        ngp = self._ngp()
+        assemble_system(self._lay, self.q, self.qd, self.qdd, self.lengths, self._v, self._vd,
+                        self._tp, self._ti, self._gx, self._gw, self._fcode, self._fpar,
+                        self._kinds, self._bpar, 1.0, 0.0, 0.0, 1.0, False,
+                        fin, fout, phi, np.zeros((LDAB, 1)), ngp, self._ws)
+        return fout, phi, ngp
+
+    def _remesh(self, status: int):
+        vecs = (self.q, self.qd, self.qdd)
+        if status == STATUS_INSERT:
+            lay, vecs, lengths = split_winch_element(self.layout, vecs, self.lengths,
+                                                     self._ts.element_length_m, self._v, self._vd)
+            self.insertions += 1
+        else:
+            lay, vecs, lengths = merge_winch_element(self.layout, vecs, self.lengths)
+            self.merges += 1
+        self.layout, self.lengths = lay, lengths
+        self.q, self.qd, self.qdd = vecs
+        self._dyn = lay.dynamic_mask()
+        self._lay = lay.kernel_array()
+        self._new_factor_storage()
+        fout, _, _ = self._evaluate()
+        self.fn = np.where(self._dyn, fout, 0.0)
+
+    # ------------------------------------------------------------------ TetherModel
+    @property
+    def t(self) -> float:
+        return self._t
+
+    @property
+    def deployed_length(self) -> float:
+        """Unstretched tether length paid out [m]."""
+        return float(self.lengths.sum())
+
+    def advance(self, t_end: float, velocity: float, acceleration: float = 0.0) -> None:
+        """Integrate to ``t_end`` with pay-out ``v(t) = velocity + acceleration (t - t0)``.
+
+        Parameters
+        ----------
+        t_end : float
+            End time [s], not before :attr:`t`.
+        velocity, acceleration : float
+            Pay-out velocity at the call [m/s] and its rate [m/s^2].
+
+        Raises
+        ------
+        ValueError
+            ``t_end`` before the current time or non-finite command.
+        SolverFailure
+            Newton failed down to ``integrator.min_step_s``, or the tether was fully
+            retrieved.
+        """
+        if not (math.isfinite(t_end) and math.isfinite(velocity) and math.isfinite(acceleration)):
+            raise ValueError("advance() needs finite t_end, velocity and acceleration")
+        if t_end < self._t - _TIME_EPS:
+            raise ValueError(f"t_end = {t_end} s is before the model time {self._t} s")
+        t_cmd = self._t
+        fp = self._fp
+        fp[FP_TCMD], fp[FP_VCMD], fp[FP_ACMD] = t_cmd, float(velocity), float(acceleration)
+        self._v = float(velocity)
+        self._vd = float(acceleration)
+        h_nom = self.integrator.step
+        while t_end - self._t > _TIME_EPS:
+            remaining = t_end - self._t
+            h_try = min(self._h, h_nom)
+            n = max(1, int(math.ceil(remaining / h_try - 1e-9)))
+            h = remaining / n
+            nrun = n if h_try >= h_nom else min(n, 4)
+            t0 = self._t
+            ngp = self._ngp()
+            status = hht_steps(self._lay, self._dyn, self.q, self.qd, self.qdd, self.fn,
+                               self.lengths, t0, h, nrun, self._tp, self._ti, self._gx,
+                               self._gw, self._fpar, self._bpar, self._ip, fp, self._stats, ngp,
+                               self._ab, self._ipiv, self._jinfo)
+            done = int(self._stats[ST_STEPS])
+            self._t = t_end if done == n else t0 + done * h
+            self._v = velocity + acceleration * (self._t - t_cmd)
+            self.steps += done
+            self.newton_iterations += int(self._stats[ST_ITERS])
+            self.jacobian_evaluations += int(self._stats[ST_JACOBIANS])
+            self.pivoted_factorisations += int(self._stats[ST_PIVOTED])
+            self._stats[ST_ITERS] = self._stats[ST_JACOBIANS] = self._stats[ST_PIVOTED] = 0.0
+            if done:
+                self.constraint_residual = float(self._stats[ST_PHI])
+            if status == STATUS_FAILED:
+                self._h = 0.5 * h
+                if self._h < self.integrator.min_step * (1.0 - 1e-12):
+                    raise SolverFailure(
+                        f"Newton did not converge at t = {self._t:.6g} s even with the step "
+                        f"halved to {h:.3g} s (integrator.min_step_s = "
+                        f"{self.integrator.min_step} s)")
+            elif status == STATUS_RETRIEVED:
+                raise SolverFailure(f"the tether is fully retrieved at t = {self._t:.6g} s "
+                                    f"(deployed length {self.deployed_length:.4g} m)")
+            elif status in (STATUS_INSERT, STATUS_MERGE):
+                self._remesh(status)
+            elif h_try < h_nom:
+                self._h = min(h_nom, 2.0 * h_try)
+
+    def snapshot(self) -> Snapshot:
+        lay = self.layout
+        nodes = lay.nodes(self.q)
+        nodes_d = lay.nodes(self.qd)
+        fout, phi, ngp = self._evaluate()
+        rm = self.q[lay.master:lay.master + 3].copy()
+        rs = self.q[lay.sub:lay.sub + 3].copy()
+        rel = rs - rm
+        theta, phi_ang = relative_angles(rel)
+        arc = np.concatenate([[0.0], np.cumsum(self.lengths)])
+        return Snapshot(
+            t=self._t, model=self.name, deployed_length=self.deployed_length,
+            deployment_velocity=self._v, distance=float(np.linalg.norm(rel)),
+            in_plane_angle=theta, out_of_plane_angle=phi_ang,
+            node_positions=nodes[:, :3].copy(), node_velocities=nodes_d[:, :3].copy(),
+            node_arc_length=arc, axial_force=ngp.mean(axis=1),
+            tension_master=float(ngp[0, 0]), tension_subsatellite=float(ngp[-1, -1]),
+            slack_elements=int(np.count_nonzero((ngp <= 0.0).any(axis=1))),
+            master=BodyState("master", rm, self.qd[lay.master:lay.master + 3].copy()),
+            subsatellite=BodyState("subsatellite", rs, self.qd[lay.sub:lay.sub + 3].copy()),
+            newton_iterations=self.newton_iterations,
+            constraint_residual=float(np.abs(phi[~self._dyn]).max()),
+        )
+
+    # ------------------------------------------------------------------ diagnostics
+    @property
+    def dof(self) -> int:
+        """Generalised coordinates (bodies and nodes, not multipliers)."""
+        return int(np.count_nonzero(self._dyn))
+
+    def gauss_axial_forces(self) -> np.ndarray:
+        """Axial force ``N`` at every Gauss point, shape (elements, points) [N]."""
+        return self._evaluate()[2]
+
+    def attachment_forces(self) -> tuple[np.ndarray, np.ndarray]:
+        """Force of the tether on the master and on the subsatellite (the multipliers) [N]."""
+        lay = self.layout
+        return (self.q[lay.lam_master:lay.lam_master + 3].copy(),
+                self.q[lay.lam_sub:lay.lam_sub + 3].copy())
+
+    def integrals(self) -> dict:
+        """Mass, momentum and energies of the system relative to the orbital frame.
+
+        Returns
+        -------
+        dict
+            ``tether_mass`` [kg], ``momentum`` (3) [kg m/s], ``kinetic``, ``strain``
+            (elastic, ``c`` ignored), ``bending`` and ``potential`` (``hill`` field,
+            0 for the others) [J] and ``jacobi`` = kinetic + potential + strain +
+            bending, the Jacobi integral of an undamped system under the ``hill``
+            field [J].
+        """
+        lay = self.layout
+        out = np.zeros(8)
+        chain_integrals(lay.node0, lay.n_nodes, self.q, self.qd, self.lengths, self._v,
+                        self._tp, self._ti, self._gx, self._gw, self._fcode, self._fpar, out)
+        mom = out[1:4].copy()
+        kin, pot = out[4], out[7]
+        for body, off in ((self.master, lay.master), (self.subsatellite, lay.sub)):
+            r = self.q[off:off + 3]
+            v = self.qd[off:off + 3]
+            mom += body.mass * v
+            kin += 0.5 * body.mass * float(v @ v)
+            if self.orbit.field == "hill":
+                pot += body.mass * float(self.orbit.potential(r))
+        return {"tether_mass": out[0], "momentum": mom, "kinetic": kin, "strain": out[5],
+                "bending": out[6], "potential": pot,
+                "jacobi": kin + pot + out[5] + out[6]}

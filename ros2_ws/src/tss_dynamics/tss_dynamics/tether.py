@@ -1,0 +1,279 @@
+"""The tether as a chain of ANCF-ALE elements, and where its unknowns sit (physics.md §3).
+
+Node 0 is the winch exit on the master (Eulerian: its arc length ``x1(t)`` moves with
+``x1_dot = -v``), node N is attached to the subsatellite.  Only element 0, the winch
+element, has a variable length; every other element keeps its unstretched length.
+When the winch element grows past ``insert_length_m`` a node is inserted inside it at
+``element_length_m`` from its material end (:func:`split_winch_element`); on retrieval,
+below ``merge_length_m`` it is merged with its neighbour (:func:`merge_winch_element`).
+
+Splitting is exact: Hermite data of a cubic at an interior point rebuild the same cubic
+on both parts, and the material rates of the new node make the new velocity field the
+old one, so mass and momentum are conserved to rounding.  Merging replaces two cubics
+by one through the outer nodes: mass (``rhoA`` times the summed lengths) is exact,
+momentum changes at the order of the interpolation error.
+
+The system vector (positions, rates, multipliers) is ordered for a banded Jacobian:
+master body, master attachment multipliers, node 0, ..., node N, subsatellite
+attachment multipliers, subsatellite body (:class:`Layout`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from tss_dynamics.jit import njit
+
+from tss_dynamics.banded import KV
+from tss_dynamics.element import (constant_element_kernel, constant_tables, element_integrals,
+                                  element_kernel, element_workspace, interpolate_node)
+
+NODE_DOF = 6
+MIN_WINCH_LENGTH_M = 0.01
+"""Length given to the winch element when the deployed length is shorter (L0 = 0) [m].
+Physically the first centimetre of tether sits in the winch exit; it keeps every element
+of finite length, and its mass (``rhoA`` times 1 cm) is negligible."""
+
+
+class Layout:
+    """Positions of the unknowns in the system vector.
+
+    Parameters
+    ----------
+    n_nodes : int
+        Tether nodes (elements + 1, at least 2).
+    master_block, sub_block : int
+        Slots of each body: coordinates plus internal multipliers (3 for a point mass).
+    master_coords, sub_coords : int
+        Coordinates of each body (the rest of its block are multipliers).
+    """
+
+    def __init__(self, n_nodes: int, master_block: int = 3, sub_block: int = 3,
+                 master_coords: int | None = None, sub_coords: int | None = None):
+        if n_nodes < 2:
+            raise ValueError(f"a tether needs at least 2 nodes, got {n_nodes}")
+        self.n_nodes = int(n_nodes)
+        self.master_block = int(master_block)
+        self.sub_block = int(sub_block)
+        self.master_coords = self.master_block if master_coords is None else int(master_coords)
+        self.sub_coords = self.sub_block if sub_coords is None else int(sub_coords)
+        self.master = 0
+        self.lam_master = self.master_block
+        self.node0 = self.lam_master + 3
+        self.lam_sub = self.node0 + NODE_DOF * self.n_nodes
+        self.sub = self.lam_sub + 3
+        self.size = self.sub + self.sub_block
+
+    @property
+    def n_elements(self) -> int:
+        return self.n_nodes - 1
+
+    def resized(self, n_nodes: int) -> "Layout":
+        """The same layout with another number of nodes."""
+        return Layout(n_nodes, self.master_block, self.sub_block,
+                      self.master_coords, self.sub_coords)
+
+    def kernel_array(self) -> np.ndarray:
+        """Integer description for the kernels:
+        ``[master, master_coords, lam_master, node0, n_nodes, lam_sub, sub, sub_coords, size]``."""
+        return np.array([self.master, self.master_coords, self.lam_master, self.node0,
+                         self.n_nodes, self.lam_sub, self.sub, self.sub_coords, self.size],
+                        dtype=np.int64)
+
+    def dynamic_mask(self) -> np.ndarray:
+        """True where the slot is a coordinate, False where it is a multiplier."""
+        mask = np.ones(self.size, dtype=bool)
+        mask[self.master + self.master_coords:self.master + self.master_block] = False
+        mask[self.lam_master:self.lam_master + 3] = False
+        mask[self.lam_sub:self.lam_sub + 3] = False
+        mask[self.sub + self.sub_coords:self.sub + self.sub_block] = False
+        return mask
+
+    def nodes(self, vec: np.ndarray) -> np.ndarray:
+        """View ``(n_nodes, 6)`` of the node block of a system vector: ``[r, r']`` per node."""
+        return vec[self.node0:self.lam_sub].reshape(self.n_nodes, NODE_DOF)
+
+
+def chain_workspace(n_gauss: int) -> tuple:
+    """Scratch arrays of :func:`assemble_chain` (allocated once, reused every step).
+
+    ``(w4, v3, m3, h6, x6, fe, je, ng, tab, m4, j0, tinfo)``: the element scratch of
+    :func:`tss_dynamics.element.element_workspace`, the tables of
+    :func:`tss_dynamics.element.constant_tables` and ``tinfo = [tables valid,
+    their element length (m)]``.
+    """
+    w4, v3, m3, h6, x6, fe, je, ng = element_workspace(n_gauss)
+    return (w4, v3, m3, h6, x6, np.zeros((2, 12)), je, ng, np.zeros((n_gauss, 3, 4)),
+            np.zeros((5, 4)), np.zeros((12, 12)), np.zeros(2))
+
+
+@njit(cache=True)
+def prepare_tables(ws, l_c, tp, gx, gw, fcode, fpar, cM, cK, cC):
+    """Fill the constant-element tables of a workspace for length ``l_c`` [m] and the
+    Jacobian weights ``cM, cK, cC`` (see :func:`tss_dynamics.element.constant_tables`)."""
+    tinfo = ws[11]
+    ok = constant_tables(l_c, tp, gx, gw, fcode, fpar, cM, cK, cC, ws[8], ws[9], ws[10])
+    tinfo[0] = 1.0 if ok else 0.0
+    tinfo[1] = l_c
+
+
+@njit(cache=True)
+def assemble_chain(node0, n_nodes, q, qd, qdd, lengths, v, vd, tp, ti, gx, gw,
+                   fcode, fpar, cM, cK, cC, want_jac, fin, fout, ab, ngp, ws):
+    """Add every element's forces (and Jacobian) to the system vectors (physics.md §3).
+
+    Parameters
+    ----------
+    node0, n_nodes : int
+        Offset of node 0 in the system vector and number of nodes.
+    q, qd, qdd : ndarray
+        System coordinates, rates and second rates.
+    lengths : ndarray, shape (n_nodes - 1,)
+        Element lengths, winch element first [m].
+    v, vd : float
+        Pay-out velocity [m/s] and its rate [m/s^2] (act on element 0 only).
+    tp, ti, gx, gw, fcode, fpar :
+        Tether, quadrature and orbit parameters (see
+        :func:`tss_dynamics.element.element_kernel`).
+    cM, cK, cC : float
+        Jacobian weights.
+    want_jac : bool
+    fin, fout : ndarray
+        System inertial and force vectors, added to.
+    ab : ndarray
+        Band storage (:mod:`tss_dynamics.banded`), added to when ``want_jac``.
+    ngp : ndarray, shape (n_nodes - 1, n_gauss)
+        Output: axial force at every Gauss point [N].
+    ws : tuple
+        :func:`chain_workspace`, with tables from :func:`prepare_tables` for the same
+        ``cM, cK, cC`` (else every element takes the general kernel).
+    """
+    w4, v3, m3, h6, x6, fe, je, ng, tab, m4, j0, tinfo = ws
+    nq = gx.shape[0]
+    fast_ok = tinfo[0] != 0.0
+    l_c = tinfo[1]
+    for k in range(n_nodes - 1):
+        b = node0 + 6 * k
+        fe_in = fe[0]
+        fe_out = fe[1]
+        if k > 0 and fast_ok and abs(lengths[k] - l_c) <= 1e-9 * l_c:
+            constant_element_kernel(q, qd, qdd, b, tp, ti, gw, l_c, fcode, fpar, tab, m4, j0,
+                                    cK, cC, want_jac, w4, v3, m3, h6, x6, fe_in, fe_out, je, ng)
+        else:
+            vk = v if k == 0 else 0.0
+            vdk = vd if k == 0 else 0.0
+            element_kernel(q, qd, qdd, b, lengths[k], vk, vdk, tp, ti, gx, gw, fcode, fpar,
+                           cM, cK, cC, want_jac, w4, v3, m3, h6, x6, fe_in, fe_out, je, ng)
+        for i in range(12):
+            fin[b + i] += fe[0, i]
+            fout[b + i] += fe[1, i]
+        for i in range(nq):
+            ngp[k, i] = ng[i]
+        if want_jac:
+            for j in range(12):
+                col = b + j
+                for i in range(12):
+                    ab[KV + i - j, col] += je[i, j]
+
+
+@njit(cache=True)
+def chain_integrals(node0, n_nodes, q, qd, lengths, v, tp, ti, gx, gw, fcode, fpar, out):
+    """Sum of :func:`tss_dynamics.element.element_integrals` over the chain.
+
+    ``out`` (8,): ``[mass, px, py, pz, kinetic, strain, bending, hill potential]``
+    [kg, kg m/s, J].
+    """
+    tmp = np.empty(8)
+    for i in range(8):
+        out[i] = 0.0
+    for k in range(n_nodes - 1):
+        b = node0 + 6 * k
+        element_integrals(q[b:b + 12], qd[b:b + 12], lengths[k], v if k == 0 else 0.0,
+                          tp, ti, gx, gw, fcode, fpar, tmp)
+        for i in range(8):
+            out[i] += tmp[i]
+
+
+def initial_lengths(length_m: float, element_length_m: float, merge_length_m: float) -> np.ndarray:
+    """Element lengths of a tether of deployed length ``length_m``, winch element first.
+
+    Full elements of ``element_length_m`` are laid from the subsatellite end; the rest
+    is the winch element.  A rest below ``merge_length_m`` is joined to its neighbour
+    (so the winch element is shorter than ``element_length_m + merge_length_m``), and a
+    deployed length below :data:`MIN_WINCH_LENGTH_M` (e.g. L0 = 0) becomes one element
+    of that length.
+
+    Parameters
+    ----------
+    length_m, element_length_m, merge_length_m : float
+        [m]
+
+    Returns
+    -------
+    ndarray
+        Element lengths [m].
+    """
+    if length_m < 0.0:
+        raise ValueError(f"the deployed tether length cannot be negative, got {length_m} m")
+    if length_m <= MIN_WINCH_LENGTH_M:
+        return np.array([MIN_WINCH_LENGTH_M])
+    n_full = int(np.floor(length_m / element_length_m + 1e-12))
+    rest = length_m - n_full * element_length_m
+    if rest < merge_length_m and n_full >= 1:
+        n_full -= 1
+        rest += element_length_m
+    if rest < MIN_WINCH_LENGTH_M:
+        rest = MIN_WINCH_LENGTH_M
+    return np.array([rest] + [element_length_m] * n_full)
+
+
+def split_winch_element(layout: Layout, vectors, lengths, element_length_m, v, vd):
+    """Insert a node in the winch element at ``element_length_m`` from its material end.
+
+    Parameters
+    ----------
+    layout : Layout
+    vectors : sequence of ndarray
+        ``(q, qd, qdd)`` system vectors; multiplier and body slots are carried over.
+    lengths : ndarray
+        Element lengths, winch element first [m].
+    element_length_m : float
+        Length of the new constant element [m] (below the winch element's).
+    v, vd : float
+        Pay-out velocity [m/s] and rate [m/s^2] at this instant.
+
+    Returns
+    -------
+    (layout, vectors, lengths)
+        New layout with one node more, the new vectors and lengths.
+    """
+    l0 = float(lengths[0])
+    if not l0 > element_length_m:
+        raise ValueError("the winch element is shorter than the element to split off")
+    q, qd, qdd = vectors
+    b = layout.node0
+    xi = (l0 - element_length_m) / l0
+    node = np.empty((3, NODE_DOF))
+    interpolate_node(q, qd, qdd, b, l0, v, vd, xi, node)
+    new_layout = layout.resized(layout.n_nodes + 1)
+    out = []
+    cut = layout.node0 + NODE_DOF   # after node 0
+    for vec, row in zip((q, qd, qdd), node):
+        out.append(np.concatenate([vec[:cut], row, vec[cut:]]))
+    new_lengths = np.concatenate([[l0 - element_length_m, element_length_m], lengths[1:]])
+    return new_layout, out, new_lengths
+
+
+def merge_winch_element(layout: Layout, vectors, lengths):
+    """Merge the winch element with its neighbour by removing node 1.
+
+    Returns
+    -------
+    (layout, vectors, lengths)
+        New layout with one node fewer, the new vectors and lengths.
+    """
+    if layout.n_nodes < 3:
+        raise ValueError("the winch element has no neighbour to merge with")
+    cut = layout.node0 + NODE_DOF
+    out = [np.concatenate([vec[:cut], vec[cut + NODE_DOF:]]) for vec in vectors]
+    new_lengths = np.concatenate([[lengths[0] + lengths[1]], lengths[2:]])
+    return layout.resized(layout.n_nodes - 1), out, new_lengths
