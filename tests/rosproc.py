@@ -26,7 +26,7 @@ class NodeProcess:
     def __init__(self, module: str, params: dict, domain: int, log: Path):
         cmd = [sys.executable, "-m", module, "--ros-args"]
         for k, v in params.items():
-            v = ("true" if v else "false") if isinstance(v, bool) else v
+            v = ("true" if v else "false") if isinstance(v, bool) else ("''" if v == "" else v)
             cmd += ["-p", f"{k}:={v}"]
         self.log_path = log
         self.proc = subprocess.Popen(cmd, env=node_env(domain), stdout=open(log, "w"),

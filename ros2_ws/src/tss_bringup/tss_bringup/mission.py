@@ -35,20 +35,26 @@ def node_command(module: str, params: dict) -> list[str]:
     for k, v in params.items():
         if isinstance(v, bool):
             v = "true" if v else "false"
+        elif v == "":
+            v = "''"
         cmd += ["-p", f"{k}:={v}"]
     return cmd
 
 
 def mission_params(scenario: str, bag: Path, stats: Path, objective: str = "", model: str = "",
-                   real_time_factor: float = 0.0, timeout_s: float = 30.0) -> dict:
-    """Parameters of each node for one mission (the same values the launch file sets)."""
+                   real_time_factor: float = 0.0, timeout_s: float = 30.0, source: str = "planner") -> dict:
+    """Parameters of each node for one mission (the same values the launch file sets).
+
+    ``source`` is where the winch controller takes its profile: ``planner`` (the
+    service, for ``deployment.kind: plan``) or ``scenario`` (constant, table, profile).
+    """
     return {
         "recorder": {"bag": str(bag), "stats_file": str(stats / "recorder.json")},
         "planner": {"scenario": scenario},
         "dynamics": {"scenario": scenario, "model": model, "lockstep": True,
                      "real_time_factor": real_time_factor, "command_timeout_s": timeout_s,
                      "min_subscribers": 1, "stats_file": str(stats / "dynamics.json")},
-        "winch": {"scenario": scenario, "source": "planner", "objective": objective,
+        "winch": {"scenario": scenario, "source": source, "objective": objective,
                   "min_subscribers": 2, "service_timeout_s": timeout_s,
                   "stats_file": str(stats / "winch.json")},
     }
@@ -161,7 +167,8 @@ def run_mission(scenario_name: str, bag: Path, *, objective: str = "", model: st
         env["ROS_DOMAIN_ID"] = str(domain_id)
     env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     env.pop("_ROS_WHEELS_BOOTSTRAP_COMPLETE", None)
-    params = mission_params(scenario_name, bag, stats, objective, model, real_time_factor, timeout_s)
+    source = "planner" if scenario.deployment.kind == "plan" else "scenario"
+    params = mission_params(scenario_name, bag, stats, objective, model, real_time_factor, timeout_s, source)
     m = Mission(params, env, stats)
     failure = ""
     try:

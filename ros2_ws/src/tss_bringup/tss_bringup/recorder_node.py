@@ -26,9 +26,11 @@ runs with ``use_sim_time``), so replay follows simulation time.
 from __future__ import annotations
 
 import json
-import signal
+import sys
 
 import rclpy
+from rclpy.executors import ExternalShutdownException
+from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
@@ -36,7 +38,8 @@ import importlib
 
 from tss_bringup.bagio import BagWriter
 
-LATCHED = ("/tss/plan",)
+from tss_dynamics.convert import LATCHED_TOPICS as LATCHED
+from tss_dynamics.convert import TOPICS
 
 
 def import_message_type(msgtype: str):
@@ -67,20 +70,26 @@ class RecorderNode(Node):
         self.writer = BagWriter(p("bag").value, chunk_size=int(p("chunk_size").value),
                                 custom_data={"producer": "tss recorder_node"})
         self.subs = {}
+        for topic, msgtype in TOPICS.items():  # the mission's topics, before they even exist
+            self.record(topic, msgtype)
         self.scan()
-        self.timer = self.create_timer(float(p("scan_period_s").value), self.scan)
+        # wall-clock timer: with use_sim_time a ROS-time timer would wait for /clock
+        self.timer = self.create_timer(float(p("scan_period_s").value), self.scan,
+                                       clock=Clock(clock_type=ClockType.STEADY_TIME))
         self.get_logger().info(f"recording {self.prefix}* and /clock into {self.writer.path}")
 
     def scan(self) -> None:
-        """Subscribe to every matching topic not yet recorded."""
+        """Subscribe to every matching topic that appeared since the last scan."""
         for topic, types in self.get_topic_names_and_types():
-            if topic in self.subs or not (topic.startswith(self.prefix) or topic == "/clock"):
-                continue
-            msgtype = types[0]
-            cls = import_message_type(msgtype)
-            self.writer.add_topic(topic, msgtype, latched=topic in LATCHED)
-            self.subs[topic] = self.create_subscription(
-                cls, topic, lambda data, topic=topic: self.on_message(topic, data), qos_for(topic), raw=True)
+            if topic not in self.subs and (topic.startswith(self.prefix) or topic == "/clock"):
+                self.record(topic, types[0])
+
+    def record(self, topic: str, msgtype: str) -> None:
+        """Declare ``topic`` in the bag and subscribe to it raw."""
+        cls = import_message_type(msgtype)
+        self.writer.add_topic(topic, msgtype, latched=topic in LATCHED)
+        self.subs[topic] = self.create_subscription(
+            cls, topic, lambda data, topic=topic: self.on_message(topic, data), qos_for(topic), raw=True)
 
     def on_message(self, topic: str, data: bytes) -> None:
         self.writer.write(topic, self.get_clock().now().nanoseconds, data)
@@ -93,29 +102,21 @@ class RecorderNode(Node):
         if stats:
             with open(stats, "w") as f:
                 json.dump({"node": "recorder", "recorded": self.writer.counts}, f)
-        self.get_logger().info(f"bag closed: {self.writer.path} ({sum(self.writer.counts.values())} messages)")
+        # the context may already be shut down (signal): no rosout, plain stderr
+        print(f"[recorder] bag closed: {self.writer.path} ({sum(self.writer.counts.values())} messages)",
+              file=sys.stderr)
 
 
 def main(args=None) -> int:
-    rclpy.init(args=args, signal_handler_options=rclpy.signals.SignalHandlerOptions.NO)
+    # rclpy's own handlers turn SIGINT and SIGTERM into a context shutdown, which wakes
+    # the executor even while it blocks in rcl_wait; the bag is closed on the way out.
+    rclpy.init(args=args)
     node = RecorderNode()
-
-    def stop(signum, frame):
-        raise KeyboardInterrupt
-
-    signal.signal(signal.SIGTERM, stop)
-    signal.signal(signal.SIGINT, stop)
     try:
         rclpy.spin(node)
-    except KeyboardInterrupt:
+    except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
-        # drain what already arrived, then close the bag
-        try:
-            for _ in range(50):
-                rclpy.spin_once(node, timeout_sec=0.0)
-        except Exception:
-            pass
         node.close()
         node.destroy_node()
         if rclpy.ok():

@@ -11,6 +11,7 @@ publishes them; log time = simulation time.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import sys
 from pathlib import Path
@@ -21,7 +22,6 @@ from tss_bringup.bagio import BagWriter
 from tss_bringup.planning import resolve_deployment
 from tss_bringup.progress import Progress
 from tss_dynamics import convert
-from tss_dynamics.models import make_model
 from tss_dynamics.runner import run
 from tss_dynamics.scenario import SettingsError, load_scenario
 
@@ -47,7 +47,7 @@ def simulate(scenario, bag_path: Path, model_name: str | None = None, end_time: 
     """
     model_name = model_name or scenario.model
     scenario, plan_msg = resolve_deployment(scenario, bag_path.parent / f"{bag_path.name}-plan.csv")
-    model = make_model(scenario, model_name)
+    scenario = dataclasses.replace(scenario, model=model_name)
     writer = BagWriter(bag_path, custom_data={"scenario": scenario.name, "model": model_name,
                                               "producer": "tss simulate"})
     try:
@@ -69,7 +69,7 @@ def simulate(scenario, bag_path: Path, model_name: str | None = None, end_time: 
             for topic, msg in convert.snapshot_messages(snap):
                 writer.write(topic, ns, serialize_message(msg))
 
-        summary = run(scenario, model=model, on_snapshot=on_snapshot, on_command=on_command,
+        summary = run(scenario, on_snapshot=on_snapshot, on_command=on_command,
                       progress=progress, end_time=end_time)
     finally:
         writer.close()
@@ -80,8 +80,9 @@ def simulate(scenario, bag_path: Path, model_name: str | None = None, end_time: 
 
 
 def summary_dict(summary) -> dict:
-    keys = ("final_length", "peak_tension", "slack_events", "wall_time", "steps", "failure", "end_time")
-    return {k: getattr(summary, k) for k in keys if hasattr(summary, k)}
+    out = {k: v for k, v in dataclasses.asdict(summary).items() if k != "rejections"}
+    out["failure"] = summary.failure
+    return out
 
 
 def main(argv=None) -> int:
@@ -107,14 +108,14 @@ def main(argv=None) -> int:
     except (SettingsError, ValueError, RuntimeError) as exc:
         print(f"\ntss simulate: {exc}", file=sys.stderr)
         return 1
-    prog.done(f"t = {out.get('end_time', 0):.1f} s")
+    prog.done(f"t = {out['final_time']:.1f} s")
     if args.json:
         print(json.dumps(out))
     else:
         print(f"bag: {out['bag']}")
         for topic, n in sorted(out["messages"].items()):
             print(f"  {topic:28s} {n:8d}")
-        for k in ("final_length", "peak_tension", "slack_events", "wall_time"):
+        for k in ("final_time", "final_length", "peak_tension", "slack_events", "wall_time_s"):
             if k in out:
                 print(f"{k}: {out[k]}")
         if out.get("failure"):

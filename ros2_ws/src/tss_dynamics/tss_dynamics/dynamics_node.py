@@ -75,7 +75,8 @@ class DynamicsNode(Node):
 
         p = self.get_parameter
         self.scenario = load_scenario(p("scenario").value)
-        self.model = make_model(self.scenario, p("model").value or None)
+        self.model_name = p("model").value or self.scenario.model
+        self.model = None  # built on the first command: its velocity sets the initial state
         self.period = self.scenario.winch.control_period_s
         rate = p("publish_rate_hz").value or self.scenario.output.rate_hz
         self.publish_every = max(1, int(round(1.0 / (rate * self.period))))
@@ -105,7 +106,7 @@ class DynamicsNode(Node):
         self.failure = ""
         self.last_clock_wall = 0.0
         self.get_logger().info(
-            f"scenario '{self.scenario.name}', model {self.model.name}, {self.n_periods} control periods of "
+            f"scenario '{self.scenario.name}', model {self.model_name}, {self.n_periods} control periods of "
             f"{self.period} s, lockstep={self.lockstep}, real_time_factor={self.rtf}")
         self.started = False
         self.timer = self.create_timer(0.001, self.on_tick)
@@ -134,9 +135,9 @@ class DynamicsNode(Node):
             return
         if self.rtf > 0.0 and now < self.wall_start + self.k * self.period / self.rtf:
             return
-        if self.k in self.commands:
+        if self.k in self.commands:  # lockstep: the command stamped for this period
             self.current = self.commands.pop(self.k)
-        elif self.lockstep:
+        elif self.lockstep or self.model is None and not self.commands:
             if self.waiting_since is None:
                 self.waiting_since = now
             elif now - self.waiting_since > self.timeout:
@@ -147,6 +148,8 @@ class DynamicsNode(Node):
                 self.last_clock_wall = now
             return
         self.waiting_since = None
+        if self.model is None:
+            self._build_model(self.current[0])
         t_end = min((self.k + 1) * self.period, self.end_time)
         try:
             self.model.advance(t_end, *self.current)
@@ -174,8 +177,13 @@ class DynamicsNode(Node):
         self.waiting_since = None
         self.wall_start = now
         self._publish("/clock", convert.clock(0.0))
-        self._publish_state()
         self.last_clock_wall = now
+
+    def _build_model(self, initial_velocity: float) -> None:
+        """The model, started with the pay-out velocity of the first command (as offline)."""
+        self.model = make_model(self.scenario, self.model_name, initial_velocity=initial_velocity)
+        self.wall_start = time.monotonic()
+        self._publish_state()
 
     def _publish(self, topic: str, msg) -> None:
         self.pub[topic].publish(msg)
@@ -188,13 +196,16 @@ class DynamicsNode(Node):
     def _finish(self, why: str, error: bool = False) -> None:
         self.finished = True
         self.failure = why if error else ""
-        (self.get_logger().error if error else self.get_logger().info)(
-            f"run ended at t = {self.model.t:.3f} s: {why}")
+        t = self.model.t if self.model is not None else 0.0
+        if error:
+            self.get_logger().error(f"run ended at t = {t:.3f} s: {why}")
+        else:
+            self.get_logger().info(f"run ended at t = {t:.3f} s: {why}")
         stats = self.get_parameter("stats_file").value
         if stats:
             with open(stats, "w") as f:
                 json.dump({"node": "dynamics", "published": dict(self.counts), "failure": self.failure,
-                           "t_end": self.model.t}, f)
+                           "t_end": t}, f)
         for pub in self.pub.values():  # deliver everything before going away
             pub.wait_for_all_acked(Duration(seconds=5.0))
         if self.get_parameter("exit_at_end").value:

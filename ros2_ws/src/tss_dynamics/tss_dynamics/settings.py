@@ -118,8 +118,7 @@ def build(cls: type, data: dict | None, path: str = "") -> Any:
         sub = f"{path}.{name}" if path else name
         if name in data:
             kwargs[name] = _convert(sub, data[name], hints[name], dict(field.metadata))
-        elif dataclasses.is_dataclass(hints[name]):
-            kwargs[name] = build(hints[name], None, sub)
+        # absent: the field's own default / default_factory applies
     obj = cls(**kwargs)
     check = getattr(obj, "validate", None)
     if check is not None:

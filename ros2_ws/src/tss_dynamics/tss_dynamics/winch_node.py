@@ -199,7 +199,8 @@ class WinchNode(Node):
                 json.dump({"node": "winch", "published": {"/tss/winch/command": self.published,
                                                           "/tss/plan": self.plans_published},
                            "refused": self.refused, "failure": self.failure}, f)
-        self.cmd_pub.wait_for_all_acked(Duration(seconds=2.0))
+        if self.context.ok():
+            self.cmd_pub.wait_for_all_acked(Duration(seconds=2.0))
 
 
 def main(args=None) -> int:
