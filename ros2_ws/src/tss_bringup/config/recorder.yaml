@@ -5,4 +5,6 @@ recorder:
     topics_prefix: /tss/     # record topics under this prefix, plus /clock
     scan_period_s: 0.2       # wall time between graph scans for new topics [s]
     chunk_size: 262144       # MCAP chunk size [bytes]: the most a SIGKILL can lose
+    scenario: ""             # written into the bag's custom_data (replay/report read it)
+    model: ""                # idem
     stats_file: ""           # JSON with the messages recorded per topic, written at close

@@ -49,7 +49,8 @@ def mission_params(scenario: str, bag: Path, stats: Path, objective: str = "", m
     service, for ``deployment.kind: plan``) or ``scenario`` (constant, table, profile).
     """
     return {
-        "recorder": {"bag": str(bag), "stats_file": str(stats / "recorder.json")},
+        "recorder": {"bag": str(bag), "stats_file": str(stats / "recorder.json"), "scenario": scenario,
+                     "model": model},
         "planner": {"scenario": scenario},
         "dynamics": {"scenario": scenario, "model": model, "lockstep": True,
                      "real_time_factor": real_time_factor, "command_timeout_s": timeout_s,
@@ -168,6 +169,7 @@ def run_mission(scenario_name: str, bag: Path, *, objective: str = "", model: st
     env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     env.pop("_ROS_WHEELS_BOOTSTRAP_COMPLETE", None)
     source = "planner" if scenario.deployment.kind == "plan" else "scenario"
+    model = model or scenario.model
     params = mission_params(scenario_name, bag, stats, objective, model, real_time_factor, timeout_s, source)
     m = Mission(params, env, stats)
     failure = ""

@@ -18,6 +18,8 @@ chunk_size : int
     MCAP chunk size [bytes] (the most a SIGKILL can lose).
 stats_file : str
     If set, a JSON file with the messages recorded per topic, written at close.
+scenario, model : str
+    Written into the bag's ``custom_data`` (replay and report read them).
 
 The log time of each message is the receive time on the simulation clock (the node
 runs with ``use_sim_time``), so replay follows simulation time.
@@ -65,10 +67,13 @@ class RecorderNode(Node):
         self.declare_parameter("scan_period_s", 0.2)
         self.declare_parameter("chunk_size", 256 * 1024)
         self.declare_parameter("stats_file", "")
+        self.declare_parameter("scenario", "")
+        self.declare_parameter("model", "")
         p = self.get_parameter
         self.prefix = p("topics_prefix").value
         self.writer = BagWriter(p("bag").value, chunk_size=int(p("chunk_size").value),
-                                custom_data={"producer": "tss recorder_node"})
+                                custom_data={"producer": "tss recorder_node", "scenario": p("scenario").value,
+                                             "model": p("model").value})
         self.subs = {}
         for topic, msgtype in TOPICS.items():  # the mission's topics, before they even exist
             self.record(topic, msgtype)

@@ -97,6 +97,7 @@ class DynamicsNode(Node):
         }
         self.create_subscription(WinchCommand, "/tss/winch/command", self.on_command, qos)
         self.counts: Counter = Counter()
+        self.rejected = 0
         self.commands: dict[int, tuple[float, float]] = {}
         self.current = (0.0, 0.0)
         self.k = 0                       # next control period to integrate
@@ -113,14 +114,19 @@ class DynamicsNode(Node):
 
     # -- callbacks -----------------------------------------------------------------
     def on_command(self, msg: WinchCommand) -> None:
-        """Store a winch command for the period its stamp falls in (checked first)."""
+        """Store the command for the period its stamp falls in, after the limit check:
+        a non-finite or over-limit command is rejected, logged, and the winch holds the
+        velocity it had reached for that period (the run goes on)."""
         t = msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec
-        reason = self.limiter.check(msg.velocity, msg.acceleration, self.period)
-        if reason:
-            self.get_logger().error(f"winch command at t = {t:.3f} s rejected: {reason}")
-            return
         k = int(round(t / self.period))
-        self.commands[k] = (msg.velocity, msg.acceleration)
+        if k < self.k:
+            return  # a repeat of a period already integrated
+        cmd = self.limiter.submit(k * self.period, msg.velocity, msg.acceleration, self.period)
+        if not cmd.accepted:
+            self.rejected += 1
+            self.get_logger().error(f"winch command at t = {t:.3f} s rejected ({cmd.reason}); "
+                                    f"holding {cmd.velocity:.6g} m/s")
+        self.commands[k] = (cmd.velocity, cmd.acceleration)
 
     def on_tick(self) -> None:
         """Advance one control period when its command (lockstep) and the wall clock allow."""
@@ -205,6 +211,7 @@ class DynamicsNode(Node):
         if stats:
             with open(stats, "w") as f:
                 json.dump({"node": "dynamics", "published": dict(self.counts), "failure": self.failure,
+                       "rejected_commands": self.rejected,
                            "t_end": t}, f)
         for pub in self.pub.values():  # deliver everything before going away
             pub.wait_for_all_acked(Duration(seconds=5.0))

@@ -7,7 +7,9 @@ scenario's own ``deployment`` section (``source: scenario``).  A profile is publ
 latched on ``/tss/plan``.  Then, whenever ``/clock`` enters control period k, it sends
 the command of period k on ``/tss/winch/command`` (stamped ``k * period``), so the
 stream runs at a fixed rate in simulation time and a lockstep dynamics node is
-deterministic.  Commands outside the velocity/acceleration limits or not finite are
+deterministic.  A constant or table law is published on ``/tss/plan`` too, sampled at
+1 Hz (objective ``constant`` / ``table``, tension and angles empty), so the bag always
+holds the profile that was flown.  Commands outside the velocity/acceleration limits or not finite are
 refused and logged, never sent; the hold command goes out instead.
 
 Parameters (defaults in ``config/winch.yaml``)
@@ -96,7 +98,9 @@ class WinchNode(Node):
                 self._use(law, self._profile_msg_from_law(law))
             elif source == "scenario":
                 law = make_law(self.scenario)
-                self._use(law, self._profile_msg_from_law(law) if isinstance(law, ProfileLaw) else None)
+                msg = (self._profile_msg_from_law(law) if isinstance(law, ProfileLaw)
+                       else self._profile_msg_sampled(law))
+                self._use(law, msg)
             else:
                 self._fail(f"unknown source {source!r}: use planner, profile or scenario")
         except DeploymentError as exc:
@@ -148,6 +152,17 @@ class WinchNode(Node):
                                        col("tension_n"), col("theta_rad"), col("theta_dot_rad_s"),
                                        float(law.metadata.get("cost", "nan")),
                                        float(law.metadata.get("final_state_error_m", "nan")))
+
+    def _profile_msg_sampled(self, law):
+        """The profile a constant or table law flies, sampled at 1 Hz to the scenario's end
+        (tension and angles are not known without a plan: left empty)."""
+        import numpy as np
+
+        t_end = max(self.scenario.end_time_s, law.end_time)
+        t = np.arange(0.0, np.floor(t_end) + 1.0, 1.0)
+        length = self.scenario.initial.length_m + np.asarray(law.displacement(t), dtype=float)
+        return convert.profile_message(0.0, law.kind, t, length, law.velocity(t), law.acceleration(t),
+                                       [], [], [], float("nan"), float("nan"))
 
     def _use(self, law, profile_msg) -> None:
         self.controller = WinchController(law, self.winch)

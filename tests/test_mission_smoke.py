@@ -1,0 +1,127 @@
+"""Integration tests on the bag a ``smoke`` mission wrote (four node processes, own
+ROS domain, lockstep): completeness against what each publisher counted, monotonic
+stamps, /clock consistency, commands equal to the flown profile, and equality with
+the offline simulator."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+from tss_bringup.bagio import bag_topics, read_messages, read_messages_mcap
+from tss_bringup.mission import run_mission
+from tss_bringup.simulate import simulate
+from tss_dynamics.scenario import load_scenario
+
+STATE_TOPICS = ["/tss/tether/state", "/tss/tether/nodes", "/tss/tether/markers",
+                "/tss/master/state", "/tss/subsatellite/state"]
+ALL_TOPICS = STATE_TOPICS + ["/clock", "/tss/winch/command", "/tss/plan"]
+
+
+def stamp(msg) -> float:
+    if hasattr(msg, "markers"):
+        msg = msg.markers[0]
+    h = msg.header.stamp if hasattr(msg, "header") else msg.clock
+    return h.sec + 1e-9 * h.nanosec
+
+
+@pytest.fixture(scope="module")
+def domain():
+    import domain_coordinator
+
+    with domain_coordinator.domain_id() as did:
+        yield int(did)
+
+
+@pytest.fixture(scope="module")
+def smoke(tmp_path_factory, domain):
+    bag = tmp_path_factory.mktemp("mission") / "smoke"
+    out = run_mission("smoke", bag, domain_id=domain, show_progress=False)
+    assert not out["failure"], out
+    msgs = {}
+    for m in read_messages(bag):
+        msgs.setdefault(m.topic, []).append(m)
+    return bag, out, msgs
+
+
+def test_every_topic_present_and_nothing_lost(smoke):
+    bag, out, msgs = smoke
+    topics = bag_topics(bag)
+    assert set(ALL_TOPICS) <= set(topics)
+    nodes = out["nodes"]
+    published = dict(nodes["dynamics"]["published"])
+    published.update(nodes["winch"]["published"])
+    for topic in ALL_TOPICS:
+        assert published[topic] > 0, topic
+        assert topics[topic].count == published[topic] == len(msgs[topic]), topic
+    assert nodes["recorder"]["recorded"] == {t: v.count for t, v in topics.items()}
+    assert topics["/tss/plan"].latched
+
+
+def test_stamps_monotonic_and_clock_consistent(smoke):
+    _, _, msgs = smoke
+    scenario = load_scenario("smoke")
+    period = scenario.winch.control_period_s
+    clocks = np.array([stamp(m.msg) for m in msgs["/clock"]])
+    assert np.all(np.diff(clocks) >= 0.0)
+    clock_set = set(np.round(clocks / period).astype(int))
+    for topic in STATE_TOPICS:
+        ts = np.array([stamp(m.msg) for m in msgs[topic]])
+        assert np.all(np.diff(ts) > 0.0), topic
+        assert ts[0] == 0.0 and ts[-1] == pytest.approx(scenario.end_time_s, abs=1e-9)
+        # every state instant is an instant of the simulation clock ...
+        assert set(np.round(ts / period).astype(int)) <= clock_set, topic
+        # log time is the recorder's sim clock at receipt: it never runs backwards
+        # (its executor may serve /clock ahead of or behind a topic's backlog, so it
+        # is not compared with the stamps themselves)
+        logs = np.array([m.log_time_ns for m in msgs[topic]])
+        assert np.all(np.diff(logs) >= 0), topic
+    assert clocks[-1] == pytest.approx(scenario.end_time_s, abs=1e-9)
+    assert all(m.msg.header.frame_id == "orbital" for m in msgs["/tss/tether/state"])
+
+
+def test_winch_commands_equal_the_flown_profile(smoke):
+    _, _, msgs = smoke
+    plan = msgs["/tss/plan"][0].msg
+    t_plan = np.asarray(plan.time)
+    v_plan = np.asarray(plan.velocity)
+    cmds = {round(stamp(m.msg), 9): m.msg for m in msgs["/tss/winch/command"]}
+    on_samples = [(t, c) for t, c in cmds.items() if abs(t - round(t)) < 1e-9 and t <= t_plan[-1]]
+    assert len(on_samples) > 100
+    for t, c in on_samples:  # at the profile's own samples the command is the profile
+        assert c.velocity == pytest.approx(v_plan[int(round(t))], abs=1e-12), t
+    # between samples the commanded velocity stays within the profile's range there
+    for t, c in cmds.items():
+        i = min(int(t), len(t_plan) - 2)
+        lo, hi = sorted((v_plan[i], v_plan[i + 1]))
+        assert lo - 1e-9 <= c.velocity <= hi + 1e-9, t
+
+
+def test_offline_simulation_gives_the_same_tether_state(smoke, tmp_path):
+    _, out, msgs = smoke
+    scenario = load_scenario("smoke")
+    model = out["nodes"]["recorder"] and scenario.model
+    offline = tmp_path / "offline"
+    simulate(scenario, offline, model)
+    off = [m.msg for m in read_messages(offline, ["/tss/tether/state"])]
+    on = [m.msg for m in msgs["/tss/tether/state"]]
+    assert len(off) == len(on)
+    for a, b in zip(on, off):  # lockstep makes the graph deterministic: same arithmetic
+        assert stamp(a) == stamp(b)
+        assert a.distance == pytest.approx(b.distance, rel=1e-12, abs=1e-12)
+        assert a.tension_master == pytest.approx(b.tension_master, rel=1e-9, abs=1e-12)
+        assert len(a.node_positions) == len(b.node_positions)
+        pa = np.array([[p.x, p.y, p.z] for p in a.node_positions])
+        pb = np.array([[p.x, p.y, p.z] for p in b.node_positions])
+        assert np.max(np.abs(pa - pb)) <= 1e-9
+
+
+def test_bag_opens_with_the_mcap_reader_too(smoke):
+    bag, _, msgs = smoke
+    counts = {}
+    for m in read_messages_mcap(bag):
+        counts[m.topic] = counts.get(m.topic, 0) + 1
+    assert counts == {t: len(v) for t, v in msgs.items()}
