@@ -17,6 +17,12 @@ at the exit and at ``L'`` at the subsatellite, linearly in between.  ``origin``:
 ``center_of_mass`` puts the system's centre of mass (bodies and tether) at O at rest,
 ``master`` the master's centre of mass.
 
+With ``tether.tension_ignored`` (paper Sec. 5.1.1) no force sets the direction in
+which the tether leaves the winch: for the Eulerian exit node the inflow of a
+force-free material is ill-posed (the exit slope is free, material leaves along it,
+and the Galerkin system drifts).  The exit slope is then held at the initial
+direction ``u``, the winch's exit guide; with tether forces it is free.
+
 Reported tension: ``axial_force`` of an element is the mean of ``N`` over its Gauss
 points; ``tension_master`` / ``tension_subsatellite`` are ``N`` at the Gauss point
 nearest to the winch exit / the subsatellite (not extrapolated).  ``slack_elements``
@@ -31,7 +37,7 @@ import numpy as np
 
 from tss_dynamics.banded import LDAB
 from tss_dynamics.element import gauss_legendre_01, tether_parameters
-from tss_dynamics.integrator import (FP_ACMD, FP_TCMD, FP_VCMD, STATUS_FAILED, STATUS_INSERT,
+from tss_dynamics.integrator import (DOF_COORDINATE, DOF_MULTIPLIER, DOF_PRESCRIBED, FP_ACMD, FP_TCMD, FP_VCMD, STATUS_FAILED, STATUS_INSERT,
                                      STATUS_MERGE, STATUS_RETRIEVED, ST_ITERS, ST_JACOBIANS, ST_PHI, ST_PIVOTED,
                                      ST_STEPS, HHTAlpha, assemble_system,
                                      consistent_accelerations, hht_steps)
@@ -170,6 +176,8 @@ class AncfModel(TetherModel):
         nodes[:, 3:] = (1.0 + eps_nodes)[:, None] * u
         nodes_d[:, :3] = along[:, None] * u + d_nodes[:, None] * ud
         nodes_d[0, :3] = 0.0                                 # Eulerian node: the exit point
+        if ts.tension_ignored:
+            nodes_d[0, 3:] = 0.0                             # exit slope held (see class doc)
         nodes_d[:, 3:] = ((Ld - v0) / dL) * u + (1.0 + eps_nodes)[:, None] * ud
         r_sub = nodes[-1, :3] - self.subsatellite.offset
         v_sub = nodes_d[-1, :3].copy()
@@ -202,10 +210,18 @@ class AncfModel(TetherModel):
     def _ngp(self):
         return np.zeros((self.layout.n_elements, len(self._gx)))
 
+    def _dof_codes(self) -> np.ndarray:
+        """Slot codes for the kernels (see ``tss_dynamics.integrator.DOF_*``)."""
+        lay = self.layout
+        dyn = np.where(lay.dynamic_mask(), DOF_COORDINATE, DOF_MULTIPLIER).astype(np.int64)
+        if self._ts.tension_ignored:
+            dyn[lay.node0 + 3:lay.node0 + 6] = DOF_PRESCRIBED
+        return dyn
+
     def _reinitialise_accelerations(self):
         lay = self.layout
         self._new_factor_storage()
-        self._dyn = lay.dynamic_mask()
+        self._dyn = self._dof_codes()
         self._lay = lay.kernel_array()
         info = consistent_accelerations(self._lay, self._dyn, self.q, self.qd, self.qdd,
                                         self.lengths, self._v, self._vd, self._tp, self._ti,
@@ -238,11 +254,11 @@ class AncfModel(TetherModel):
             self.merges += 1
         self.layout, self.lengths = lay, lengths
         self.q, self.qd, self.qdd = vecs
-        self._dyn = lay.dynamic_mask()
+        self._dyn = self._dof_codes()
         self._lay = lay.kernel_array()
         self._new_factor_storage()
         fout, _, _ = self._evaluate()
-        self.fn = np.where(self._dyn, fout, 0.0)
+        self.fn = np.where(self._dyn == DOF_COORDINATE, fout, 0.0)
 
     # ------------------------------------------------------------------ TetherModel
     @property
@@ -340,14 +356,14 @@ class AncfModel(TetherModel):
             master=BodyState("master", rm, self.qd[lay.master:lay.master + 3].copy()),
             subsatellite=BodyState("subsatellite", rs, self.qd[lay.sub:lay.sub + 3].copy()),
             newton_iterations=self.newton_iterations,
-            constraint_residual=float(np.abs(phi[~self._dyn]).max()),
+            constraint_residual=float(np.abs(phi[self._dyn == DOF_MULTIPLIER]).max()),
         )
 
     # ------------------------------------------------------------------ diagnostics
     @property
     def dof(self) -> int:
         """Generalised coordinates (bodies and nodes, not multipliers)."""
-        return int(np.count_nonzero(self._dyn))
+        return int(np.count_nonzero(self._dyn != DOF_MULTIPLIER))
 
     def gauss_axial_forces(self) -> np.ndarray:
         """Axial force ``N`` at every Gauss point, shape (elements, points) [N]."""

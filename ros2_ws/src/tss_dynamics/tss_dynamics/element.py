@@ -99,8 +99,9 @@ def tether_parameters(settings) -> tuple[np.ndarray, np.ndarray]:
         ``J = pi d^4 / 64`` (solid circular section) and ``h = EA * smoothing strain``
         the half-width of the smoothed tension-only kink.
     ti : ndarray of int
-        ``[law, axial on, bending on]``.  ``tension_ignored`` switches the axial
-        elastic and damping force off (paper Sec. 5.1.1); bending follows ``bending``.
+        ``[law, axial on, bending on]``.  ``tension_ignored`` switches every tether
+        force off, axial (elastic and damping) and bending (paper Sec. 5.1.1: the
+        tether is then passive mass); otherwise bending follows ``bending``.
     """
     if settings.material_law not in LAW_CODES:
         raise ValueError(f"unknown material law {settings.material_law!r}; "
@@ -112,8 +113,9 @@ def tether_parameters(settings) -> tuple[np.ndarray, np.ndarray]:
     ej = float(settings.youngs_modulus_pa) * inertia if settings.bending else 0.0
     tp = np.array([float(settings.density_kg_m3) * area, ea, float(settings.damping_n_s), ej,
                    ea * float(settings.slack_smoothing_strain)])
-    ti = np.array([LAW_CODES[settings.material_law], 0 if settings.tension_ignored else 1,
-                   1 if (settings.bending and ej > 0.0) else 0], dtype=np.int64)
+    forces_on = not settings.tension_ignored
+    ti = np.array([LAW_CODES[settings.material_law], 1 if forces_on else 0,
+                   1 if (forces_on and settings.bending and ej > 0.0) else 0], dtype=np.int64)
     return tp, ti
 
 

@@ -28,8 +28,10 @@ body), factored by the banded LU of :mod:`tss_dynamics.banded`.
 Convergence (relative, ``tol = integrator.newton_tolerance``):
 ``max |R_q| <= tol * F_ref`` with ``F_ref`` the largest inertial, force or axial-force
 magnitude of the iterate, and ``max |Phi| * k_ref <= tol * F_ref`` with
-``k_ref = EA / l_min + m_max / (beta h^2)`` the stiffest spring a constraint violation
-acts on (so both criteria measure force errors).  A correction at rounding level
+``k_ref = EA / l_min`` the stiffness of the shortest element, on which a constraint
+violation acts (``rhoA l_min / (beta h^2)`` with the tether forces off), so both
+criteria measure force errors; a constraint violation at rounding level
+(``1e-12 max |q|``) is accepted too.  A correction at rounding level
 (``<= 1e-13 max |q|``) also ends the iteration.  A step whose Newton iteration does not
 converge in ``max_newton_iterations`` is reported as failed and left undone; the
 caller halves the step.
@@ -63,6 +65,10 @@ IP_FCODE, IP_KIND_M, IP_KIND_S, IP_MAXIT, IP_JAC_AGE = range(5)
  FP_TCMD, FP_VCMD, FP_ACMD) = range(8)
 # statistics written by hht_steps (stats)
 ST_STEPS, ST_ITERS, ST_RESID, ST_PHI, ST_LASTIT, ST_PIVOTED, ST_JACOBIANS = range(7)
+JACOBIAN_RATE = 0.3
+"""A kept Jacobian is re-evaluated when a Newton correction reduces the residual by
+less than this factor (0.1 gave 2.5 times more Jacobians, 0.6 more iterations, for the
+same run time within 5 % on the paper Sec. 5.1.2 case)."""
 PIVOT_THRESHOLD = 1e-10
 """Relative pivot size below which the pivot-free band LU falls back to pivoting."""
 
@@ -191,6 +197,24 @@ def assemble_system(lay, q, qd, qdd, lengths, v, vd, tp, ti, gx, gw, fcode, fpar
                 ab[KV + (il + i) - (ia + i), ia + i] += 1.0
 
 
+DOF_MULTIPLIER = 0
+DOF_COORDINATE = 1
+DOF_PRESCRIBED = 2
+"""Codes of the ``dyn`` array: a Lagrange multiplier, a free coordinate, or a
+coordinate whose acceleration is held at zero (the winch-exit slope of a tether whose
+forces are ignored, see :class:`tss_dynamics.ancf.AncfModel`)."""
+
+
+@njit(cache=True)
+def _prescribe_rows(ab, dyn, n):
+    """Replace the Jacobian rows of prescribed coordinates by identity rows."""
+    for i in range(n):
+        if dyn[i] == DOF_PRESCRIBED:
+            for j in range(max(0, i - KL), min(n, i + KU + 1)):
+                ab[KV + i - j, j] = 0.0
+            ab[KV, i] = 1.0
+
+
 @njit(cache=True)
 def _force_ref(dyn, fin, fout, ngp):
     ref = 0.0
@@ -239,9 +263,10 @@ def consistent_accelerations(lay, dyn, q, qd, qdd, lengths, v, vd, tp, ti, gx, g
             q[i] = 0.0
     assemble_system(lay, q, qd, qdd, lengths, v, vd, tp, ti, gx, gw, fcode, fpar,
                     kinds, bpar, 1.0, 0.0, 0.0, 1.0, True, fin, fout, phi, ab, ngp, ws)
+    _prescribe_rows(ab, dyn, n)
     rhs = np.empty(n)
     for i in range(n):
-        rhs[i] = -(fin[i] + fout[i]) if dyn[i] else 0.0
+        rhs[i] = -(fin[i] + fout[i]) if dyn[i] == DOF_COORDINATE else 0.0
     info = band_lu(ab, n, KL, KU, ipiv)
     if info != 0:
         return info
@@ -259,15 +284,17 @@ def consistent_accelerations(lay, dyn, q, qd, qdd, lengths, v, vd, tp, ti, gx, g
 
 
 @njit(cache=True)
-def _factor(lay, qn, qdn, qddn, ln, v1, a_cmd, tp, ti, gx, gw, fcode, fpar, kinds, bpar,
+def _factor(lay, dyn, qn, qdn, qddn, ln, v1, a_cmd, tp, ti, gx, gw, fcode, fpar, kinds, bpar,
             cK, cC, lamc, fin, fout, phi, ab, ngp, ws, ipiv):
     """Factor the assembled band Jacobian in ``ab``; on a tiny pivot re-assemble and use
     partial pivoting.  Returns 0 (no interchanges), 1 (pivoted) or -1 (singular)."""
     n = lay[_L_SIZE]
+    _prescribe_rows(ab, dyn, n)
     if band_lu_nopivot(ab, n, KL, KU, PIVOT_THRESHOLD) == 0:
         return 0
     assemble_system(lay, qn, qdn, qddn, ln, v1, a_cmd, tp, ti, gx, gw, fcode, fpar,
                     kinds, bpar, 1.0, cK, cC, lamc, True, fin, fout, phi, ab, ngp, ws)
+    _prescribe_rows(ab, dyn, n)
     if band_lu(ab, n, KL, KU, ipiv) != 0:
         return -1
     return 1
@@ -285,14 +312,15 @@ def hht_steps(lay, dyn, q, qd, qdd, fn, lengths, t0, h, nsteps, tp, ti, gx, gw, 
 
     Jacobian reuse (``ip[IP_JAC_AGE]`` = largest age in steps, 0 = full Newton with a
     fresh Jacobian at every iteration): the factorised exact Jacobian is kept across
-    iterations and steps while every Newton correction reduces the residual at least
-    tenfold; otherwise it is re-evaluated at the current iterate.  A step that fails
+    iterations and steps while every Newton correction reduces the residual at least by
+    :data:`JACOBIAN_RATE`; otherwise it is re-evaluated at the current iterate.  A step that fails
     with a reused Jacobian is retried once with a fresh one.
 
     Parameters
     ----------
     lay, dyn : ndarray
-        Layout array and coordinate mask.
+        Layout array and the code of every slot (``DOF_MULTIPLIER``,
+        ``DOF_COORDINATE``, ``DOF_PRESCRIBED``).
     q, qd, qdd, fn : ndarray
         System state and ``F_n``.
     lengths : ndarray
@@ -344,7 +372,6 @@ def hht_steps(lay, dyn, q, qd, qdd, fn, lengths, t0, h, nsteps, tp, ti, gx, gw, 
     cC = (1.0 + alpha) * gh
     lamc = 1.0 + alpha
     cphi = 1.0 / bh2
-    mmax = max(bpar[0, 0], bpar[1, 0])
     qn = np.empty(n)
     qdn = np.empty(n)
     qddn = np.empty(n)
@@ -355,7 +382,9 @@ def hht_steps(lay, dyn, q, qd, qdd, fn, lengths, t0, h, nsteps, tp, ti, gx, gw, 
     ws = chain_workspace_nb(gx.shape[0])
     prepare_tables(ws, lengths[-1], tp, gx, gw, fcode, fpar, 1.0, cK, cC)
     ln = lengths.copy()
-    jac_valid = jinfo[0] != 0.0 and jinfo[1] == h and max_age > 0
+    # a kept Jacobian stays valid for the same step (to rounding: callers split
+    # control periods into equal steps, recomputed every call)
+    jac_valid = jinfo[0] != 0.0 and abs(jinfo[1] - h) <= 1e-9 * h and max_age > 0
     age = int(jinfo[2])
     pivoted = jinfo[3] != 0.0
     stats[ST_STEPS] = 0.0
@@ -375,7 +404,9 @@ def hht_steps(lay, dyn, q, qd, qdd, fn, lengths, t0, h, nsteps, tp, ti, gx, gw, 
         for k in range(lengths.shape[0]):
             ln[k] = lengths[k]
         ln[0] = l_new
-        kref = tp[1] / ln.min() + mmax / bh2
+        # stiffness a constraint violation acts on: the shortest element (or, with the
+        # tether forces off, its inertia over one step)
+        kref = tp[1] / ln.min() if ti[1] != 0 else tp[0] * ln.min() / bh2
         if jac_valid and age >= max_age:
             jac_valid = False
         converged = False
@@ -408,12 +439,17 @@ def hht_steps(lay, dyn, q, qd, qdd, fn, lengths, t0, h, nsteps, tp, ti, gx, gw, 
                     fref = 1e-300
                 res = 0.0
                 con = 0.0
+                qscale = 0.0
                 for i in range(n):
-                    if dyn[i]:
+                    if dyn[i] != DOF_MULTIPLIER and abs(qn[i]) > qscale:
+                        qscale = abs(qn[i])
+                    if dyn[i] == DOF_COORDINATE:
                         r = fin[i] + (1.0 + alpha) * fout[i] - alpha * fn[i]
                         rhs[i] = -r
                         if abs(r) > res:
                             res = abs(r)
+                    elif dyn[i] == DOF_PRESCRIBED:
+                        rhs[i] = 0.0
                     else:
                         rhs[i] = -phi[i] * cphi
                         if abs(phi[i]) > con:
@@ -422,19 +458,19 @@ def hht_steps(lay, dyn, q, qd, qdd, fn, lengths, t0, h, nsteps, tp, ti, gx, gw, 
                     finite = False
                     break
                 res /= fref
-                if res <= tol and con * kref <= tol * fref:
+                if res <= tol and (con * kref <= tol * fref or con <= 1e-12 * (1.0 + qscale)):
                     converged = True
                     break
                 if it == maxit:
                     break
-                if not need and it >= 1 and res > 0.1 * res_prev:
+                if not need and it >= 1 and res > JACOBIAN_RATE * res_prev:
                     # slow with the kept Jacobian: evaluate it at this iterate
                     assemble_system(lay, qn, qdn, qddn, ln, v1, a_cmd, tp, ti, gx, gw, fcode,
                                     fpar, kinds, bpar, 1.0, cK, cC, lamc, True,
                                     fin, fout, phi, ab, ngp, ws)
                     need = True
                 if need:
-                    code = _factor(lay, qn, qdn, qddn, ln, v1, a_cmd, tp, ti, gx, gw, fcode,
+                    code = _factor(lay, dyn, qn, qdn, qddn, ln, v1, a_cmd, tp, ti, gx, gw, fcode,
                                    fpar, kinds, bpar, cK, cC, lamc, fin, fout, phi, ab, ngp,
                                    ws, ipiv)
                     stats[ST_JACOBIANS] += 1.0

@@ -219,7 +219,7 @@ class IntegratorSettings:
     """A step that fails to converge is halved down to this, then the run fails."""
     jacobian_reuse_steps: int = field(default=50, metadata={"min": 0})
     """ANCF model: the factorised (exact) Newton Jacobian is kept for up to this many
-    steps while every correction cuts the residual at least tenfold, and re-evaluated
+    steps while every correction cuts the residual at least threefold, and re-evaluated
     otherwise (as Negrut et al. 2007 keep the iteration matrix); 0 = full Newton, a
     fresh Jacobian at every iteration.  Accuracy is set by ``newton_tolerance`` on the
     true residual either way; this only trades Jacobians for iterations."""
