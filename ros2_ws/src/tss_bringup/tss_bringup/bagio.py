@@ -339,6 +339,20 @@ def read_messages_mcap(path, topics: Iterable[str] | None = None) -> Iterator[Ba
         raise _explain(f, exc) from None
 
 
+def iter_raw_messages(path) -> Iterator[tuple[str, int, bytes]]:
+    """``(topic, log_time_ns, cdr_bytes)`` in log-time order (CRC-validated, not decoded)."""
+    from mcap.reader import make_reader
+
+    f = _mcap_file(path)
+    try:
+        with open(f, "rb") as stream:
+            reader = make_reader(stream, validate_crcs=True)
+            for _, channel, message in reader.iter_messages(log_time_order=True):
+                yield channel.topic, message.log_time, message.data
+    except Exception as exc:
+        raise _explain(f, exc) from None
+
+
 def bag_topics(path) -> dict[str, TopicInfo]:
     """Topics of a closed bag with type, message count and whether latched (metadata.yaml)."""
     path = Path(path)
