@@ -1,0 +1,32 @@
+"""``./tss bench [--json] [--case NAME] [--only dynamics|planner]``: every benchmark.
+
+Runs the dynamics benchmarks (:mod:`tss_dynamics.bench`) and the planner benchmark
+(:mod:`tss_planner.bench`) in turn, each in its own process so that one's JIT and
+solver caches do not flatter the other, and passes ``--json`` / ``--case`` through.
+"""
+
+import argparse
+import subprocess
+import sys
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="tss bench", description=__doc__.split("\n")[0])
+    ap.add_argument("--json", action="store_true", help="one JSON object per case")
+    ap.add_argument("--case", help="run only this dynamics case")
+    ap.add_argument("--only", choices=("dynamics", "planner"))
+    args = ap.parse_args(argv)
+    code = 0
+    suites = [("dynamics", "tss_dynamics.bench"), ("planner", "tss_planner.bench")]
+    for name, module in suites:
+        if args.only and args.only != name or (args.case and name == "planner"):
+            continue
+        cmd = [sys.executable, "-m", module] + (["--json"] if args.json else [])
+        if args.case:
+            cmd += ["--case", args.case]
+        code |= subprocess.call(cmd)
+    return code
+
+
+if __name__ == "__main__":
+    sys.exit(main())
