@@ -37,8 +37,8 @@ import numpy as np
 
 from tss_dynamics.banded import LDAB
 from tss_dynamics.element import gauss_legendre_01, tether_parameters
-from tss_dynamics.integrator import (DOF_COORDINATE, DOF_MULTIPLIER, DOF_PRESCRIBED, FP_ACMD, FP_TCMD, FP_VCMD, STATUS_FAILED, STATUS_INSERT,
-                                     STATUS_MERGE, STATUS_RETRIEVED, ST_ITERS, ST_JACOBIANS, ST_PHI, ST_PIVOTED,
+from tss_dynamics.integrator import (SNAP_FLOOR_FRACTION, DOF_COORDINATE, DOF_MULTIPLIER, DOF_PRESCRIBED, FP_ACMD, FP_TCMD, FP_VCMD, STATUS_FAILED, STATUS_INSERT,
+                                     STATUS_MERGE, STATUS_RETRIEVED, ST_ITERS, ST_JACOBIANS, ST_PHI, ST_PIVOTED, ST_REJECTED,
                                      ST_STEPS, HHTAlpha, assemble_system,
                                      consistent_accelerations, hht_steps)
 from tss_dynamics.interface import BodyState, Snapshot, SolverFailure, TetherModel, relative_angles
@@ -107,8 +107,9 @@ class AncfModel(TetherModel):
                              self.integrator.jacobian_reuse_steps], dtype=np.int64)
         self._fp = np.array([self.integrator.alpha, self.integrator.tolerance,
                              ts.insert_length_m, ts.merge_length_m, 0.5 * MIN_WINCH_LENGTH_M,
-                             0.0, 0.0, 0.0])
-        self._stats = np.zeros(7)
+                             0.0, 0.0, 0.0, self.integrator.max_tension_change,
+                             SNAP_FLOOR_FRACTION * self.integrator.step])
+        self._stats = np.zeros(8)
         self._ws = chain_workspace(len(self._gx))   # residual-only evaluations: no tables
         v0 = _initial_velocity(scenario) if initial_velocity is None else float(initial_velocity)
         if not math.isfinite(v0):
@@ -120,6 +121,7 @@ class AncfModel(TetherModel):
         self.newton_iterations = 0
         self.jacobian_evaluations = 0
         self.pivoted_factorisations = 0
+        self.rejected_steps = 0
         self.steps = 0
         self.constraint_residual = 0.0
         self.insertions = 0
@@ -230,6 +232,7 @@ class AncfModel(TetherModel):
         if info != 0:
             raise SolverFailure(f"singular system at t = {self._t:.6g} s (pivot {info}) "
                                 "while computing consistent accelerations")
+        self._ngp_state = self._evaluate()[2]
 
     def _evaluate(self):
         """Force vector F, constraint residual and Gauss-point axial forces of the state."""
@@ -257,8 +260,9 @@ class AncfModel(TetherModel):
         self._dyn = self._dof_codes()
         self._lay = lay.kernel_array()
         self._new_factor_storage()
-        fout, _, _ = self._evaluate()
+        fout, _, ngp = self._evaluate()
         self.fn = np.where(self._dyn == DOF_COORDINATE, fout, 0.0)
+        self._ngp_state = ngp
 
     # ------------------------------------------------------------------ TetherModel
     @property
@@ -305,7 +309,7 @@ class AncfModel(TetherModel):
             h = remaining / n
             nrun = n if h_try >= h_nom else min(n, 4)
             t0 = self._t
-            ngp = self._ngp()
+            ngp = self._ngp_state
             status = hht_steps(self._lay, self._dyn, self.q, self.qd, self.qdd, self.fn,
                                self.lengths, t0, h, nrun, self._tp, self._ti, self._gx,
                                self._gw, self._fpar, self._bpar, self._ip, fp, self._stats, ngp,
@@ -317,16 +321,18 @@ class AncfModel(TetherModel):
             self.newton_iterations += int(self._stats[ST_ITERS])
             self.jacobian_evaluations += int(self._stats[ST_JACOBIANS])
             self.pivoted_factorisations += int(self._stats[ST_PIVOTED])
+            self.rejected_steps += int(self._stats[ST_REJECTED])
             self._stats[ST_ITERS] = self._stats[ST_JACOBIANS] = self._stats[ST_PIVOTED] = 0.0
+            self._stats[ST_REJECTED] = 0.0
             if done:
                 self.constraint_residual = float(self._stats[ST_PHI])
             if status == STATUS_FAILED:
                 self._h = 0.5 * h
                 if self._h < self.integrator.min_step * (1.0 - 1e-12):
                     raise SolverFailure(
-                        f"Newton did not converge at t = {self._t:.6g} s even with the step "
-                        f"halved to {h:.3g} s (integrator.min_step_s = "
-                        f"{self.integrator.min_step} s)")
+                        f"Newton did not converge (or a tether slope kept jumping) at "
+                        f"t = {self._t:.6g} s even with the step halved to {h:.3g} s "
+                        f"(integrator.min_step_s = {self.integrator.min_step} s)")
             elif status == STATUS_RETRIEVED:
                 raise SolverFailure(f"the tether is fully retrieved at t = {self._t:.6g} s "
                                     f"(deployed length {self.deployed_length:.4g} m)")

@@ -62,13 +62,22 @@ _L_MASTER, _L_MCOORD, _L_LAMM, _L_NODE0, _L_NN, _L_LAMS, _L_SUB, _L_SCOORD, _L_S
 IP_FCODE, IP_KIND_M, IP_KIND_S, IP_MAXIT, IP_JAC_AGE = range(5)
 # float parameters of hht_steps (fp)
 (FP_ALPHA, FP_TOL, FP_INSERT, FP_MERGE, FP_LMIN,
- FP_TCMD, FP_VCMD, FP_ACMD) = range(8)
+ FP_TCMD, FP_VCMD, FP_ACMD, FP_DNMAX, FP_SNAPFLOOR) = range(10)
 # statistics written by hht_steps (stats)
-ST_STEPS, ST_ITERS, ST_RESID, ST_PHI, ST_LASTIT, ST_PIVOTED, ST_JACOBIANS = range(7)
+ST_STEPS, ST_ITERS, ST_RESID, ST_PHI, ST_LASTIT, ST_PIVOTED, ST_JACOBIANS, ST_REJECTED = range(8)
 JACOBIAN_RATE = 0.3
 """A kept Jacobian is re-evaluated when a Newton correction reduces the residual by
 less than this factor (0.1 gave 2.5 times more Jacobians, 0.6 more iterations, for the
 same run time within 5 % on the paper Sec. 5.1.2 case)."""
+MAX_SLOPE_CHANGE = 0.05
+"""Largest change of a node's slope vector ``r'`` in one accepted step (a turn of about
+3 degrees or a strain change of 5 %); a larger one rejects the step, which is retried
+with half the step size."""
+SNAP_FLOOR_FRACTION = 1.0 / 64.0
+"""The axial-force change limit shrinks steps down to this fraction of ``step_s``."""
+TENSION_STEP_FRACTION = 0.25
+"""Relative part of the axial-force change allowed in one step (see
+``integrator.max_tension_change_n`` for the absolute part)."""
 PIVOT_THRESHOLD = 1e-10
 """Relative pivot size below which the pivot-free band LU falls back to pivoting."""
 
@@ -88,7 +97,8 @@ class HHTAlpha:
     ----------
     settings : tss_dynamics.scenario.IntegratorSettings
         ``step_s`` [s], ``alpha`` in [-1/3, 0], ``newton_tolerance``,
-        ``max_newton_iterations``, ``min_step_s`` [s] and ``jacobian_reuse_steps``.
+        ``max_newton_iterations``, ``min_step_s`` [s], ``jacobian_reuse_steps`` and
+        ``max_tension_change_n`` [N].
     """
 
     def __init__(self, settings):
@@ -107,6 +117,7 @@ class HHTAlpha:
         self.tolerance = float(settings.newton_tolerance)
         self.max_iterations = int(settings.max_newton_iterations)
         self.jacobian_reuse_steps = int(settings.jacobian_reuse_steps)
+        self.max_tension_change = float(settings.max_tension_change_n)
 
 
 @njit(cache=True)
@@ -335,13 +346,16 @@ def hht_steps(lay, dyn, q, qd, qdd, fn, lengths, t0, h, nsteps, tp, ti, gx, gw, 
         Jacobian age]``.
     fp : ndarray
         ``[alpha, tol, insert length, merge length, min winch length, t_cmd, v_cmd,
-        a_cmd]``.
+        a_cmd, largest axial-force change per step (0: no limit), smallest step the
+        axial-force limit may ask for]``.
     stats : ndarray
         Output ``[steps done, Newton iterations, last relative residual, last |Phi|,
         iterations of the last step, factorisations with row interchanges, Jacobian
-        evaluations]`` (the counters are added to).
+        evaluations, steps rejected by the slope-change limit]`` (the counters are
+        added to).
     ngp : ndarray
-        Output: axial force at the Gauss points of the last state [N].
+        Axial force at the Gauss points of the current state [N]: read (for the
+        tension-change limit) and updated with every accepted step.
     ab, ipiv, jinfo : ndarray
         Band storage and pivots of the kept factorisation and
         ``[valid, its step h, its age, pivoted]``; owned by the caller, which sets
@@ -352,7 +366,8 @@ def hht_steps(lay, dyn, q, qd, qdd, fn, lengths, t0, h, nsteps, tp, ti, gx, gw, 
     int
         ``STATUS_DONE``, ``STATUS_INSERT`` / ``STATUS_MERGE`` (a mesh change is due
         after the last step), ``STATUS_RETRIEVED`` (the winch element would vanish) or
-        ``STATUS_FAILED`` (Newton did not converge; the step was not taken).
+        ``STATUS_FAILED`` (Newton did not converge, or a slope changed by more than
+        :data:`MAX_SLOPE_CHANGE`; the step was not taken).
     """
     n = lay[_L_SIZE]
     nn = lay[_L_NN]
@@ -382,6 +397,8 @@ def hht_steps(lay, dyn, q, qd, qdd, fn, lengths, t0, h, nsteps, tp, ti, gx, gw, 
     ws = chain_workspace_nb(gx.shape[0])
     prepare_tables(ws, lengths[-1], tp, gx, gw, fcode, fpar, 1.0, cK, cC)
     ln = lengths.copy()
+    ngw = np.empty_like(ngp)
+    dn_abs = fp[FP_DNMAX]
     # a kept Jacobian stays valid for the same step (to rounding: callers split
     # control periods into equal steps, recomputed every call)
     jac_valid = jinfo[0] != 0.0 and abs(jinfo[1] - h) <= 1e-9 * h and max_age > 0
@@ -433,8 +450,8 @@ def hht_steps(lay, dyn, q, qd, qdd, fn, lengths, t0, h, nsteps, tp, ti, gx, gw, 
             for it in range(maxit + 1):
                 need = (not jac_valid) or max_age == 0
                 assemble_system(lay, qn, qdn, qddn, ln, v1, a_cmd, tp, ti, gx, gw, fcode, fpar,
-                                kinds, bpar, 1.0, cK, cC, lamc, need, fin, fout, phi, ab, ngp, ws)
-                fref = _force_ref(dyn, fin, fout, ngp)
+                                kinds, bpar, 1.0, cK, cC, lamc, need, fin, fout, phi, ab, ngw, ws)
+                fref = _force_ref(dyn, fin, fout, ngw)
                 if fref < 1e-300:
                     fref = 1e-300
                 res = 0.0
@@ -467,11 +484,11 @@ def hht_steps(lay, dyn, q, qd, qdd, fn, lengths, t0, h, nsteps, tp, ti, gx, gw, 
                     # slow with the kept Jacobian: evaluate it at this iterate
                     assemble_system(lay, qn, qdn, qddn, ln, v1, a_cmd, tp, ti, gx, gw, fcode,
                                     fpar, kinds, bpar, 1.0, cK, cC, lamc, True,
-                                    fin, fout, phi, ab, ngp, ws)
+                                    fin, fout, phi, ab, ngw, ws)
                     need = True
                 if need:
                     code = _factor(lay, dyn, qn, qdn, qddn, ln, v1, a_cmd, tp, ti, gx, gw, fcode,
-                                   fpar, kinds, bpar, cK, cC, lamc, fin, fout, phi, ab, ngp,
+                                   fpar, kinds, bpar, cK, cC, lamc, fin, fout, phi, ab, ngw,
                                    ws, ipiv)
                     stats[ST_JACOBIANS] += 1.0
                     if code < 0:
@@ -508,7 +525,7 @@ def hht_steps(lay, dyn, q, qd, qdd, fn, lengths, t0, h, nsteps, tp, ti, gx, gw, 
                 if dqmax <= 1e-13 * (1.0 + qmax):
                     assemble_system(lay, qn, qdn, qddn, ln, v1, a_cmd, tp, ti, gx, gw, fcode,
                                     fpar, kinds, bpar, 1.0, cK, cC, lamc, False,
-                                    fin, fout, phi, ab, ngp, ws)
+                                    fin, fout, phi, ab, ngw, ws)
                     converged = True
                     break
             stats[ST_ITERS] += iters
@@ -522,6 +539,36 @@ def hht_steps(lay, dyn, q, qd, qdd, fn, lengths, t0, h, nsteps, tp, ti, gx, gw, 
             stats[ST_RESID] = res
             status = STATUS_FAILED
             break
+        # step acceptance: no tangent r' may turn or stretch by more than
+        # MAX_SLOPE_CHANGE in one step (a slack tether snapping taut otherwise lets a
+        # large step jump to a folded solution of the nonsmooth equations)
+        node0 = lay[_L_NODE0]
+        dslope = 0.0
+        for k in range(nn):
+            b = node0 + 6 * k + 3
+            d2 = 0.0
+            for i in range(3):
+                d2 += (qn[b + i] - q[b + i]) ** 2
+            if d2 > dslope:
+                dslope = d2
+        # and no axial force may change by more than dn_abs + 25 % in one step: a slack
+        # tether snapping taut is a stiff impact, which large HHT steps integrate with
+        # an energy gain; the limit makes the step resolve it, down to the floor step
+        # (below it the limp material's micro-impacts are accepted unresolved)
+        snap = False
+        if dn_abs > 0.0 and h > fp[FP_SNAPFLOOR] * (1.0 + 1e-9):
+            for k in range(ngw.shape[0]):
+                for j in range(ngw.shape[1]):
+                    a_old = ngp[k, j]
+                    a_new = ngw[k, j]
+                    if abs(a_new - a_old) > dn_abs + TENSION_STEP_FRACTION * max(a_old, a_new):
+                        snap = True
+        if snap or dslope > MAX_SLOPE_CHANGE * MAX_SLOPE_CHANGE:
+            stats[ST_LASTIT] = iters
+            stats[ST_RESID] = res
+            stats[ST_REJECTED] += 1.0
+            status = STATUS_FAILED
+            break
         # commit
         for i in range(n):
             q[i] = qn[i]
@@ -529,6 +576,9 @@ def hht_steps(lay, dyn, q, qd, qdd, fn, lengths, t0, h, nsteps, tp, ti, gx, gw, 
             qdd[i] = qddn[i]
             fn[i] = fout[i] if dyn[i] else 0.0
         lengths[0] = l_new
+        for k in range(ngw.shape[0]):
+            for j in range(ngw.shape[1]):
+                ngp[k, j] = ngw[k, j]
         age += 1
         stats[ST_STEPS] += 1.0
         stats[ST_RESID] = res

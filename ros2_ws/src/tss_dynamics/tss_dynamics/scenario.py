@@ -223,6 +223,11 @@ class IntegratorSettings:
     otherwise (as Negrut et al. 2007 keep the iteration matrix); 0 = full Newton, a
     fresh Jacobian at every iteration.  Accuracy is set by ``newton_tolerance`` on the
     true residual either way; this only trades Jacobians for iterations."""
+    max_tension_change_n: float = field(default=0.02, metadata={"min": 0.0})
+    """ANCF model: a step in which the axial force at a Gauss point changes by more than
+    this plus 25 % is rejected and retried with half the step, down to ``step_s / 64``
+    [N].  A slack tether snapping taut is a stiff impact that large steps integrate
+    with a spurious energy gain; 0 switches the limit off."""
 
 
 @dataclass
