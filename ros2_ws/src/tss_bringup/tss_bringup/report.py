@@ -237,7 +237,8 @@ def bag_metrics(bag: BagData, deployment_end: float | None = None,
 
 
 def assign_labels(bags: list[BagData]) -> None:
-    """Set legend labels: the model name, with the bag name added where models repeat.
+    """Set legend labels: the model name; where models repeat, the scenario name is added
+    if that tells the bags apart, else the bag's directory name.
 
     Parameters
     ----------
@@ -245,8 +246,14 @@ def assign_labels(bags: list[BagData]) -> None:
         Changed in place (``label``).
     """
     models = [b.model for b in bags]
+    pairs = [(b.model, b.scenario) for b in bags]
     for b in bags:
-        b.label = b.model if models.count(b.model) == 1 else f"{b.model} ({b.path.name})"
+        if models.count(b.model) == 1:
+            b.label = b.model
+        elif b.scenario and pairs.count((b.model, b.scenario)) == 1:
+            b.label = f"{b.model} ({b.scenario})"
+        else:
+            b.label = f"{b.model} ({b.path.name})"
     labels = [b.label for b in bags]
     for i, b in enumerate(bags):
         if labels.count(b.label) > 1:
