@@ -7,13 +7,14 @@ import time
 
 
 class Progress:
-    """Print ``label  42% | text`` at most every ``interval`` seconds of wall time."""
+    """Print ``label  42% | text`` at most every ``interval`` seconds of wall time
+    (default: 0.5 s on a terminal, rewritten in place; 5 s into a log, a line each)."""
 
-    def __init__(self, label: str, interval: float = 0.5, stream=sys.stderr):
+    def __init__(self, label: str, interval: float | None = None, stream=sys.stderr):
         self.label = label
-        self.interval = interval
         self.stream = stream
         self.tty = stream.isatty()
+        self.interval = interval if interval is not None else (0.5 if self.tty else 5.0)
         self._last = 0.0
         self._start = time.monotonic()
 
