@@ -253,7 +253,9 @@ class AncfModel(TetherModel):
                                                      self._ts.element_length_m, self._v, self._vd)
             self.insertions += 1
         else:
-            lay, vecs, lengths = merge_winch_element(self.layout, vecs, self.lengths)
+            lay, vecs, lengths = merge_winch_element(
+                self.layout, vecs, self.lengths, self._v, self._tp, self._ti, self._gx,
+                self._gw, conserve_momentum=not self._ts.tension_ignored)
             self.merges += 1
         self.layout, self.lengths = lay, lengths
         self.q, self.qd, self.qdd = vecs

@@ -263,8 +263,30 @@ def split_winch_element(layout: Layout, vectors, lengths, element_length_m, v, v
     return new_layout, out, new_lengths
 
 
-def merge_winch_element(layout: Layout, vectors, lengths):
+def merge_winch_element(layout: Layout, vectors, lengths, v=0.0, tp=None, ti=None, gx=None,
+                        gw=None, conserve_momentum=True):
     """Merge the winch element with its neighbour by removing node 1.
+
+    The merged cubic goes through node 0 and node 2; the tether's mass is kept exactly.
+    With ``conserve_momentum`` (and ``tp, ti, gx, gw`` given) the rate of the exit slope
+    ``r0'`` is corrected so that the linear momentum of the merged element (material
+    velocity ``S e_dot + S_dot e``) equals that of the two elements it replaces: it
+    enters the momentum only through ``int rhoA S_2 dx = rhoA l^2 / 12``, so
+    ``delta r0'_dot = 12 delta p / (rhoA l^2)``.  Without it the momentum changes at the
+    order of the interpolation error.
+
+    Parameters
+    ----------
+    layout : Layout
+    vectors : sequence of ndarray
+        ``(q, qd, qdd)``.
+    lengths : ndarray
+        Element lengths [m].
+    v : float
+        Pay-out velocity [m/s] (negative on retrieval).
+    tp, ti, gx, gw : ndarray, optional
+        Tether and quadrature parameters (needed for ``conserve_momentum``).
+    conserve_momentum : bool
 
     Returns
     -------
@@ -276,4 +298,18 @@ def merge_winch_element(layout: Layout, vectors, lengths):
     cut = layout.node0 + NODE_DOF
     out = [np.concatenate([vec[:cut], vec[cut + NODE_DOF:]]) for vec in vectors]
     new_lengths = np.concatenate([[lengths[0] + lengths[1]], lengths[2:]])
+    if conserve_momentum and tp is not None:
+        q, qd = vectors[0], vectors[1]
+        b = layout.node0
+        tmp = np.zeros(8)
+        zero = np.zeros(6)
+        p_old = np.zeros(3)
+        for k, vk in ((0, v), (1, 0.0)):
+            element_integrals(q[b + 6 * k:b + 6 * k + 12], qd[b + 6 * k:b + 6 * k + 12],
+                              float(lengths[k]), vk, tp, ti, gx, gw, 2, zero, tmp)
+            p_old += tmp[1:4]
+        element_integrals(out[0][b:b + 12], out[1][b:b + 12], float(new_lengths[0]), v,
+                          tp, ti, gx, gw, 2, zero, tmp)
+        l = float(new_lengths[0])
+        out[1][b + 3:b + 6] += 12.0 * (p_old - tmp[1:4]) / (tp[0] * l * l)
     return layout.resized(layout.n_nodes - 1), out, new_lengths

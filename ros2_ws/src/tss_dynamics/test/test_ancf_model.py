@@ -1,0 +1,188 @@
+"""The ANCF model as a TetherModel: set-up, snapshot, Newton system, solver, errors.
+
+References: the Clohessy–Wiltshire-free centre of mass (total momentum zero at the
+start with ``origin: center_of_mass``), the constraint equations themselves (node 0 on
+the master, node N on the subsatellite, also at acceleration level), central finite
+differences of the HHT residual for the Newton Jacobian, ``numpy.linalg.solve`` for
+the band solvers, full Newton for the kept-Jacobian iteration, and the ``hill`` field
+for the ``two_body`` one on a short run.
+"""
+
+import io
+import json
+import math
+from contextlib import redirect_stdout
+
+import numpy as np
+import pytest
+
+from tss_dynamics import bench
+from tss_dynamics.ancf import AncfModel
+from tss_dynamics.banded import (KL, KU, band_lu, band_lu_nopivot, band_solve,
+                                 band_solve_nopivot, dense_to_band)
+from tss_dynamics.integrator import HHTAlpha, assemble_system
+from tss_dynamics.interface import TetherModel
+from tss_dynamics.scenario import IntegratorSettings, load_scenario
+from tss_dynamics.tether import chain_workspace
+
+
+def station(**over):
+    doc = {"integrator": {"step_s": 0.05}}
+    for k, v in over.items():
+        doc.setdefault(k, {}).update(v)
+    return load_scenario("paper-5.1.2", doc)
+
+
+def test_initial_state_and_snapshot():
+    sc = station()
+    model = AncfModel(sc)
+    assert isinstance(model, TetherModel) and model.name == "ancf" and model.t == 0.0
+    s = model.snapshot()
+    n = model.layout.n_nodes
+    assert n == 21 and model.dof == 6 * n + 6
+    assert s.node_positions.shape == (n, 3) and s.node_velocities.shape == (n, 3)
+    assert s.axial_force.shape == (n - 1,)
+    np.testing.assert_allclose(s.node_arc_length, np.linspace(0.0, 600.0, n))
+    assert s.deployed_length == pytest.approx(600.0)
+    assert s.distance == pytest.approx(600.0, rel=1e-12)
+    assert s.in_plane_angle == pytest.approx(sc.initial.in_plane_angle_rad, abs=1e-12)
+    assert s.out_of_plane_angle == 0.0
+    np.testing.assert_allclose(s.node_positions[0], s.master.position, atol=1e-12)
+    np.testing.assert_allclose(s.node_positions[-1], s.subsatellite.position, atol=1e-12)
+    # the system's centre of mass at O and at rest
+    np.testing.assert_allclose(model.integrals()["momentum"], 0.0, atol=1e-14)
+    # unstretched start: only the smoothed kink's h/4 of tension
+    np.testing.assert_allclose(s.axial_force, model._tp[4] / 4, rtol=1e-6)
+    assert s.constraint_residual < 1e-12
+
+
+def test_consistent_initial_accelerations_satisfy_the_constraints():
+    model = AncfModel(station(initial={"in_plane_rate_rad_s": 1e-4}))
+    lay = model.layout
+    nodes_a = lay.nodes(model.qdd)
+    np.testing.assert_allclose(nodes_a[0, :3], model.qdd[lay.master:lay.master + 3], atol=1e-15)
+    np.testing.assert_allclose(nodes_a[-1, :3], model.qdd[lay.sub:lay.sub + 3], atol=1e-15)
+
+
+def test_newton_jacobian_matches_finite_differences_of_the_hht_residual():
+    sc = load_scenario("default", {"deployment": {"kind": "constant", "velocity_m_s": 0.4},
+                                   "initial": {"length_m": 70.0, "in_plane_angle_rad": 0.2}})
+    model = AncfModel(sc, initial_velocity=0.4)
+    model.advance(3.0, 0.4, 0.01)
+    hht = HHTAlpha(sc.integrator)
+    h, al, be, ga = 0.05, hht.alpha, hht.beta, hht.gamma
+    lay, dyn, n = model._lay, model._dyn, model.layout.size
+    q0, v0, a0 = model.q.copy(), model.qd.copy(), model.qdd.copy()
+    ws = chain_workspace(len(model._gx))
+    coord = dyn != 0
+
+    def residual(z):
+        a = np.where(coord, z, 0.0)
+        q = np.where(coord, q0 + h * v0 + h * h * (0.5 - be) * a0 + be * h * h * a, z)
+        v = np.where(coord, v0 + h * (1 - ga) * a0 + ga * h * a, 0.0)
+        fin, fout, phi = np.zeros(n), np.zeros(n), np.zeros(n)
+        ngp = np.zeros((model.layout.n_elements, len(model._gx)))
+        ab = np.zeros((34, n))
+        assemble_system(lay, q, v, a, model.lengths, 0.42, 0.01, model._tp, model._ti, model._gx,
+                        model._gw, model._fcode, model._fpar, model._kinds, model._bpar, 1.0,
+                        (1 + al) * be * h * h, (1 + al) * ga * h, 1 + al, True,
+                        fin, fout, phi, ab, ngp, ws)
+        r = np.where(coord, fin + (1 + al) * fout - al * model.fn, phi / (be * h * h))
+        return r, ab
+
+    z0 = np.where(coord, a0, q0)
+    r0, ab = residual(z0)
+    dense = np.zeros((n, n))
+    kv = KL + KU
+    for j in range(n):
+        for i in range(max(0, j - KU), min(n, j + KL + 1)):
+            dense[i, j] = ab[kv + i - j, j]
+    fd = np.zeros((n, n))
+    for j in range(n):
+        d = np.zeros(n)
+        d[j] = 1e-4 * max(1.0, abs(z0[j]))
+        fd[:, j] = (residual(z0 + d)[0] - residual(z0 - d)[0]) / (2 * d[j])
+    np.testing.assert_allclose(dense, fd, rtol=1e-5, atol=1e-7 * np.abs(fd).max())
+
+
+def test_band_solvers_match_dense_solve():
+    rng = np.random.default_rng(2)
+    n = 40
+    a = np.zeros((n, n))
+    for i in range(n):
+        for j in range(max(0, i - KL), min(n, i + KU + 1)):
+            a[i, j] = rng.normal()
+        a[i, i] += 8.0
+    a[0, 0] = 0.0                     # a zero first pivot: only the pivoting solver copes
+    b = rng.normal(size=n)
+    ref = np.linalg.solve(a, b)
+    ab = dense_to_band(a)
+    ipiv = np.zeros(n, dtype=np.int64)
+    assert band_lu(ab, n, KL, KU, ipiv) == 0
+    x = b.copy()
+    band_solve(ab, n, KL, KU, ipiv, x)
+    np.testing.assert_allclose(x, ref, rtol=1e-10, atol=1e-12)
+    assert band_lu_nopivot(dense_to_band(a), n, KL, KU, 1e-10) == 1
+    a[0, 0] = 9.0
+    ab = dense_to_band(a)
+    assert band_lu_nopivot(ab, n, KL, KU, 1e-10) == 0
+    x = b.copy()
+    band_solve_nopivot(ab, n, KL, KU, x)
+    np.testing.assert_allclose(x, np.linalg.solve(a, b), rtol=1e-10, atol=1e-12)
+
+
+def test_kept_jacobian_agrees_with_full_newton():
+    runs = []
+    for reuse in (0, 50):
+        model = AncfModel(station(integrator={"jacobian_reuse_steps": reuse}))
+        model.advance(10.0, 0.0)
+        runs.append(model)
+    full, kept = runs
+    assert full.jacobian_evaluations == full.newton_iterations      # fresh every iteration
+    assert kept.jacobian_evaluations < full.jacobian_evaluations / 5
+    lay = full.layout
+    np.testing.assert_allclose(kept.q[lay.sub:lay.sub + 3], full.q[lay.sub:lay.sub + 3],
+                               rtol=0, atol=1e-9)
+    assert kept.snapshot().tension_subsatellite == pytest.approx(
+        full.snapshot().tension_subsatellite, rel=1e-4)
+
+
+def test_two_body_field_agrees_with_hill_on_a_short_run():
+    hill = AncfModel(station(initial={"static_pretension": True}))
+    exact = AncfModel(station(initial={"static_pretension": True}, orbit={"field": "two_body"}))
+    for m in (hill, exact):
+        m.advance(20.0, 0.0)
+    lay = hill.layout
+    # second-order terms of ~600 m / 6871 km: sub-millimetre over 20 s
+    np.testing.assert_allclose(exact.q[lay.sub:lay.sub + 3], hill.q[lay.sub:lay.sub + 3], atol=1e-3)
+
+
+def test_bad_input_is_refused():
+    model = AncfModel(station())
+    model.advance(1.0, 0.0)
+    with pytest.raises(ValueError, match="before the model time"):
+        model.advance(0.5, 0.0)
+    with pytest.raises(ValueError, match="finite"):
+        model.advance(2.0, math.nan)
+    with pytest.raises(ValueError, match="rigid"):
+        AncfModel(station(subsatellite={"rigid": True}))
+    with pytest.raises(ValueError, match="min_step_s"):
+        HHTAlpha(IntegratorSettings(step_s=1e-3, min_step_s=1e-2))
+    with pytest.raises(ValueError, match="finite"):
+        AncfModel(station(), initial_velocity=math.inf)
+
+
+def test_model_factory_and_bench_cli():
+    from tss_dynamics.models import make_model
+    m = make_model(station(), initial_velocity=0.0)
+    assert isinstance(m, AncfModel)
+    buf = io.StringIO()
+    with redirect_stdout(buf):
+        bench.main(["--json", "--case", "station_keeping_600m", "--sim-seconds", "2"])
+    res = json.loads(buf.getvalue().strip().splitlines()[-1])
+    for key in ("name", "elements", "dt", "sim_seconds", "wall_seconds", "real_time_factor",
+                "steps", "newton_iterations", "tolerance", "dof"):
+        assert key in res
+    assert res["elements"] == 20 and res["dt"] == 0.05 and res["steps"] == 40
+    with pytest.raises(ValueError, match="unknown benchmark case"):
+        bench.case_setup("nope")
