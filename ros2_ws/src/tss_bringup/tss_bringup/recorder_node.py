@@ -30,8 +30,6 @@ from __future__ import annotations
 import json
 import sys
 
-import rclpy
-from rclpy.executors import ExternalShutdownException
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.parameter import Parameter
@@ -42,6 +40,7 @@ from tss_bringup.bagio import BagWriter
 
 from tss_dynamics.convert import LATCHED_TOPICS as LATCHED
 from tss_dynamics.convert import TOPICS
+from tss_dynamics.spin import run_node
 
 
 def import_message_type(msgtype: str):
@@ -99,7 +98,8 @@ class RecorderNode(Node):
     def on_message(self, topic: str, data: bytes) -> None:
         self.writer.write(topic, self.get_clock().now().nanoseconds, data)
 
-    def close(self) -> None:
+    def on_shutdown(self) -> None:
+        """Close the bag (also after SIGINT/SIGTERM)."""
         if self.writer.closed:
             return
         self.writer.close()
@@ -113,20 +113,7 @@ class RecorderNode(Node):
 
 
 def main(args=None) -> int:
-    # rclpy's own handlers turn SIGINT and SIGTERM into a context shutdown, which wakes
-    # the executor even while it blocks in rcl_wait; the bag is closed on the way out.
-    rclpy.init(args=args)
-    node = RecorderNode()
-    try:
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        node.close()
-        node.destroy_node()
-        if rclpy.ok():
-            rclpy.shutdown()
-    return 0
+    return run_node(RecorderNode, args, "recorder_node")
 
 
 if __name__ == "__main__":

@@ -37,8 +37,6 @@ import math
 import time
 from collections import Counter
 
-import rclpy
-from rclpy.executors import ExternalShutdownException
 from rclpy.duration import Duration
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy, HistoryPolicy, DurabilityPolicy
@@ -50,8 +48,9 @@ from visualization_msgs.msg import MarkerArray
 from tss_dynamics import convert
 from tss_dynamics.interface import SolverFailure
 from tss_dynamics.models import make_model
-from tss_dynamics.scenario import SettingsError, load_scenario
+from tss_dynamics.scenario import load_scenario
 from tss_dynamics.deployment import WinchLimiter
+from tss_dynamics.spin import run_node
 
 STATE_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=5000,
                        reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
@@ -220,25 +219,7 @@ class DynamicsNode(Node):
 
 
 def main(args=None) -> int:
-    rclpy.init(args=args)
-    code = 0
-    node = None
-    try:
-        node = DynamicsNode()
-        rclpy.spin(node)
-    except SystemExit as exc:
-        code = int(exc.code or 0)
-    except SettingsError as exc:
-        print(f"dynamics_node: {exc}")
-        code = 2
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        if node is not None:
-            node.destroy_node()
-        if rclpy.ok():
-            rclpy.shutdown()
-    return code
+    return run_node(DynamicsNode, args, "dynamics_node")
 
 
 if __name__ == "__main__":

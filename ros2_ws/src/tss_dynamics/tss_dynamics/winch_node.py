@@ -25,9 +25,7 @@ import dataclasses
 import json
 import time
 
-import rclpy
 from rclpy.duration import Duration
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
@@ -36,7 +34,8 @@ from tss_msgs.srv import PlanDeployment
 
 from tss_dynamics import convert
 from tss_dynamics.deployment import DeploymentError, ProfileLaw, WinchController, make_law
-from tss_dynamics.scenario import SettingsError, load_scenario
+from tss_dynamics.scenario import load_scenario
+from tss_dynamics.spin import run_node
 
 COMMAND_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=5000,
                          reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
@@ -207,7 +206,8 @@ class WinchNode(Node):
         self.get_logger().error(why)
         raise SystemExit(1)
 
-    def write_stats(self) -> None:
+    def on_shutdown(self) -> None:
+        """Write the statistics file and let the last commands be acknowledged."""
         stats = self.get_parameter("stats_file").value
         if stats:
             with open(stats, "w") as f:
@@ -219,26 +219,7 @@ class WinchNode(Node):
 
 
 def main(args=None) -> int:
-    rclpy.init(args=args)
-    node = None
-    code = 0
-    try:
-        node = WinchNode()
-        rclpy.spin(node)
-    except SystemExit as exc:
-        code = int(exc.code or 0)
-    except SettingsError as exc:
-        print(f"winch_controller_node: {exc}")
-        code = 2
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        if node is not None:
-            node.write_stats()
-            node.destroy_node()
-        if rclpy.ok():
-            rclpy.shutdown()
-    return code
+    return run_node(WinchNode, args, "winch_controller_node")
 
 
 if __name__ == "__main__":

@@ -15,14 +15,13 @@ requests return ``success: false`` with the reason; the node keeps serving.
 
 from __future__ import annotations
 
-import rclpy
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from tss_msgs.srv import PlanDeployment
 
 from tss_dynamics import convert
-from tss_dynamics.scenario import SettingsError, load_scenario
+from tss_dynamics.scenario import load_scenario
 from tss_planner.planner import plan_request
+from tss_dynamics.spin import run_node
 
 
 class PlannerNode(Node):
@@ -79,23 +78,7 @@ def fill_response(response: PlanDeployment.Response, result) -> None:
 
 
 def main(args=None) -> int:
-    rclpy.init(args=args)
-    node = None
-    code = 0
-    try:
-        node = PlannerNode()
-        rclpy.spin(node)
-    except SettingsError as exc:
-        print(f"planner_node: {exc}")
-        code = 2
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        if node is not None:
-            node.destroy_node()
-        if rclpy.ok():
-            rclpy.shutdown()
-    return code
+    return run_node(PlannerNode, args, "planner_node")
 
 
 if __name__ == "__main__":
