@@ -23,6 +23,10 @@ force-free material is ill-posed (the exit slope is free, material leaves along 
 and the Galerkin system drifts).  The exit slope is then held at the initial
 direction ``u``, the winch's exit guide; with tether forces it is free.
 
+Snapshot kinematics: ``node_positions`` / ``node_velocities`` are the nodes' position
+coordinates and their rates; node 0 is the winch exit (Eulerian), so its velocity is
+the master's, not that of the material passing it (``v_master + v r0'``).
+
 Reported tension: ``axial_force`` of an element is the mean of ``N`` over its Gauss
 points; ``tension_master`` / ``tension_subsatellite`` are ``N`` at the Gauss point
 nearest to the winch exit / the subsatellite (not extrapolated).  ``slack_elements``

@@ -213,7 +213,8 @@ class IntegratorSettings:
     step_s: float = field(default=0.05, metadata={"gt": 0.0})
     alpha: float = field(default=-0.1, metadata={"min": -1.0 / 3.0, "max": 0.0})
     newton_tolerance: float = field(default=1e-6, metadata={"gt": 0.0})
-    """Relative tolerance of the Newton correction."""
+    """Relative tolerance of Newton's iteration (the ANCF model applies it to the force
+    residual relative to the largest force of the iterate, see ``integrator.py``)."""
     max_newton_iterations: int = field(default=15, metadata={"min": 1})
     min_step_s: float = field(default=1e-5, metadata={"gt": 0.0})
     """A step that fails to converge is halved down to this, then the run fails."""
