@@ -15,7 +15,6 @@ kinetic energy, and at least twice smaller with half the step (second order: ~4x
 import math
 
 import numpy as np
-import pytest
 
 from tss_dynamics.ancf import AncfModel
 from tss_dynamics.scenario import load_scenario

@@ -14,7 +14,6 @@ point.
 """
 
 import numpy as np
-import pytest
 
 from tss_dynamics.ancf import AncfModel
 from tss_dynamics.element import gauss_legendre_01

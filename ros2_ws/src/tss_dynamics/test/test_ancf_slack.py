@@ -16,7 +16,6 @@ reaches the deployed length (110 m, at t* ~ 48 s).  References and tolerances:
 
 import math
 
-import numpy as np
 import pytest
 from scipy.optimize import brentq
 

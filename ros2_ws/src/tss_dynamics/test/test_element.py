@@ -8,7 +8,6 @@ for the ALE kinematics, and a 20-point quadrature of ``rhoA S^T r_ddot`` for the
 mass-flow force.
 """
 
-import math
 
 import numpy as np
 import pytest

@@ -3,10 +3,12 @@
 Numba's cache invalidates a compiled function only when *its own* source file changes.
 The ANCF kernels call each other across modules (``integrator`` -> ``tether`` ->
 ``element`` -> ``orbit``), so after an edit of ``element.py`` a cached ``tether``
-function would silently keep the old element code.  Importing :data:`njit` from here
-first points ``numba.config.CACHE_DIR`` at a sub-directory named after a hash of all
-kernel sources, so any change to any of them starts a fresh cache.  The base directory
-is ``$NUMBA_CACHE_DIR`` or, if unset, ``~/.cache/tss_dynamics/numba``.
+function would silently keep the old element code.  :func:`njit` here caches every
+kernel in a directory named after a hash of all kernel sources (and the Numba
+version), so any change to any of them starts a fresh cache.  The base directory is
+``$NUMBA_CACHE_DIR`` or, if unset, ``~/.cache/tss_dynamics/numba``.  Numba's global
+``config.CACHE_DIR`` is set only while a kernel is decorated (Numba fixes a function's
+cache path then), so other packages' caches are not moved.
 """
 
 from __future__ import annotations
@@ -16,7 +18,6 @@ import os
 from pathlib import Path
 
 import numba
-from numba import njit  # noqa: F401  (re-exported for the kernel modules)
 
 KERNEL_MODULES = ("jit.py", "orbit.py", "element.py", "tether.py", "satellite.py",
                   "banded.py", "integrator.py")
@@ -34,9 +35,27 @@ def source_hash() -> str:
     return digest.hexdigest()[:16]
 
 
-def _configure_cache() -> None:
+def cache_dir() -> str:
+    """Directory of the compiled kernels of this source version."""
     base = os.environ.get("NUMBA_CACHE_DIR") or str(Path.home() / ".cache" / "tss_dynamics" / "numba")
-    numba.config.CACHE_DIR = str(Path(base) / f"tss-{source_hash()}")
+    return str(Path(base) / f"tss-{source_hash()}")
 
 
-_configure_cache()
+_CACHE_DIR = cache_dir()
+
+
+def njit(*args, **kwargs):
+    """``numba.njit`` whose ``cache=True`` uses :func:`cache_dir` (same arguments)."""
+    def decorate(func):
+        old = numba.config.CACHE_DIR
+        numba.config.CACHE_DIR = _CACHE_DIR
+        try:
+            return numba.njit(**kwargs)(func)
+        finally:
+            numba.config.CACHE_DIR = old
+
+    if len(args) == 1 and callable(args[0]) and not kwargs:
+        return decorate(args[0])
+    if args:
+        raise TypeError("tss_dynamics.jit.njit takes keyword arguments only")
+    return decorate
