@@ -96,6 +96,7 @@ integrator:                  # HHT-alpha for the index-3 DAE of the ANCF-ALE mod
   newton_tolerance: 1.0e-06  # relative tolerance of the Newton correction [-]
   max_newton_iterations: 15  # Newton iterations before the step is halved [-]
   min_step_s: 1.0e-05        # a failing step is halved down to this, then the run fails [s]
+  max_tension_change_n: 0.02 # ANCF: a step whose axial force changes by more than this + 25 % (or a slope by > 0.05) is halved, down to step/64 [N]
   jacobian_reuse_steps: 50   # ANCF: keep the factorised exact Jacobian up to this many steps while Newton contracts fast; 0 = full Newton
 
 output:
