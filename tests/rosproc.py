@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import os
 import subprocess
-import sys
 import time
 from pathlib import Path
 
@@ -21,13 +20,13 @@ def node_env(domain: int) -> dict:
 
 
 class NodeProcess:
-    """A node run as ``python -m module --ros-args ...`` with its output in a log file."""
+    """A node run as ``python -m module --ros-args ...`` (or an executable path) on its
+    own domain, with its output in a log file."""
 
     def __init__(self, module: str, params: dict, domain: int, log: Path):
-        cmd = [sys.executable, "-m", module, "--ros-args"]
-        for k, v in params.items():
-            v = ("true" if v else "false") if isinstance(v, bool) else ("''" if v == "" else v)
-            cmd += ["-p", f"{k}:={v}"]
+        from tss_bringup.mission import node_command
+
+        cmd = node_command(module, params)
         self.log_path = log
         self.proc = subprocess.Popen(cmd, env=node_env(domain), stdout=open(log, "w"),
                                      stderr=subprocess.STDOUT, start_new_session=True)

@@ -31,7 +31,10 @@ NODES = {
 
 
 def node_command(module: str, params: dict) -> list[str]:
-    cmd = [sys.executable, "-m", module, "--ros-args"]
+    """Command line of a node: ``python -m module`` (or an executable path, such as an
+    installed ``lib/<pkg>/<exe>``) with ``--ros-args -p name:=value`` for each parameter."""
+    cmd = [module] if "/" in module else [sys.executable, "-m", module]
+    cmd.append("--ros-args")
     for k, v in params.items():
         if isinstance(v, bool):
             v = "true" if v else "false"
