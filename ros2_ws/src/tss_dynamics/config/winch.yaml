@@ -7,6 +7,12 @@ winch_controller:
     profile_file: ""                # profile CSV for source=profile ("" = scenario deployment.profile_file)
     service_name: /tss/plan_deployment
     service_timeout_s: 60.0         # wall time to wait for the planner [s]
+    # plan request (source=planner); defaults are the scenario's initial/planner sections
+    initial_length_m: 10.0          # L0 [m]
+    final_length_m: 600.0           # Lf [m]
+    duration_s: 3000.0              # deployment duration [s]
+    tension_min_n: 0.0              # lower tension bound of the plan [N]
+    tension_max_n: 0.4              # upper tension bound of the plan [N]
     # limits; defaults are the scenario's winch section (shown: the shipped default)
     control_period_s: 0.1           # one command per period of simulation time [s]
     velocity_min_m_s: -10.0         # most negative (retrieving) pay-out velocity [m/s]

@@ -14,9 +14,11 @@ refused and logged, never sent; the hold command goes out instead.
 
 Parameters (defaults in ``config/winch.yaml``)
 -----------------------------------------------
-scenario, source, objective, profile_file, service_name, service_timeout_s,
+scenario, source, objective, profile_file, service_name, service_timeout_s;
+the plan request initial_length_m, final_length_m, duration_s, tension_min_n,
+tension_max_n (defaults: the scenario's ``initial`` and ``planner`` sections);
 control_period_s, velocity_min_m_s, velocity_max_m_s, acceleration_max_m_s2
-(defaults: the scenario's ``winch`` section), min_subscribers, stats_file.
+(defaults: the scenario's ``winch`` section); min_subscribers, stats_file.
 """
 
 from __future__ import annotations
@@ -60,6 +62,12 @@ class WinchNode(Node):
         self.declare_parameter("velocity_min_m_s", w.velocity_min_m_s)
         self.declare_parameter("velocity_max_m_s", w.velocity_max_m_s)
         self.declare_parameter("acceleration_max_m_s2", w.acceleration_max_m_s2)
+        pl = self.scenario.planner
+        self.declare_parameter("initial_length_m", self.scenario.initial.length_m)
+        self.declare_parameter("final_length_m", pl.final_length_m)
+        self.declare_parameter("duration_s", pl.duration_s)
+        self.declare_parameter("tension_min_n", pl.tension_min_n)
+        self.declare_parameter("tension_max_n", pl.tension_max_n)
         self.declare_parameter("min_subscribers", 0)
         self.declare_parameter("stats_file", "")
         p = self.get_parameter
@@ -116,11 +124,12 @@ class WinchNode(Node):
             if now - self.request_started > self.get_parameter("service_timeout_s").value:
                 self._fail("the planner service did not appear; is planner_node running?")
             return
-        pl = self.scenario.planner
+        p = self.get_parameter
         req = PlanDeployment.Request(
-            initial_length=self.scenario.initial.length_m, final_length=pl.final_length_m,
-            duration=pl.duration_s, tension_min=pl.tension_min_n, tension_max=pl.tension_max_n,
-            objective=self.get_parameter("objective").value or pl.objective, collocation_points=0)
+            initial_length=p("initial_length_m").value, final_length=p("final_length_m").value,
+            duration=p("duration_s").value, tension_min=p("tension_min_n").value,
+            tension_max=p("tension_max_n").value,
+            objective=p("objective").value or self.scenario.planner.objective, collocation_points=0)
         self.get_logger().info(f"requesting a '{req.objective}' plan {req.initial_length} m -> "
                                f"{req.final_length} m in {req.duration} s")
         self.future = self.client.call_async(req)
