@@ -4,7 +4,9 @@
 # listed here with its unit and meaning; other scenarios start with `base: NAME`
 # and override only what differs.  SI units throughout; angles in rad.
 # Frame: orbital frame Oxyz (x flight direction, z nadir, y = z x x), physics.md §1.
-# Parameter set: physics.md §7 (the paper's Table 1 is lost; 500 km, m ~ 40 kg).
+# Parameter set: physics.md §7, calibrated in docs/calibration.md (the paper's Table 1
+# is lost; 500 km, m ~ 40 kg, 1 mm braided UHMWPE tether E = 30 GPa, c = 2000 N s,
+# final angle band 1 deg).
 
 # name: not set here on purpose: a scenario without `name` is named after its file
 # (scenario name, used in bag and file names), so files based on this one do not
@@ -38,8 +40,8 @@ subsatellite:                # subsatellite S2 at the free end; reduced mass m1 
 tether:
   diameter_m: 0.001          # diameter of the solid circular section [m]
   density_kg_m3: 970.0       # material density [kg/m^3] (UHMWPE); 0.76 g/m
-  youngs_modulus_pa: 1.0e+11 # Young's modulus E [Pa]
-  damping_n_s: 100.0         # Kelvin-Voigt coefficient c of N = EA eps + c eps_dot [N s]
+  youngs_modulus_pa: 3.0e+10 # Young's modulus E [Pa]; effective modulus of a braided UHMWPE tether (~30 % of the fibre's), EA = 2.4e4 N
+  damping_n_s: 2000.0        # Kelvin-Voigt coefficient c of N = EA eps + c eps_dot [N s]; ~4 % of critical on the 600 m axial mode
   bending: true              # include the bending term EJ kappa (J of the solid section)
   material_law: tension_only # tension_only: N = max(0, EA eps + c eps_dot) (physical) | symmetric: the tether may push
   slack_smoothing_strain: 1.0e-07   # half-width of the strain band smoothing the tension-only kink [-]
@@ -73,7 +75,7 @@ planner:                     # optimal deployment by the Gauss pseudospectral me
   tension_max_n: 0.4         # upper tension bound Tmax [N]
   initial_velocity_max_m_s: 10.0   # the initial pay-out velocity is free in [0, this] [m/s]
   monotone: true             # require L' >= 0 while deploying (<= 0 while retrieving)
-  final_angle_band_rad: 0.0  # |theta(tf)| may be up to this instead of exactly 0 [rad]
+  final_angle_band_rad: 0.017453292519943295  # |theta(tf)| and |d theta/d tau (tf)| may be up to this instead of 0 [rad] (1 deg)
   weights:                   # objective weights in scaled time tau = w t, Lambda = L / Lf [-]
     angle: 1.0               # weight of theta^2
     rate: 1.0                # weight of (d theta / d tau)^2

@@ -81,9 +81,13 @@ class TetherSettings:
 
     diameter_m: float = field(default=1.0e-3, metadata={"gt": 0.0})
     density_kg_m3: float = field(default=970.0, metadata={"gt": 0.0})
-    youngs_modulus_pa: float = field(default=1.0e11, metadata={"min": 0.0})
-    damping_n_s: float = field(default=100.0, metadata={"min": 0.0})
-    """Kelvin–Voigt coefficient c of the axial force ``N = EA eps + c eps_dot`` [N s]."""
+    youngs_modulus_pa: float = field(default=3.0e10, metadata={"min": 0.0})
+    """Young's modulus E of the solid section [Pa] (3e10: the effective modulus of a
+    braided UHMWPE tether, about 30 % of the fibre's; docs/calibration.md)."""
+    damping_n_s: float = field(default=2000.0, metadata={"min": 0.0})
+    """Kelvin–Voigt coefficient c of the axial force ``N = EA eps + c eps_dot`` [N s]
+    (2000 N s: a damping ratio of about 4 % on the 600 m station-keeping axial mode,
+    see docs/calibration.md)."""
     bending: bool = True
     """Include the bending term ``EJ kappa`` (J of a solid circular section)."""
     material_law: str = field(default="tension_only",
@@ -181,7 +185,10 @@ class PlannerSettings:
     initial_velocity_max_m_s: float = field(default=10.0, metadata={"min": 0.0})
     monotone: bool = True
     """Require L' >= 0 during deployment (L' <= 0 during retrieval)."""
-    final_angle_band_rad: float = field(default=0.0, metadata={"min": 0.0})
+    final_angle_band_rad: float = field(default=math.radians(1.0), metadata={"min": 0.0})
+    """``|theta(tf)|`` and ``|d theta / d tau (tf)|`` may be up to this instead of 0 [rad]
+    (1 deg: the dumbbell then librates by ~1.15 deg in station keeping, the paper's
+    1.16 deg, see docs/calibration.md)."""
     weights: PlannerWeights = field(default_factory=PlannerWeights)
     intervals: int = field(default=8, metadata={"min": 1})
     points_per_interval: int = field(default=12, metadata={"min": 2})
