@@ -1,0 +1,846 @@
+"""``./tss reproduce``: every paper scenario with every model, reports and the paper-vs-ours table.
+
+Runs the shipped ``paper-*`` scenarios (Zhang et al. 2022, Sec. 5; physics.md §6) with
+the ANCF-ALE tether and the dumbbell (Sec. 5.1.1 also with the analytic CW model;
+Sec. 5.3 with ANCF-ALE only) into bags under ``bags/reproduce/``, writes one
+``./tss report`` per paper section under ``docs/reproduction/<section>/`` and the table
+``docs/reproduction/paper-vs-ours.md`` (with ``claims.json``): each number or
+phenomenon the paper reports, ours beside it, and a verdict from a stated criterion.
+
+Every figure of the table is computed here from the bags (the same arrays that
+``./tss report`` reads); nothing is copied from an earlier run.  The paper's values
+are quoted from its text (its figures, Table 1 and Table 2 are lost; physics.md §6).
+A run that cannot be made (e.g. rigid satellites before the rigid-body model exists)
+is listed as *not run* with the model's own sentence instead of failing the rest.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import shutil
+import sys
+import time
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+
+from tss_bringup import metrics
+from tss_bringup.progress import Progress
+from tss_bringup.report import bag_metrics, load_bag, report
+
+SECTIONS = {
+    "5.1.1": [("paper-5.1.1", "ancf"), ("paper-5.1.1", "analytic"),
+              ("paper-5.1.1-dumbbell-L0-0.01", "dumbbell"), ("paper-5.1.1-dumbbell-L0-1", "dumbbell")],
+    "5.1.2": [("paper-5.1.2", "ancf"), ("paper-5.1.2", "dumbbell")],
+    "5.2.1": [("paper-5.2.1-optimal", "ancf"), ("paper-5.2.1-optimal", "dumbbell")],
+    "5.2.2": [("paper-5.2.2-improved", "ancf"), ("paper-5.2.2-improved", "dumbbell")],
+    "5.3": [("paper-5.3-optimal", "ancf"), ("paper-5.3-improved", "ancf")],
+}
+"""Runs per paper section: (shipped scenario, model)."""
+
+AGREE_FRACTION = 0.01
+"""Two distance curves "agree" when they differ by at most this fraction of the larger
+curve's maximum [-] (1 %: a 600 m curve within 6 m, far below the tens of metres the
+paper's figures separate)."""
+AGREE_ANGLE_DEG = 1.0
+"""Two in-plane angle curves "agree" within this [deg] (10 % of the 9.7 deg libration
+of Sec. 5.1.2)."""
+ANGLE_FRACTION = 0.1
+"""Sec. 5.1.1 angles are compared only where the reference distance is at least this
+fraction of its largest value [-]: near d = 0 the direction of the master→subsatellite
+vector is ill-conditioned (0.35 m of position error at 10 m is 2 deg)."""
+SMALLER = 0.99
+""""Smaller" means below this fraction of the other value [-] (a 1 % margin, so that
+equal values up to round-off do not count)."""
+ABOUT = 0.15
+"""A magnitude the paper gives as "about" / "approximately" is matched within ±15 %."""
+SETTLE_FRACTION = 0.10
+"""Settling: the ANCF-ALE tension stays within ±10 % of the dumbbell's."""
+
+
+@dataclass
+class Run:
+    """One simulation of the reproduction."""
+
+    section: str
+    scenario: str
+    model: str
+    bag: str
+    ok: bool = False
+    message: str = ""
+    wall_time_s: float = 0.0
+    slack_events: int | None = None
+    """Taut→slack transitions sampled at every winch control period (RunSummary)."""
+
+
+@dataclass
+class Row:
+    """One line of the paper-vs-ours table."""
+
+    section: str
+    claim: str
+    paper: str
+    ours: str
+    verdict: str
+    """``reproduced``, ``partly``, ``not reproduced`` or ``not run``."""
+    criterion: str
+    values: dict
+
+
+# ----------------------------------------------------------------------------- helpers
+
+def on_grid(ref, other, key: str) -> np.ndarray:
+    """Series ``key`` of bag ``other`` linearly interpolated onto the times of ``ref``.
+
+    Parameters
+    ----------
+    ref, other : BagData
+        Loaded bags (:func:`tss_bringup.report.load_bag`).
+    key : str
+        TetherState field, e.g. ``distance`` [m] or ``in_plane_angle`` [rad].
+
+    Returns
+    -------
+    ndarray, shape (n_ref,)
+        NaN outside ``other``'s time span (a run that ended early).
+    """
+    return np.interp(ref.t, other.t, other.series[key], left=np.nan, right=np.nan)
+
+
+def angle_difference_deg(a, b) -> np.ndarray:
+    """Wrapped difference ``a - b`` of two angles in (-180, 180] [deg]; inputs in rad."""
+    d = np.asarray(a, dtype=float) - np.asarray(b, dtype=float)
+    return np.degrees((d + math.pi) % (2.0 * math.pi) - math.pi)
+
+
+def nanmax_abs(x, sel=None) -> float:
+    """``max |x|`` over the selected finite samples; NaN when there are none."""
+    x = np.asarray(x, dtype=float)
+    if sel is not None:
+        x = x[sel]
+    x = x[np.isfinite(x)]
+    return float(np.max(np.abs(x))) if x.size else math.nan
+
+
+def settle_time(t, x, reference, t_start: float, fraction: float = SETTLE_FRACTION,
+                horizon_s: float = 1000.0) -> float:
+    """Time after ``t_start`` until ``x`` stays within ``fraction`` of ``reference``.
+
+    The last sample in ``[t_start, t_start + horizon_s]`` with
+    ``|x - reference| > fraction * |reference|`` gives the settling time
+    ``t_last - t_start``; 0 when there is none [s] (to one sample interval).
+
+    Parameters
+    ----------
+    t : array_like, shape (n,)
+        Sample times [s].
+    x, reference : array_like, shape (n,)
+        The signal and its reference, e.g. ANCF-ALE and dumbbell tension [N].
+    t_start : float
+        Start of the transient [s].
+    fraction : float
+        Relative band [-], > 0.
+    horizon_s : float
+        Length of the searched window [s], > 0.
+    """
+    if not (fraction > 0.0 and horizon_s > 0.0):
+        raise ValueError("the settling band and horizon must be positive")
+    t, x, ref = (np.asarray(a, dtype=float) for a in (t, x, reference))
+    sel = (t >= t_start) & (t <= t_start + horizon_s) & np.isfinite(ref)
+    out = sel & (np.abs(x - ref) > fraction * np.abs(ref))
+    idx = np.flatnonzero(out)
+    return float(t[idx[-1]] - t_start) if idx.size else 0.0
+
+
+def first_exceedance(t, x, limit: float, t_from: float) -> float | None:
+    """First time ``t >= t_from`` with ``|x| > limit``; ``None`` if never [s]."""
+    t, x = np.asarray(t, dtype=float), np.asarray(x, dtype=float)
+    idx = np.flatnonzero((t >= t_from) & np.isfinite(x) & (np.abs(x) > limit))
+    return float(t[idx[0]]) if idx.size else None
+
+
+def attitude_angle_deg(quaternion) -> np.ndarray:
+    """Rotation angle of each attitude from the orbital frame, ``2 acos |q_w|`` [deg]."""
+    q = np.asarray(quaternion, dtype=float).reshape(-1, 4)
+    return np.degrees(2.0 * np.arccos(np.clip(np.abs(q[:, 3]), 0.0, 1.0)))
+
+
+def within(x, target, rel=ABOUT) -> bool:
+    """``|x - target| <= rel * |target|`` (False for a missing value)."""
+    return x is not None and math.isfinite(x) and abs(x - target) <= rel * abs(target)
+
+
+def _f(x, unit: str = "", sig: int = 3) -> str:
+    """A number for the table: ``sig`` significant figures, whole numbers from 10^sig up."""
+    if x is None or (isinstance(x, float) and not math.isfinite(x)):
+        return "–"
+    a = abs(x)
+    if a == 0:
+        s = "0"
+    elif a >= 10 ** sig:
+        s = f"{x:.0f}"
+    elif a >= 1e-3:
+        s = f"{x:.{sig}g}"
+    else:
+        s = f"{x:.2e}"
+    return f"{s} {unit}".strip()
+
+
+def _verdict(*checks: bool) -> str:
+    if all(checks):
+        return "reproduced"
+    return "partly" if any(checks) else "not reproduced"
+
+
+def _sk_slack_transitions(m: dict) -> int:
+    return int(m["slack"]["station_keeping_slack_to_taut"])
+
+
+# ----------------------------------------------------------------------------- claims
+
+def cw_reference(bag, scenario_name: str) -> tuple[np.ndarray, np.ndarray]:
+    """Closed-form CW distance and in-plane angle from the scenario's initial state.
+
+    The tension-free reference of Sec. 5.1.1 (:func:`tss_dynamics.analytic.cw_state`)
+    started from the same relative state as the run: ``initial`` of the scenario with
+    its separation rate, at the bag's sample times.
+
+    Returns
+    -------
+    (ndarray, ndarray)
+        Distance [m] and in-plane angle ``atan2(x, z)`` [rad], shape (n,).
+    """
+    from tss_dynamics.analytic import (cw_state, initial_relative_state, initial_separation_rate,
+                                       orbital_rate)
+    from tss_dynamics.scenario import load_scenario
+
+    sc = load_scenario(scenario_name)
+    r0, v0 = initial_relative_state(sc, initial_separation_rate(sc))
+    r, _ = cw_state(np.asarray(bag.t, dtype=float), r0, v0, orbital_rate(sc.orbit.altitude_m))
+    r = np.asarray(r, dtype=float).reshape(-1, 3)
+    return np.linalg.norm(r, axis=1), np.arctan2(r[:, 0], r[:, 2])
+
+
+def _agreement(bag, d_ref, th_ref) -> tuple[float, float, float]:
+    """(max |d - d_ref|, max |theta - theta_ref| where d_ref >= ANGLE_FRACTION max d_ref, max d_ref)."""
+    dmax = float(np.nanmax(d_ref))
+    dd = nanmax_abs(bag.series["distance"] - d_ref)
+    dth = nanmax_abs(angle_difference_deg(bag.series["in_plane_angle"], th_ref), d_ref >= ANGLE_FRACTION * dmax)
+    return dd, dth, dmax
+
+
+def claims_511(b: dict) -> list[Row]:
+    """Sec. 5.1.1 (tension ignored): ANCF-ALE and dumbbell against the analytic CW model."""
+    rows = []
+    crit = (f"distance ≤ {AGREE_FRACTION:.0%} of the largest, angle ≤ {AGREE_ANGLE_DEG:g} deg where the distance "
+            f"is ≥ {ANGLE_FRACTION:.0%} of the largest")
+    ancf, cw = b.get(("paper-5.1.1", "ancf")), b.get(("paper-5.1.1", "analytic"))
+    if ancf is not None and cw is not None:
+        dd, dth, dmax = _agreement(ancf, on_grid(ancf, cw, "distance"), on_grid(ancf, cw, "in_plane_angle"))
+        rows.append(Row("5.1.1", "ANCF-ALE from L0 = 0 vs the analytic CW model (Figs. 3, 4)",
+                        "good agreement of distance and in-plane angle",
+                        f"distance within {_f(dd, 'm')} of {_f(dmax, 'm')}, angle within {_f(dth, 'deg')}",
+                        _verdict(dd <= AGREE_FRACTION * dmax, dth <= AGREE_ANGLE_DEG), crit,
+                        {"max_distance_diff_m": dd, "max_angle_diff_deg": dth, "max_distance_m": dmax}))
+    for name, paper in (("paper-5.1.1-dumbbell-L0-0.01", "deviates around t = 5685 s (singularity at L = 0)"),
+                        ("paper-5.1.1-dumbbell-L0-1", "good agreement (Figs. 5, 6)")):
+        db = b.get((name, "dumbbell"))
+        if db is None:
+            continue
+        d_ref, th_ref = cw_reference(db, name)
+        dd, dth, dmax = _agreement(db, d_ref, th_ref)
+        dev = angle_difference_deg(db.series["in_plane_angle"], th_ref)
+        t_dev = first_exceedance(db.t, dev, 5.0, 0.0)
+        t_min = float(db.t[int(np.argmin(np.where(db.t > 0.5 * db.t[-1], d_ref, np.inf)))])
+        l0 = name.rsplit("-", 1)[-1]
+        ours = (f"vs CW from the same state: distance within {_f(dd, 'm')}, angle within {_f(dth, 'deg')}; "
+                f"angle first > 5 deg off at " + (f"t = {_f(t_dev, 's')}" if t_dev is not None else "no time") +
+                f" (closest approach {_f(t_min, 's')}, {_f(float(np.min(d_ref[db.t > 0.5 * db.t[-1]])), 'm')})")
+        if l0 == "0.01":
+            ok = t_dev is not None and abs(t_dev - 5685.0) <= 0.05 * 5685.0
+            rows.append(Row("5.1.1", "dumbbell from L0 = 0.01 m: in-plane angle (Fig. 4)", paper, ours, _verdict(ok),
+                            "angle > 5 deg off the CW solution first within ±5 % of 5685 s",
+                            {"max_distance_diff_m": dd, "max_angle_diff_deg": dth, "deviation_time_s": t_dev}))
+        else:
+            rows.append(Row("5.1.1", "dumbbell from L0 = 1 m (Figs. 5, 6)", paper, ours,
+                            _verdict(dd <= AGREE_FRACTION * dmax, dth <= AGREE_ANGLE_DEG), crit,
+                            {"max_distance_diff_m": dd, "max_angle_diff_deg": dth, "deviation_time_s": t_dev}))
+    return rows
+
+
+def claims_512(b: dict) -> list[Row]:
+    """Sec. 5.1.2 (600 m, 9.7 deg): libration agreement and the ANCF-ALE tension."""
+    ancf, db = b.get(("paper-5.1.2", "ancf")), b.get(("paper-5.1.2", "dumbbell"))
+    if ancf is None or db is None:
+        return []
+    dth = nanmax_abs(angle_difference_deg(ancf.series["in_plane_angle"], on_grid(ancf, db, "in_plane_angle")))
+    amp = float(np.degrees(np.max(np.abs(db.series["in_plane_angle"]))))
+    ta, td = ancf.series["tension_master"], on_grid(ancf, db, "tension_master")
+    early, late = ancf.t <= 100.0, ancf.t >= 500.0
+    peak_early, db_max = float(np.max(ta[early])), float(np.nanmax(td))
+    mean_a, mean_d = float(np.mean(ta[late])), float(np.nanmean(td[late]))
+    min_late = float(np.min(ta[late]))
+    rows = [Row("5.1.2", "in-plane angle, ANCF-ALE vs dumbbell (Fig. 7)", "good agreement",
+                f"max difference {_f(dth, 'deg')} on a {_f(amp, 'deg')} libration",
+                _verdict(dth <= AGREE_ANGLE_DEG), f"≤ {AGREE_ANGLE_DEG:g} deg", {"max_diff_deg": dth}),
+            Row("5.1.2", "ANCF-ALE tension: intense oscillation first, then a stretched periodic state (Fig. 8)",
+                "oscillates hard at first, then settles stretched",
+                f"peak {_f(peak_early, 'N')} in the first 100 s (dumbbell max {_f(db_max, 'N')}); "
+                f"after 500 s {_f(min_late, 'N')} – {_f(float(np.max(ta[late])), 'N')}",
+                _verdict(peak_early > 1.3 * db_max, min_late > 0.0),
+                "first-100 s peak > 1.3 × the dumbbell's largest tension; taut (> 0) after 500 s",
+                {"peak_first_100s_n": peak_early, "dumbbell_max_n": db_max, "min_after_500s_n": min_late}),
+            Row("5.1.2", "dumbbell tension agrees on average (Fig. 8)", "basic agreement",
+                f"mean after 500 s: ANCF-ALE {_f(mean_a, 'N')}, dumbbell {_f(mean_d, 'N')}",
+                _verdict(abs(mean_a - mean_d) <= 0.05 * mean_d), "means within 5 %",
+                {"mean_ancf_n": mean_a, "mean_dumbbell_n": mean_d})]
+    return rows
+
+
+def _deployment_rows(section: str, ancf, db, swing_paper: float) -> list[Row]:
+    ma, md = ancf.metrics, db.metrics
+    t_end = metrics.detect_deployment_end(ancf.t, ancf.series["deployment_velocity"])
+    sw_a, sw_d = ma["swing"]["deployment_max_m"], md["swing"]["deployment_max_m"]
+    return [Row(section, "deployment ends (winch stopped)", "near t ≈ 3000 s", f"t = {_f(t_end, 's')}",
+                _verdict(within(t_end, 3000.0, 0.05)), "within ±5 % of 3000 s", {"deployment_end_s": t_end}),
+            Row(section, "maximal in-plane swing during the deployment", f"≈ {swing_paper:g} m",
+                f"ANCF-ALE {_f(sw_a, 'm')}, dumbbell {_f(sw_d, 'm')}",
+                _verdict(within(sw_a, swing_paper), within(sw_d, swing_paper)), f"within ±{ABOUT:.0%}",
+                {"ancf_m": sw_a, "dumbbell_m": sw_d})]
+
+
+def claims_521(b: dict) -> list[Row]:
+    """Sec. 5.2.1 (optimal profile): slack, rebound, swing and tension."""
+    ancf, db = b.get(("paper-5.2.1-optimal", "ancf")), b.get(("paper-5.2.1-optimal", "dumbbell"))
+    if ancf is None or db is None:
+        return []
+    ma, md = ancf.metrics, db.metrics
+    td = ma["deployment_end_s"]
+    rows = _deployment_rows("5.2.1", ancf, db, 180.0)
+    dd = nanmax_abs(ancf.series["distance"] - on_grid(ancf, db, "distance"), ancf.t <= 2000.0)
+    rows.append(Row("5.2.1", "relative distance, ANCF-ALE vs dumbbell, t ≤ 2000 s (Fig. 10)",
+                    "agree well", f"max difference {_f(dd, 'm')}", _verdict(dd <= AGREE_FRACTION * 600.0),
+                    f"≤ {AGREE_FRACTION:.0%} of 600 m", {"max_diff_m": dd}))
+    dep_iv = [iv for iv in ma["slack"]["intervals"] if iv[0] < td]
+    dep_slack = float(sum(min(e, td) - s for s, e in dep_iv))
+    rows.append(Row("5.2.1", "ANCF-ALE tether slack during the deployment (Fig. 10)", "slack at t = 2000–2880 s",
+                    f"{len(dep_iv)} interval(s), {_f(dep_slack, 's')} in all" +
+                    (f", {_f(dep_iv[0][0], 's')} – {_f(dep_iv[-1][1], 's')}" if dep_iv else ""),
+                    _verdict(dep_slack >= 100.0), "≥ 100 s of slack before the deployment end",
+                    {"intervals": dep_iv, "total_s": dep_slack}))
+    na, nd = _sk_slack_transitions(ma), _sk_slack_transitions(md)
+    sk_iv = [iv for iv in ma["slack"]["intervals"] if iv[1] > td]
+    rows.append(Row("5.2.1", "rebound: the tether alternates slack ↔ taut in station keeping; the dumbbell never",
+                    "repeated slack–taut switching (ANCF-ALE); none (dumbbell)",
+                    f"ANCF-ALE {na} slack→taut transitions ({len(sk_iv)} intervals" +
+                    (f", last ends {_f(sk_iv[-1][1], 's')}" if sk_iv else "") + f"); dumbbell {nd}",
+                    _verdict(na >= 2, nd == 0), "ANCF-ALE ≥ 2 slack→taut transitions after t_d, dumbbell 0",
+                    {"ancf_transitions": na, "dumbbell_transitions": nd, "intervals": sk_iv}))
+    short = ancf.series["deployed_length"] - ancf.series["distance"]
+    first = (ancf.t >= td) & (ancf.t <= td + 1000.0)
+    late = (ancf.t >= 7500.0) & (ancf.t <= 8500.0)
+    s_first = float(np.max(short[first])) if np.any(first) else math.nan
+    s_late = float(np.max(short[late])) if np.any(late) else math.nan
+    rows.append(Row("5.2.1", "rebound amplitude at the start of station keeping (Fig. 10)", "≈ 28 m",
+                    f"largest shortfall L − d in [t_d, t_d + 1000 s]: {_f(s_first, 'm')}",
+                    _verdict(within(s_first, 28.0, 0.5)), "within a factor 2 (±50 %) of 28 m",
+                    {"max_shortfall_m": s_first}))
+    rows.append(Row("5.2.1", "rebound amplitude by t ≈ 8000 s (damping)", "≈ 15 m",
+                    f"largest shortfall in 7500–8500 s: {_f(s_late, 'm')}",
+                    _verdict(within(s_late, 15.0, 0.5)), "within a factor 2 (±50 %) of 15 m",
+                    {"max_shortfall_m": s_late}))
+    aa = ma["swing"]["station_keeping_in_plane_amplitude_deg"]
+    ad = md["swing"]["station_keeping_in_plane_amplitude_deg"]
+    rows.append(Row("5.2.1", "station-keeping in-plane swing amplitude (Fig. 13)",
+                    "1.83 deg ANCF-ALE, 1.16 deg dumbbell",
+                    f"ANCF-ALE {_f(aa, 'deg')}, dumbbell {_f(ad, 'deg')}",
+                    _verdict(within(aa, 1.83, 0.1), within(ad, 1.16, 0.1)), "each within ±10 %",
+                    {"ancf_deg": aa, "dumbbell_deg": ad}))
+    ta, tdb = ma["tension_n"]["master"]["station_keeping"], md["tension_n"]["master"]["station_keeping"]
+    after = db.t >= td + 10.0
+    db_range = float(np.ptp(db.series["tension_master"][after])) if np.any(after) else math.nan
+    rows.append(Row("5.2.1", "station-keeping tension: ANCF-ALE oscillates from peak to zero; dumbbell nearly constant "
+                    "(Fig. 14)", "peak → 0 (ANCF-ALE); basically unchanged (dumbbell)",
+                    f"ANCF-ALE {_f(ta['min'], 'N')} – {_f(ta['max'], 'N')}; dumbbell range after t_d + 10 s "
+                    f"{_f(db_range, 'N')}",
+                    _verdict(ta["min"] <= 0.0, ta["max"] > 2.0 * tdb["min"]),
+                    "ANCF-ALE reaches 0 and peaks above twice the dumbbell's station-keeping tension",
+                    {"ancf_min_n": ta["min"], "ancf_max_n": ta["max"], "dumbbell_range_n": db_range}))
+    return rows
+
+
+def claims_522(b: dict, runs: dict) -> list[Row]:
+    """Sec. 5.2.2 (improved profile): no rebound, tension, swing, and the comparison with 5.2.1."""
+    ancf, db = b.get(("paper-5.2.2-improved", "ancf")), b.get(("paper-5.2.2-improved", "dumbbell"))
+    if ancf is None or db is None:
+        return []
+    ma, md = ancf.metrics, db.metrics
+    td = ma["deployment_end_s"]
+    rows = []
+    na = _sk_slack_transitions(ma)
+    rows.append(Row("5.2.2", "no rebound in station keeping (Fig. 16)", "none",
+                    f"ANCF-ALE {na} slack→taut transitions after t_d", _verdict(na == 0), "0 transitions",
+                    {"ancf_transitions": na}))
+    tmin = float(min(np.min(ancf.series["tension_master"]), np.min(ancf.series["tension_subsatellite"])))
+    nslack = int(np.count_nonzero(ancf.series["slack_elements"] > 0))
+    ev = runs.get(("paper-5.2.2-improved", "ancf"))
+    ev = ev.slack_events if ev is not None else None
+    rows.append(Row("5.2.2", "tension above zero throughout deployment and station keeping (Fig. 20)", "> 0 throughout",
+                    f"smallest end tension {_f(tmin, 'N')}; samples with a slack element {nslack}; "
+                    f"slack events at the 0.1 s control steps {ev if ev is not None else '–'}",
+                    _verdict(tmin > 0.0, nslack == 0, ev in (0, None)),
+                    "min tension > 0, no slack element at any output sample or control step",
+                    {"min_tension_n": tmin, "slack_samples": nslack, "slack_events": ev}))
+    rows += _deployment_rows("5.2.2", ancf, db, 230.0)[1:]
+    before = (db.t < td) & (db.t >= td - 5.0)
+    after = (db.t >= td + 10.0) & (db.t <= td + 500.0)
+    t_before = float(np.max(db.series["tension_master"][before])) if np.any(before) else math.nan
+    t_after = float(np.mean(db.series["tension_master"][after])) if np.any(after) else math.nan
+    rows.append(Row("5.2.2", "dumbbell tension drop at the end of the deployment (Fig. 20)",
+                    "0.168 N → 0.09 N near 3000 s",
+                    f"{_f(t_before, 'N')} → {_f(t_after, 'N')} at {_f(td, 's')}",
+                    _verdict(within(t_before, 0.168), within(t_after, 0.09)), f"each within ±{ABOUT:.0%}",
+                    {"before_n": t_before, "after_n": t_after}))
+    ta, tref = ancf.series["tension_master"], on_grid(ancf, db, "tension_master")
+    win = (ancf.t >= td) & (ancf.t <= td + 100.0)
+    t_low = float(np.min(ta[win])) if np.any(win) else math.nan
+    t_set = settle_time(ancf.t, ta, tref, td)
+    rows.append(Row("5.2.2", "ANCF-ALE tension drops to 0.05 N, settles within ≈ 30 s (Fig. 20)", "0.05 N, ≈ 30 s",
+                    f"minimum {_f(t_low, 'N')} in [t_d, t_d + 100 s]; within ±{SETTLE_FRACTION:.0%} of the dumbbell "
+                    f"after {_f(t_set, 's')}",
+                    _verdict(within(t_low, 0.05, 0.3), t_set <= 60.0),
+                    "minimum within ±30 % of 0.05 N; settled within 60 s (1 Hz samples)",
+                    {"min_n": t_low, "settle_s": t_set}))
+    oa, od = b.get(("paper-5.2.1-optimal", "ancf")), b.get(("paper-5.2.1-optimal", "dumbbell"))
+    if oa is not None and od is not None:
+        sw = {k: v.metrics["swing"]["station_keeping_in_plane_amplitude_deg"] for k, v in
+              (("ia", ancf), ("id", db), ("oa", oa), ("od", od))}
+        rows.append(Row("5.2.2", "station-keeping in-plane swing smaller than under the optimal profile (Fig. 19)",
+                        "smaller", f"ANCF-ALE {_f(sw['ia'], 'deg', 5)} vs {_f(sw['oa'], 'deg', 5)} (optimal); "
+                        f"dumbbell {_f(sw['id'], 'deg', 5)} vs {_f(sw['od'], 'deg', 5)}",
+                        _verdict(sw["ia"] < SMALLER * sw["oa"], sw["id"] < SMALLER * sw["od"]),
+                        f"improved < {SMALLER:g} × optimal, ANCF-ALE and dumbbell", sw))
+        sk_i, sk_o = ancf.t >= td, oa.t >= oa.metrics["deployment_end_s"]
+        dev_i = nanmax_abs(angle_difference_deg(ancf.series["in_plane_angle"],
+                                                on_grid(ancf, db, "in_plane_angle")), sk_i)
+        dev_o = nanmax_abs(angle_difference_deg(oa.series["in_plane_angle"], on_grid(oa, od, "in_plane_angle")), sk_o)
+        rows.append(Row("5.2.2", "ANCF-ALE vs dumbbell angle deviation smaller than under the optimal profile",
+                        "apparently smaller than in Fig. 13",
+                        f"max |Δθ| in station keeping {_f(dev_i, 'deg', 3)} vs {_f(dev_o, 'deg', 3)} (optimal)",
+                        _verdict(dev_i < SMALLER * dev_o), f"improved < {SMALLER:g} × optimal",
+                        {"improved_deg": dev_i, "optimal_deg": dev_o}))
+    return rows
+
+
+def claims_53(b: dict, runs: dict) -> list[Row]:
+    """Sec. 5.3 (attachment offsets, rigid satellites): attitude under both profiles."""
+    opt, imp = b.get(("paper-5.3-optimal", "ancf")), b.get(("paper-5.3-improved", "ancf"))
+    if opt is None or imp is None:
+        why = "; ".join(sorted({r.message for k, r in runs.items() if k[0].startswith("paper-5.3") and not r.ok}))
+        return [Row("5.3", "attitude: tumbling under the optimal profile, small periodic motion under the improved "
+                    "(Figs. 21–24)", "tumbling vs small periodic", f"not run: {why or 'no bags'}", "not run",
+                    "needs rigid satellites with attachment offsets", {})]
+    amp = {}
+    for name, bag in (("optimal", opt), ("improved", imp)):
+        t_d = bag.metrics["deployment_end_s"]
+        amp[name] = {}
+        for who, body in (("master", bag.master), ("subsatellite", bag.subsatellite)):
+            q = body.quaternion[body.t >= t_d]
+            amp[name][who] = float(np.max(attitude_angle_deg(q))) if q.size else math.nan
+    big = max(amp["optimal"].values())
+    small = max(amp["improved"].values())
+    return [Row("5.3", "attitude: tumbling under the optimal profile, small periodic motion under the improved "
+                "(Figs. 21–24)", "tumbling vs small periodic",
+                f"largest rotation from the orbital frame in station keeping: optimal {_f(big, 'deg')}, "
+                f"improved {_f(small, 'deg')}", _verdict(big > 90.0, small < 0.3 * big),
+                "optimal > 90 deg (tumbling); improved < 30 % of it", amp)]
+
+
+# ----------------------------------------------------------------------------- running
+
+def run_all(sections, bags_dir: Path, reuse: bool = False, end_time: float | None = None,
+            log=sys.stderr) -> dict:
+    """Simulate every (scenario, model) of ``sections`` into ``bags_dir``.
+
+    Parameters
+    ----------
+    sections : list of str
+        Keys of :data:`SECTIONS`.
+    bags_dir : Path
+        Directory of the bags (``<scenario>-<model>``) and their summaries.
+    reuse : bool
+        Keep a bag that exists with a summary of a successful run instead of re-running.
+    end_time : float, optional
+        Shorten every run to this simulated time [s] (quick checks; the table says so).
+    log : file
+        Where the progress lines go.
+
+    Returns
+    -------
+    dict
+        ``{(scenario, model): Run}``.
+    """
+    from tss_bringup.simulate import simulate
+    from tss_dynamics.scenario import load_scenario
+
+    todo = [(s, sc, m) for s in sections for sc, m in SECTIONS[s]]
+    out = {}
+    bags_dir.mkdir(parents=True, exist_ok=True)
+    for k, (section, name, model) in enumerate(todo, 1):
+        bag = bags_dir / f"{name}-{model}"
+        summary_file = bags_dir / f"{name}-{model}.summary.json"
+        if reuse and bag.is_dir() and summary_file.is_file():
+            run = Run(**json.loads(summary_file.read_text()))
+            if run.ok:
+                print(f"[{k}/{len(todo)}] {name} ({model}): reusing {bag}", file=log, flush=True)
+                out[(name, model)] = run
+                continue
+        if bag.exists():
+            shutil.rmtree(bag)
+        run = Run(section, name, model, str(bag))
+        print(f"[{k}/{len(todo)}] {name} ({model}) ...", file=log, flush=True)
+        t0 = time.monotonic()
+        try:
+            scenario = load_scenario(name)
+            res = simulate(scenario, bag, model, end_time, progress=Progress(f"  {name} ({model})", stream=log))
+            run.ok, run.message = not res.get("failure"), res.get("failure") or ""
+            run.slack_events = int(res.get("slack_events", 0))
+        except (ValueError, RuntimeError) as exc:  # SettingsError, PlanFailed, models refusing a scenario
+            run.ok, run.message = False, str(exc).split("\n")[0]
+            shutil.rmtree(bag, ignore_errors=True)
+        run.wall_time_s = time.monotonic() - t0
+        status = "done" if run.ok else f"NOT RUN: {run.message}"
+        print(f"[{k}/{len(todo)}] {name} ({model}) {status} ({run.wall_time_s:.0f} s)", file=log, flush=True)
+        summary_file.write_text(json.dumps(asdict(run)))
+        out[(name, model)] = run
+    return out
+
+
+def load_bags(runs: dict) -> dict:
+    """Loaded bags with their metrics, for every run that left a bag."""
+    out = {}
+    for key, run in runs.items():
+        if Path(run.bag).is_dir():
+            try:
+                bag = load_bag(run.bag)
+            except Exception:  # a run that failed before its first state message
+                continue
+            bag.label = run.model
+            bag.metrics = bag_metrics(bag)
+            out[key] = bag
+    return out
+
+
+def all_claims(bags: dict, runs: dict, sections) -> list[Row]:
+    """The table rows of the selected sections."""
+    rows = []
+    for s in sections:
+        rows += {"5.1.1": lambda: claims_511(bags), "5.1.2": lambda: claims_512(bags),
+                 "5.2.1": lambda: claims_521(bags), "5.2.2": lambda: claims_522(bags, runs),
+                 "5.3": lambda: claims_53(bags, runs)}[s]()
+    return rows
+
+
+def _parameter_lines() -> list[str]:
+    from tss_dynamics.analytic import orbital_rate
+    from tss_dynamics.scenario import load_scenario
+
+    s = load_scenario("default")
+    m1, m2 = s.master.mass_kg, s.subsatellite.mass_kg
+    t = s.tether
+    area = math.pi * t.diameter_m ** 2 / 4.0
+    w = orbital_rate(s.orbit.altitude_m)
+    p = s.planner
+    return [f"- orbit: {s.orbit.altitude_m / 1e3:g} km, `{s.orbit.field}` field, period {2 * math.pi / w:.0f} s",
+            f"- masses: master {m1:g} kg, subsatellite {m2:g} kg (reduced mass {m1 * m2 / (m1 + m2):.1f} kg)",
+            f"- tether: d = {t.diameter_m * 1e3:g} mm, ρ = {t.density_kg_m3:g} kg/m³, "
+            f"E = {t.youngs_modulus_pa:.3g} Pa "
+            f"(EA = {t.youngs_modulus_pa * area:.4g} N), c = {t.damping_n_s:g} N s, {t.material_law}, "
+            f"elements {t.element_length_m:g} m",
+            f"- deployment: {s.initial.length_m:g} m → {p.final_length_m:g} m in {p.duration_s:g} s, "
+            f"{p.tension_min_n:g} ≤ T ≤ {p.tension_max_n:g} N, "
+            f"final angle band {math.degrees(p.final_angle_band_rad):g} deg, "
+            f"weights θ {p.weights.angle:g}, θ' {p.weights.rate:g}, Λ'' {p.weights.acceleration:g} (improved)",
+            "- choice and reasoning: [docs/calibration.md](../calibration.md)"]
+
+
+def write_table(rows: list[Row], runs: dict, out: Path, sections, end_time: float | None) -> Path:
+    """Write ``paper-vs-ours.md`` and ``claims.json`` into ``out``."""
+    lines = ["# Paper vs ours", "",
+             "Zhang et al. 2022 (Defence Technology), Sec. 5, against this simulator. Written by `./tss reproduce` "
+             "from the bags of the runs below; every number in the *ours* column is computed from those bags "
+             "(`tss_bringup/reproduce.py`, metrics of `tss_bringup/metrics.py`). The paper's values are quoted "
+             "from its text (physics.md §6); its figures and Tables 1–2 are lost, so the verdict criterion of each "
+             "row is stated beside it.", ""]
+    if end_time is not None:
+        lines += [f"**Shortened runs: every simulation ended at t = {end_time:g} s** "
+                  "(not the scenarios' end times).", ""]
+    lines += ["Parameter set (scenario `default`; the paper scenarios override only what their section changes):", ""]
+    lines += _parameter_lines()
+    lines += ["", "| section | claim | paper | ours | verdict | criterion |", "|---|---|---|---|---|---|"]
+    cell = lambda x: str(x).replace("|", "\\|")  # noqa: E731
+    for r in rows:
+        lines.append("| " + " | ".join(cell(x) for x in (r.section, r.claim, r.paper, r.ours, f"**{r.verdict}**",
+                                                          r.criterion)) + " |")
+    counts = {v: sum(r.verdict == v for r in rows) for v in ("reproduced", "partly", "not reproduced", "not run")}
+    lines += ["", "Verdicts: " + ", ".join(f"{n} {v}" for v, n in counts.items()), "",
+              "## Runs", "", "| section | scenario | model | bag | result | wall [s] |", "|---|---|---|---|---|---|"]
+    for run in runs.values():
+        res = "ok" if run.ok else f"not run: {cell(run.message)}"
+        lines.append(f"| {run.section} | `{run.scenario}` | {run.model} | `{run.bag}` | {res} "
+                     f"| {run.wall_time_s:.0f} |")
+    lines += ["", "## Reports", ""]
+    lines += [f"- Sec. {s}: [{s}/report.md]({s}/report.md)" for s in sections if (out / s / "report.md").is_file()]
+    lines.append("")
+    path = out / "paper-vs-ours.md"
+    path.write_text("\n".join(lines))
+    (out / "claims.json").write_text(json.dumps({"end_time_s": end_time, "rows": [asdict(r) for r in rows]},
+                                                indent=1, default=float))
+    return path
+
+
+def reproduce(out: Path, bags_dir: Path, sections=None, reuse: bool = False, end_time: float | None = None,
+              log=sys.stderr) -> list[Row]:
+    """Run, report and tabulate the selected paper sections (default: all).
+
+    Parameters
+    ----------
+    out : Path
+        Output directory (``<section>/`` reports, ``paper-vs-ours.md``, ``claims.json``).
+    bags_dir : Path
+        Bag directory.
+    sections : list of str, optional
+        Keys of :data:`SECTIONS`.
+    reuse : bool
+        Reuse existing successful bags.
+    end_time : float, optional
+        Shorten every run [s].
+    log : file
+        Progress lines.
+
+    Returns
+    -------
+    list of Row
+    """
+    sections = list(sections or SECTIONS)
+    bad = [s for s in sections if s not in SECTIONS]
+    if bad:
+        raise ValueError(f"unknown section(s) {bad}; choose from {', '.join(SECTIONS)}")
+    if end_time is not None and not end_time > 0.0:
+        raise ValueError(f"--end-time must be positive, got {end_time} s")
+    runs = run_all(sections, bags_dir, reuse, end_time, log)
+    out.mkdir(parents=True, exist_ok=True)
+    for s in sections:
+        paths = [runs[(sc, m)].bag for sc, m in SECTIONS[s] if runs[(sc, m)].ok]
+        if paths:
+            print(f"report Sec. {s} -> {out / s}", file=log, flush=True)
+            report(paths, out / s)
+    bags = load_bags(runs)
+    rows = all_claims(bags, runs, sections)
+    path = write_table(rows, runs, out, sections, end_time)
+    print(f"table: {path}", file=log, flush=True)
+    return rows
+
+
+# ----------------------------------------------------------------------------- calibration study
+
+STUDY_TETHERS = ((1e11, 100.0), (1e11, 2000.0), (1e11, 10000.0), (3e10, 2000.0),
+                 (1e10, 100.0), (1e10, 2000.0), (1e10, 10000.0))
+"""(Young's modulus [Pa], damping c [N s]) pairs of the tether study."""
+STUDY_END_S = 4500.0
+"""End of the study's ANCF-ALE runs [s]: the deployment plus 1500 s of station keeping."""
+STUDY_BANDS_DEG = (0.0, 0.5, 1.0, 2.0)
+"""Final angle bands of the planner study [deg]."""
+STUDY_WEIGHTS = (0.01, 0.03, 0.1, 0.3)
+"""Weights of (d^2 Lambda / d tau^2)^2 of the improved-objective study [-]."""
+
+
+def rebound_height(t_final: float, t_eq: float, length: float, ea: float) -> float:
+    """Free-flight height of the first bounce after the winch stops (spring-mass picture).
+
+    Before the stop the tether (stiffness ``k = EA / L``) carries the plan's braking
+    tension ``T_f``; the stop ends the braking in a step, so the undamped stretch
+    oscillates about ``T_eq / k`` with amplitude ``(T_f - T_eq) / k``.  If
+    ``T_f > 2 T_eq`` the tether goes slack with the speed ``v`` it has at zero stretch,
+    and the subsatellite, pulled outward by the net gravity-gradient acceleration
+    ``T_eq / m``, climbs back towards the master by ``h = v^2 m / (2 T_eq)``::
+
+        h = T_f (T_f - 2 T_eq) L / (2 EA T_eq)          (0 when T_f <= 2 T_eq)
+
+    Parameters
+    ----------
+    t_final : float
+        Plan tension at the end of the deployment ``T_f`` [N].
+    t_eq : float
+        Station-keeping tension ``3 m w^2 L`` (physics.md §2) [N], > 0.
+    length : float
+        Deployed length L [m].
+    ea : float
+        Axial stiffness EA [N], > 0.
+
+    Returns
+    -------
+    float
+        ``h`` [m]; an upper bound, since damping takes energy out of the swing.
+    """
+    if not (t_eq > 0.0 and ea > 0.0 and length > 0.0):
+        raise ValueError("the rebound height needs positive T_eq, EA and L")
+    return max(0.0, t_final * (t_final - 2.0 * t_eq) * length / (2.0 * ea * t_eq))
+
+
+def _record(scenario, end_time: float) -> dict:
+    """Tether-state arrays of one offline run without a bag (study runs)."""
+    from tss_dynamics.runner import run
+
+    keys = ("t", "deployed_length", "deployment_velocity", "distance", "in_plane_angle",
+            "tension_master", "tension_subsatellite", "slack_elements")
+    rec = {k: [] for k in keys}
+
+    def snap(sn):
+        for k in keys:
+            rec[k].append(getattr(sn, k))
+
+    summary = run(scenario, on_snapshot=snap, end_time=end_time)
+    if summary.failure:
+        raise RuntimeError(f"{scenario.name}: {summary.failure}")
+    out = {k: np.asarray(v, dtype=float) for k, v in rec.items()}
+    out["slack_events"] = summary.slack_events
+    return out
+
+
+def calibration_study(out: Path, log=sys.stderr) -> Path:
+    """The parameter study behind docs/calibration.md, written to ``calibration-study.md``.
+
+    Planner: the final angle band against the station-keeping libration it leaves
+    (linear libration at ``sqrt(3) w``: amplitude ``sqrt(theta_f^2 + (theta_f'/w)^2 / 3)``),
+    and the improved objective's acceleration weight against swing and final tension.
+    Tether: ANCF-ALE runs of both default profiles to :data:`STUDY_END_S` for each
+    (E, c) of :data:`STUDY_TETHERS`, against :func:`rebound_height`.
+
+    Parameters
+    ----------
+    out : Path
+        Output directory.
+    log : file
+        Progress lines.
+
+    Returns
+    -------
+    Path
+        The markdown file.
+    """
+    import dataclasses
+    import tempfile
+
+    from tss_bringup.planning import resolve_deployment
+    from tss_dynamics.analytic import orbital_rate
+    from tss_dynamics.scenario import load_scenario
+    from tss_planner.planner import plan
+
+    base = load_scenario("default")
+    w = orbital_rate(base.orbit.altitude_m)
+    m1, m2 = base.master.mass_kg, base.subsatellite.mass_kg
+    m = m1 * m2 / (m1 + m2)
+    lf = base.planner.final_length_m
+    t_eq = 3.0 * m * w * w * lf
+    lines = ["# Calibration study", "", "Written by `./tss reproduce --calibration-study` (tss_bringup/reproduce.py); "
+             "read with [docs/calibration.md](../calibration.md). Scenario `default` except where a column says "
+             f"otherwise; reduced mass {m:.1f} kg, Lf = {lf:g} m, 3 m w² Lf = {t_eq:.4f} N.", "",
+             "## Planner: final angle band", "",
+             "| band [deg] | profile | θ(tf) [deg] | (dθ/dτ)(tf) [deg] | station-keeping libration [deg] | "
+             "swing [m] | T(tf) [N] |", "|---|---|---|---|---|---|---|"]
+    for band in STUDY_BANDS_DEG:
+        for obj in ("optimal", "improved"):
+            print(f"study: plan {obj}, band {band:g} deg", file=log, flush=True)
+            sc = load_scenario("default", {"planner": {"objective": obj, "final_angle_band_rad": math.radians(band)}})
+            p = plan(sc).profile
+            thf, rate = float(p.theta[-1]), float(p.theta_dot[-1]) / w
+            amp = math.degrees(math.sqrt(thf ** 2 + rate ** 2 / 3.0))
+            lines.append(f"| {band:g} | {obj} | {math.degrees(thf):.3f} | {math.degrees(rate):.3f} | {amp:.3f} | "
+                         f"{np.max(np.abs(p.length * np.sin(p.theta))):.1f} | {p.tension[-1]:.4f} |")
+    lines += ["", "## Improved objective: weight of the tether acceleration", "",
+              "| weight | swing [m] | start velocity [m/s] | T(tf) [N] | max T [N] |", "|---|---|---|---|---|"]
+    for wt in STUDY_WEIGHTS:
+        print(f"study: plan improved, acceleration weight {wt:g}", file=log, flush=True)
+        p = plan(load_scenario("default", {"planner": {"weights": {"acceleration": wt}}})).profile
+        lines.append(f"| {wt:g} | {np.max(np.abs(p.length * np.sin(p.theta))):.1f} | {p.velocity[0]:.3f} | "
+                     f"{p.tension[-1]:.4f} | {np.max(p.tension):.4f} |")
+    lines += ["", f"## Tether stiffness and damping (ANCF-ALE, runs to {STUDY_END_S:g} s)", "",
+              "ζ: damping ratio of the 600 m axial mode, c / (2 sqrt(EA m Lf)); h: spring-mass bounce "
+              "(`rebound_height`, undamped upper bound); shortfall: largest L − d after the stop; settle: last "
+              f"time after the stop with |T − 3 m w² Lf| > {SETTLE_FRACTION:.0%}.", "",
+              "| E [Pa] | c [N s] | EA [N] | ζ | profile | T(tf) [N] | h [m] | shortfall [m] | slack intervals "
+              "after stop | slack events (0.1 s) | min T after stop [N] | settle [s] |",
+              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    area = math.pi * base.tether.diameter_m ** 2 / 4.0
+    with tempfile.TemporaryDirectory() as tmp:
+        flown = {}
+        for obj in ("optimal", "improved"):
+            sc = load_scenario("default", {"planner": {"objective": obj}})
+            flown[obj], msg = resolve_deployment(sc, Path(tmp) / f"{obj}.csv")
+            flown[obj] = (flown[obj], float(msg.tension[-1]))
+        for e_mod, c in STUDY_TETHERS:
+            ea = e_mod * area
+            zeta = c / (2.0 * math.sqrt(ea * m * lf))
+            for obj in ("optimal", "improved"):
+                print(f"study: ANCF-ALE {obj}, E = {e_mod:.3g} Pa, c = {c:g} N s", file=log, flush=True)
+                sc, t_f = flown[obj]
+                sc = dataclasses.replace(sc, model="ancf", tether=dataclasses.replace(
+                    sc.tether, youngs_modulus_pa=e_mod, damping_n_s=c))
+                r = _record(sc, STUDY_END_S)
+                mt = metrics.compute_metrics(r["t"], r["deployed_length"], r["deployment_velocity"], r["distance"],
+                                             r["in_plane_angle"], r["tension_master"], r["tension_subsatellite"],
+                                             r["slack_elements"], planned_end=base.planner.duration_s)
+                td = mt["deployment_end_s"]
+                after = r["t"] >= td
+                n_iv = sum(1 for a, _ in mt["slack"]["intervals"] if a >= td)
+                short = float(np.max((r["deployed_length"] - r["distance"])[after]))
+                t_low = float(np.min(r["tension_master"][after & (r["t"] <= td + 100.0)]))
+                t_set = settle_time(r["t"], r["tension_master"], np.full_like(r["t"], t_eq), td)
+                lines.append(f"| {e_mod:.3g} | {c:g} | {ea:.4g} | {zeta:.4f} | {obj} | {t_f:.4f} | "
+                             f"{_f(rebound_height(t_f, t_eq, lf, ea), '', 3)} | {_f(short, '', 3)} | {n_iv} | "
+                             f"{r['slack_events']} | {t_low:.4f} | {t_set:.0f} |")
+    out.mkdir(parents=True, exist_ok=True)
+    path = out / "calibration-study.md"
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+def _rel(p: Path) -> Path:
+    try:
+        return p.resolve().relative_to(Path.cwd().resolve())
+    except ValueError:
+        return p
+
+
+def main(argv=None) -> int:
+    root = Path(os.environ.get("TSS_ROOT", "."))
+    ap = argparse.ArgumentParser(prog="tss reproduce", description=__doc__.split("\n")[0])
+    ap.add_argument("--out", type=Path, default=root / "docs" / "reproduction", help="report directory")
+    ap.add_argument("--bags", type=Path, default=root / "bags" / "reproduce", help="bag directory")
+    ap.add_argument("--only", nargs="+", metavar="SECTION", choices=list(SECTIONS),
+                    help=f"paper sections to run ({', '.join(SECTIONS)}; default all)")
+    ap.add_argument("--reuse", action="store_true", help="reuse the bags of earlier successful runs")
+    ap.add_argument("--end-time", type=float, metavar="S", help="shorten every run (quick check) [s]")
+    ap.add_argument("--calibration-study", action="store_true",
+                    help="run the parameter study of docs/calibration.md instead (calibration-study.md)")
+    args = ap.parse_args(argv)
+    if args.calibration_study:
+        print(f"study: {calibration_study(_rel(args.out))}")
+        return 0
+    try:
+        rows = reproduce(_rel(args.out), _rel(args.bags), args.only, args.reuse, args.end_time)
+    except ValueError as exc:
+        print(f"tss reproduce: {exc}", file=sys.stderr)
+        return 1
+    for r in rows:
+        print(f"{r.section:6s} {r.verdict:15s} {r.claim}: {r.ours}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,196 @@
+"""The paper's rebound claims (Zhang et al. 2022, Sec. 5.2; physics.md §6) on bags.
+
+Bags come from ``tss_bringup.simulate.simulate`` (the offline pipeline of
+``./tss simulate``) and, for the report check, from a ``./tss mission`` on the ROS graph;
+the metrics are those of ``tss_bringup.metrics`` as ``./tss report`` computes them.
+
+Shortened runs: the paper's scenarios run to 10 000 s; here both deployment scenarios
+end at ``END_S`` = 4500 s (the whole 3000 s deployment plus 1500 s of station keeping,
+about three rebound cycles of the ANCF-ALE run and half an in-plane libration).
+
+References, independent of the ANCF-ALE code:
+
+- the dumbbell model (rigid massless tether, physics.md §2) flown with the same profile;
+- the station-keeping tension of the dumbbell at rest on the local vertical,
+  ``T_eq = 3 m w^2 Lf`` (physics.md §2);
+- a lightly damped spring-mass picture of the winch stop: when the pay-out stops, the
+  braking acceleration of the plan ends in a step, so the tether tension, quasi-static
+  at the plan's final value ``T_f`` before, oscillates about ``T_eq`` with an amplitude of
+  at most ``T_f - T_eq`` (damping only shrinks it).  Its minimum thus lies in
+  ``[2 T_eq - T_f, T_eq]``; the tether, which cannot push, must go slack when
+  ``T_f > 2 T_eq`` and must not when ``T_f < 2 T_eq`` (docs/calibration.md).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from tss_bringup import metrics
+from tss_bringup.bagio import read_messages
+from tss_bringup.report import bag_metrics, load_bag, report
+from tss_bringup.simulate import simulate
+from tss_dynamics.analytic import orbital_rate
+from tss_dynamics.scenario import load_scenario
+
+END_S = 4500.0
+"""End of the shortened deployment runs [s] (scenarios: 10 000 s)."""
+
+
+def run_pair(tmp_path_factory, name: str) -> dict:
+    """ANCF-ALE and dumbbell bags of one scenario, with metrics, plan and run summaries."""
+    out = {}
+    scenario = load_scenario(name)
+    for model in ("ancf", "dumbbell"):
+        path = tmp_path_factory.mktemp(name) / model
+        summary = simulate(scenario, path, model, END_S)
+        assert not summary["failure"], summary["failure"]
+        bag = load_bag(path)
+        bag.metrics = bag_metrics(bag)
+        out[model] = {"bag": bag, "summary": summary, "metrics": bag.metrics}
+    plan = [m.msg for m in read_messages(out["ancf"]["bag"].path, ["/tss/plan"])]
+    assert len(plan) == 1
+    out["plan_final_tension_n"] = float(plan[0].tension[-1])
+    m1, m2 = scenario.master.mass_kg, scenario.subsatellite.mass_kg
+    w = orbital_rate(scenario.orbit.altitude_m)
+    out["t_eq_n"] = 3.0 * (m1 * m2 / (m1 + m2)) * w ** 2 * scenario.planner.final_length_m
+    return out
+
+
+@pytest.fixture(scope="module")
+def optimal(tmp_path_factory):
+    return run_pair(tmp_path_factory, "paper-5.2.1-optimal")
+
+
+@pytest.fixture(scope="module")
+def improved(tmp_path_factory):
+    return run_pair(tmp_path_factory, "paper-5.2.2-improved")
+
+
+def station_keeping(run: dict, model: str) -> tuple[np.ndarray, dict]:
+    bag = run[model]["bag"]
+    return bag.t >= run[model]["metrics"]["deployment_end_s"], bag.series
+
+
+def test_both_runs_deploy_to_600_m_by_3000_s(optimal, improved):
+    """Deployment end at the plan's 3000 s, detected from the flown pay-out velocity."""
+    for run in (optimal, improved):
+        for model in ("ancf", "dumbbell"):
+            bag, m = run[model]["bag"], run[model]["metrics"]
+            t_d = metrics.detect_deployment_end(bag.t, bag.series["deployment_velocity"])
+            assert t_d == pytest.approx(3000.0, abs=2.0)  # 1 Hz samples, 1 mm/s threshold
+            assert m["final_length_m"] == pytest.approx(600.0, abs=0.1)  # planner tolerance
+
+
+def test_dumbbell_station_keeping_tension_is_3_m_w2_L(optimal, improved):
+    """The dumbbell reference itself: mean station-keeping tension within 3 % of
+    3 m w^2 Lf (the 1 deg libration changes it by less than ±4 % about the mean)."""
+    for run in (optimal, improved):
+        sk, s = station_keeping(run, "dumbbell")
+        sk &= run["dumbbell"]["bag"].t >= 3010.0
+        assert np.mean(s["tension_master"][sk]) == pytest.approx(run["t_eq_n"], rel=0.03)
+
+
+def test_optimal_profile_ancf_rebounds_dumbbell_never_slack(optimal):
+    """Sec. 5.2.1: the ANCF-ALE tether goes slack in station keeping more than once
+    (slack -> taut -> slack ...: rebound); the rigid dumbbell tether never does."""
+    assert optimal["plan_final_tension_n"] > 2.0 * optimal["t_eq_n"]  # spring-mass: slack expected
+    ma, md = optimal["ancf"]["metrics"], optimal["dumbbell"]["metrics"]
+    t_d = ma["deployment_end_s"]
+    sk_intervals = [iv for iv in ma["slack"]["intervals"] if iv[0] >= t_d]
+    assert len(sk_intervals) >= 2, ma["slack"]
+    assert ma["slack"]["station_keeping_slack_to_taut"] >= 2
+    assert md["slack"]["count"] == 0 and optimal["dumbbell"]["summary"]["slack_events"] == 0
+    assert md["tension_n"]["master"]["overall"]["min"] > 0.0
+    # between the slack spells the tether is taut again, with the peak above the rest tension
+    assert ma["tension_n"]["master"]["station_keeping"]["max"] > optimal["t_eq_n"]
+
+
+def test_improved_profile_stays_taut_throughout(improved):
+    """Sec. 5.2.2: tension above zero throughout, no slack element at any output sample
+    nor at any 0.1 s control step (RunSummary.slack_events), no rebound."""
+    assert improved["plan_final_tension_n"] < 2.0 * improved["t_eq_n"]  # spring-mass: no slack
+    s = improved["ancf"]["bag"].series
+    assert np.min(s["tension_master"]) > 0.0 and np.min(s["tension_subsatellite"]) > 0.0
+    assert np.all(s["slack_elements"] == 0)
+    assert improved["ancf"]["summary"]["slack_events"] == 0
+    m = improved["ancf"]["metrics"]
+    assert m["slack"]["count"] == 0 and not m["rebound"]["detected"]
+
+
+def test_winch_stop_tension_minimum_within_the_spring_mass_bounds(improved):
+    """After the stop the ANCF-ALE tension dips no lower than 2 T_eq - T_f (undamped
+    bound) and below T_eq (it must undershoot); the paper's ANCF-ALE dips to 0.05 N."""
+    sk, s = station_keeping(improved, "ancf")
+    t = improved["ancf"]["bag"].t
+    dip = float(np.min(s["tension_master"][sk & (t <= t[sk][0] + 100.0)]))
+    t_f, t_eq = improved["plan_final_tension_n"], improved["t_eq_n"]
+    assert 2.0 * t_eq - t_f <= dip < t_eq
+
+
+def test_station_keeping_tension_swings_less_under_the_improved_profile(optimal, improved):
+    """Sec. 5.2.2: "the tension amplitude in this case is rather small" against the
+    optimal profile's oscillation from peak to zero (Fig. 14 vs Fig. 20)."""
+    def swing(run):
+        sk, s = station_keeping(run, "ancf")
+        return np.ptp(s["tension_master"][sk])
+
+    assert swing(improved) < 0.5 * swing(optimal)
+
+
+@pytest.fixture(scope="module")
+def smoke_bags(tmp_path_factory):
+    """The same short scenario flown as a mission on the ROS graph and offline."""
+    import domain_coordinator
+
+    from tss_bringup.mission import run_mission
+
+    root = tmp_path_factory.mktemp("smoke")
+    with domain_coordinator.domain_id() as did:
+        out = run_mission("smoke", root / "mission", domain_id=int(did), show_progress=False)
+    assert not out["failure"], out
+    summary = simulate(load_scenario("smoke"), root / "simulate")
+    assert not summary["failure"]
+    return root
+
+
+def test_report_reads_mission_and_simulate_bags_alike(smoke_bags, tmp_path):
+    """``./tss report`` on a mission bag and a simulate bag of the same scenario: both
+    complete, and their metrics agree (the lockstep graph and the offline runner are
+    the same arithmetic, so the offline bag is the reference).
+
+    The phases are split at the deployment end detected from the flown pay-out
+    velocity of each bag, which must agree.  (Left to its default, the report takes the
+    mission bag's end from its ``/tss/plan``, which the winch node samples to the
+    scenario's end for a table law: 300 s instead of 250 s here; reported.)"""
+    bags = [smoke_bags / "mission", smoke_bags / "simulate"]
+    ends = [metrics.detect_deployment_end(b.t, b.series["deployment_velocity"]) for b in map(load_bag, bags)]
+    assert ends[0] == ends[1] == pytest.approx(250.0, abs=0.5)  # smoke: table to 0 m/s at 250 s
+    result = report(bags, tmp_path / "report", deployment_end=ends[1])
+    for name in ("report.md", "distance.png", "in_plane_angle.png", "tension.png", "path_xz.png",
+                 "configuration.png", "deployment.png"):
+        assert (tmp_path / "report" / name).stat().st_size > 0, name
+    mission, offline = (result[str(b)] for b in bags)
+    assert mission["samples"] == offline["samples"] > 0
+    for key in ("final_length_m", "final_distance_m"):
+        assert mission[key] == pytest.approx(offline[key], rel=1e-9), key
+    for end in ("master", "subsatellite"):
+        for phase in ("overall", "deployment", "station_keeping"):
+            for k in ("min", "max"):
+                assert mission["tension_n"][end][phase][k] == pytest.approx(
+                    offline["tension_n"][end][phase][k], rel=1e-9, abs=1e-12), (end, phase, k)
+    for k in ("deployment_max_m", "station_keeping_in_plane_amplitude_deg"):
+        assert mission["swing"][k] == pytest.approx(offline["swing"][k], rel=1e-9, abs=1e-12), k
+    assert mission["slack"] == offline["slack"]
+    assert mission["rebound"]["amplitude_first_m"] == pytest.approx(offline["rebound"]["amplitude_first_m"],
+                                                                    rel=1e-6, abs=1e-12)
+    # the smoke profile brakes throughout the pay-out: taut until the stop, as its dumbbell
+    # tension of ~0.1 N says (after the stop the 0.13 N braking tension exceeds twice the
+    # 0.015 N rest tension at 100 m, so the tether may go slack: spring-mass picture above)
+    assert not [iv for iv in offline["slack"]["intervals"] if iv[0] < ends[1]]
+    assert offline["tension_n"]["master"]["deployment"]["min"] > 0.0
+    text = (tmp_path / "report" / "report.md").read_text()
+    assert "(mission)" in text and "(simulate)" in text
+    assert math.isfinite(mission["swing"]["deployment_max_m"])
