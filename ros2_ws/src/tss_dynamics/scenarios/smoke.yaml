@@ -1,7 +1,9 @@
 # Smoke test: a short, cheap mission that needs no planner.  The tether is paid out
 # from 10 m to 100 m in 250 s at a linearly decreasing velocity (0.72 m/s -> 0), so the
-# winch brakes the subsatellite throughout and the tether stays taut (dumbbell tension
-# ~0.1 N), then 50 s of station keeping.  Output at 2 Hz.
+# winch brakes the subsatellite throughout and the tether stays taut while paying out
+# (dumbbell tension ~0.12 N), then 50 s of station keeping.  The braking tension is more
+# than twice the 0.015 N rest tension at 100 m, so the flexible tether rebounds and goes
+# briefly slack after the stop.  Output at 2 Hz.
 base: default
 description: "Smoke test: 10 m -> 100 m in 250 s with a braking table profile, 300 s in all, 2 Hz output"
 end_time_s: 300.0

@@ -35,8 +35,11 @@ def cw_distance(t, w):
 
 @pytest.fixture(scope="module")
 def slack_run():
+    # lightly damped tether (c = 100 N s): the Kelvin-Voigt law N = max(0, EA eps + c eps_dot)
+    # lets a strongly damped slack tether that is being straightened carry c eps_dot
     sc = load_scenario("default", {"deployment": {"kind": "constant", "velocity_m_s": 0.0},
-                                   "initial": {"length_m": L0, "separation_rate_m_s": SEP}})
+                                   "initial": {"length_m": L0, "separation_rate_m_s": SEP},
+                                   "tether": {"youngs_modulus_pa": 1e11, "damping_n_s": 100.0}})
     model = AncfModel(sc, initial_velocity=PAYOUT)
     rows = []
     t, dt = 0.0, 0.5

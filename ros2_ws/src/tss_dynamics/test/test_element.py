@@ -18,7 +18,10 @@ from tss_dynamics.element import (LAW_SYMMETRIC, LAW_TENSION_ONLY, axial_law, el
 from tss_dynamics.orbit import Orbit
 from tss_dynamics.scenario import OrbitSettings, TetherSettings
 
-TETHER = TetherSettings()
+# the tether these element checks were written for (the pre-calibration defaults:
+# E = 100 GPa, c = 100 N s); the calibrated 2000 N s puts the 'winch' case's damping
+# force across the smoothed tension-only kink, where finite differences are meaningless
+TETHER = TetherSettings(youngs_modulus_pa=1e11, damping_n_s=100.0)
 TP, TI = tether_parameters(TETHER)
 RHOA, EA = TP[0], TP[1]
 HILL = Orbit(OrbitSettings())

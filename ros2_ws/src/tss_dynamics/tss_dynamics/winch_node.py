@@ -162,11 +162,13 @@ class WinchNode(Node):
                                        float(law.metadata.get("final_state_error_m", "nan")))
 
     def _profile_msg_sampled(self, law):
-        """The profile a constant or table law flies, sampled at 1 Hz to the scenario's end
-        (tension and angles are not known without a plan: left empty)."""
+        """The profile a constant or table law flies, sampled at 1 Hz to the law's last
+        breakpoint (a table) or the scenario's end (a constant velocity), so the profile
+        ends where the deployment does; tension and angles are not known without a plan
+        and are left empty."""
         import numpy as np
 
-        t_end = max(self.scenario.end_time_s, law.end_time)
+        t_end = law.end_time if law.end_time > 0.0 else self.scenario.end_time_s
         t = np.arange(0.0, np.floor(t_end) + 1.0, 1.0)
         length = self.scenario.initial.length_m + np.asarray(law.displacement(t), dtype=float)
         return convert.profile_message(0.0, law.kind, t, length, law.velocity(t), law.acceleration(t),
