@@ -164,8 +164,8 @@ def test_bad_input_is_refused():
         model.advance(0.5, 0.0)
     with pytest.raises(ValueError, match="finite"):
         model.advance(2.0, math.nan)
-    with pytest.raises(ValueError, match="rigid"):
-        AncfModel(station(subsatellite={"rigid": True}))
+    with pytest.raises(ValueError, match="inertia"):   # rigid bodies: test_rigid_*.py
+        AncfModel(station(subsatellite={"rigid": True, "inertia_kg_m2": [1.0, 1.0, 3.0]}))
     with pytest.raises(ValueError, match="min_step_s"):
         HHTAlpha(IntegratorSettings(step_s=1e-3, min_step_s=1e-2))
     with pytest.raises(ValueError, match="finite"):

@@ -17,6 +17,14 @@ at the exit and at ``L'`` at the subsatellite, linearly in between.  ``origin``:
 ``center_of_mass`` puts the system's centre of mass (bodies and tether) at O at rest,
 ``master`` the master's centre of mass.
 
+End bodies (:mod:`tss_dynamics.satellite`): point masses, or rigid bodies with
+``rigid: true`` (attitude in Euler parameters, attachment at the body-fixed offset
+``A(p) d``; ``docs/attitude.md``).  A rigid body starts at ``attitude_xyzw`` turning at
+``angular_velocity_rad_s`` relative to the orbital frame; the tether starts from the
+master's attachment point ``A(p) d`` and, with all its material, moves with that
+point's velocity (``omega x A d``) on top of the relative motion above; the
+subsatellite's centre of mass sits ``A(p) d`` behind the last node.
+
 With ``tether.tension_ignored`` (paper Sec. 5.1.1) no force sets the direction in
 which the tether leaves the winch: for the Eulerian exit node the inflow of a
 force-free material is ill-posed (the exit slope is free, material leaves along it,
@@ -25,7 +33,10 @@ direction ``u``, the winch's exit guide; with tether forces it is free.
 
 Snapshot kinematics: ``node_positions`` / ``node_velocities`` are the nodes' position
 coordinates and their rates; node 0 is the winch exit (Eulerian), so its velocity is
-the master's, not that of the material passing it (``v_master + v r0'``).
+the attachment point's on the master (``v_master``, plus ``omega x A d`` for a rigid
+master), not that of the material passing it (``+ v r0'``).  Bodies: centre of mass,
+its velocity, the attitude quaternion relative to the orbital frame and the angular
+velocity relative to it in orbital axes (identity and zero for point masses).
 
 Reported tension: ``axial_force`` of an element is the mean of ``N`` over its Gauss
 points; ``tension_master`` / ``tension_subsatellite`` are ``N`` at the Gauss point
@@ -41,13 +52,13 @@ import numpy as np
 
 from tss_dynamics.banded import LDAB
 from tss_dynamics.element import gauss_legendre_01, tether_parameters
-from tss_dynamics.integrator import (SNAP_FLOOR_FRACTION, DOF_COORDINATE, DOF_MULTIPLIER, DOF_PRESCRIBED, FP_ACMD, FP_TCMD, FP_VCMD, STATUS_FAILED, STATUS_INSERT,
+from tss_dynamics.integrator import (SNAP_FLOOR_FRACTION, DOF_COORDINATE, DOF_MULTIPLIER, DOF_PRESCRIBED, DOF_ROTATION, FP_ACMD, FP_TCMD, FP_VCMD, STATUS_FAILED, STATUS_INSERT,
                                      STATUS_MERGE, STATUS_RETRIEVED, ST_ITERS, ST_JACOBIANS, ST_PHI, ST_PIVOTED, ST_REJECTED,
                                      ST_STEPS, HHTAlpha, assemble_system,
                                      consistent_accelerations, hht_steps)
 from tss_dynamics.interface import BodyState, Snapshot, SolverFailure, TetherModel, relative_angles
 from tss_dynamics.orbit import Orbit
-from tss_dynamics.satellite import PointMass
+from tss_dynamics.satellite import make_body
 from tss_dynamics.tether import (MIN_WINCH_LENGTH_M, Layout, chain_integrals, chain_workspace,
                                  initial_lengths,
                                  merge_winch_element, split_winch_element)
@@ -66,7 +77,8 @@ def _initial_velocity(scenario) -> float:
 
 
 class AncfModel(TetherModel):
-    """Flexible tether of ANCF-ALE cable elements between two point-mass satellites.
+    """Flexible tether of ANCF-ALE cable elements between two satellites (point masses
+    or rigid bodies).
 
     Parameters
     ----------
@@ -80,7 +92,7 @@ class AncfModel(TetherModel):
     Attributes
     ----------
     orbit : Orbit
-    master, subsatellite : PointMass
+    master, subsatellite : tss_dynamics.satellite.PointMass or RigidBody
     integrator : HHTAlpha
     layout : tss_dynamics.tether.Layout
     lengths : ndarray
@@ -90,14 +102,10 @@ class AncfModel(TetherModel):
     name = "ancf"
 
     def __init__(self, scenario, initial_velocity: float | None = None):
-        for body in ("master", "subsatellite"):
-            if getattr(scenario, body).rigid:
-                raise ValueError(f"{body}.rigid = true: rigid-body attitude is not implemented "
-                                 "in the ANCF model yet; set rigid: false (point mass)")
         self.scenario = scenario
         self.orbit = Orbit(scenario.orbit)
-        self.master = PointMass("master", scenario.master)
-        self.subsatellite = PointMass("subsatellite", scenario.subsatellite)
+        self.master = make_body("master", scenario.master)
+        self.subsatellite = make_body("subsatellite", scenario.subsatellite)
         self.integrator = HHTAlpha(scenario.integrator)
         ts = scenario.tether
         self._ts = ts
@@ -140,7 +148,8 @@ class AncfModel(TetherModel):
         lengths = initial_lengths(ini.length_m, ts.element_length_m, ts.merge_length_m)
         L = float(lengths.sum())
         nn = len(lengths) + 1
-        lay = Layout(nn)
+        lay = Layout(nn, self.master.n_block, self.subsatellite.n_block,
+                     self.master.n_coordinates, self.subsatellite.n_coordinates)
         th, ph = ini.in_plane_angle_rad, ini.out_of_plane_angle_rad
         thd, phd = ini.in_plane_rate_rad_s, ini.out_of_plane_rate_rad_s
         u = np.array([math.cos(ph) * math.sin(th), math.sin(ph), math.cos(ph) * math.cos(th)])
@@ -172,8 +181,9 @@ class AncfModel(TetherModel):
         eps_nodes = strain(s_nodes)
         dL = float(df[-1])
         D = float(np.trapezoid(df, sf))                     # int_0^L d(s) ds
-        # master at the origin and at rest first, then shift to the requested origin
-        anchor = self.master.offset.copy()                   # attachment point
+        # master at the origin and at rest first, then shift to the requested origin;
+        # the attachment point and its velocity (a spinning rigid master moves it)
+        anchor, v_anchor = self.master.initial_anchor()
         q = np.zeros(lay.size)
         qd = np.zeros(lay.size)
         nodes, nodes_d = lay.nodes(q), lay.nodes(qd)
@@ -185,22 +195,26 @@ class AncfModel(TetherModel):
         if ts.tension_ignored:
             nodes_d[0, 3:] = 0.0                             # exit slope held (see class doc)
         nodes_d[:, 3:] = ((Ld - v0) / dL) * u + (1.0 + eps_nodes)[:, None] * ud
-        r_sub = nodes[-1, :3] - self.subsatellite.offset
-        v_sub = nodes_d[-1, :3].copy()
+        nodes_d[:, :3] += v_anchor                           # the tether follows the exit
+        arm_sub, v_arm_sub = self.subsatellite.initial_anchor()
+        r_sub = nodes[-1, :3] - arm_sub
+        v_sub = nodes_d[-1, :3] - v_arm_sub
         mt = rhoA * L
         if ini.origin == "center_of_mass":
             first = m2 * r_sub + rhoA * (L * anchor + D * u)
-            mom = m2 * v_sub + rhoA * (u * (v0 * L + (Ld - v0) * D / dL) + ud * D)
+            mom = (m2 * v_sub + rhoA * (u * (v0 * L + (Ld - v0) * D / dL) + ud * D)
+                   + mt * v_anchor)
             mtot = m1 + m2 + mt
             shift, vshift = -first / mtot, -mom / mtot
         else:
             shift, vshift = np.zeros(3), np.zeros(3)
         nodes[:, :3] += shift
         nodes_d[:, :3] += vshift
-        q[lay.master:lay.master + 3] = shift
-        qd[lay.master:lay.master + 3] = vshift
-        q[lay.sub:lay.sub + 3] = r_sub + shift
-        qd[lay.sub:lay.sub + 3] = v_sub + vshift
+        for body, off, r_b, v_b in ((self.master, lay.master, shift, vshift),
+                                    (self.subsatellite, lay.sub, r_sub + shift, v_sub + vshift)):
+            block, rates = body.initial_block(r_b, v_b)
+            q[off:off + body.n_block] = block
+            qd[off:off + body.n_block] = rates
         self.layout = lay
         self.lengths = lengths
         self.q, self.qd, self.qdd = q, qd, np.zeros(lay.size)
@@ -211,7 +225,7 @@ class AncfModel(TetherModel):
         n = self.layout.size
         self._ab = np.zeros((LDAB, n))
         self._ipiv = np.zeros(n, dtype=np.int64)
-        self._jinfo = np.zeros(4)
+        self._jinfo = np.zeros(12)
 
     def _ngp(self):
         return np.zeros((self.layout.n_elements, len(self._gx)))
@@ -222,6 +236,9 @@ class AncfModel(TetherModel):
         dyn = np.where(lay.dynamic_mask(), DOF_COORDINATE, DOF_MULTIPLIER).astype(np.int64)
         if self._ts.tension_ignored:
             dyn[lay.node0 + 3:lay.node0 + 6] = DOF_PRESCRIBED
+        for body, off in ((self.master, lay.master), (self.subsatellite, lay.sub)):
+            if body.rigid:
+                dyn[off + 3:off + 7] = DOF_ROTATION      # Euler parameters
         return dyn
 
     def _reinitialise_accelerations(self):
@@ -236,6 +253,10 @@ class AncfModel(TetherModel):
         if info != 0:
             raise SolverFailure(f"singular system at t = {self._t:.6g} s (pivot {info}) "
                                 "while computing consistent accelerations")
+        # integrator memory of the rigid bodies: alpha times the true accelerations
+        for k, (body, off) in enumerate(((self.master, lay.master), (self.subsatellite, lay.sub))):
+            if body.rigid:
+                self._bpar[k, 8:12] = self.integrator.alpha * self.qdd[off + 3:off + 7]
         self._ngp_state = self._evaluate()[2]
 
     def _evaluate(self):
@@ -365,11 +386,18 @@ class AncfModel(TetherModel):
             node_arc_length=arc, axial_force=ngp.mean(axis=1),
             tension_master=float(ngp[0, 0]), tension_subsatellite=float(ngp[-1, -1]),
             slack_elements=int(np.count_nonzero((ngp <= 0.0).any(axis=1))),
-            master=BodyState("master", rm, self.qd[lay.master:lay.master + 3].copy()),
-            subsatellite=BodyState("subsatellite", rs, self.qd[lay.sub:lay.sub + 3].copy()),
+            master=self._body_state(self.master, lay.master, rm),
+            subsatellite=self._body_state(self.subsatellite, lay.sub, rs),
             newton_iterations=self.newton_iterations,
             constraint_residual=float(np.abs(phi[self._dyn == DOF_MULTIPLIER]).max()),
         )
+
+    def _body_state(self, body, off, position) -> BodyState:
+        block = self.q[off:off + body.n_block]
+        rates = self.qd[off:off + body.n_block]
+        quat, omega = body.attitude(block, rates)
+        return BodyState(body.name, position, self.qd[off:off + 3].copy(),
+                         orientation_xyzw=quat, angular_velocity=omega)
 
     # ------------------------------------------------------------------ diagnostics
     @property
@@ -397,7 +425,10 @@ class AncfModel(TetherModel):
             (elastic, ``c`` ignored), ``bending`` and ``potential`` (``hill`` field,
             0 for the others) [J] and ``jacobi`` = kinetic + potential + strain +
             bending, the Jacobi integral of an undamped system under the ``hill``
-            field [J].
+            field [J].  Rigid bodies add their rotational kinetic energy relative to
+            the orbital frame to ``kinetic`` and their centrifugal and gravity-gradient
+            potential to ``potential`` (:meth:`RigidBody.rotational_integrals
+            <tss_dynamics.satellite.RigidBody.rotational_integrals>`).
         """
         lay = self.layout
         out = np.zeros(8)
@@ -412,6 +443,11 @@ class AncfModel(TetherModel):
             kin += 0.5 * body.mass * float(v @ v)
             if self.orbit.field == "hill":
                 pot += body.mass * float(self.orbit.potential(r))
+            k_rot, p_rot = body.rotational_integrals(self.q[off:off + body.n_block],
+                                                     self.qd[off:off + body.n_block],
+                                                     self.orbit.w, self.orbit.field)
+            kin += k_rot
+            pot += p_rot
         return {"tether_mass": out[0], "momentum": mom, "kinetic": kin, "strain": out[5],
                 "bending": out[6], "potential": pot,
                 "jacobi": kin + pot + out[5] + out[6]}

@@ -1,8 +1,12 @@
 """HHT-alpha for the index-3 DAE of the tethered system (physics.md §4).
 
 Equations: ``M q'' + F(q, q', lambda, t) = 0`` with ``F = Phi_q^T lambda - Q``
-(tether: mass-flow, visco-elastic and orbital forces; bodies: orbital forces) and the
-attachment constraints ``Phi(q) = 0``.  Following Negrut, Rampalli, Ottarsson &
+(tether: mass-flow, visco-elastic and orbital forces; bodies: orbital forces and, for
+rigid bodies, gyroscopic and gravity-gradient torques) and the constraints
+``Phi(q) = 0`` (attachments; for rigid bodies also the unit norm of the Euler
+parameters, whose multiplier sits in the body's block; a rigid body's inertial term
+``M(q) a`` depends on ``q``, so its Jacobian weight there is ``beta h^2``, see
+:mod:`tss_dynamics.satellite`).  Following Negrut, Rampalli, Ottarsson &
 Sajdak (2007) the unknowns of a step are the accelerations ``a_{n+1}`` and the
 multipliers ``lambda_{n+1}``; with Newmark
 
@@ -46,7 +50,7 @@ from tss_dynamics.jit import njit
 
 from tss_dynamics.banded import (KL, KU, KV, LDAB, band_lu, band_lu_nopivot, band_solve,
                                   band_solve_nopivot)
-from tss_dynamics.satellite import body_kernel
+from tss_dynamics.satellite import BODY_RIGID, body_gamma, body_kernel
 from tss_dynamics.tether import assemble_chain, prepare_tables
 
 STATUS_DONE = 0
@@ -78,6 +82,13 @@ SNAP_FLOOR_FRACTION = 1.0 / 64.0
 TENSION_STEP_FRACTION = 0.25
 """Relative part of the axial-force change allowed in one step (see
 ``integrator.max_tension_change_n`` for the absolute part)."""
+JACOBIAN_TURN_RAD = 0.003
+"""A kept Jacobian is also re-evaluated once a rigid body has turned by more than about
+this angle relative to the orbital frame since the factorisation [rad]: its mass block
+``4 G^T J G`` and its attachment coupling ``A(p) d`` turn with the body, and a kept
+Jacobian a few per cent off costs a second Newton iteration in every step.  On the paper
+Sec. 5.1.2 case (1000 s) with offset attachments: 0.78 s with 0.003 rad, 0.80 s with
+0.005, 0.84 s with 0.01, 0.86 s with 0.001, 0.95 s with the age limit alone."""
 PIVOT_THRESHOLD = 1e-10
 """Relative pivot size below which the pivot-free band LU falls back to pivoting."""
 
@@ -139,8 +150,8 @@ def assemble_system(lay, q, qd, qdd, lengths, v, vd, tp, ti, gx, gw, fcode, fpar
         Tether, quadrature and orbit parameters.
     kinds : ndarray of int, shape (2,)
         Body kinds (master, subsatellite).
-    bpar : ndarray, shape (2, 8)
-        Body parameter rows.
+    bpar : ndarray, shape (2, 12)
+        Body parameter rows (:data:`tss_dynamics.satellite.BODY_PARAMETERS`).
     cM, cK, cC : float
         Weights of the Jacobian of the coordinate rows w.r.t. accelerations.
     lamc : float
@@ -173,13 +184,6 @@ def assemble_system(lay, q, qd, qdd, lengths, v, vd, tp, ti, gx, gw, fcode, fpar
     nn = lay[_L_NN]
     assemble_chain(node0, nn, q, qd, qdd, lengths, v, vd, tp, ti, gx, gw, fcode, fpar,
                    cM, cK, cC, want_jac, fin, fout, ab, ngp, ws)
-    jb = np.empty((3, 3))
-    jbl = np.empty((3, 3))
-    jnl = np.empty((3, 3))
-    jlb = np.empty((3, 3))
-    bfi = np.empty(3)
-    bfo = np.empty(3)
-    ph = np.empty(3)
     for body in range(2):
         if body == 0:
             ib = lay[_L_MASTER]
@@ -189,31 +193,23 @@ def assemble_system(lay, q, qd, qdd, lengths, v, vd, tp, ti, gx, gw, fcode, fpar
             ib = lay[_L_SUB]
             il = lay[_L_LAMS]
             ia = node0 + 6 * (nn - 1)
-        lam = q[il:il + 3]
-        body_kernel(kinds[body], bpar[body], q[ib:ib + 3], qd[ib:ib + 3], qdd[ib:ib + 3],
-                    lam, q[ia:ia + 3], fcode, fpar, cM, cK, cC, bfi, bfo, jb, jbl, jnl, jlb, ph)
-        for i in range(3):
-            fin[ib + i] += bfi[i]
-            fout[ib + i] += bfo[i]
-            phi[il + i] = ph[i]
-            for j in range(3):
-                fout[ia + i] += jnl[i, j] * lam[j]
-        if want_jac:
-            for i in range(3):
-                for j in range(3):
-                    ab[KV + (ib + i) - (ib + j), ib + j] += jb[i, j]
-                    ab[KV + (ib + i) - (il + j), il + j] += lamc * jbl[i, j]
-                    ab[KV + (ia + i) - (il + j), il + j] += lamc * jnl[i, j]
-                    ab[KV + (il + i) - (ib + j), ib + j] += jlb[i, j]
-                ab[KV + (il + i) - (ia + i), ia + i] += 1.0
+        body_kernel(kinds[body], bpar[body], q, qd, qdd, ib, il, ia, fcode, fpar,
+                    cM, cK, cC, lamc, want_jac, fin, fout, phi, ab)
 
 
 DOF_MULTIPLIER = 0
 DOF_COORDINATE = 1
 DOF_PRESCRIBED = 2
-"""Codes of the ``dyn`` array: a Lagrange multiplier, a free coordinate, or a
+DOF_ROTATION = 3
+"""Codes of the ``dyn`` array: a Lagrange multiplier, a free coordinate, a
 coordinate whose acceleration is held at zero (the winch-exit slope of a tether whose
-forces are ignored, see :class:`tss_dynamics.ancf.AncfModel`)."""
+forces are ignored, see :class:`tss_dynamics.ancf.AncfModel`), or an Euler parameter
+of a rigid body, whose configuration-dependent mass matrix takes the Arnold & Bruls
+(2007) form of the HHT residual, ``M(q_{n+1}) (a_{n+1} + alpha q_ddot_n) + (1 + alpha)
+F_{n+1}`` (the ``alpha q_ddot_n`` memory sits in the body's parameter row, see
+:mod:`tss_dynamics.satellite`; for a constant ``M`` this equals the usual
+``M a_{n+1} + (1 + alpha) F_{n+1} - alpha F_n``, which with a varying ``M`` would be
+only first-order accurate)."""
 
 
 @njit(cache=True)
@@ -224,6 +220,46 @@ def _prescribe_rows(ab, dyn, n):
             for j in range(max(0, i - KL), min(n, i + KU + 1)):
                 ab[KV + i - j, j] = 0.0
             ab[KV, i] = 1.0
+
+
+@njit(cache=True)
+def _turned(lay, kinds, q, jinfo):
+    """Largest rotation of a rigid body since the kept factorisation, ``2 |p - p_J|``
+    (the angle to first order) [rad]; 0 without rigid bodies."""
+    out = 0.0
+    for body in range(2):
+        if kinds[body] != BODY_RIGID:
+            continue
+        ip = (lay[_L_MASTER] if body == 0 else lay[_L_SUB]) + 3
+        d2 = 0.0
+        for j in range(4):
+            d2 += (q[ip + j] - jinfo[4 + 4 * body + j]) ** 2
+        out = max(out, 2.0 * math.sqrt(d2))
+    return out
+
+
+@njit(cache=True)
+def _keep_attitudes(lay, kinds, q, jinfo):
+    """Store the rigid bodies' Euler parameters of a new factorisation in ``jinfo``."""
+    for body in range(2):
+        if kinds[body] != BODY_RIGID:
+            continue
+        ip = (lay[_L_MASTER] if body == 0 else lay[_L_SUB]) + 3
+        for j in range(4):
+            jinfo[4 + 4 * body + j] = q[ip + j]
+
+
+@njit(cache=True)
+def _update_memory(lay, kinds, bpar, qdd, alpha):
+    """After a committed step: ``s_{n+1} = alpha p_ddot_{n+1}`` of every rigid body, with
+    the true accelerations ``p_ddot_{n+1} = (a_{n+1} + s_n) / (1 + alpha)`` (from
+    ``a_{n+1} = (1 + alpha) p_ddot_{n+1} - alpha p_ddot_n``, Arnold & Bruls 2007)."""
+    for body in range(2):
+        if kinds[body] != BODY_RIGID:
+            continue
+        ip = (lay[_L_MASTER] if body == 0 else lay[_L_SUB]) + 3
+        for j in range(4):
+            bpar[body, 8 + j] = alpha * (qdd[ip + j] + bpar[body, 8 + j]) / (1.0 + alpha)
 
 
 @njit(cache=True)
@@ -250,16 +286,24 @@ def consistent_accelerations(lay, dyn, q, qd, qdd, lengths, v, vd, tp, ti, gx, g
                              fcode, fpar, kinds, bpar, fn, ngp):
     """Accelerations and multipliers consistent with ``(q, qd)`` at one instant.
 
-    Solves ``M a + Phi_q^T lambda = Q``, ``Phi_q a = 0`` (the attachment constraints
-    are linear in the coordinates); writes ``a`` into ``qdd``, ``lambda`` into the
+    Solves ``M a + Phi_q^T lambda = Q``, ``Phi_q a = gamma`` (``gamma = 0`` for the
+    point-mass attachments, which are linear in the coordinates; the velocity terms of
+    a rigid body's attachment and unit-norm constraints otherwise, see
+    :func:`tss_dynamics.satellite.body_gamma`); writes ``a`` into ``qdd``, ``lambda`` into the
     multiplier slots of ``q`` and ``F = Phi_q^T lambda - Q`` into ``fn``.
 
     Returns
     -------
     int
         0 on success, otherwise the LAPACK-style singular-pivot code.
+
+    The rigid bodies' integrator memory ``bpar[:, 8:12]`` is reset to 0 (the solve
+    needs it so); the caller sets it to ``alpha`` times the accelerations found.
     """
     n = lay[_L_SIZE]
+    for body in range(2):
+        for j in range(8, bpar.shape[1]):
+            bpar[body, j] = 0.0
     fin = np.empty(n)
     fout = np.empty(n)
     phi = np.empty(n)
@@ -277,7 +321,10 @@ def consistent_accelerations(lay, dyn, q, qd, qdd, lengths, v, vd, tp, ti, gx, g
     _prescribe_rows(ab, dyn, n)
     rhs = np.empty(n)
     for i in range(n):
-        rhs[i] = -(fin[i] + fout[i]) if dyn[i] == DOF_COORDINATE else 0.0
+        coord = dyn[i] == DOF_COORDINATE or dyn[i] == DOF_ROTATION
+        rhs[i] = -(fin[i] + fout[i]) if coord else 0.0
+    body_gamma(kinds[0], bpar[0], q, qd, lay[_L_MASTER], lay[_L_LAMM], rhs)
+    body_gamma(kinds[1], bpar[1], q, qd, lay[_L_SUB], lay[_L_LAMS], rhs)
     info = band_lu(ab, n, KL, KU, ipiv)
     if info != 0:
         return info
@@ -340,7 +387,8 @@ def hht_steps(lay, dyn, q, qd, qdd, fn, lengths, t0, h, nsteps, tp, ti, gx, gw, 
         Start time and step [s].
     nsteps : int
     tp, ti, gx, gw, fpar, bpar :
-        Model parameters.
+        Model parameters; the rigid bodies' integrator memory in ``bpar[:, 8:12]``
+        (``alpha p_ddot_n``) is updated with every committed step.
     ip : ndarray of int
         ``[field code, master kind, subsatellite kind, max Newton iterations, max
         Jacobian age]``.
@@ -358,7 +406,9 @@ def hht_steps(lay, dyn, q, qd, qdd, fn, lengths, t0, h, nsteps, tp, ti, gx, gw, 
         tension-change limit) and updated with every accepted step.
     ab, ipiv, jinfo : ndarray
         Band storage and pivots of the kept factorisation and
-        ``[valid, its step h, its age, pivoted]``; owned by the caller, which sets
+        ``[valid, its step h, its age, pivoted, p of the master (4), p of the
+        subsatellite (4)]`` (the Euler parameters at the factorisation, used only for
+        rigid bodies, see :data:`JACOBIAN_TURN_RAD`); owned by the caller, which sets
         ``jinfo[0] = 0`` when the mesh changes.
 
     Returns
@@ -424,7 +474,7 @@ def hht_steps(lay, dyn, q, qd, qdd, fn, lengths, t0, h, nsteps, tp, ti, gx, gw, 
         # stiffness a constraint violation acts on: the shortest element (or, with the
         # tether forces off, its inertia over one step)
         kref = tp[1] / ln.min() if ti[1] != 0 else tp[0] * ln.min() / bh2
-        if jac_valid and age >= max_age:
+        if jac_valid and (age >= max_age or _turned(lay, kinds, q, jinfo) > JACOBIAN_TURN_RAD):
             jac_valid = False
         converged = False
         finite = True
@@ -460,8 +510,10 @@ def hht_steps(lay, dyn, q, qd, qdd, fn, lengths, t0, h, nsteps, tp, ti, gx, gw, 
                 for i in range(n):
                     if dyn[i] != DOF_MULTIPLIER and abs(qn[i]) > qscale:
                         qscale = abs(qn[i])
-                    if dyn[i] == DOF_COORDINATE:
-                        r = fin[i] + (1.0 + alpha) * fout[i] - alpha * fn[i]
+                    if dyn[i] == DOF_COORDINATE or dyn[i] == DOF_ROTATION:
+                        r = fin[i] + (1.0 + alpha) * fout[i]
+                        if dyn[i] == DOF_COORDINATE:
+                            r -= alpha * fn[i]
                         rhs[i] = -r
                         if abs(r) > res:
                             res = abs(r)
@@ -500,6 +552,7 @@ def hht_steps(lay, dyn, q, qd, qdd, fn, lengths, t0, h, nsteps, tp, ti, gx, gw, 
                         stats[ST_PIVOTED] += 1.0
                     jac_valid = True
                     age = 0
+                    _keep_attitudes(lay, kinds, qn, jinfo)
                 else:
                     stale_used = True
                 if pivoted:
@@ -576,6 +629,7 @@ def hht_steps(lay, dyn, q, qd, qdd, fn, lengths, t0, h, nsteps, tp, ti, gx, gw, 
             qdd[i] = qddn[i]
             fn[i] = fout[i] if dyn[i] else 0.0
         lengths[0] = l_new
+        _update_memory(lay, kinds, bpar, qdd, alpha)
         for k in range(ngw.shape[0]):
             for j in range(ngw.shape[1]):
                 ngp[k, j] = ngw[k, j]
