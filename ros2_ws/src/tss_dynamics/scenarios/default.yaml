@@ -23,7 +23,7 @@ orbit:
 
 master:                      # master satellite S1, carries the winch
   mass_kg: 500.0             # [kg]
-  inertia_kg_m2: [250.0, 250.0, 200.0]     # principal moments about body x, y, z [kg m^2]
+  inertia_kg_m2: [84.2, 92.1, 75.4]        # principal moments about body x, y, z [kg m^2]: uniform 1.0 x 0.9 x 1.1 m box (assumed, docs/attitude.md)
   attachment_offset_m: [0.0, 0.0, 0.0]     # tether exit point in body axes from the centre of mass [m] (paper Sec. 5.3: [0, 0, 0.2])
   attitude_xyzw: [0.0, 0.0, 0.0, 1.0]      # initial attitude quaternion relative to the orbital frame [x, y, z, w]
   angular_velocity_rad_s: [0.0, 0.0, 0.0]  # initial angular velocity relative to the orbital frame, orbital axes [rad/s]
@@ -31,7 +31,7 @@ master:                      # master satellite S1, carries the winch
 
 subsatellite:                # subsatellite S2 at the free end; reduced mass m1 m2/(m1+m2) = 40.0 kg
   mass_kg: 43.5              # [kg]
-  inertia_kg_m2: [4.0, 4.0, 3.0]           # principal moments about body x, y, z [kg m^2]
+  inertia_kg_m2: [0.951, 1.05, 0.841]      # principal moments about body x, y, z [kg m^2]: uniform 0.36 x 0.32 x 0.40 m box (assumed, docs/attitude.md)
   attachment_offset_m: [0.0, 0.0, 0.0]     # tether attachment in body axes from the centre of mass [m] (paper Sec. 5.3: [0, 0, -0.2])
   attitude_xyzw: [0.0, 0.0, 0.0, 1.0]      # initial attitude quaternion relative to the orbital frame [x, y, z, w]
   angular_velocity_rad_s: [0.0, 0.0, 0.0]  # initial angular velocity relative to the orbital frame, orbital axes [rad/s]

@@ -68,11 +68,18 @@ class BodySettings:
 
 
 def _master():
-    return BodySettings(mass_kg=500.0, inertia_kg_m2=[250.0, 250.0, 200.0])
+    """Master S1: 500 kg as a uniform box 1.0 x 0.9 x 1.1 m (body x, y, z), so
+    ``J = m (b^2 + c^2) / 12`` = [84.2, 92.1, 75.4] kg m^2; Jy > Jx > Jz is the
+    gravity-gradient stable ordering with body z along the nadir (docs/attitude.md;
+    the paper's Table 1 with the real values is lost)."""
+    return BodySettings(mass_kg=500.0, inertia_kg_m2=[84.2, 92.1, 75.4])
 
 
 def _subsatellite():
-    return BodySettings(mass_kg=43.5, inertia_kg_m2=[4.0, 4.0, 3.0])
+    """Subsatellite S2: 43.5 kg as a uniform box 0.36 x 0.32 x 0.40 m, so
+    ``J`` = [0.951, 1.05, 0.841] kg m^2 (the paper's [0, 0, -0.2] m attachment is then
+    the centre of its zenith face; docs/attitude.md)."""
+    return BodySettings(mass_kg=43.5, inertia_kg_m2=[0.951, 1.05, 0.841])
 
 
 @dataclass
