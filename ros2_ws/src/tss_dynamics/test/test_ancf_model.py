@@ -65,8 +65,11 @@ def test_consistent_initial_accelerations_satisfy_the_constraints():
 
 
 def test_newton_jacobian_matches_finite_differences_of_the_hht_residual():
+    # a taut tether (E = 100 GPa, c = 100 N s): with the calibrated c = 2000 N s this
+    # instant is slack and the finite differences straddle the tension-only kink
     sc = load_scenario("default", {"deployment": {"kind": "constant", "velocity_m_s": 0.4},
-                                   "initial": {"length_m": 70.0, "in_plane_angle_rad": 0.2}})
+                                   "initial": {"length_m": 70.0, "in_plane_angle_rad": 0.2},
+                                   "tether": {"youngs_modulus_pa": 1e11, "damping_n_s": 100.0}})
     model = AncfModel(sc, initial_velocity=0.4)
     model.advance(3.0, 0.4, 0.01)
     hht = HHTAlpha(sc.integrator)
