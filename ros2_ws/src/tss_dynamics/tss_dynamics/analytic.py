@@ -25,31 +25,8 @@ import math
 import numpy as np
 
 from tss_dynamics.interface import BodyState, Snapshot, TetherModel, relative_angles
-
-MU_EARTH = 3.986004418e14
-"""Gravitational parameter of the Earth [m^3/s^2] (physics.md §1)."""
-R_EARTH = 6371.0e3
-"""Mean Earth radius under the reference orbit [m] (``orbit.altitude_m`` is above it)."""
-
-
-def orbital_rate(altitude_m: float) -> float:
-    """Rate of the circular reference orbit, ``w = sqrt(mu / R0^3)`` (physics.md §1).
-
-    Parameters
-    ----------
-    altitude_m : float
-        Altitude of the reference orbit above the mean Earth radius [m].
-
-    Returns
-    -------
-    float
-        Orbit rate w [rad/s].
-    """
-    r0 = R_EARTH + float(altitude_m)
-    if not r0 > 0.0:
-        raise ValueError(f"the orbit radius must be positive; altitude {altitude_m!r} m is below "
-                         f"the Earth's centre")
-    return math.sqrt(MU_EARTH / r0 ** 3)
+# the orbit constants and rate live in orbit.py; re-exported for the models built here
+from tss_dynamics.orbit import MU_EARTH, R_EARTH, orbital_rate  # noqa: F401
 
 
 def field_parameters(orbit, model: str) -> tuple[float, np.ndarray]:

@@ -32,6 +32,28 @@ MU_EARTH = 3.986004418e14
 R_EARTH = 6371e3
 """Mean Earth radius used for the altitude of the reference orbit [m]."""
 
+
+
+def orbital_rate(altitude_m: float) -> float:
+    """Rate of the circular reference orbit, ``w = sqrt(mu / R0^3)`` (physics.md §1).
+
+    Parameters
+    ----------
+    altitude_m : float
+        Altitude of the reference orbit above the mean Earth radius [m].
+
+    Returns
+    -------
+    float
+        Orbit rate w [rad/s].
+    """
+    r0 = R_EARTH + float(altitude_m)
+    if not r0 > 0.0:
+        raise ValueError(f"the orbit radius must be positive; altitude {altitude_m!r} m is below "
+                         f"the Earth's centre")
+    return math.sqrt(MU_EARTH / r0 ** 3)
+
+
 FIELD_CODES = {"hill": 0, "two_body": 1, "uniform": 2}
 """Integer code of each field in the Numba kernels."""
 
@@ -164,7 +186,7 @@ class Orbit:
             raise ValueError(f"orbit altitude must be positive, got {settings.altitude_m} m")
         self.field = settings.field
         self.radius = R_EARTH + float(settings.altitude_m)
-        self.w = math.sqrt(MU_EARTH / self.radius ** 3)
+        self.w = orbital_rate(settings.altitude_m)
         self.period = 2.0 * math.pi / self.w
         self.uniform_acceleration = np.array(settings.uniform_acceleration_m_s2, dtype=float)
         self.code = FIELD_CODES[self.field]

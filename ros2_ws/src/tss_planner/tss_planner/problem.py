@@ -23,34 +23,12 @@ import math
 from dataclasses import dataclass, field, replace
 from typing import Any
 
-MU_EARTH = 3.986004418e14
-"""Gravitational parameter of the Earth [m^3/s^2] (physics.md §1)."""
-R_EARTH = 6371e3
-"""Mean Earth radius used for the reference orbit [m] (scenario.py ``orbit.altitude_m``)."""
+from tss_dynamics.orbit import orbital_rate as orbit_rate  # the one orbit-rate formula
 
 OBJECTIVES = ("optimal", "improved")
 LAMBDA_FLOOR = 0.2
 """During the solve the length is kept above ``LAMBDA_FLOOR * min(L0, Lf)``: the
 dumbbell is singular at L = 0 and IPOPT must not step there."""
-
-
-def orbit_rate(altitude_m: float) -> float:
-    """Rate of a circular Kepler orbit, ``w = sqrt(mu / R0^3)`` (physics.md §1).
-
-    Parameters
-    ----------
-    altitude_m : float
-        Altitude above the mean Earth radius 6 371 km [m].
-
-    Returns
-    -------
-    float
-        Orbit rate w [rad/s].
-    """
-    r0 = R_EARTH + float(altitude_m)
-    if not r0 > 0.0:
-        raise ValueError(f"the orbit radius must be positive, got altitude {altitude_m!r} m")
-    return math.sqrt(MU_EARTH / r0 ** 3)
 
 
 def reduced_mass(m1: float, m2: float) -> float:
