@@ -17,6 +17,15 @@ def ros_domain():
         yield int(did)
 
 
+@pytest.fixture(scope="module")
+def module_domain():
+    """A free ROS_DOMAIN_ID shared by the tests of one module (one mission bag each)."""
+    import domain_coordinator
+
+    with domain_coordinator.domain_id() as did:
+        yield int(did)
+
+
 @pytest.fixture
 def start_node(tmp_path, ros_domain):
     procs = []

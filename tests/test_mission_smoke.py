@@ -29,17 +29,9 @@ def stamp(msg) -> float:
 
 
 @pytest.fixture(scope="module")
-def domain():
-    import domain_coordinator
-
-    with domain_coordinator.domain_id() as did:
-        yield int(did)
-
-
-@pytest.fixture(scope="module")
-def smoke(tmp_path_factory, domain):
+def smoke(tmp_path_factory, module_domain):
     bag = tmp_path_factory.mktemp("mission") / "smoke"
-    out = run_mission("smoke", bag, domain_id=domain, show_progress=False)
+    out = run_mission("smoke", bag, domain_id=module_domain, show_progress=False)
     assert not out["failure"], out
     msgs = {}
     for m in read_messages(bag):

@@ -23,17 +23,9 @@ from tss_bringup.replay import replay, resimulate
 
 
 @pytest.fixture(scope="module")
-def domain():
-    import domain_coordinator
-
-    with domain_coordinator.domain_id() as did:
-        yield int(did)
-
-
-@pytest.fixture(scope="module")
-def smoke_bag(tmp_path_factory, domain):
+def smoke_bag(tmp_path_factory, module_domain):
     bag = tmp_path_factory.mktemp("replay") / "smoke"
-    out = run_mission("smoke", bag, domain_id=domain, show_progress=False)
+    out = run_mission("smoke", bag, domain_id=module_domain, show_progress=False)
     assert not out["failure"], out
     return bag
 
@@ -44,13 +36,13 @@ def scenario_file(tmp_path, name, doc) -> str:
     return str(path)
 
 
-def test_replay_republishes_every_message(smoke_bag, tmp_path, domain):
+def test_replay_republishes_every_message(smoke_bag, tmp_path, module_domain):
     import rclpy
 
     out = tmp_path / "replayed"
-    rec = NodeProcess("tss_bringup.recorder_node", {"bag": str(out)}, domain, tmp_path / "rec.log")
+    rec = NodeProcess("tss_bringup.recorder_node", {"bag": str(out)}, module_domain, tmp_path / "rec.log")
     ctx = rclpy.Context()
-    rclpy.init(context=ctx, domain_id=domain)
+    rclpy.init(context=ctx, domain_id=module_domain)
     try:
         counts = replay(smoke_bag, rate=0.0, context=ctx, wait_for_subscribers=1)
     finally:
@@ -67,21 +59,21 @@ def test_replay_republishes_every_message(smoke_bag, tmp_path, domain):
         assert a == b, topic
 
 
-def test_resimulate_reproduces_the_run(smoke_bag, domain):
-    out = resimulate(smoke_bag, domain_id=domain)
+def test_resimulate_reproduces_the_run(smoke_bag, module_domain):
+    out = resimulate(smoke_bag, domain_id=module_domain)
     assert out["states_compared"] == out["states_recorded"] > 100
     assert out["reproduced"], out
     assert out["max_distance_error_m"] <= 1e-6 and out["max_node_position_error_m"] <= 1e-6
 
 
-def test_recorder_killed_with_sigkill_leaves_a_recoverable_bag(tmp_path, domain):
+def test_recorder_killed_with_sigkill_leaves_a_recoverable_bag(tmp_path, module_domain):
     bag = tmp_path / "killed"
-    rec = NodeProcess("tss_bringup.recorder_node", {"bag": str(bag), "chunk_size": 4096}, domain,
+    rec = NodeProcess("tss_bringup.recorder_node", {"bag": str(bag), "chunk_size": 4096}, module_domain,
                       tmp_path / "rec.log")
     dyn = NodeProcess("tss_dynamics.dynamics_node",
                       {"scenario": "smoke", "model": "dumbbell", "lockstep": False, "min_subscribers": 1,
-                       "real_time_factor": 50.0}, domain, tmp_path / "dyn.log")
-    win = NodeProcess("tss_dynamics.winch_node", {"scenario": "smoke", "source": "scenario"}, domain,
+                       "real_time_factor": 50.0}, module_domain, tmp_path / "dyn.log")
+    win = NodeProcess("tss_dynamics.winch_node", {"scenario": "smoke", "source": "scenario"}, module_domain,
                       tmp_path / "win.log")
     mcap = bag / "killed_0.mcap"
     assert wait_until(lambda: mcap.exists() and mcap.stat().st_size > 40_000, 60.0), rec.log() + dyn.log()
@@ -98,7 +90,7 @@ def test_recorder_killed_with_sigkill_leaves_a_recoverable_bag(tmp_path, domain)
     assert np.all(np.diff(ts) > 0)
 
 
-def test_bad_winch_commands_are_refused_and_the_run_goes_on(tmp_path, domain):
+def test_bad_winch_commands_are_refused_and_the_run_goes_on(tmp_path, module_domain):
     # a table whose middle asks for 25 m/s (limit 10 m/s): the winch refuses those
     # commands and holds; the dynamics never sees anything over the limit
     path = scenario_file(tmp_path, "overlimit", {
@@ -106,7 +98,7 @@ def test_bad_winch_commands_are_refused_and_the_run_goes_on(tmp_path, domain):
         "deployment": {"kind": "table", "table": [[0.0, 0.5], [20.0, 0.5], [20.1, 25.0], [30.0, 25.0],
                                                   [30.1, 0.2]]}})
     bag = tmp_path / "bag"
-    out = run_mission(path, bag, domain_id=domain, show_progress=False)
+    out = run_mission(path, bag, domain_id=module_domain, show_progress=False)
     assert not out["failure"], out
     assert out["nodes"]["winch"]["refused"] > 50
     cmds = [m.msg for m in read_messages(bag, ["/tss/winch/command"])]
@@ -117,7 +109,7 @@ def test_bad_winch_commands_are_refused_and_the_run_goes_on(tmp_path, domain):
     assert "refused" in log and "exceeds" in log
 
 
-def test_dynamics_rejects_nan_and_over_limit_commands(tmp_path, domain):
+def test_dynamics_rejects_nan_and_over_limit_commands(tmp_path, module_domain):
     import rclpy
     from rclpy.qos import QoSProfile, ReliabilityPolicy
     from rosgraph_msgs.msg import Clock
@@ -127,9 +119,9 @@ def test_dynamics_rejects_nan_and_over_limit_commands(tmp_path, domain):
 
     dyn = NodeProcess("tss_dynamics.dynamics_node",
                       {"scenario": "smoke", "model": "dumbbell", "lockstep": True, "end_time_s": 3.0,
-                       "publish_rate_hz": 10.0}, domain, tmp_path / "dyn.log")
+                       "publish_rate_hz": 10.0}, module_domain, tmp_path / "dyn.log")
     ctx = rclpy.Context()
-    rclpy.init(context=ctx, domain_id=domain)
+    rclpy.init(context=ctx, domain_id=module_domain)
     node = rclpy.create_node("bad_winch", context=ctx)
     qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
     pub = node.create_publisher(WinchCommand, "/tss/winch/command", qos)
@@ -161,14 +153,14 @@ def test_dynamics_rejects_nan_and_over_limit_commands(tmp_path, domain):
     assert max(v.values()) <= 10.0
 
 
-def test_solver_failure_ends_the_run_cleanly_with_a_readable_bag(tmp_path, domain):
+def test_solver_failure_ends_the_run_cleanly_with_a_readable_bag(tmp_path, module_domain):
     # retrieve 10 m of tether at 1 m/s for 20 s: the dumbbell reaches zero length at
     # t = 10 s, where its equations are singular and the model raises SolverFailure
     path = scenario_file(tmp_path, "crash", {
         "base": "smoke", "model": "dumbbell", "end_time_s": 30.0,
         "deployment": {"kind": "table", "table": [[0.0, -1.0], [30.0, -1.0]]}})
     bag = tmp_path / "bag"
-    out = run_mission(path, bag, domain_id=domain, show_progress=False)
+    out = run_mission(path, bag, domain_id=module_domain, show_progress=False)
     assert "dynamics node exited with code 1" in out["failure"]
     log = (bag.parent / "bag.stats" / "dynamics.log").read_text()
     assert "solver failure" in log
