@@ -569,7 +569,8 @@ def _parameter_lines() -> list[str]:
 
 
 def write_table(rows: list[Row], runs: dict, out: Path, sections, end_time: float | None) -> Path:
-    """Write ``paper-vs-ours.md`` and ``claims.json`` into ``out``."""
+    """Write ``paper-vs-ours.md`` and ``claims.json`` into ``out``; for a subset of the
+    sections (``--only``) they get the suffix ``-<sections>`` so the full table stays."""
     lines = ["# Paper vs ours", "",
              "Zhang et al. 2022 (Defence Technology), Sec. 5, against this simulator. Written by `./tss reproduce` "
              "from the bags of the runs below; every number in the *ours* column is computed from those bags "
@@ -596,9 +597,10 @@ def write_table(rows: list[Row], runs: dict, out: Path, sections, end_time: floa
     lines += ["", "## Reports", ""]
     lines += [f"- Sec. {s}: [{s}/report.md]({s}/report.md)" for s in sections if (out / s / "report.md").is_file()]
     lines.append("")
-    path = out / "paper-vs-ours.md"
+    suffix = "" if set(sections) == set(SECTIONS) else "-" + "-".join(sections)
+    path = out / f"paper-vs-ours{suffix}.md"
     path.write_text("\n".join(lines))
-    (out / "claims.json").write_text(json.dumps({"end_time_s": end_time, "rows": [asdict(r) for r in rows]},
+    (out / f"claims{suffix}.json").write_text(json.dumps({"end_time_s": end_time, "rows": [asdict(r) for r in rows]},
                                                 indent=1, default=float))
     return path
 
