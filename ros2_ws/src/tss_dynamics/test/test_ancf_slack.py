@@ -35,8 +35,9 @@ def cw_distance(t, w):
 
 @pytest.fixture(scope="module")
 def slack_run():
-    # lightly damped tether (c = 100 N s): the Kelvin-Voigt law N = max(0, EA eps + c eps_dot)
-    # lets a strongly damped slack tether that is being straightened carry c eps_dot
+    # lightly damped tether (c = 100 N s), so the slack elements carry exactly zero force:
+    # with c = 2000 N s the unstrained material entering at the winch exit sits in the
+    # smoothing band and carries a few uN (see the test below)
     sc = load_scenario("default", {"deployment": {"kind": "constant", "velocity_m_s": 0.0},
                                    "initial": {"length_m": L0, "separation_rate_m_s": SEP},
                                    "tether": {"youngs_modulus_pa": 1e11, "damping_n_s": 100.0}})
@@ -84,3 +85,26 @@ def test_no_energy_gain_through_the_snap(slack_run):
     j_before = next(r["jacobi"] for r in rows if r["t"] >= T_STOP + 1.0)
     kin = 0.5 * 40.0 * SEP ** 2
     assert rows[-1]["jacobi"] <= j_before + 1e-3 * kin
+
+
+@pytest.mark.parametrize("law", ["tension_only", "tension_only_gated"])
+def test_strongly_damped_slack_tether_is_force_free_to_the_smoothing_band(law):
+    """With the calibrated c = 2000 N s, during the pay-out every element stays slack:
+    the only force is a few uN in the winch element, whose fresh material enters
+    unstrained, inside the smoothing band |eps| < 1e-7 (tolerance 10 uN, against the
+    0.09 N of station keeping), and the motion is free CW within 1 mm - for the plain
+    tension-only law and the strain-gated one alike."""
+    sc = load_scenario("default", {"deployment": {"kind": "constant", "velocity_m_s": 0.0},
+                                   "initial": {"length_m": L0, "separation_rate_m_s": SEP},
+                                   "tether": {"damping_n_s": 2000.0, "material_law": law}})
+    model = AncfModel(sc, initial_velocity=PAYOUT)
+    w = model.orbit.w
+    t = 0.0
+    while t < T_STOP - 1e-9:
+        t += 0.5
+        model.advance(t, PAYOUT)
+        if t >= 2.0:
+            s = model.snapshot()
+            assert s.slack_elements == len(s.axial_force), t
+            assert s.axial_force.max() < 1e-5 and s.tension_subsatellite == 0.0, t
+            assert s.distance == pytest.approx(cw_distance(t, w), abs=1e-3)

@@ -12,7 +12,7 @@ mass-flow force.
 import numpy as np
 import pytest
 
-from tss_dynamics.element import (LAW_SYMMETRIC, LAW_TENSION_ONLY, axial_law, element_forces,
+from tss_dynamics.element import (LAW_SYMMETRIC, LAW_TENSION_ONLY, LAW_TENSION_ONLY_GATED, axial_law, element_forces,
                                   element_integrals, gauss_legendre_01, interpolate_node,
                                   mass_matrix, shape_functions, tether_parameters)
 from tss_dynamics.orbit import Orbit
@@ -168,6 +168,51 @@ def test_jacobian_matches_finite_differences(case):
         assert ((ngp > 0) & (ngp < tp[4])).all()     # inside the smoothed kink
     else:
         assert (ngp > 0).all()
+
+
+@pytest.mark.parametrize("strain", [1e-5, 2e-8, -2e-8], ids=["taut", "band_upper", "band_lower"])
+def test_gated_law_jacobian_matches_finite_differences(strain):
+    """The strain-gated tension-only law N = G(eps) max(0, u): exact Jacobian against
+    finite differences, taut and on both sides of the middle of the gate's band."""
+    l = 30.0
+    tp, ti = TP.copy(), TI.copy()
+    ti[0] = LAW_TENSION_ONLY_GATED
+    band = abs(strain) < 1e-7
+    e = curved_element(l, strain, straight=band)
+    rng = np.random.default_rng(5)
+    ed = rng.normal(scale=1e-7 if band else 1e-3, size=12)
+    edd = np.zeros(12)
+    k = forces(e, ed, edd, l, tp=tp, ti=ti, cM=0.0, cK=1.0, cC=0.0)["jacobian"]
+    c = forces(e, ed, edd, l, tp=tp, ti=ti, cM=0.0, cK=0.0, cC=1.0)["jacobian"]
+    # inside the band the gate curves on the scale of the band (2e-7 of strain): smaller
+    # steps than for the tension-only kink alone
+    k_fd = fd_jacobian(lambda x: forces(x, ed, edd, l, tp=tp, ti=ti, want_jac=False)["force"], e,
+                       STEPS * (np.array([1e-4] * 3 + [1e-3] * 3 + [1e-4] * 3 + [1e-3] * 3) if band else 1.0))
+    c_fd = fd_jacobian(lambda x: forces(e, x, edd, l, tp=tp, ti=ti, want_jac=False)["force"], ed,
+                       np.full(12, 1e-6 if not band else 1e-9))
+    np.testing.assert_allclose(k, k_fd, rtol=1e-5, atol=1e-6 * np.abs(k_fd).max())
+    np.testing.assert_allclose(c, c_fd, rtol=1e-5, atol=1e-6 * np.abs(c_fd).max())
+
+
+def test_gated_law_carries_no_damping_force_in_slack():
+    """A compressed tether being straightened (eps = -1e-3, eps_dot = +1e-3/s) with strong
+    damping: plain tension-only gives c eps_dot - EA |eps| > 0, the gated law gives 0."""
+    l = 30.0
+    tp = TP.copy()
+    tp[2] = 1e6                       # c eps_dot = 1000 N >> EA |eps| = 78.5 N
+    e = curved_element(l, -1e-3, straight=True)
+    ed = 1e-3 * e                     # homogeneous stretching: eps_dot = 1e-3 (1 + eps) / s
+    plain, gated = TI.copy(), TI.copy()
+    plain[0], gated[0] = LAW_TENSION_ONLY, LAW_TENSION_ONLY_GATED
+    n_plain = forces(e, ed, np.zeros(12), l, tp=tp, ti=plain)["axial_force"]
+    n_gated = forces(e, ed, np.zeros(12), l, tp=tp, ti=gated)["axial_force"]
+    assert (n_plain > 900.0).all()
+    assert not n_gated.any()
+    # taut, the two laws agree exactly
+    e_taut = curved_element(l, 1e-5, straight=True)
+    a = forces(e_taut, ed, np.zeros(12), l, tp=tp, ti=plain)["axial_force"]
+    b = forces(e_taut, ed, np.zeros(12), l, tp=tp, ti=gated)["axial_force"]
+    np.testing.assert_array_equal(a, b)
 
 
 def test_fast_constant_kernel_equals_the_general_kernel():

@@ -29,7 +29,11 @@ Choices made here (physics.md asks to state them):
 * material law ``N(u)``, ``u = EA eps + c eps_dot``: ``symmetric`` ``N = u``;
   ``tension_only`` ``N = max(0, u)`` with the kink replaced by the C1 quadratic
   ``(u + h)^2 / (4 h)`` on ``|u| < h``, ``h = EA * slack_smoothing_strain``;
-  ``N = 0`` exactly for ``u <= -h`` (that is slack);
+  ``N = 0`` exactly for ``u <= -h`` (that is slack); ``tension_only_gated``
+  ``N = G(eps) max(0, u)`` with ``G`` a C1 step from 0 to 1 over
+  ``|eps| < slack_smoothing_strain``: a tether whose elastic strain is negative is
+  slack whatever its strain rate (with plain ``tension_only`` a slack tether being
+  straightened carries ``c eps_dot``, which matters for a strongly damped tether);
 * Gauss–Legendre quadrature on ``xi`` in [0, 1]; 4 points integrate the mass matrix
   and the ``hill`` forces exactly (degree 6 integrands), the default is 5.
 
@@ -49,7 +53,9 @@ from tss_dynamics.orbit import field_rows
 
 LAW_SYMMETRIC = 0
 LAW_TENSION_ONLY = 1
-LAW_CODES = {"symmetric": LAW_SYMMETRIC, "tension_only": LAW_TENSION_ONLY}
+LAW_TENSION_ONLY_GATED = 2
+LAW_CODES = {"symmetric": LAW_SYMMETRIC, "tension_only": LAW_TENSION_ONLY,
+             "tension_only_gated": LAW_TENSION_ONLY_GATED}
 
 # Tether parameter vector layout (float array ``tp``) used by all kernels.
 TP_RHOA, TP_EA, TP_C, TP_EJ, TP_HW = 0, 1, 2, 3, 4
@@ -243,9 +249,23 @@ def axial_law(u, law, hw):
     return (u + hw) * (u + hw) / (4.0 * hw), (u + hw) / (2.0 * hw)
 
 
+@njit(cache=True, inline="always")
+def strain_gate(eps, delta):
+    """C1 step ``G(eps)`` from 0 (``eps <= -delta``) to 1 (``eps >= delta``) and ``dG/deps``
+    of the ``tension_only_gated`` law (``delta`` = slack smoothing strain, > 0)."""
+    if eps >= delta:
+        return 1.0, 0.0
+    if eps <= -delta:
+        return 0.0, 0.0
+    s = 0.5 * (eps + delta) / delta
+    return s * s * (3.0 - 2.0 * s), 3.0 * s * (1.0 - s) / delta
+
+
 @njit(cache=True)
 def axial_energy_density(u, law, hw, ea):
-    """Strain energy per unit length ``int_0^eps N(EA e) de`` for ``c = 0`` [J/m].
+    """Strain energy per unit length ``int_0^eps N(EA e) de`` for ``c = 0`` [J/m]
+    (``tension_only_gated`` is taken as ``tension_only``: they differ only inside the
+    smoothing band, by less than ``h^2 / EA``).
 
     Parameters
     ----------
@@ -324,7 +344,7 @@ def _elastic_scalar(ax, ay, az, adx, ady, adz, bx, by, bz, EA, cd, EJ, law, hw, 
     """Visco-elastic stress resultants of one point in scalar form (the residual's hot path).
 
     With ``a = r'``, ``a_dot = d(r')/dt``, ``b = r''`` returns
-    ``(N, dN/du, |a|, fa (3), fb (3))`` where the generalised force of the point is
+    ``(N, dN/du, Ne, |a|, fa (3), fb (3))`` where the generalised force of the point is
     ``g_k fa + p_k fb`` per unit length: ``fa = N t + (EJ/2) df/da``,
     ``fb = (EJ/2) df/db``, ``f = kappa^2 = (A B - C^2) / A^3`` (physics.md §3).
     """
@@ -342,7 +362,15 @@ def _elastic_scalar(ax, ay, az, adx, ady, adz, bx, by, bz, EA, cd, EJ, law, hw, 
         tx = ax * ia
         ty = ay * ia
         tz = az * ia
-        N, Np = axial_law(EA * (an - 1.0) + cd * (tx * adx + ty * ady + tz * adz), law, hw)
+        u = EA * (an - 1.0) + cd * (tx * adx + ty * ady + tz * adz)
+        if law == LAW_TENSION_ONLY_GATED:
+            M, Mp = axial_law(u, LAW_TENSION_ONLY, hw)
+            G, Gp = strain_gate(an - 1.0, hw / EA if EA > 0.0 else 1e-300)
+            N = G * M
+            Np = G * Mp
+            Ne = Gp * M
+        else:
+            N, Np = axial_law(u, law, hw)
         fax = N * tx
         fay = N * ty
         faz = N * tz
@@ -363,7 +391,7 @@ def _elastic_scalar(ax, ay, az, adx, ady, adz, bx, by, bz, EA, cd, EJ, law, hw, 
         fbx = 2.0 * bx * fB + ax * fC
         fby = 2.0 * by * fB + ay * fC
         fbz = 2.0 * bz * fB + az * fC
-    return N, Np, an, fax, fay, faz, fbx, fby, fbz
+    return N, Np, Ne, an, fax, fay, faz, fbx, fby, fbz
 
 
 @njit(cache=True, inline="always")
@@ -383,7 +411,7 @@ def _elastic_point(w4, v3, m3, h6, x6, dx, tp, ti, cK, cC, want_jac, ale, fe, je
     ax = v3[_A1, 0]
     ay = v3[_A1, 1]
     az = v3[_A1, 2]
-    N, Np, an, fax, fay, faz, fbx, fby, fbz = _elastic_scalar(
+    N, Np, Ne, an, fax, fay, faz, fbx, fby, fbz = _elastic_scalar(
         ax, ay, az, v3[_A1D, 0], v3[_A1D, 1], v3[_A1D, 2], v3[_B1, 0], v3[_B1, 1], v3[_B1, 2],
         EA, cd, EJ, ti[0], tp[4], ti[1] != 0, ti[2] != 0)
     for k in range(4):
@@ -401,7 +429,7 @@ def _elastic_point(w4, v3, m3, h6, x6, dx, tp, ti, cK, cC, want_jac, ale, fe, je
             v3[_T, i] = v3[_A1, i] / an
     if bend:
         _bending_rows(v3, m3, True)
-    if not want_jac or not (bend or (axial and (N != 0.0 or Np != 0.0))):
+    if not want_jac or not (bend or (axial and (N != 0.0 or Np != 0.0 or Ne != 0.0))):
         return N
     for i in range(6):
         for j in range(6):
@@ -416,8 +444,8 @@ def _elastic_point(w4, v3, m3, h6, x6, dx, tp, ti, cK, cC, want_jac, ale, fe, je
                 pij = (1.0 if i == j else 0.0) - ti_ * v3[_T, j]
                 k2 = Np * cd * ti_ * v3[_T, j]
                 m3[_K2, i, j] = k2
-                # cK (N P/|a| + N' EA t t + N' c t w^T) + cC N' c t t
-                h6[i, j] = (cK * (N * pij / an + Np * EA * ti_ * v3[_T, j]
+                # cK (N P/|a| + (N' EA + Ne) t t + N' c t w^T) + cC N' c t t
+                h6[i, j] = (cK * (N * pij / an + (Np * EA + Ne) * ti_ * v3[_T, j]
                                   + Np * cd * ti_ * v3[_WV, j]) + cC * k2)
     if bend:
         hb = 0.5 * EJ * cK
@@ -682,7 +710,7 @@ def constant_element_kernel(q, qd, qdd, b, tp, ti, gw, l, fcode, fpar, tab, m4, 
             by += p * q[i0 + 1]
             bz += p * q[i0 + 2]
         if not want_jac:
-            N, Np, an, fax, fay, faz, fbx, fby, fbz = _elastic_scalar(
+            N, Np, Ne, an, fax, fay, faz, fbx, fby, fbz = _elastic_scalar(
                 ax, ay, az, adx, ady, adz, bx, by, bz, EA, cd, EJ, law, hw, axial, bend)
             for k in range(4):
                 gk = dx * tab[gq, 1, k]
