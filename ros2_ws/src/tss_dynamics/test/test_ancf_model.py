@@ -18,7 +18,7 @@ import pytest
 
 from tss_dynamics import bench
 from tss_dynamics.ancf import AncfModel
-from tss_dynamics.banded import (KL, KU, band_lu, band_lu_nopivot, band_solve,
+from tss_dynamics.banded import (KL, KU, band_lu, band_lu_nopivot, band_solve, band_to_dense,
                                  band_solve_nopivot, dense_to_band)
 from tss_dynamics.integrator import HHTAlpha, assemble_system
 from tss_dynamics.interface import TetherModel
@@ -95,11 +95,7 @@ def test_newton_jacobian_matches_finite_differences_of_the_hht_residual():
 
     z0 = np.where(coord, a0, q0)
     r0, ab = residual(z0)
-    dense = np.zeros((n, n))
-    kv = KL + KU
-    for j in range(n):
-        for i in range(max(0, j - KU), min(n, j + KL + 1)):
-            dense[i, j] = ab[kv + i - j, j]
+    dense = band_to_dense(ab, n)
     fd = np.zeros((n, n))
     for j in range(n):
         d = np.zeros(n)

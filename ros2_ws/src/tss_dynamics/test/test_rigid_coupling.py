@@ -28,7 +28,7 @@ import numpy as np
 import pytest
 
 from tss_dynamics.ancf import AncfModel
-from tss_dynamics.banded import KL, KU, LDAB
+from tss_dynamics.banded import LDAB, band_to_dense
 from tss_dynamics.integrator import DOF_COORDINATE, HHTAlpha, assemble_system
 from tss_dynamics.satellite import rotation_matrix, xyzw_to_p
 from tss_dynamics.scenario import load_scenario
@@ -86,11 +86,7 @@ def test_rigid_newton_jacobian_matches_finite_differences(field):
 
     z0 = np.where(coord, a0, q0)
     _, ab = residual(z0)
-    dense = np.zeros((n, n))
-    kv = KL + KU
-    for j in range(n):
-        for i in range(max(0, j - KU), min(n, j + KL + 1)):
-            dense[i, j] = ab[kv + i - j, j]
+    dense = band_to_dense(ab, n)
     fd = np.zeros((n, n))
     for j in range(n):
         d = np.zeros(n)

@@ -120,6 +120,16 @@ def dense_to_band(a: np.ndarray, kl: int = KL, ku: int = KU) -> np.ndarray:
     return ab
 
 
+def band_to_dense(ab: np.ndarray, n: int, kl: int = KL, ku: int = KU) -> np.ndarray:
+    """Dense matrix of a band-stored one (for tests; the inverse of :func:`dense_to_band`)."""
+    a = np.zeros((n, n))
+    kv = kl + ku
+    for j in range(n):
+        for i in range(max(0, j - ku), min(n, j + kl + 1)):
+            a[i, j] = ab[kv + i - j, j]
+    return a
+
+
 @njit(cache=True)
 def band_lu_nopivot(ab, n, kl, ku, threshold):
     """In-place band LU without row interchanges (the band of U stays ``ku`` wide).

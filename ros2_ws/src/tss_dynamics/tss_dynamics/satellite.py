@@ -450,23 +450,22 @@ def body_gamma(kind, bp, q, qd, ib, il, rhs):
     rhs[ib + 7] = -(pd[0] * pd[0] + pd[1] * pd[1] + pd[2] * pd[2] + pd[3] * pd[3])
 
 
-@njit(cache=True)
-def _point_kernel(bp, q, qd, qdd, ib, il, ia, fcode, fpar, cM, cK, cC, lamc, want_jac,
-                  fin, fout, phi, ab):
-    """Point mass: ``m a - m a_orb(r, v) - lambda`` and ``Phi = r_node - r - d``."""
-    m = bp[0]
+@njit(cache=True, inline="always")
+def _translation_residual(m, q, qd, qdd, ib, il, ia, fcode, fpar, fin, fout, Ar, Av):
+    """Translation rows of a body (point mass or rigid): ``m a - m a_orb(r, v) - lambda``
+    on the body, ``+lambda`` on the attached node; fills the field Jacobians ``Ar``, ``Av``."""
     fa = np.empty(3)
-    Ar = np.empty((3, 3))
-    Av = np.empty((3, 3))
     field_terms(fcode, fpar, q[ib:ib + 3], qd[ib:ib + 3], fa, Ar, Av)
     for i in range(3):
         lam = q[il + i]
         fin[ib + i] += m * qdd[ib + i]
         fout[ib + i] += -m * fa[i] - lam
         fout[ia + i] += lam
-        phi[il + i] = q[ia + i] - q[ib + i] - bp[1 + i]
-    if not want_jac:
-        return
+
+
+@njit(cache=True, inline="always")
+def _translation_jacobian(m, ib, il, ia, cM, cK, cC, lamc, Ar, Av, ab):
+    """Band entries of the translation rows and of ``dPhi/dr = -I``, ``dPhi/dr_node = I``."""
     for i in range(3):
         for j in range(3):
             ab[KV + i - j, ib + j] += -m * (cK * Ar[i, j] + cC * Av[i, j])
@@ -475,6 +474,21 @@ def _point_kernel(bp, q, qd, qdd, ib, il, ia, fcode, fpar, cM, cK, cC, lamc, wan
         ab[KV + ia - il, il + i] += lamc           # node rows
         ab[KV + il - ib, ib + i] -= 1.0            # dPhi/dr
         ab[KV + il - ia, ia + i] += 1.0            # dPhi/dr_node
+
+
+@njit(cache=True)
+def _point_kernel(bp, q, qd, qdd, ib, il, ia, fcode, fpar, cM, cK, cC, lamc, want_jac,
+                  fin, fout, phi, ab):
+    """Point mass: ``m a - m a_orb(r, v) - lambda`` and ``Phi = r_node - r - d``."""
+    m = bp[0]
+    Ar = np.empty((3, 3))
+    Av = np.empty((3, 3))
+    _translation_residual(m, q, qd, qdd, ib, il, ia, fcode, fpar, fin, fout, Ar, Av)
+    for i in range(3):
+        phi[il + i] = q[ia + i] - q[ib + i] - bp[1 + i]
+    if not want_jac:
+        return
+    _translation_jacobian(m, ib, il, ia, cM, cK, cC, lamc, Ar, Av, ab)
 
 
 @njit(cache=True)
@@ -489,15 +503,9 @@ def _rigid_kernel(bp, q, qd, qdd, ib, il, ia, fcode, fpar, cM, cK, cC, lamc, wan
     ip = ib + 3
     imu = ib + 7
     # ---- translation (as a point mass)
-    fa = np.empty(3)
     Ar = np.empty((3, 3))
     Av = np.empty((3, 3))
-    field_terms(fcode, fpar, q[ib:ib + 3], qd[ib:ib + 3], fa, Ar, Av)
-    for i in range(3):
-        lam = q[il + i]
-        fin[ib + i] += m * qdd[ib + i]
-        fout[ib + i] += -m * fa[i] - lam
-        fout[ia + i] += lam
+    _translation_residual(m, q, qd, qdd, ib, il, ia, fcode, fpar, fin, fout, Ar, Av)
     # ---- rotation
     p = q[ip:ip + 4]
     pd = qd[ip:ip + 4]
@@ -572,15 +580,7 @@ def _rigid_kernel(bp, q, qd, qdd, ib, il, ia, fcode, fpar, cM, cK, cC, lamc, wan
     if not want_jac:
         return
     # ---- Jacobian
-    # translation rows
-    for i in range(3):
-        for j in range(3):
-            ab[KV + i - j, ib + j] += -m * (cK * Ar[i, j] + cC * Av[i, j])
-        ab[KV, ib + i] += cM * m
-        ab[KV + ib - il, il + i] -= lamc
-        ab[KV + ia - il, il + i] += lamc
-        ab[KV + il - ib, ib + i] -= 1.0
-        ab[KV + il - ia, ia + i] += 1.0
+    _translation_jacobian(m, ib, il, ia, cM, cK, cC, lamc, Ar, Av, ab)
     cKin = cK / lamc   # fin is not weighted by 1 + alpha
     S = np.empty((3, 3))
     T3 = np.empty((3, 3))
