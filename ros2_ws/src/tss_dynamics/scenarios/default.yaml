@@ -83,6 +83,8 @@ planner:                     # optimal deployment by the Gauss pseudospectral me
   intervals: 8               # mesh intervals [-]
   points_per_interval: 12    # Legendre-Gauss points per interval [-]
   clustering_ratio: 2.0      # geometric growth of the interval lengths from the start [-]
+  control_bounds: bernstein  # where Tmin <= T <= Tmax holds: bernstein (everywhere) | dense (extra points) | lg (collocation points only: the classical GPM)
+  max_refinements: 5         # mesh refinements allowed when the verified error exceeds tolerance_m [-]
   tolerance_m: 0.1           # largest accepted final-state error of the verified plan [m]
   sample_rate_hz: 1.0        # sampling of the written profile [Hz]
 

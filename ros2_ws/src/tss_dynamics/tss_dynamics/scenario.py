@@ -205,6 +205,14 @@ class PlannerSettings:
     points_per_interval: int = field(default=12, metadata={"min": 2})
     clustering_ratio: float = field(default=2.0, metadata={"min": 1.0})
     """Geometric growth of interval lengths from the start of the mesh."""
+    control_bounds: str = field(default="bernstein",
+                                metadata={"choices": ("bernstein", "dense", "lg")})
+    """Where the tension bounds hold: ``bernstein`` everywhere (on the Bernstein
+    coefficients of the tension polynomial), ``dense`` at extra points between the
+    collocation points, ``lg`` at the collocation points only (the classical GPM, the
+    paper's; between the points the flown tension may leave the bounds)."""
+    max_refinements: int = field(default=5, metadata={"min": 0})
+    """Mesh refinements allowed when the verified error exceeds the tolerance."""
     tolerance_m: float = field(default=0.1, metadata={"gt": 0.0})
     """Largest accepted final-state error of the verified plan [m]."""
     sample_rate_hz: float = field(default=1.0, metadata={"gt": 0.0})

@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from tss_planner import verify
+from tss_planner.collocation import legendre_gauss
 from tss_planner.planner import plan, plan_request
 from tss_planner.problem import DeploymentProblem
 
@@ -168,3 +169,56 @@ def test_problem_validation_lists_every_issue():
     assert len(issues) == 3
     with pytest.raises(ValueError, match="minimum tension 1.0 N exceeds"):
         DeploymentProblem(tension_min_n=1.0, tension_max_n=0.5).validate()
+
+
+# ------------------------------------------------------------------ classical GPM (the paper's)
+def classical(make_problem, objective: str, points: int = 30):
+    """One interval of ``points`` LG points, bounds at the points only, no refinement."""
+    return make_problem(objective, mesh=(1, points, 1.0), refinements=0, tolerance_m=1.0).with_changes(
+        mesh={"control_bounds": "lg", "max_points_per_interval": points})
+
+
+@pytest.fixture(scope="module")
+def classical_plans(make_problem):
+    return {obj: plan(classical(make_problem, obj)) for obj in ("optimal", "improved")}
+
+
+def test_classical_gpm_optimal_plan_rings_outside_the_bounds_between_points(classical_plans):
+    """The bang-bang optimum on one polynomial: bounds hold at the 30 LG points (to the
+    solver's tolerance) but the interpolated, flown tension leaves them in between, and
+    the plan's message says so.  The improved objective is smooth enough to stay within."""
+    opt = classical_plans["optimal"]
+    assert opt.success, opt.message
+    nodes, _ = legendre_gauss(30)
+    at_points = opt.solution.control((nodes + 1.0) / 2.0 * opt.problem.duration_s)
+    assert at_points.min() >= -TENSION_TOL_N and at_points.max() <= 0.4 + TENSION_TOL_N
+    assert opt.profile.tension.min() < -0.05 and opt.profile.tension.max() > 0.45
+    assert "leaves [0, 0.4] N" in opt.message and "bernstein" in opt.message
+    imp = classical_plans["improved"]
+    assert imp.success and imp.profile.tension.min() > 0.0
+    assert "leaves" not in imp.message
+
+
+def test_bernstein_bounds_keep_the_same_objective_within_the_bounds(default_plans):
+    """The project's default transcription for the same optimal objective: no warning,
+    tension within the bounds at every sample."""
+    opt = default_plans["optimal"]
+    assert "leaves" not in opt.message
+    assert opt.profile.tension.min() >= -TENSION_TOL_N
+
+
+def test_the_plan_ends_at_rest(classical_plans, default_plans):
+    """L'(tf) = 0 is a constraint: the profile's last command stops the winch, also
+    where the verified trajectory keeps a residual velocity (classical plan, ~1e-4 m/s)."""
+    for result in (*classical_plans.values(), *default_plans.values()):
+        assert result.profile.t[-1] == result.problem.duration_s
+        assert result.profile.velocity[-1] == 0.0
+        # no jump: 1 s before, the velocity is what the braking brings to ~0 in that second
+        dt = result.profile.t[-1] - result.profile.t[-2]
+        assert abs(result.profile.velocity[-2]) <= np.max(np.abs(result.profile.acceleration)) * dt + 1e-3
+
+
+def test_unknown_control_bounds_are_refused(make_problem):
+    result = plan(make_problem("improved").with_changes(mesh={"control_bounds": "nowhere"}))
+    assert not result.success and result.solver_status == "invalid_input"
+    assert "control bounds must be one of bernstein, dense, lg" in result.message

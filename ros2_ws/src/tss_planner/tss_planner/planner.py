@@ -235,6 +235,7 @@ def _solve_verified(problem: DeploymentProblem, mesh: Mesh | None, options: dict
     solve_time = verify_time = 0.0
     iterations = 0
     guess = None
+    options = {"control_bounds": m.control_bounds, **options}
     for refinement in range(m.max_refinements + 1):
         program = GaussPseudospectral(mesh, **options).transcribe(problem)
         sol, elapsed = program.solve(guess)
@@ -272,6 +273,10 @@ def _solve_verified(problem: DeploymentProblem, mesh: Mesh | None, options: dict
     metrics = {}
     if traj.complete:
         profile = Profile(**traj.sample(sample_times(problem.duration_s, problem.sample_rate_hz)))
+        # The plan ends at rest (L'(tf) = 0 is one of its constraints): the winch stops
+        # there.  The verified trajectory's residual end velocity belongs to the
+        # final-state error; held as a command it would creep the tether after tf.
+        profile.velocity[-1] = 0.0
         metrics = profile_metrics(profile)
     ok = traj.complete and err <= problem.tolerance_m
     p = problem
@@ -280,6 +285,7 @@ def _solve_verified(problem: DeploymentProblem, mesh: Mesh | None, options: dict
         text = (f"Planned an {p.objective} {kind} "
                 f"from {p.initial_length_m:g} m to {p.final_length_m:g} m in {p.duration_s:g} s; "
                 f"the verified final-state error is {err:.2g} m (tolerance {p.tolerance_m:g} m).")
+        text += _bound_warning(profile, p)
     elif not traj.complete:
         text = f"The plan did not survive forward integration ({traj.message})."
     else:
@@ -291,6 +297,24 @@ def _solve_verified(problem: DeploymentProblem, mesh: Mesh | None, options: dict
     if profile is not None:
         profile.metadata.update(result.metadata())
     return result
+
+
+def _bound_warning(profile: Profile, p: DeploymentProblem) -> str:
+    """A sentence when the flown tension leaves ``[Tmin, Tmax]`` between collocation points.
+
+    With ``control_bounds: lg`` (the classical GPM) the bounds hold at the LG points
+    only; the interpolated tension that the winch profile implies can ring outside
+    them, and a negative one means the winch pays out faster than the tether can be
+    kept straight: the flexible tether goes slack (docs/calibration.md).
+    """
+    slack = 1e-6 * max(1.0, abs(p.tension_max_n))
+    low, high = float(np.min(profile.tension)), float(np.max(profile.tension))
+    if low >= p.tension_min_n - slack and high <= p.tension_max_n + slack:
+        return ""
+    return (f" Between collocation points the flown tension leaves [{p.tension_min_n:g}, "
+            f"{p.tension_max_n:g}] N (min {low:.3g} N, max {high:.3g} N): the flexible "
+            f"tether can go slack where it is negative; control_bounds 'bernstein' keeps "
+            f"the tension within the bounds everywhere.")
 
 
 def _mesh_for_points(problem: DeploymentProblem, points: int) -> dict:

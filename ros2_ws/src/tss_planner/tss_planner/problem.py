@@ -26,6 +26,8 @@ from typing import Any
 from tss_dynamics.orbit import orbital_rate as orbit_rate  # the one orbit-rate formula
 
 OBJECTIVES = ("optimal", "improved")
+CONTROL_BOUNDS = ("bernstein", "dense", "lg")
+"""Where the tension bounds may hold (:class:`tss_planner.gpm.GaussPseudospectral`)."""
 LAMBDA_FLOOR = 0.2
 """During the solve the length is kept above ``LAMBDA_FLOOR * min(L0, Lf)``: the
 dumbbell is singular at L = 0 and IPOPT must not step there."""
@@ -78,6 +80,9 @@ class MeshOptions:
     max_points_per_interval: int = 16
     """Above this an interval is split instead of raised in degree (16 keeps every
     refined interval within the Bernstein bound of :mod:`tss_planner.gpm`)."""
+    control_bounds: str = "bernstein"
+    """Where the tension (and monotone pay-out) bounds hold, ``bernstein``, ``dense``
+    or ``lg`` (:class:`tss_planner.gpm.GaussPseudospectral`)."""
 
 
 @dataclass(frozen=True)
@@ -127,9 +132,8 @@ class DeploymentProblem:
             ``master.mass_kg``, ``subsatellite.mass_kg`` (reduced mass).
         **overrides
             Any field of :class:`DeploymentProblem`, replacing the scenario's value.
-            The refinement limits (``MeshOptions.max_refinements``,
-            ``max_points_per_interval``) are not scenario settings; they keep the
-            :class:`MeshOptions` defaults unless ``mesh`` is overridden.
+            The largest refined degree (``MeshOptions.max_points_per_interval``) is not a scenario setting; it keeps the
+            :class:`MeshOptions` default unless ``mesh`` is overridden.
 
         Returns
         -------
@@ -157,6 +161,8 @@ class DeploymentProblem:
                 intervals=int(p.intervals),
                 points_per_interval=int(p.points_per_interval),
                 clustering_ratio=float(p.clustering_ratio),
+                max_refinements=int(getattr(p, "max_refinements", MeshOptions.max_refinements)),
+                control_bounds=str(getattr(p, "control_bounds", MeshOptions.control_bounds)),
             ),
             scenario_name=str(getattr(scenario, "name", "")),
         )
@@ -242,6 +248,9 @@ class DeploymentProblem:
         r = m.clustering_ratio
         if isinstance(r, bool) or not isinstance(r, (int, float)) or not math.isfinite(r) or r < 1.0:
             out.append(f"The mesh clustering ratio must be a number >= 1, got {r!r}.")
+        if m.control_bounds not in CONTROL_BOUNDS:
+            out.append(f"The control bounds must be one of {', '.join(CONTROL_BOUNDS)}, "
+                       f"got {m.control_bounds!r}.")
         return out
 
     def validate(self) -> "DeploymentProblem":
