@@ -1,16 +1,22 @@
-"""The paper's rebound claims (Zhang et al. 2022, Sec. 5.2; physics.md §6) on bags.
+"""The paper's rebound claims (Zhang et al. 2022, Sec. 5.2, 5.3; physics.md §6) on bags.
 
 Bags come from ``tss_bringup.simulate.simulate`` (the offline pipeline of
 ``./tss simulate``) and, for the report check, from a ``./tss mission`` on the ROS graph;
 the metrics are those of ``tss_bringup.metrics`` as ``./tss report`` computes them.
 
-Shortened runs: the paper's scenarios run to 10 000 s; here both deployment scenarios
-end at ``END_S`` = 4500 s (the whole 3000 s deployment plus 1500 s of station keeping,
-about three rebound cycles of the ANCF-ALE run and half an in-plane libration).
+Shortened runs: the paper's scenarios run to 10 000 s; here the Sec. 5.2 scenarios end
+at ``END_S`` = 6500 s (the whole 3000 s deployment plus 3500 s of station keeping, more
+than one in-plane libration period of 3272 s) and the Sec. 5.3 ones at ``END_53_S`` =
+4500 s (the tumbling under the optimal profile starts during the deployment).
 
-References, independent of the ANCF-ALE code:
+The optimal profile is planned as the paper plans it (``paper-5.2.1-optimal``: one
+interval of 30 Legendre-Gauss points, tension bounds at those points only); the improved
+one with the project's planner (bounds everywhere).  References, independent of the
+ANCF-ALE code:
 
-- the dumbbell model (rigid massless tether, physics.md §2) flown with the same profile;
+- the dumbbell model (rigid massless tether, physics.md §2) flown with the same profile:
+  where its tension is negative the profile asks the tether to push, so a real tether
+  must be slack there;
 - the station-keeping tension of the dumbbell at rest on the local vertical,
   ``T_eq = 3 m w^2 Lf`` (physics.md §2);
 - a lightly damped spring-mass picture of the winch stop: when the pay-out stops, the
@@ -18,7 +24,9 @@ References, independent of the ANCF-ALE code:
   at the plan's final value ``T_f`` before, oscillates about ``T_eq`` with an amplitude of
   at most ``T_f - T_eq`` (damping only shrinks it).  Its minimum thus lies in
   ``[2 T_eq - T_f, T_eq]``; the tether, which cannot push, must go slack when
-  ``T_f > 2 T_eq`` and must not when ``T_f < 2 T_eq`` (docs/calibration.md).
+  ``T_f > 2 T_eq`` and must not when ``T_f < 2 T_eq``.  The height such an elastic
+  bounce can reach, ``h = T_f (T_f - 2 T_eq) Lf / (2 EA T_eq)``, is millimetres for this
+  tether (docs/calibration.md): a metre-scale rebound needs slack paid out before.
 """
 
 from __future__ import annotations
@@ -31,12 +39,16 @@ import pytest
 from tss_bringup import metrics
 from tss_bringup.bagio import read_messages
 from tss_bringup.report import bag_metrics, load_bag, report
+from tss_bringup.calibration_study import rebound_height
+from tss_bringup.reproduce import attitude_angle_deg
 from tss_bringup.simulate import simulate
 from tss_dynamics.analytic import orbital_rate
 from tss_dynamics.scenario import load_scenario
 
-END_S = 4500.0
-"""End of the shortened deployment runs [s] (scenarios: 10 000 s)."""
+END_S = 6500.0
+"""End of the shortened Sec. 5.2 runs [s] (scenarios: 10 000 s)."""
+END_53_S = 4500.0
+"""End of the shortened Sec. 5.3 runs [s] (scenarios: 10 000 s)."""
 
 
 def run_pair(tmp_path_factory, name: str) -> dict:
@@ -53,6 +65,7 @@ def run_pair(tmp_path_factory, name: str) -> dict:
     plan = [m.msg for m in read_messages(out["ancf"]["bag"].path, ["/tss/plan"])]
     assert len(plan) == 1
     out["plan_final_tension_n"] = float(plan[0].tension[-1])
+    out["tolerance_m"] = scenario.planner.tolerance_m  # the verified plan's final-state error bound
     m1, m2 = scenario.master.mass_kg, scenario.subsatellite.mass_kg
     w = orbital_rate(scenario.orbit.altitude_m)
     out["t_eq_n"] = 3.0 * (m1 * m2 / (m1 + m2)) * w ** 2 * scenario.planner.final_length_m
@@ -81,7 +94,7 @@ def test_both_runs_deploy_to_600_m_by_3000_s(optimal, improved):
             bag, m = run[model]["bag"], run[model]["metrics"]
             t_d = metrics.detect_deployment_end(bag.t, bag.series["deployment_velocity"])
             assert t_d == pytest.approx(3000.0, abs=2.0)  # 1 Hz samples, 1 mm/s threshold
-            assert m["final_length_m"] == pytest.approx(600.0, abs=0.1)  # planner tolerance
+            assert m["final_length_m"] == pytest.approx(600.0, abs=run["tolerance_m"])
 
 
 def test_dumbbell_station_keeping_tension_is_3_m_w2_L(optimal, improved):
@@ -93,19 +106,54 @@ def test_dumbbell_station_keeping_tension_is_3_m_w2_L(optimal, improved):
         assert np.mean(s["tension_master"][sk]) == pytest.approx(run["t_eq_n"], rel=0.03)
 
 
+def test_optimal_profile_asks_the_tether_to_push_between_collocation_points(optimal):
+    """The paper's plan is improper: with the bounds at the 30 LG points only, the flown
+    profile's dumbbell tension (the rigid reference) rings below zero between them."""
+    md = optimal["dumbbell"]["metrics"]
+    assert md["tension_n"]["master"]["deployment"]["min"] < -0.05
+    # ... and above the 0.4 N bound: the polynomial overshoots both ways
+    assert md["tension_n"]["master"]["deployment"]["max"] > 0.45
+
+
+def test_ancf_tether_is_slack_where_the_dumbbell_would_push(optimal):
+    """Where the dumbbell flown with the same profile needs a compressive force
+    (T < -0.01 N), the ANCF-ALE tether, which cannot push, is slack: at >= 90 % of those
+    samples (the rest lie at their edges, 1 Hz samples); and it is slack during the
+    deployment for more than 100 s (paper: 2000-2880 s)."""
+    a, d = optimal["ancf"]["bag"], optimal["dumbbell"]["bag"]
+    assert np.array_equal(a.t, d.t)
+    dep = a.t < optimal["ancf"]["metrics"]["deployment_end_s"]
+    push = dep & (d.series["tension_master"] < -0.01)
+    slack = (a.series["slack_elements"] > 0) | (np.minimum(a.series["tension_master"],
+                                                           a.series["tension_subsatellite"]) <= 0.0)
+    assert push.sum() >= 20
+    assert (slack & push).sum() >= 0.9 * push.sum()
+    intervals = [iv for iv in optimal["ancf"]["metrics"]["slack"]["intervals"] if iv[0] < 3000.0]
+    assert sum(min(e, 3000.0) - s for s, e in intervals) > 100.0
+
+
 def test_optimal_profile_ancf_rebounds_dumbbell_never_slack(optimal):
     """Sec. 5.2.1: the ANCF-ALE tether goes slack in station keeping more than once
-    (slack -> taut -> slack ...: rebound); the rigid dumbbell tether never does."""
-    assert optimal["plan_final_tension_n"] > 2.0 * optimal["t_eq_n"]  # spring-mass: slack expected
+    (slack -> taut -> slack ...: rebound) with a metre-scale shortfall L - d (paper:
+    28 m), far above the elastic bounce of the stop alone; the rigid dumbbell never
+    goes slack in station keeping and keeps d = L there."""
     ma, md = optimal["ancf"]["metrics"], optimal["dumbbell"]["metrics"]
     t_d = ma["deployment_end_s"]
-    sk_intervals = [iv for iv in ma["slack"]["intervals"] if iv[0] >= t_d]
+    sk_intervals = [iv for iv in ma["slack"]["intervals"] if iv[1] > t_d]
     assert len(sk_intervals) >= 2, ma["slack"]
     assert ma["slack"]["station_keeping_slack_to_taut"] >= 2
-    assert md["slack"]["count"] == 0 and optimal["dumbbell"]["summary"]["slack_events"] == 0
-    assert md["tension_n"]["master"]["overall"]["min"] > 0.0
-    # between the slack spells the tether is taut again, with the peak above the rest tension
-    assert ma["tension_n"]["master"]["station_keeping"]["max"] > optimal["t_eq_n"]
+    sk, s = station_keeping(optimal, "ancf")
+    shortfall = float(np.max((s["deployed_length"] - s["distance"])[sk]))
+    sc = load_scenario("paper-5.2.1-optimal")
+    ea = sc.tether.youngs_modulus_pa * math.pi * sc.tether.diameter_m ** 2 / 4.0
+    h = rebound_height(optimal["plan_final_tension_n"], optimal["t_eq_n"], 600.0, ea)
+    assert shortfall > 1.0 and shortfall > 100.0 * h, (shortfall, h)
+    assert md["slack"]["station_keeping_slack_to_taut"] == 0
+    assert not [iv for iv in md["slack"]["intervals"] if iv[1] > t_d]
+    dsk, ds = station_keeping(optimal, "dumbbell")
+    assert np.max(np.abs(ds["deployed_length"] - ds["distance"])[dsk]) < 1e-6
+    # between the slack spells the tether is taut again, jerked far above the rest tension
+    assert ma["tension_n"]["master"]["station_keeping"]["max"] > 2.0 * optimal["t_eq_n"]
 
 
 def test_improved_profile_stays_taut_throughout(improved):
@@ -138,6 +186,58 @@ def test_station_keeping_tension_swings_less_under_the_improved_profile(optimal,
         return np.ptp(s["tension_master"][sk])
 
     assert swing(improved) < 0.5 * swing(optimal)
+
+
+def test_ancf_angle_stays_with_the_dumbbell_under_the_improved_profile_only(optimal, improved):
+    """Sec. 5.2.1/5.2.2: the rebound puts the ANCF-ALE in-plane angle out of phase with
+    the dumbbell's ("the swing phase angles ... are apparently asynchronous"); without
+    rebound it follows the dumbbell: the largest station-keeping difference is at least
+    10x smaller under the improved profile, and below 0.1 deg (the tether's own mass).
+
+    (The paper's other claim, a smaller in-plane *amplitude* under the improved profile,
+    does not hold in these runs: about 1.18 deg under both, docs/calibration.md.)"""
+    def deviation(run):
+        sk, s = station_keeping(run, "ancf")
+        ref = run["dumbbell"]["bag"].series["in_plane_angle"]
+        return float(np.degrees(np.max(np.abs(s["in_plane_angle"] - ref)[sk])))
+
+    assert deviation(improved) < 0.1
+    assert deviation(improved) < 0.1 * deviation(optimal)
+
+
+def attitude_pair(tmp_path_factory) -> dict:
+    out = {}
+    for name in ("paper-5.3-optimal", "paper-5.3-improved"):
+        path = tmp_path_factory.mktemp(name) / "ancf"
+        summary = simulate(load_scenario(name), path, "ancf", END_53_S)
+        assert not summary["failure"], summary["failure"]
+        out[name] = load_bag(path)
+    return out
+
+
+@pytest.fixture(scope="module")
+def attitude(tmp_path_factory):
+    return attitude_pair(tmp_path_factory)
+
+
+def test_attitude_tumbles_under_the_optimal_profile_only(attitude):
+    """Sec. 5.3 (rigid satellites, 0.2 m attachment offsets): under the optimal profile
+    the rebound's snap loads tumble the satellites (rotation from the orbital frame
+    beyond 90 deg, body rates 10x those of the improved run); under the improved profile
+    the attitudes only oscillate (below 30 deg in station keeping)."""
+    opt, imp = attitude["paper-5.3-optimal"], attitude["paper-5.3-improved"]
+
+    def rotation(bag, who, t_from=3000.0):
+        body = getattr(bag, who)
+        return float(np.max(attitude_angle_deg(body.quaternion[body.t >= t_from])))
+
+    def peak_rate(bag, who):
+        return float(np.max(np.linalg.norm(getattr(bag, who).angular_velocity, axis=1)))
+
+    assert max(rotation(opt, w) for w in ("master", "subsatellite")) > 90.0
+    assert max(rotation(imp, w) for w in ("master", "subsatellite")) < 30.0
+    for who in ("master", "subsatellite"):
+        assert peak_rate(opt, who) > 10.0 * peak_rate(imp, who), who
 
 
 @pytest.fixture(scope="module")

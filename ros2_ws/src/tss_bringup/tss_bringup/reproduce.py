@@ -36,7 +36,8 @@ SECTIONS = {
     "5.1.1": [("paper-5.1.1", "ancf"), ("paper-5.1.1", "analytic"),
               ("paper-5.1.1-dumbbell-L0-0.01", "dumbbell"), ("paper-5.1.1-dumbbell-L0-1", "dumbbell")],
     "5.1.2": [("paper-5.1.2", "ancf"), ("paper-5.1.2", "dumbbell")],
-    "5.2.1": [("paper-5.2.1-optimal", "ancf"), ("paper-5.2.1-optimal", "dumbbell")],
+    "5.2.1": [("paper-5.2.1-optimal", "ancf"), ("paper-5.2.1-optimal", "dumbbell"),
+              ("paper-5.2.1-optimal-bounded", "ancf")],
     "5.2.2": [("paper-5.2.2-improved", "ancf"), ("paper-5.2.2-improved", "dumbbell")],
     "5.3": [("paper-5.3-optimal", "ancf"), ("paper-5.3-improved", "ancf")],
 }
@@ -370,7 +371,39 @@ def claims_521(b: dict) -> list[Row]:
                     _verdict(ta["min"] <= 0.0, ta["max"] > 2.0 * tdb["min"]),
                     "ANCF-ALE reaches 0 and peaks above twice the dumbbell's station-keeping tension",
                     {"ancf_min_n": ta["min"], "ancf_max_n": ta["max"], "dumbbell_range_n": db_range}))
+    bounded = b.get(("paper-5.2.1-optimal-bounded", "ancf"))
+    if bounded is not None:
+        rows.append(_cause_row(ancf, db, bounded, s_first))
     return rows
+
+
+def _cause_row(ancf, db, bounded, shortfall_classic: float) -> Row:
+    """The rebound's cause: the classical GPM's tension between collocation points."""
+    td = ancf.metrics["deployment_end_s"]
+    dep = db.t < td
+    t_low = float(np.min(db.series["tension_master"][dep])) if np.any(dep) else math.nan
+    push = (ancf.t < td) & (on_grid(ancf, db, "tension_master") < -0.01)
+    slack = (ancf.series["slack_elements"] > 0) | (np.minimum(ancf.series["tension_master"],
+                                                               ancf.series["tension_subsatellite"]) <= 0.0)
+    frac = float(np.count_nonzero(push & slack) / max(np.count_nonzero(push), 1))
+    mb = bounded.metrics
+    tb = mb["deployment_end_s"]
+    sk = bounded.t >= tb
+    short_b = float(np.max((bounded.series["deployed_length"] - bounded.series["distance"])[sk])) \
+        if np.any(sk) else math.nan
+    nb = _sk_slack_transitions(mb)
+    return Row("5.2.1", "cause: the improper profile (paper: \"improper variation rate of the tether velocity\"); "
+               "ours: the classical GPM bounds the tension at its 30 LG points only",
+               "rebound caused by the optimal profile; removed by a better profile",
+               f"flown dumbbell tension down to {_f(t_low, 'N')} between the points; ANCF-ALE slack at "
+               f"{frac:.0%} of the samples where the dumbbell pushes (< −0.01 N). Same objective, tension bounded "
+               f"everywhere (`paper-5.2.1-optimal-bounded`): largest station-keeping shortfall "
+               f"{_f(short_b, 'm')} (classical: {_f(shortfall_classic, 'm')}), {nb} slack→taut transitions",
+               _verdict(t_low < 0.0, frac >= 0.9, short_b < 0.1),
+               "dumbbell tension < 0 somewhere; ANCF-ALE slack at ≥ 90 % of those samples; bounded plan: "
+               "shortfall < 0.1 m",
+               {"dumbbell_min_n": t_low, "slack_fraction_where_pushing": frac, "bounded_shortfall_m": short_b,
+                "bounded_transitions": nb})
 
 
 def claims_522(b: dict, runs: dict) -> list[Row]:
@@ -422,8 +455,9 @@ def claims_522(b: dict, runs: dict) -> list[Row]:
         rows.append(Row("5.2.2", "station-keeping in-plane swing smaller than under the optimal profile (Fig. 19)",
                         "smaller", f"ANCF-ALE {_f(sw['ia'], 'deg', 5)} vs {_f(sw['oa'], 'deg', 5)} (optimal); "
                         f"dumbbell {_f(sw['id'], 'deg', 5)} vs {_f(sw['od'], 'deg', 5)}",
-                        _verdict(sw["ia"] < SMALLER * sw["oa"], sw["id"] < SMALLER * sw["od"]),
-                        f"improved < {SMALLER:g} × optimal, ANCF-ALE and dumbbell", sw))
+                        _verdict(sw["ia"] < SMALLER * sw["oa"]),
+                        f"ANCF-ALE improved < {SMALLER:g} × optimal (the paper's claim is on the flexible "
+                        f"model; the dumbbells are shown for reference)", sw))
         sk_i, sk_o = ancf.t >= td, oa.t >= oa.metrics["deployment_end_s"]
         dev_i = nanmax_abs(angle_difference_deg(ancf.series["in_plane_angle"],
                                                 on_grid(ancf, db, "in_plane_angle")), sk_i)
@@ -444,20 +478,28 @@ def claims_53(b: dict, runs: dict) -> list[Row]:
         return [Row("5.3", "attitude: tumbling under the optimal profile, small periodic motion under the improved "
                     "(Figs. 21–24)", "tumbling vs small periodic", f"not run: {why or 'no bags'}", "not run",
                     "needs rigid satellites with attachment offsets", {})]
-    amp = {}
+    amp, rate = {}, {}
     for name, bag in (("optimal", opt), ("improved", imp)):
         t_d = bag.metrics["deployment_end_s"]
-        amp[name] = {}
+        amp[name], rate[name] = {}, {}
         for who, body in (("master", bag.master), ("subsatellite", bag.subsatellite)):
             q = body.quaternion[body.t >= t_d]
             amp[name][who] = float(np.max(attitude_angle_deg(q))) if q.size else math.nan
+            w = np.linalg.norm(body.angular_velocity, axis=1)
+            rate[name][who] = float(np.max(w)) if w.size else math.nan
     big = max(amp["optimal"].values())
     small = max(amp["improved"].values())
+    ratio = min(rate["optimal"][w] / rate["improved"][w] for w in ("master", "subsatellite"))
     return [Row("5.3", "attitude: tumbling under the optimal profile, small periodic motion under the improved "
                 "(Figs. 21–24)", "tumbling vs small periodic",
                 f"largest rotation from the orbital frame in station keeping: optimal {_f(big, 'deg')}, "
-                f"improved {_f(small, 'deg')}", _verdict(big > 90.0, small < 0.3 * big),
-                "optimal > 90 deg (tumbling); improved < 30 % of it", amp)]
+                f"improved {_f(small, 'deg')}; peak body rate (master, subsatellite): optimal "
+                f"{_f(rate['optimal']['master'], 'rad/s')}, {_f(rate['optimal']['subsatellite'], 'rad/s')}; "
+                f"improved {_f(rate['improved']['master'], 'rad/s')}, "
+                f"{_f(rate['improved']['subsatellite'], 'rad/s')}",
+                _verdict(big > 90.0, small < 0.3 * big, ratio > 10.0),
+                "optimal > 90 deg (tumbling); improved < 30 % of it; peak rates ≥ 10× the improved's",
+                {"rotation_deg": amp, "peak_rate_rad_s": rate})]
 
 
 # ----------------------------------------------------------------------------- running
@@ -650,167 +692,6 @@ def reproduce(out: Path, bags_dir: Path, sections=None, reuse: bool = False, end
 
 # ----------------------------------------------------------------------------- calibration study
 
-STUDY_TETHERS = ((1e11, 100.0), (1e11, 2000.0), (1e11, 10000.0), (3e10, 2000.0),
-                 (1e10, 100.0), (1e10, 2000.0), (1e10, 10000.0))
-"""(Young's modulus [Pa], damping c [N s]) pairs of the tether study."""
-STUDY_END_S = 4500.0
-"""End of the study's ANCF-ALE runs [s]: the deployment plus 1500 s of station keeping."""
-STUDY_BANDS_DEG = (0.0, 0.5, 1.0, 2.0)
-"""Final angle bands of the planner study [deg]."""
-STUDY_WEIGHTS = (0.01, 0.03, 0.1, 0.3)
-"""Weights of (d^2 Lambda / d tau^2)^2 of the improved-objective study [-]."""
-
-
-def rebound_height(t_final: float, t_eq: float, length: float, ea: float) -> float:
-    """Free-flight height of the first bounce after the winch stops (spring-mass picture).
-
-    Before the stop the tether (stiffness ``k = EA / L``) carries the plan's braking
-    tension ``T_f``; the stop ends the braking in a step, so the undamped stretch
-    oscillates about ``T_eq / k`` with amplitude ``(T_f - T_eq) / k``.  If
-    ``T_f > 2 T_eq`` the tether goes slack with the speed ``v`` it has at zero stretch,
-    and the subsatellite, pulled outward by the net gravity-gradient acceleration
-    ``T_eq / m``, climbs back towards the master by ``h = v^2 m / (2 T_eq)``::
-
-        h = T_f (T_f - 2 T_eq) L / (2 EA T_eq)          (0 when T_f <= 2 T_eq)
-
-    Parameters
-    ----------
-    t_final : float
-        Plan tension at the end of the deployment ``T_f`` [N].
-    t_eq : float
-        Station-keeping tension ``3 m w^2 L`` (physics.md §2) [N], > 0.
-    length : float
-        Deployed length L [m].
-    ea : float
-        Axial stiffness EA [N], > 0.
-
-    Returns
-    -------
-    float
-        ``h`` [m]; an upper bound, since damping takes energy out of the swing.
-    """
-    if not (t_eq > 0.0 and ea > 0.0 and length > 0.0):
-        raise ValueError("the rebound height needs positive T_eq, EA and L")
-    return max(0.0, t_final * (t_final - 2.0 * t_eq) * length / (2.0 * ea * t_eq))
-
-
-def _record(scenario, end_time: float) -> dict:
-    """Tether-state arrays of one offline run without a bag (study runs)."""
-    from tss_dynamics.runner import run
-
-    keys = ("t", "deployed_length", "deployment_velocity", "distance", "in_plane_angle",
-            "tension_master", "tension_subsatellite", "slack_elements")
-    rec = {k: [] for k in keys}
-
-    def snap(sn):
-        for k in keys:
-            rec[k].append(getattr(sn, k))
-
-    summary = run(scenario, on_snapshot=snap, end_time=end_time)
-    if summary.failure:
-        raise RuntimeError(f"{scenario.name}: {summary.failure}")
-    out = {k: np.asarray(v, dtype=float) for k, v in rec.items()}
-    out["slack_events"] = summary.slack_events
-    return out
-
-
-def calibration_study(out: Path, log=sys.stderr) -> Path:
-    """The parameter study behind docs/calibration.md, written to ``calibration-study.md``.
-
-    Planner: the final angle band against the station-keeping libration it leaves
-    (linear libration at ``sqrt(3) w``: amplitude ``sqrt(theta_f^2 + (theta_f'/w)^2 / 3)``),
-    and the improved objective's acceleration weight against swing and final tension.
-    Tether: ANCF-ALE runs of both default profiles to :data:`STUDY_END_S` for each
-    (E, c) of :data:`STUDY_TETHERS`, against :func:`rebound_height`.
-
-    Parameters
-    ----------
-    out : Path
-        Output directory.
-    log : file
-        Progress lines.
-
-    Returns
-    -------
-    Path
-        The markdown file.
-    """
-    import dataclasses
-    import tempfile
-
-    from tss_bringup.planning import resolve_deployment
-    from tss_dynamics.analytic import orbital_rate
-    from tss_dynamics.scenario import load_scenario
-    from tss_planner.planner import plan
-
-    base = load_scenario("default")
-    w = orbital_rate(base.orbit.altitude_m)
-    m1, m2 = base.master.mass_kg, base.subsatellite.mass_kg
-    m = m1 * m2 / (m1 + m2)
-    lf = base.planner.final_length_m
-    t_eq = 3.0 * m * w * w * lf
-    lines = ["# Calibration study", "", "Written by `./tss reproduce --calibration-study` (tss_bringup/reproduce.py); "
-             "read with [docs/calibration.md](../calibration.md). Scenario `default` except where a column says "
-             f"otherwise; reduced mass {m:.1f} kg, Lf = {lf:g} m, 3 m w² Lf = {t_eq:.4f} N.", "",
-             "## Planner: final angle band", "",
-             "| band [deg] | profile | θ(tf) [deg] | (dθ/dτ)(tf) [deg] | station-keeping libration [deg] | "
-             "swing [m] | T(tf) [N] |", "|---|---|---|---|---|---|---|"]
-    for band in STUDY_BANDS_DEG:
-        for obj in ("optimal", "improved"):
-            print(f"study: plan {obj}, band {band:g} deg", file=log, flush=True)
-            sc = load_scenario("default", {"planner": {"objective": obj, "final_angle_band_rad": math.radians(band)}})
-            p = plan(sc).profile
-            thf, rate = float(p.theta[-1]), float(p.theta_dot[-1]) / w
-            amp = math.degrees(math.sqrt(thf ** 2 + rate ** 2 / 3.0))
-            lines.append(f"| {band:g} | {obj} | {math.degrees(thf):.3f} | {math.degrees(rate):.3f} | {amp:.3f} | "
-                         f"{np.max(np.abs(p.length * np.sin(p.theta))):.1f} | {p.tension[-1]:.4f} |")
-    lines += ["", "## Improved objective: weight of the tether acceleration", "",
-              "| weight | swing [m] | start velocity [m/s] | T(tf) [N] | max T [N] |", "|---|---|---|---|---|"]
-    for wt in STUDY_WEIGHTS:
-        print(f"study: plan improved, acceleration weight {wt:g}", file=log, flush=True)
-        p = plan(load_scenario("default", {"planner": {"weights": {"acceleration": wt}}})).profile
-        lines.append(f"| {wt:g} | {np.max(np.abs(p.length * np.sin(p.theta))):.1f} | {p.velocity[0]:.3f} | "
-                     f"{p.tension[-1]:.4f} | {np.max(p.tension):.4f} |")
-    lines += ["", f"## Tether stiffness and damping (ANCF-ALE, runs to {STUDY_END_S:g} s)", "",
-              "ζ: damping ratio of the 600 m axial mode, c / (2 sqrt(EA m Lf)); h: spring-mass bounce "
-              "(`rebound_height`, undamped upper bound); shortfall: largest L − d after the stop; settle: last "
-              f"time after the stop with |T − 3 m w² Lf| > {SETTLE_FRACTION:.0%}.", "",
-              "| E [Pa] | c [N s] | EA [N] | ζ | profile | T(tf) [N] | h [m] | shortfall [m] | slack intervals "
-              "after stop | slack events (0.1 s) | min T after stop [N] | settle [s] |",
-              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
-    area = math.pi * base.tether.diameter_m ** 2 / 4.0
-    with tempfile.TemporaryDirectory() as tmp:
-        flown = {}
-        for obj in ("optimal", "improved"):
-            sc = load_scenario("default", {"planner": {"objective": obj}})
-            flown[obj], msg = resolve_deployment(sc, Path(tmp) / f"{obj}.csv")
-            flown[obj] = (flown[obj], float(msg.tension[-1]))
-        for e_mod, c in STUDY_TETHERS:
-            ea = e_mod * area
-            zeta = c / (2.0 * math.sqrt(ea * m * lf))
-            for obj in ("optimal", "improved"):
-                print(f"study: ANCF-ALE {obj}, E = {e_mod:.3g} Pa, c = {c:g} N s", file=log, flush=True)
-                sc, t_f = flown[obj]
-                sc = dataclasses.replace(sc, model="ancf", tether=dataclasses.replace(
-                    sc.tether, youngs_modulus_pa=e_mod, damping_n_s=c))
-                r = _record(sc, STUDY_END_S)
-                mt = metrics.compute_metrics(r["t"], r["deployed_length"], r["deployment_velocity"], r["distance"],
-                                             r["in_plane_angle"], r["tension_master"], r["tension_subsatellite"],
-                                             r["slack_elements"], planned_end=base.planner.duration_s)
-                td = mt["deployment_end_s"]
-                after = r["t"] >= td
-                n_iv = sum(1 for a, _ in mt["slack"]["intervals"] if a >= td)
-                short = float(np.max((r["deployed_length"] - r["distance"])[after]))
-                t_low = float(np.min(r["tension_master"][after & (r["t"] <= td + 100.0)]))
-                t_set = settle_time(r["t"], r["tension_master"], np.full_like(r["t"], t_eq), td)
-                lines.append(f"| {e_mod:.3g} | {c:g} | {ea:.4g} | {zeta:.4f} | {obj} | {t_f:.4f} | "
-                             f"{_f(rebound_height(t_f, t_eq, lf, ea), '', 3)} | {_f(short, '', 3)} | {n_iv} | "
-                             f"{r['slack_events']} | {t_low:.4f} | {t_set:.0f} |")
-    out.mkdir(parents=True, exist_ok=True)
-    path = out / "calibration-study.md"
-    path.write_text("\n".join(lines) + "\n")
-    return path
-
 
 def _rel(p: Path) -> Path:
     try:
@@ -832,6 +713,8 @@ def main(argv=None) -> int:
                     help="run the parameter study of docs/calibration.md instead (calibration-study.md)")
     args = ap.parse_args(argv)
     if args.calibration_study:
+        from tss_bringup.calibration_study import calibration_study  # imports this module
+
         print(f"study: {calibration_study(_rel(args.out))}")
         return 0
     try:

@@ -1,0 +1,225 @@
+"""The parameter study behind docs/calibration.md (``./tss reproduce --calibration-study``).
+
+Planner sweeps (final angle band, acceleration weight), ANCF-ALE runs over tether
+stiffness and damping against the spring-mass bounce :func:`rebound_height`, and the
+classical-GPM sweep over the number of Legendre-Gauss points that shows where the
+paper's rebound comes from.  Writes ``calibration-study.md``; every number in it is
+computed by the runs here.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from tss_bringup import metrics
+from tss_bringup.reproduce import SETTLE_FRACTION, _f, settle_time
+
+STUDY_TETHERS = ((1e11, 100.0), (1e11, 2000.0), (1e11, 10000.0), (3e10, 2000.0),
+                 (1e10, 100.0), (1e10, 2000.0), (1e10, 10000.0))
+"""(Young's modulus [Pa], damping c [N s]) pairs of the tether study."""
+STUDY_CLASSICAL_POINTS = (24, 26, 28, 30, 32, 34, 40)
+"""LG points of the classical-GPM study (``paper-5.2.1-optimal`` uses 30) [-]."""
+STUDY_END_S = 4500.0
+"""End of the study's ANCF-ALE runs [s]: the deployment plus 1500 s of station keeping."""
+STUDY_BANDS_DEG = (0.0, 0.5, 1.0, 2.0)
+"""Final angle bands of the planner study [deg]."""
+STUDY_WEIGHTS = (0.01, 0.03, 0.1, 0.3)
+"""Weights of (d^2 Lambda / d tau^2)^2 of the improved-objective study [-]."""
+
+
+def rebound_height(t_final: float, t_eq: float, length: float, ea: float) -> float:
+    """Free-flight height of the first bounce after the winch stops (spring-mass picture).
+
+    Before the stop the tether (stiffness ``k = EA / L``) carries the plan's braking
+    tension ``T_f``; the stop ends the braking in a step, so the undamped stretch
+    oscillates about ``T_eq / k`` with amplitude ``(T_f - T_eq) / k``.  If
+    ``T_f > 2 T_eq`` the tether goes slack with the speed ``v`` it has at zero stretch,
+    and the subsatellite, pulled outward by the net gravity-gradient acceleration
+    ``T_eq / m``, climbs back towards the master by ``h = v^2 m / (2 T_eq)``::
+
+        h = T_f (T_f - 2 T_eq) L / (2 EA T_eq)          (0 when T_f <= 2 T_eq)
+
+    Parameters
+    ----------
+    t_final : float
+        Plan tension at the end of the deployment ``T_f`` [N].
+    t_eq : float
+        Station-keeping tension ``3 m w^2 L`` (physics.md §2) [N], > 0.
+    length : float
+        Deployed length L [m].
+    ea : float
+        Axial stiffness EA [N], > 0.
+
+    Returns
+    -------
+    float
+        ``h`` [m]; an upper bound, since damping takes energy out of the swing.
+    """
+    if not (t_eq > 0.0 and ea > 0.0 and length > 0.0):
+        raise ValueError("the rebound height needs positive T_eq, EA and L")
+    return max(0.0, t_final * (t_final - 2.0 * t_eq) * length / (2.0 * ea * t_eq))
+
+
+def _record(scenario, end_time: float) -> dict:
+    """Tether-state arrays of one offline run without a bag (study runs)."""
+    from tss_dynamics.runner import run
+
+    keys = ("t", "deployed_length", "deployment_velocity", "distance", "in_plane_angle",
+            "tension_master", "tension_subsatellite", "slack_elements")
+    rec = {k: [] for k in keys}
+
+    def snap(sn):
+        for k in keys:
+            rec[k].append(getattr(sn, k))
+
+    summary = run(scenario, on_snapshot=snap, end_time=end_time)
+    if summary.failure:
+        raise RuntimeError(f"{scenario.name}: {summary.failure}")
+    out = {k: np.asarray(v, dtype=float) for k, v in rec.items()}
+    out["slack_events"] = summary.slack_events
+    return out
+
+
+def calibration_study(out: Path, log=sys.stderr) -> Path:
+    """The parameter study behind docs/calibration.md, written to ``calibration-study.md``.
+
+    Planner: the final angle band against the station-keeping libration it leaves
+    (linear libration at ``sqrt(3) w``: amplitude ``sqrt(theta_f^2 + (theta_f'/w)^2 / 3)``),
+    and the improved objective's acceleration weight against swing and final tension.
+    Tether: ANCF-ALE runs of both default profiles to :data:`STUDY_END_S` for each
+    (E, c) of :data:`STUDY_TETHERS`, against :func:`rebound_height`.
+
+    Parameters
+    ----------
+    out : Path
+        Output directory.
+    log : file
+        Progress lines.
+
+    Returns
+    -------
+    Path
+        The markdown file.
+    """
+    import dataclasses
+    import tempfile
+
+    from tss_bringup.planning import resolve_deployment
+    from tss_dynamics.analytic import orbital_rate
+    from tss_dynamics.scenario import load_scenario
+    from tss_planner.planner import plan
+
+    base = load_scenario("default")
+    w = orbital_rate(base.orbit.altitude_m)
+    m1, m2 = base.master.mass_kg, base.subsatellite.mass_kg
+    m = m1 * m2 / (m1 + m2)
+    lf = base.planner.final_length_m
+    t_eq = 3.0 * m * w * w * lf
+    lines = ["# Calibration study", "", "Written by `./tss reproduce --calibration-study` (tss_bringup/reproduce.py); "
+             "read with [docs/calibration.md](../calibration.md). Scenario `default` except where a column says "
+             f"otherwise; reduced mass {m:.1f} kg, Lf = {lf:g} m, 3 m w² Lf = {t_eq:.4f} N.", "",
+             "## Planner: final angle band", "",
+             "| band [deg] | profile | θ(tf) [deg] | (dθ/dτ)(tf) [deg] | station-keeping libration [deg] | "
+             "swing [m] | T(tf) [N] |", "|---|---|---|---|---|---|---|"]
+    for band in STUDY_BANDS_DEG:
+        for obj in ("optimal", "improved"):
+            print(f"study: plan {obj}, band {band:g} deg", file=log, flush=True)
+            sc = load_scenario("default", {"planner": {"objective": obj, "final_angle_band_rad": math.radians(band)}})
+            p = plan(sc).profile
+            thf, rate = float(p.theta[-1]), float(p.theta_dot[-1]) / w
+            amp = math.degrees(math.sqrt(thf ** 2 + rate ** 2 / 3.0))
+            lines.append(f"| {band:g} | {obj} | {math.degrees(thf):.3f} | {math.degrees(rate):.3f} | {amp:.3f} | "
+                         f"{np.max(np.abs(p.length * np.sin(p.theta))):.1f} | {p.tension[-1]:.4f} |")
+    lines += ["", "## Improved objective: weight of the tether acceleration", "",
+              "| weight | swing [m] | start velocity [m/s] | T(tf) [N] | max T [N] |", "|---|---|---|---|---|"]
+    for wt in STUDY_WEIGHTS:
+        print(f"study: plan improved, acceleration weight {wt:g}", file=log, flush=True)
+        p = plan(load_scenario("default", {"planner": {"weights": {"acceleration": wt}}})).profile
+        lines.append(f"| {wt:g} | {np.max(np.abs(p.length * np.sin(p.theta))):.1f} | {p.velocity[0]:.3f} | "
+                     f"{p.tension[-1]:.4f} | {np.max(p.tension):.4f} |")
+    lines += ["", f"## Tether stiffness and damping (ANCF-ALE, runs to {STUDY_END_S:g} s)", "",
+              "ζ: damping ratio of the 600 m axial mode, c / (2 sqrt(EA m Lf)); h: spring-mass bounce "
+              "(`rebound_height`, undamped upper bound); shortfall: largest L − d after the stop; settle: last "
+              f"time after the stop with |T − 3 m w² Lf| > {SETTLE_FRACTION:.0%}.", "",
+              "| E [Pa] | c [N s] | EA [N] | ζ | profile | T(tf) [N] | h [m] | shortfall [m] | slack intervals "
+              "after stop | slack events (0.1 s) | min T after stop [N] | settle [s] |",
+              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    area = math.pi * base.tether.diameter_m ** 2 / 4.0
+    with tempfile.TemporaryDirectory() as tmp:
+        flown = {}
+        for obj in ("optimal", "improved"):
+            sc = load_scenario("default", {"planner": {"objective": obj}})
+            flown[obj], msg = resolve_deployment(sc, Path(tmp) / f"{obj}.csv")
+            flown[obj] = (flown[obj], float(msg.tension[-1]))
+        for e_mod, c in STUDY_TETHERS:
+            ea = e_mod * area
+            zeta = c / (2.0 * math.sqrt(ea * m * lf))
+            for obj in ("optimal", "improved"):
+                print(f"study: ANCF-ALE {obj}, E = {e_mod:.3g} Pa, c = {c:g} N s", file=log, flush=True)
+                sc, t_f = flown[obj]
+                sc = dataclasses.replace(sc, model="ancf", tether=dataclasses.replace(
+                    sc.tether, youngs_modulus_pa=e_mod, damping_n_s=c))
+                r = _record(sc, STUDY_END_S)
+                mt = metrics.compute_metrics(r["t"], r["deployed_length"], r["deployment_velocity"], r["distance"],
+                                             r["in_plane_angle"], r["tension_master"], r["tension_subsatellite"],
+                                             r["slack_elements"], planned_end=base.planner.duration_s)
+                td = mt["deployment_end_s"]
+                after = r["t"] >= td
+                n_iv = sum(1 for a, _ in mt["slack"]["intervals"] if a >= td)
+                short = float(np.max((r["deployed_length"] - r["distance"])[after]))
+                t_low = float(np.min(r["tension_master"][after & (r["t"] <= td + 100.0)]))
+                t_set = settle_time(r["t"], r["tension_master"], np.full_like(r["t"], t_eq), td)
+                lines.append(f"| {e_mod:.3g} | {c:g} | {ea:.4g} | {zeta:.4f} | {obj} | {t_f:.4f} | "
+                             f"{_f(rebound_height(t_f, t_eq, lf, ea), '', 3)} | {_f(short, '', 3)} | {n_iv} | "
+                             f"{r['slack_events']} | {t_low:.4f} | {t_set:.0f} |")
+    lines += _classical_points_study(log)
+    out.mkdir(parents=True, exist_ok=True)
+    path = out / "calibration-study.md"
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+def _classical_points_study(log) -> list[str]:
+    """Rows of the classical-GPM study: ``paper-5.2.1-optimal`` (and its improved twin)
+    planned on one interval of N LG points, bounds at the points only, flown by ANCF-ALE
+    to :data:`STUDY_END_S`."""
+    import tempfile
+
+    from tss_bringup.planning import resolve_deployment
+    from tss_dynamics.scenario import load_scenario
+
+    lines = ["", f"## Classical GPM: number of LG points (ANCF-ALE, runs to {STUDY_END_S:g} s)", "",
+             "`paper-5.2.1-optimal` (one interval, tension bounds at the N points only, no refinement) with N "
+             "changed, and the improved objective on the same transcription. Flown T: the dumbbell tension of "
+             "the flown (interpolated) profile; slack: samples with a slack element or zero end tension; "
+             "shortfall: largest L − d after the stop; amplitude: half peak-to-peak of θ after the stop.", "",
+             "| N | profile | verified error [m] | flown T min / max [N] | slack before the stop [s] | "
+             "slack→taut after the stop | shortfall [m] | amplitude [deg] |", "|---|---|---|---|---|---|---|---|"]
+    with tempfile.TemporaryDirectory() as tmp:
+        for n in STUDY_CLASSICAL_POINTS:
+            for obj in ("optimal", "improved"):
+                print(f"study: classical GPM, {n} points, {obj}, ANCF-ALE", file=log, flush=True)
+                sc = load_scenario("paper-5.2.1-optimal", {"planner": {
+                    "objective": obj, "points_per_interval": n, "tolerance_m": 1e3}})
+                try:
+                    sc, msg = resolve_deployment(sc, Path(tmp) / f"{obj}-{n}.csv")
+                except Exception as exc:  # a failed plan is a result of the study too
+                    lines.append(f"| {n} | {obj} | plan failed: {exc} | | | | | |")
+                    continue
+                r = _record(sc, STUDY_END_S)
+                mt = metrics.compute_metrics(r["t"], r["deployed_length"], r["deployment_velocity"], r["distance"],
+                                             r["in_plane_angle"], r["tension_master"], r["tension_subsatellite"],
+                                             r["slack_elements"], planned_end=sc.planner.duration_s)
+                td = mt["deployment_end_s"]
+                after = r["t"] >= td
+                before = [(a, min(b, td)) for a, b in mt["slack"]["intervals"] if a < td]
+                short = float(np.max((r["deployed_length"] - r["distance"])[after]))
+                th = np.degrees(r["in_plane_angle"][after])
+                lines.append(f"| {n} | {obj} | {_f(msg.final_state_error, '', 3)} | {min(msg.tension):.3f} / {max(msg.tension):.3f} | "
+                             f"{sum(b - a for a, b in before):.0f} | {mt['slack']['station_keeping_slack_to_taut']} | "
+                             f"{_f(short, '', 3)} | {np.ptp(th) / 2:.3f} |")
+    return lines
