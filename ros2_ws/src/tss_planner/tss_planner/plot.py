@@ -43,7 +43,12 @@ def plot_profile(result_or_profile, path, title: str | None = None) -> Path:
     ax[1].plot(p.t, p.velocity)
     ax[1].set_ylabel("pay-out velocity L' [m/s]")
     ax[2].plot(p.t, p.tension)
-    ax[2].set_ylabel("tension T [N]")
+    for key in ("tension_min_n", "tension_max_n"):  # the bounds, where the metadata has them
+        try:
+            ax[2].axhline(float(meta[key]), color="gray", linestyle="--", linewidth=0.8)
+        except (KeyError, TypeError, ValueError):
+            pass
+    ax[2].set_ylabel("tension T [N] (dashed: bounds)")
     ax[3].plot(p.t, p.acceleration)
     ax[3].set_ylabel("L'' [m/s$^2$]")
     ax[4].plot(p.t, np.degrees(p.theta))
