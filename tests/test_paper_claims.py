@@ -124,8 +124,8 @@ def test_ancf_tether_is_slack_where_the_dumbbell_would_push(optimal):
     assert np.array_equal(a.t, d.t)
     dep = a.t < optimal["ancf"]["metrics"]["deployment_end_s"]
     push = dep & (d.series["tension_master"] < -0.01)
-    slack = (a.series["slack_elements"] > 0) | (np.minimum(a.series["tension_master"],
-                                                           a.series["tension_subsatellite"]) <= 0.0)
+    s = a.series
+    slack = metrics.slack_mask(s["slack_elements"], s["tension_master"], s["tension_subsatellite"])
     assert push.sum() >= 20
     assert (slack & push).sum() >= 0.9 * push.sum()
     intervals = [iv for iv in optimal["ancf"]["metrics"]["slack"]["intervals"] if iv[0] < 3000.0]

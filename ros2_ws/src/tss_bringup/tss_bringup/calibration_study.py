@@ -84,6 +84,17 @@ def _record(scenario, end_time: float) -> dict:
     return out
 
 
+def _flown(scenario, end_time: float) -> tuple[dict, dict, np.ndarray, float]:
+    """One study run with its metrics: ``(record, metrics, after-the-stop mask, largest
+    shortfall L - d after the stop [m])``."""
+    r = _record(scenario, end_time)
+    mt = metrics.compute_metrics(r["t"], r["deployed_length"], r["deployment_velocity"], r["distance"],
+                                 r["in_plane_angle"], r["tension_master"], r["tension_subsatellite"],
+                                 r["slack_elements"], planned_end=scenario.planner.duration_s)
+    after = r["t"] >= mt["deployment_end_s"]
+    return r, mt, after, float(np.max((r["deployed_length"] - r["distance"])[after]))
+
+
 def calibration_study(out: Path, log=sys.stderr) -> Path:
     """The parameter study behind docs/calibration.md, written to ``calibration-study.md``.
 
@@ -91,7 +102,8 @@ def calibration_study(out: Path, log=sys.stderr) -> Path:
     (linear libration at ``sqrt(3) w``: amplitude ``sqrt(theta_f^2 + (theta_f'/w)^2 / 3)``),
     and the improved objective's acceleration weight against swing and final tension.
     Tether: ANCF-ALE runs of both default profiles to :data:`STUDY_END_S` for each
-    (E, c) of :data:`STUDY_TETHERS`, against :func:`rebound_height`.
+    (E, c) of :data:`STUDY_TETHERS`, against :func:`rebound_height`.  Transcription: the
+    classical GPM over :data:`STUDY_CLASSICAL_POINTS` (:func:`_classical_points_study`).
 
     Parameters
     ----------
@@ -119,7 +131,8 @@ def calibration_study(out: Path, log=sys.stderr) -> Path:
     m = m1 * m2 / (m1 + m2)
     lf = base.planner.final_length_m
     t_eq = 3.0 * m * w * w * lf
-    lines = ["# Calibration study", "", "Written by `./tss reproduce --calibration-study` (tss_bringup/reproduce.py); "
+    lines = ["# Calibration study", "",
+             "Written by `./tss reproduce --calibration-study` (tss_bringup/calibration_study.py); "
              "read with [docs/calibration.md](../calibration.md). Scenario `default` except where a column says "
              f"otherwise; reduced mass {m:.1f} kg, Lf = {lf:g} m, 3 m w² Lf = {t_eq:.4f} N.", "",
              "## Planner: final angle band", "",
@@ -163,14 +176,9 @@ def calibration_study(out: Path, log=sys.stderr) -> Path:
                 sc, t_f = flown[obj]
                 sc = dataclasses.replace(sc, model="ancf", tether=dataclasses.replace(
                     sc.tether, youngs_modulus_pa=e_mod, damping_n_s=c))
-                r = _record(sc, STUDY_END_S)
-                mt = metrics.compute_metrics(r["t"], r["deployed_length"], r["deployment_velocity"], r["distance"],
-                                             r["in_plane_angle"], r["tension_master"], r["tension_subsatellite"],
-                                             r["slack_elements"], planned_end=base.planner.duration_s)
+                r, mt, after, short = _flown(sc, STUDY_END_S)
                 td = mt["deployment_end_s"]
-                after = r["t"] >= td
                 n_iv = sum(1 for a, _ in mt["slack"]["intervals"] if a >= td)
-                short = float(np.max((r["deployed_length"] - r["distance"])[after]))
                 t_low = float(np.min(r["tension_master"][after & (r["t"] <= td + 100.0)]))
                 t_set = settle_time(r["t"], r["tension_master"], np.full_like(r["t"], t_eq), td)
                 lines.append(f"| {e_mod:.3g} | {c:g} | {ea:.4g} | {zeta:.4f} | {obj} | {t_f:.4f} | "
@@ -210,16 +218,12 @@ def _classical_points_study(log) -> list[str]:
                 except Exception as exc:  # a failed plan is a result of the study too
                     lines.append(f"| {n} | {obj} | plan failed: {exc} | | | | | |")
                     continue
-                r = _record(sc, STUDY_END_S)
-                mt = metrics.compute_metrics(r["t"], r["deployed_length"], r["deployment_velocity"], r["distance"],
-                                             r["in_plane_angle"], r["tension_master"], r["tension_subsatellite"],
-                                             r["slack_elements"], planned_end=sc.planner.duration_s)
+                r, mt, after, short = _flown(sc, STUDY_END_S)
                 td = mt["deployment_end_s"]
-                after = r["t"] >= td
                 before = [(a, min(b, td)) for a, b in mt["slack"]["intervals"] if a < td]
-                short = float(np.max((r["deployed_length"] - r["distance"])[after]))
                 th = np.degrees(r["in_plane_angle"][after])
-                lines.append(f"| {n} | {obj} | {_f(msg.final_state_error, '', 3)} | {min(msg.tension):.3f} / {max(msg.tension):.3f} | "
+                lines.append(f"| {n} | {obj} | {_f(msg.final_state_error, '', 3)} | "
+                             f"{min(msg.tension):.3f} / {max(msg.tension):.3f} | "
                              f"{sum(b - a for a, b in before):.0f} | {mt['slack']['station_keeping_slack_to_taut']} | "
                              f"{_f(short, '', 3)} | {np.ptp(th) / 2:.3f} |")
     return lines

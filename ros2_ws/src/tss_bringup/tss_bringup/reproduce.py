@@ -383,8 +383,8 @@ def _cause_row(ancf, db, bounded, shortfall_classic: float) -> Row:
     dep = db.t < td
     t_low = float(np.min(db.series["tension_master"][dep])) if np.any(dep) else math.nan
     push = (ancf.t < td) & (on_grid(ancf, db, "tension_master") < -0.01)
-    slack = (ancf.series["slack_elements"] > 0) | (np.minimum(ancf.series["tension_master"],
-                                                               ancf.series["tension_subsatellite"]) <= 0.0)
+    s = ancf.series
+    slack = metrics.slack_mask(s["slack_elements"], s["tension_master"], s["tension_subsatellite"])
     frac = float(np.count_nonzero(push & slack) / max(np.count_nonzero(push), 1))
     mb = bounded.metrics
     tb = mb["deployment_end_s"]
@@ -485,11 +485,11 @@ def claims_53(b: dict, runs: dict) -> list[Row]:
         for who, body in (("master", bag.master), ("subsatellite", bag.subsatellite)):
             q = body.quaternion[body.t >= t_d]
             amp[name][who] = float(np.max(attitude_angle_deg(q))) if q.size else math.nan
-            w = np.linalg.norm(body.angular_velocity, axis=1)
-            rate[name][who] = float(np.max(w)) if w.size else math.nan
+            speed = np.linalg.norm(body.angular_velocity, axis=1)
+            rate[name][who] = float(np.max(speed)) if speed.size else math.nan
     big = max(amp["optimal"].values())
     small = max(amp["improved"].values())
-    ratio = min(rate["optimal"][w] / rate["improved"][w] for w in ("master", "subsatellite"))
+    ratio = min(rate["optimal"][who] / rate["improved"][who] for who in ("master", "subsatellite"))
     return [Row("5.3", "attitude: tumbling under the optimal profile, small periodic motion under the improved "
                 "(Figs. 21–24)", "tumbling vs small periodic",
                 f"largest rotation from the orbital frame in station keeping: optimal {_f(big, 'deg')}, "

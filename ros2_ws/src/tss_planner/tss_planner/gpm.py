@@ -33,7 +33,7 @@ import numpy as np
 from tss_planner.collocation import (bernstein_from_values, gpm_differentiation_matrix,
                                      interpolation_matrix, legendre_gauss, support_points)
 from tss_planner.mesh import Mesh
-from tss_planner.problem import DeploymentProblem, running_cost, scaled_dynamics
+from tss_planner.problem import CONTROL_BOUNDS, DeploymentProblem, running_cost, scaled_dynamics
 from tss_planner.transcription import Program, Solution, Transcription
 
 
@@ -172,8 +172,8 @@ class GaussPseudospectral(Transcription):
     def __init__(self, mesh: Mesh, ipopt_options: dict | None = None,
                  control_bounds: str = "bernstein", density: int = 4, cache: bool = True):
         super().__init__(mesh, ipopt_options, cache)
-        if control_bounds not in ("bernstein", "dense", "lg"):
-            raise ValueError(f"control_bounds must be 'bernstein', 'dense' or 'lg', "
+        if control_bounds not in CONTROL_BOUNDS:
+            raise ValueError(f"control_bounds must be one of {', '.join(CONTROL_BOUNDS)}, "
                              f"got {control_bounds!r}")
         self.control_bounds = control_bounds
         self.density = int(density)

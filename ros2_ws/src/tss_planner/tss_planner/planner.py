@@ -307,9 +307,9 @@ def _bound_warning(profile: Profile, p: DeploymentProblem) -> str:
     them, and a negative one means the winch pays out faster than the tether can be
     kept straight: the flexible tether goes slack (docs/calibration.md).
     """
-    slack = 1e-6 * max(1.0, abs(p.tension_max_n))
+    tol = 1e-6 * max(1.0, abs(p.tension_max_n))  # IPOPT's constraint tolerance, with margin [N]
     low, high = float(np.min(profile.tension)), float(np.max(profile.tension))
-    if low >= p.tension_min_n - slack and high <= p.tension_max_n + slack:
+    if low >= p.tension_min_n - tol and high <= p.tension_max_n + tol:
         return ""
     return (f" Between collocation points the flown tension leaves [{p.tension_min_n:g}, "
             f"{p.tension_max_n:g}] N (min {low:.3g} N, max {high:.3g} N): the flexible "

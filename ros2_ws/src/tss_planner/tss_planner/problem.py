@@ -132,8 +132,9 @@ class DeploymentProblem:
             ``master.mass_kg``, ``subsatellite.mass_kg`` (reduced mass).
         **overrides
             Any field of :class:`DeploymentProblem`, replacing the scenario's value.
-            The largest refined degree (``MeshOptions.max_points_per_interval``) is not a scenario setting; it keeps the
-            :class:`MeshOptions` default unless ``mesh`` is overridden.
+            The largest refined degree (``MeshOptions.max_points_per_interval``) is
+            not a scenario setting; it keeps the :class:`MeshOptions` default unless
+            ``mesh`` is overridden.
 
         Returns
         -------
@@ -161,8 +162,8 @@ class DeploymentProblem:
                 intervals=int(p.intervals),
                 points_per_interval=int(p.points_per_interval),
                 clustering_ratio=float(p.clustering_ratio),
-                max_refinements=int(getattr(p, "max_refinements", MeshOptions.max_refinements)),
-                control_bounds=str(getattr(p, "control_bounds", MeshOptions.control_bounds)),
+                max_refinements=int(p.max_refinements),
+                control_bounds=str(p.control_bounds),
             ),
             scenario_name=str(getattr(scenario, "name", "")),
         )
