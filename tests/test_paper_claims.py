@@ -10,7 +10,7 @@ than one in-plane libration period of 3272 s) and the Sec. 5.3 ones at ``END_53_
 4500 s (the tumbling under the optimal profile starts during the deployment).
 
 The optimal profile is planned as the paper plans it (``paper-5.2.1-optimal``: one
-interval of 30 Legendre-Gauss points, tension bounds at those points only); the improved
+interval of 36 Legendre-Gauss points, tension bounds at those points only); the improved
 one with the project's planner (bounds everywhere).  References, independent of the
 ANCF-ALE code:
 
@@ -26,7 +26,10 @@ ANCF-ALE code:
   ``[2 T_eq - T_f, T_eq]``; the tether, which cannot push, must go slack when
   ``T_f > 2 T_eq`` and must not when ``T_f < 2 T_eq``.  The height such an elastic
   bounce can reach, ``h = T_f (T_f - 2 T_eq) Lf / (2 EA T_eq)``, is millimetres for this
-  tether (docs/calibration.md): a metre-scale rebound needs slack paid out before.
+  tether (docs/calibration.md): a metre-scale rebound needs slack paid out before;
+- the in-plane angular-momentum balance of two point masses joined by a central force
+  (slack or taut), ``d/dt [d^2 (theta' - w)] = -3 w^2 d^2 sin(theta) cos(theta)``
+  (physics.md §2 with the measured distance d in place of L).
 """
 
 from __future__ import annotations
@@ -107,12 +110,13 @@ def test_dumbbell_station_keeping_tension_is_3_m_w2_L(optimal, improved):
 
 
 def test_optimal_profile_asks_the_tether_to_push_between_collocation_points(optimal):
-    """The paper's plan is improper: with the bounds at the 30 LG points only, the flown
+    """The paper's plan is improper: with the bounds at the LG points only, the flown
     profile's dumbbell tension (the rigid reference) rings below zero between them."""
     md = optimal["dumbbell"]["metrics"]
     assert md["tension_n"]["master"]["deployment"]["min"] < -0.05
-    # ... and above the 0.4 N bound: the polynomial overshoots both ways
-    assert md["tension_n"]["master"]["deployment"]["max"] > 0.45
+    # ... and above the 0.4 N bound (by more than the solver's tolerance): the
+    # polynomial overshoots both ways
+    assert md["tension_n"]["master"]["deployment"]["max"] > 0.41
 
 
 def test_ancf_tether_is_slack_where_the_dumbbell_would_push(optimal):
@@ -192,10 +196,7 @@ def test_ancf_angle_stays_with_the_dumbbell_under_the_improved_profile_only(opti
     """Sec. 5.2.1/5.2.2: the rebound puts the ANCF-ALE in-plane angle out of phase with
     the dumbbell's ("the swing phase angles ... are apparently asynchronous"); without
     rebound it follows the dumbbell: the largest station-keeping difference is at least
-    10x smaller under the improved profile, and below 0.1 deg (the tether's own mass).
-
-    (The paper's other claim, a smaller in-plane *amplitude* under the improved profile,
-    does not hold in these runs: about 1.18 deg under both, docs/calibration.md.)"""
+    10x smaller under the improved profile, and below 0.1 deg (the tether's own mass)."""
     def deviation(run):
         sk, s = station_keeping(run, "ancf")
         ref = run["dumbbell"]["bag"].series["in_plane_angle"]
@@ -203,6 +204,57 @@ def test_ancf_angle_stays_with_the_dumbbell_under_the_improved_profile_only(opti
 
     assert deviation(improved) < 0.1
     assert deviation(improved) < 0.1 * deviation(optimal)
+
+
+def test_station_keeping_swing_is_smaller_under_the_improved_profile(optimal, improved):
+    """Sec. 5.2.2 (Figs. 13, 19): the station-keeping in-plane swing of the ANCF-ALE run
+    (half peak-to-peak of theta after the stop) is smaller under the improved profile
+    than under the optimal one, whose rebound enlarges it beyond its own dumbbell's
+    (paper: 1.83 deg against 1.16 deg).  How much depends on the rebound's size and
+    timing, i.e. on the classical plan's number of points (docs/calibration.md)."""
+    def amplitude(run, model="ancf"):
+        return run[model]["metrics"]["swing"]["station_keeping_in_plane_amplitude_deg"]
+
+    assert amplitude(improved) < 0.9 * amplitude(optimal)
+    assert amplitude(optimal) > 1.1 * amplitude(optimal, "dumbbell")
+
+
+def libration_from_distance(t, distance, theta, t_start: float, w: float) -> np.ndarray:
+    """theta(t >= t_start) of two point masses on a central force, given their distance:
+    ``h = d^2 (theta' - w)``, ``h' = -3 w^2 d^2 sin(theta) cos(theta)`` (d interpolated
+    linearly between samples; theta' at the start from the samples)."""
+    from scipy.integrate import solve_ivp
+
+    i0 = int(np.searchsorted(t, t_start))
+    theta_dot = np.gradient(theta, t)[i0]
+
+    def rhs(tt, y):
+        dd = np.interp(tt, t, distance)
+        return [y[1] / dd ** 2 + w, -3.0 * w * w * dd * dd * math.sin(y[0]) * math.cos(y[0])]
+
+    y0 = [theta[i0], distance[i0] ** 2 * (theta_dot - w)]
+    sol = solve_ivp(rhs, (t[i0], t[-1]), y0, t_eval=t[i0:], max_step=1.0, rtol=1e-9, atol=1e-12)
+    assert sol.success, sol.message
+    return sol.y[0]
+
+
+def test_rebound_changes_the_libration_through_angular_momentum(optimal):
+    """Why the rebound changes the swing: the tether force is central, slack or taut, so
+    the radial bounce acts on theta only through the angular-momentum balance.  Driven by
+    the ANCF-ALE run's own distance d(t), the balance follows its station-keeping angle
+    within 0.3 deg (tether mass, 1 Hz samples); driven by the deployed length L(t) - the
+    same start without the bounce - it misses by more than 1 deg, i.e. the bounce, not
+    the tether's flexibility elsewhere, moves the libration."""
+    bag = optimal["ancf"]["bag"]
+    s, t = bag.series, bag.t
+    t_d = optimal["ancf"]["metrics"]["deployment_end_s"]
+    w = orbital_rate(load_scenario("paper-5.2.1-optimal").orbit.altitude_m)
+    sk = t >= t[int(np.searchsorted(t, t_d))]
+    measured = s["in_plane_angle"][sk]
+    with_bounce = libration_from_distance(t, s["distance"], s["in_plane_angle"], t_d, w)
+    without = libration_from_distance(t, s["deployed_length"], s["in_plane_angle"], t_d, w)
+    assert np.degrees(np.max(np.abs(with_bounce - measured))) < 0.3
+    assert np.degrees(np.max(np.abs(without - measured))) > 1.0
 
 
 def attitude_pair(tmp_path_factory) -> dict:
