@@ -219,25 +219,6 @@ def test_station_keeping_swing_is_smaller_under_the_improved_profile(optimal, im
     assert amplitude(optimal) > 1.1 * amplitude(optimal, "dumbbell")
 
 
-def libration_from_distance(t, distance, theta, t_start: float, w: float) -> np.ndarray:
-    """theta(t >= t_start) of two point masses on a central force, given their distance:
-    ``h = d^2 (theta' - w)``, ``h' = -3 w^2 d^2 sin(theta) cos(theta)`` (d interpolated
-    linearly between samples; theta' at the start from the samples)."""
-    from scipy.integrate import solve_ivp
-
-    i0 = int(np.searchsorted(t, t_start))
-    theta_dot = np.gradient(theta, t)[i0]
-
-    def rhs(tt, y):
-        dd = np.interp(tt, t, distance)
-        return [y[1] / dd ** 2 + w, -3.0 * w * w * dd * dd * math.sin(y[0]) * math.cos(y[0])]
-
-    y0 = [theta[i0], distance[i0] ** 2 * (theta_dot - w)]
-    sol = solve_ivp(rhs, (t[i0], t[-1]), y0, t_eval=t[i0:], max_step=1.0, rtol=1e-9, atol=1e-12)
-    assert sol.success, sol.message
-    return sol.y[0]
-
-
 def test_rebound_changes_the_libration_through_angular_momentum(optimal):
     """Why the rebound changes the swing: the tether force is central, slack or taut, so
     the radial bounce acts on theta only through the angular-momentum balance.  Driven by
@@ -251,8 +232,8 @@ def test_rebound_changes_the_libration_through_angular_momentum(optimal):
     w = orbital_rate(load_scenario("paper-5.2.1-optimal").orbit.altitude_m)
     sk = t >= t[int(np.searchsorted(t, t_d))]
     measured = s["in_plane_angle"][sk]
-    with_bounce = libration_from_distance(t, s["distance"], s["in_plane_angle"], t_d, w)
-    without = libration_from_distance(t, s["deployed_length"], s["in_plane_angle"], t_d, w)
+    with_bounce = metrics.libration_from_distance(t, s["distance"], s["in_plane_angle"], t_d, w)
+    without = metrics.libration_from_distance(t, s["deployed_length"], s["in_plane_angle"], t_d, w)
     assert np.degrees(np.max(np.abs(with_bounce - measured))) < 0.3
     assert np.degrees(np.max(np.abs(without - measured))) > 1.0
 

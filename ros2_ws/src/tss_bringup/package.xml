@@ -16,6 +16,7 @@
   <exec_depend>tss_dynamics</exec_depend>
   <exec_depend>tss_planner</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-scipy</exec_depend>
   <!-- numba, casadi, rosbags, mcap: pip packages (no rosdep keys); see README -->
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>

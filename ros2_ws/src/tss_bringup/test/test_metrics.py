@@ -205,6 +205,48 @@ def test_in_plane_amplitude_in_station_keeping():
     assert max_abs == pytest.approx(2.03, abs=1e-5)
 
 
+def test_libration_at_constant_distance_is_the_linear_libration():
+    # Small libration at constant d: theta = theta0 cos(sqrt(3) w t), but for the
+    # nonlinear frequency shift -theta0^2/4, a phase drift of 2.4e-6 rad over 5000 s.
+    t = np.arange(0.0, 6001.0, 1.0)
+    theta0 = 0.01
+    omega = math.sqrt(3.0) * W_500KM
+    sampled = theta0 * np.cos(omega * t)
+    theta = metrics.libration_from_distance(t, np.full(t.size, 600.0), sampled, 1000.0, W_500KM)
+    assert theta.size == 5001
+    assert np.max(np.abs(theta - sampled[1000:])) < 4e-6
+
+
+def test_libration_driven_by_a_length_law_matches_the_dumbbell_equation():
+    # The momentum form against the dumbbell's own form (physics.md §2),
+    # theta'' = -2 (L'/L) (theta' - w) - 3 w^2 sin(theta) cos(theta), with a smooth
+    # pay-out and a fast radial bounce of 5 m (the rebound's kind of forcing).
+    from scipy.integrate import solve_ivp
+
+    w = W_500KM
+    t = np.arange(0.0, 4001.0, 0.25)
+
+    def length(tt):
+        return 600.0 + 0.01 * tt - 5.0 * np.abs(np.sin(2.0 * math.pi * tt / 97.0))
+
+    def length_dot(tt):
+        s = np.sin(2.0 * math.pi * tt / 97.0)
+        return 0.01 - 5.0 * np.sign(s) * np.cos(2.0 * math.pi * tt / 97.0) * 2.0 * math.pi / 97.0
+
+    def rhs(tt, y):
+        return [y[1], -2.0 * length_dot(tt) / length(tt) * (y[1] - w) - 3.0 * w * w * math.sin(y[0]) * math.cos(y[0])]
+
+    ref = solve_ivp(rhs, (0.0, t[-1]), [0.02, 0.0], t_eval=t, max_step=0.25, rtol=1e-10, atol=1e-13).y[0]
+    sampled = np.where(t == 0.0, 0.02, ref)
+    sampled[1] = 0.02  # a flat start: theta'(0) = 0 from the samples
+    theta = metrics.libration_from_distance(t, length(t), sampled, 0.0, w)
+    # linear interpolation of the 0.25 s samples of the bounce: errors of ~1e-4 of its depth
+    assert np.max(np.abs(theta - ref)) < 2e-5
+    # ... and the bounce matters: without it the angle differs by far more
+    calm = metrics.libration_from_distance(t, 600.0 + 0.01 * t, sampled, 0.0, w)
+    assert np.max(np.abs(calm - ref)) > 1e-3
+
+
 # ----------------------------------------------------------------------------- errors
 
 def test_bad_input_is_refused_with_a_sentence():
@@ -219,3 +261,7 @@ def test_bad_input_is_refused_with_a_sentence():
         metrics.window_amplitudes(t, t, 0.0, window_s=0.0)
     with pytest.raises(ValueError, match="finite"):
         metrics.compute_metrics(t, t, t, t, t, t, t, t, deployment_end=float("nan"))
+    with pytest.raises(ValueError, match="distance must stay positive"):
+        metrics.libration_from_distance(t, t, t, 1.0, W_500KM)
+    with pytest.raises(ValueError, match="fewer than two samples"):
+        metrics.libration_from_distance(t, t + 1.0, t, 4.0, W_500KM)

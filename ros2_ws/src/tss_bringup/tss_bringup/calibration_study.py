@@ -16,13 +16,13 @@ from pathlib import Path
 import numpy as np
 
 from tss_bringup import metrics
-from tss_bringup.reproduce import SETTLE_FRACTION, _f, settle_time
+from tss_bringup.reproduce import SETTLE_FRACTION, SMALLER, _f, settle_time
 
 STUDY_TETHERS = ((1e11, 100.0), (1e11, 2000.0), (1e11, 10000.0), (3e10, 2000.0),
                  (1e10, 100.0), (1e10, 2000.0), (1e10, 10000.0))
 """(Young's modulus [Pa], damping c [N s]) pairs of the tether study."""
-STUDY_CLASSICAL_POINTS = (24, 26, 28, 30, 32, 34, 40)
-"""LG points of the classical-GPM study (``paper-5.2.1-optimal`` uses 30) [-]."""
+STUDY_CLASSICAL_POINTS = tuple(range(24, 41))
+"""LG points of the classical-GPM study (``paper-5.2.1-optimal`` uses 36, the best match) [-]."""
 STUDY_END_S = 4500.0
 """End of the study's ANCF-ALE runs [s]: the deployment plus 1500 s of station keeping."""
 STUDY_BANDS_DEG = (0.0, 0.5, 1.0, 2.0)
@@ -191,39 +191,94 @@ def calibration_study(out: Path, log=sys.stderr) -> Path:
     return path
 
 
+PAPER_STATION_KEEPING = (("shortfall in the first 1000 s [m]", 28.0), ("shortfall in 7500-8500 s [m]", 15.0),
+                         ("ANCF-ALE station-keeping swing [deg]", 1.83))
+"""The paper's station-keeping numbers of Sec. 5.2.1 (Figs. 10, 13) that choose N."""
+
+
+def match_score(values) -> float:
+    """Distance of a run from :data:`PAPER_STATION_KEEPING`: the sum of squared natural
+    logarithms of ours / the paper's (0 is a perfect match; a factor 2 off in one number
+    adds 0.48) [-]; ``inf`` where a value is not positive."""
+    vals = [float(v) for v in values]
+    if len(vals) != len(PAPER_STATION_KEEPING):
+        raise ValueError(f"{len(PAPER_STATION_KEEPING)} values needed, got {len(vals)}")
+    if not all(v > 0.0 for v in vals):
+        return math.inf
+    return float(sum(math.log(v / ref) ** 2 for v, (_, ref) in zip(vals, PAPER_STATION_KEEPING)))
+
+
 def _classical_points_study(log) -> list[str]:
-    """Rows of the classical-GPM study: ``paper-5.2.1-optimal`` (and its improved twin)
-    planned on one interval of N LG points, bounds at the points only, flown by ANCF-ALE
-    to :data:`STUDY_END_S`."""
+    """Rows of the classical-GPM study: ``paper-5.2.1-optimal`` planned on one interval
+    of N LG points (bounds at the points only), flown by ANCF-ALE and the dumbbell to
+    10 000 s, and the improved objective on the same transcription flown by ANCF-ALE to
+    :data:`STUDY_END_S`; each N scored against :data:`PAPER_STATION_KEEPING`."""
+    import dataclasses
     import tempfile
 
     from tss_bringup.planning import resolve_deployment
+    from tss_dynamics.analytic import orbital_rate
     from tss_dynamics.scenario import load_scenario
 
-    lines = ["", f"## Classical GPM: number of LG points (ANCF-ALE, runs to {STUDY_END_S:g} s)", "",
-             "`paper-5.2.1-optimal` (one interval, tension bounds at the N points only, no refinement) with N "
-             "changed, and the improved objective on the same transcription. Flown T: the dumbbell tension of "
-             "the flown (interpolated) profile; slack: samples with a slack element or zero end tension; "
-             "shortfall: largest L − d after the stop; amplitude: half peak-to-peak of θ after the stop.", "",
-             "| N | profile | verified error [m] | flown T min / max [N] | slack before the stop [s] | "
-             "slack→taut after the stop | shortfall [m] | amplitude [deg] |", "|---|---|---|---|---|---|---|---|"]
+    base = load_scenario("paper-5.2.1-optimal")
+    end, w = base.end_time_s, orbital_rate(base.orbit.altitude_m)
+    rows, scores = [], {}
     with tempfile.TemporaryDirectory() as tmp:
+        sc = load_scenario("paper-5.2.2-improved", {"model": "ancf"})
+        print("study: paper-5.2.2-improved, ANCF-ALE (the swing to beat)", file=log, flush=True)
+        sc, _ = resolve_deployment(sc, Path(tmp) / "improved.csv")
+        _, mt_imp, _, _ = _flown(sc, end)
+        imp_amp = mt_imp["swing"]["station_keeping_in_plane_amplitude_deg"]
         for n in STUDY_CLASSICAL_POINTS:
-            for obj in ("optimal", "improved"):
-                print(f"study: classical GPM, {n} points, {obj}, ANCF-ALE", file=log, flush=True)
-                sc = load_scenario("paper-5.2.1-optimal", {"planner": {
-                    "objective": obj, "points_per_interval": n, "tolerance_m": 1e3}})
-                try:
-                    sc, msg = resolve_deployment(sc, Path(tmp) / f"{obj}-{n}.csv")
-                except Exception as exc:  # a failed plan is a result of the study too
-                    lines.append(f"| {n} | {obj} | plan failed: {exc} | | | | | |")
-                    continue
-                r, mt, after, short = _flown(sc, STUDY_END_S)
-                td = mt["deployment_end_s"]
-                before = [(a, min(b, td)) for a, b in mt["slack"]["intervals"] if a < td]
-                th = np.degrees(r["in_plane_angle"][after])
-                lines.append(f"| {n} | {obj} | {_f(msg.final_state_error, '', 3)} | "
-                             f"{min(msg.tension):.3f} / {max(msg.tension):.3f} | "
-                             f"{sum(b - a for a, b in before):.0f} | {mt['slack']['station_keeping_slack_to_taut']} | "
-                             f"{_f(short, '', 3)} | {np.ptp(th) / 2:.3f} |")
+            print(f"study: classical GPM, {n} points, optimal, ANCF-ALE and dumbbell", file=log, flush=True)
+            sc = load_scenario("paper-5.2.1-optimal", {"planner": {"points_per_interval": n, "tolerance_m": 1e3}})
+            try:
+                sc, msg = resolve_deployment(sc, Path(tmp) / f"optimal-{n}.csv")
+            except Exception as exc:  # a failed plan is a result of the study too
+                rows.append((f"| {n} | plan failed: {exc} |" + " |" * 11, False))
+                continue
+            r, mt, after, _ = _flown(dataclasses.replace(sc, model="ancf"), end)
+            _, mt_db, _, _ = _flown(dataclasses.replace(sc, model="dumbbell"), end)
+            t, td = r["t"], mt["deployment_end_s"]
+            short = r["deployed_length"] - r["distance"]
+            first = float(np.max(short[(t >= td) & (t <= td + 1000.0)]))
+            late_sel = (t >= 7500.0) & (t <= 8500.0)
+            late = float(np.max(short[late_sel])) if np.any(late_sel) else math.nan
+            amp = mt["swing"]["station_keeping_in_plane_amplitude_deg"]
+            calm = metrics.libration_from_distance(t, r["deployed_length"], r["in_plane_angle"], td, w)
+            before = sum(min(b, td) - a for a, b in mt["slack"]["intervals"] if a < td)
+            scores[n] = match_score((first, late, amp))
+            print(f"study: classical GPM, {n} points, improved, ANCF-ALE", file=log, flush=True)
+            sci = load_scenario("paper-5.2.1-optimal", {"planner": {
+                "objective": "improved", "points_per_interval": n, "tolerance_m": 1e3}})
+            sci, msgi = resolve_deployment(sci, Path(tmp) / f"improved-{n}.csv")
+            ri, mti, _, _ = _flown(dataclasses.replace(sci, model="ancf"), STUDY_END_S)
+            before_i = sum(min(b, mti["deployment_end_s"]) - a for a, b in mti["slack"]["intervals"]
+                           if a < mti["deployment_end_s"])
+            smaller = imp_amp < SMALLER * amp
+            rows.append((f"| {n} | {_f(msg.final_state_error, '', 3)} | {min(msg.tension):.3f} / "
+                            f"{max(msg.tension):.3f} | {before:.0f} | {mt['slack']['station_keeping_slack_to_taut']} | "
+                            f"{_f(first, '', 3)} | {_f(late, '', 3)} | {amp:.2f} | "
+                            f"{mt_db['swing']['station_keeping_in_plane_amplitude_deg']:.2f} | "
+                            f"{math.degrees(np.ptp(calm)) / 2.0:.2f} | {'yes' if smaller else 'no'} | "
+                            f"{scores[n]:.2f} | {min(msgi.tension):.3f} / {before_i:.0f} |", smaller))
+    best = min(scores, key=scores.get) if scores else None
+    held = sum(1 for _, smaller in rows if smaller)
+    lines = ["", f"## Classical GPM: number of LG points (runs to {end:g} s)", "",
+             "`paper-5.2.1-optimal` (one interval, tension bounds at the N points only, no refinement) with N "
+             "changed. Flown T: the dumbbell tension of the flown (interpolated) profile; slack: samples with a "
+             "slack element or zero end tension; shortfall: largest L − d; swing: half peak-to-peak of θ after "
+             "the stop, ANCF-ALE and dumbbell; no bounce: the angular-momentum balance "
+             "(`metrics.libration_from_distance`) from the ANCF-ALE state at the stop driven by L(t) instead of the "
+             f"measured distance; improved < optimal: the `paper-5.2.2-improved` ANCF-ALE swing ({imp_amp:.2f} deg) "
+             f"is below {SMALLER:g} × this one; score: `match_score` against the paper's 28 m, 15 m and 1.83 deg (sum of "
+             "squared log ratios); improved twin: the improved objective on the same transcription, its flown "
+             f"T min and its slack before the stop (ANCF-ALE to {STUDY_END_S:g} s).", "",
+             "| N | verified error [m] | flown T min / max [N] | slack before the stop [s] | slack→taut after the "
+             "stop | shortfall first 1000 s [m] | shortfall 7500–8500 s [m] | swing ANCF-ALE [deg] | swing "
+             "dumbbell [deg] | swing, no bounce [deg] | improved < optimal | score | improved twin: T min [N] / "
+             "slack [s] |", "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    lines += [line for line, _ in rows]
+    lines += ["", f"Best match: N = {best} (score {scores[best]:.2f}). The improved profile's swing is the "
+              f"smaller at {held} of {len(rows)} N." if best is not None else "No plan succeeded."]
     return lines

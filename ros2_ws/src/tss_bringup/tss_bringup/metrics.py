@@ -8,7 +8,8 @@ The phenomena measured are those of the paper (Zhang et al. 2022, Sec. 5.2;
 physics.md §6): the tether going slack, the *rebound* in station keeping (the tether
 alternating between slack and taut, so that the relative distance falls short of the
 deployed length and springs back), the tension extremes, the in-plane swing during the
-deployment and the libration amplitude in station keeping.
+deployment and the libration amplitude in station keeping, and the reference that
+explains how a rebound moves that libration (:func:`libration_from_distance`).
 
 Phases
 ------
@@ -479,6 +480,64 @@ def angle_amplitude(t, angle, t_start: float) -> tuple[float | None, float | Non
         return None, None
     a = np.degrees(a[sel])
     return float(0.5 * (np.max(a) - np.min(a))), float(np.max(np.abs(a)))
+
+
+def libration_from_distance(t, distance, in_plane_angle, t_start: float, orbit_rate: float) -> np.ndarray:
+    """In-plane angle of two point masses on a central force, driven by their distance.
+
+    The tether force acts along the line of the satellites, slack or taut, so it exerts
+    no torque about their centre of mass; only the gravity gradient does (physics.md
+    §2, the dumbbell with the measured distance ``d`` in place of ``L``)::
+
+        h = d^2 (theta' - w),     h' = -3 w^2 d^2 sin(theta) cos(theta)
+
+    Integrated from ``t_start`` with ``d(t)`` interpolated linearly between the samples
+    (no derivative of the sampled distance is needed) and ``theta'(t_start)`` from the
+    sampled angle.  Driven by a run's own distance it reproduces the run's libration up
+    to the tether's mass; driven by the deployed length instead, it gives the libration
+    the run would have had without its radial bounce.
+
+    Parameters
+    ----------
+    t : array_like, shape (n,)
+        Sample times, strictly increasing [s].
+    distance : array_like, shape (n,)
+        Distance between the satellites (or any length law to drive with) [m], > 0.
+    in_plane_angle : array_like, shape (n,)
+        Sampled in-plane angle theta [rad]: its value and slope at ``t_start`` start
+        the integration.
+    t_start : float
+        Start [s], within the samples.
+    orbit_rate : float
+        Orbital rate w [rad/s].
+
+    Returns
+    -------
+    numpy.ndarray, shape (m,)
+        theta [rad] at the samples ``t >= t_start`` (the first one at or after it).
+    """
+    from scipy.integrate import solve_ivp
+
+    t = _time(t)
+    d = _series(t, distance, "the distance")
+    th = _series(t, in_plane_angle, "the in-plane angle")
+    if not np.all(d > 0.0):
+        raise ValueError("the distance must stay positive")
+    i0 = int(np.searchsorted(t, t_start))
+    if i0 >= t.size - 1:
+        raise ValueError(f"t_start = {t_start:g} s leaves fewer than two samples")
+    w = float(orbit_rate)
+    theta_dot = float(np.gradient(th, t)[i0])
+
+    def rhs(tt, y):
+        dd = np.interp(tt, t, d)
+        return [y[1] / dd ** 2 + w, -3.0 * w * w * dd * dd * math.sin(y[0]) * math.cos(y[0])]
+
+    sol = solve_ivp(rhs, (t[i0], t[-1]), [th[i0], d[i0] ** 2 * (theta_dot - w)], t_eval=t[i0:],
+                    max_step=float(np.min(np.diff(t[i0:]))), rtol=1e-9, atol=1e-12)
+    if not sol.success:
+        raise RuntimeError(f"the libration integration failed: {sol.message}")
+    return sol.y[0]
 
 
 # ----------------------------------------------------------------------------- all

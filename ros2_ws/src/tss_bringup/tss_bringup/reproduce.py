@@ -57,6 +57,9 @@ vector is ill-conditioned (0.35 m of position error at 10 m is 2 deg)."""
 SMALLER = 0.99
 """"Smaller" means below this fraction of the other value [-] (a 1 % margin, so that
 equal values up to round-off do not count)."""
+LARGER = 1.1
+""""Enlarged" means above this multiple of the other value [-] (the paper's 1.83 deg
+against 1.16 deg is × 1.58)."""
 ABOUT = 0.15
 """A magnitude the paper gives as "about" / "approximately" is matched within ±15 %."""
 SETTLE_FRACTION = 0.10
@@ -361,6 +364,11 @@ def claims_521(b: dict) -> list[Row]:
                     f"ANCF-ALE {_f(aa, 'deg')}, dumbbell {_f(ad, 'deg')}",
                     _verdict(within(aa, 1.83, 0.1), within(ad, 1.16, 0.1)), "each within ±10 %",
                     {"ancf_deg": aa, "dumbbell_deg": ad}))
+    ratio = aa / ad if aa is not None and ad else math.nan
+    rows.append(Row("5.2.1", "the rebound enlarges the ANCF-ALE station-keeping swing beyond the dumbbell's (Fig. 13)",
+                    "1.83 deg vs 1.16 deg (× 1.58)", f"{_f(aa, 'deg')} vs {_f(ad, 'deg')} (× {ratio:.2f})",
+                    _verdict(ratio > LARGER), f"ANCF-ALE > {LARGER:g} × dumbbell", {"ratio": ratio}))
+    rows.append(_libration_row(ancf, aa))
     ta, tdb = ma["tension_n"]["master"]["station_keeping"], md["tension_n"]["master"]["station_keeping"]
     after = db.t >= td + 10.0
     db_range = float(np.ptp(db.series["tension_master"][after])) if np.any(after) else math.nan
@@ -375,6 +383,31 @@ def claims_521(b: dict) -> list[Row]:
     if bounded is not None:
         rows.append(_cause_row(ancf, db, bounded, s_first))
     return rows
+
+
+def _libration_row(ancf, amplitude_deg: float) -> Row:
+    """How the rebound moves the libration: the angular-momentum balance of a central
+    force (:func:`metrics.libration_from_distance`) driven by the run's own distance,
+    against the same start driven by the deployed length (no bounce)."""
+    from tss_dynamics.analytic import orbital_rate
+    from tss_dynamics.scenario import load_scenario
+
+    w = orbital_rate(load_scenario("paper-5.2.1-optimal").orbit.altitude_m)
+    s, t, td = ancf.series, ancf.t, ancf.metrics["deployment_end_s"]
+    sk = t >= t[int(np.searchsorted(t, td))]
+    th = s["in_plane_angle"][sk]
+    with_d = metrics.libration_from_distance(t, s["distance"], s["in_plane_angle"], td, w)
+    with_l = metrics.libration_from_distance(t, s["deployed_length"], s["in_plane_angle"], td, w)
+    err_d, err_l = (float(np.degrees(np.max(np.abs(x - th)))) for x in (with_d, with_l))
+    amp_l = float(np.degrees(np.ptp(with_l)) / 2.0)
+    return Row("5.2.1", "why the swing changes: the bounce acts on θ through the angular-momentum balance "
+               "(the tether force is central, slack or taut)",
+               "the slack ↔ taut switching changes the in-plane angle's phase and amplitude (conclusion 2)",
+               f"balance driven by the ANCF-ALE distance d(t) follows its angle within {_f(err_d, 'deg', 3)}; "
+               f"driven by L(t) (same start, no bounce) off by {_f(err_l, 'deg', 3)}, amplitude "
+               f"{_f(amp_l, 'deg')} instead of {_f(amplitude_deg, 'deg')}",
+               _verdict(err_d < 0.3, err_l > 1.0), "within 0.3 deg with d(t); > 1 deg off with L(t)",
+               {"error_with_distance_deg": err_d, "error_with_length_deg": err_l, "amplitude_without_deg": amp_l})
 
 
 def _cause_row(ancf, db, bounded, shortfall_classic: float) -> Row:
@@ -393,7 +426,7 @@ def _cause_row(ancf, db, bounded, shortfall_classic: float) -> Row:
         if np.any(sk) else math.nan
     nb = _sk_slack_transitions(mb)
     return Row("5.2.1", "cause: the improper profile (paper: \"improper variation rate of the tether velocity\"); "
-               "ours: the classical GPM bounds the tension at its 30 LG points only",
+               "ours: the classical GPM bounds the tension at its LG points only",
                "rebound caused by the optimal profile; removed by a better profile",
                f"flown dumbbell tension down to {_f(t_low, 'N')} between the points; ANCF-ALE slack at "
                f"{frac:.0%} of the samples where the dumbbell pushes (< −0.01 N). Same objective, tension bounded "
