@@ -38,10 +38,10 @@ def test_round_trip_of_a_bare_profile(tmp_path):
 
 
 @pytest.mark.parametrize("text, match", [
-    ("# a: 1\n1,2,3\n", "expected the header"),
+    ("# a: 1\n1,2,3\n", "header lacks column"),
     ("# only metadata\n", "no header"),
-    (HEADER + "\n", "no samples"),
-    (HEADER + "\n0,1,2,3,4,5\n", "expected 7"),
+    (HEADER + "\n", "no rows"),
+    (HEADER + "\n0,1,2,3,4,5\n", "6 values for 7 columns"),
     (HEADER + "\n0,1,2,3,4,5,x\n", "not a number"),
     (HEADER + "\n1,1,2,3,4,5,6\n0,1,2,3,4,5,6\n", "increase"),
 ])
@@ -50,7 +50,7 @@ def test_malformed_files_are_refused(tmp_path, text, match):
     path.write_text(text)
     with pytest.raises(ValueError, match=match):
         read_profile_csv(path)
-    with pytest.raises(ValueError, match="not found"):
+    with pytest.raises(ValueError, match="cannot read"):
         read_profile_csv(tmp_path / "missing.csv")
 
 

@@ -1,8 +1,9 @@
 """The sampled deployment profile and its CSV file (read by the dynamics).
 
-CSV format (keep it exactly; ``tss_dynamics`` reads it for ``deployment.kind:
-profile``): lines starting with ``# `` hold ``key: value`` metadata (objective, cost,
-final_state_error_m, scenario, ...), then the header line
+CSV format (one parser for both packages, ``tss_dynamics.deployment.read_profile_table``,
+which also reads it for ``deployment.kind: profile``): lines starting with ``# `` hold
+``key: value`` metadata (objective, cost, final_state_error_m, scenario, ...), then the
+header line
 
     t_s,length_m,velocity_m_s,acceleration_m_s2,tension_n,theta_rad,theta_dot_rad_s
 
@@ -18,8 +19,9 @@ from pathlib import Path
 
 import numpy as np
 
-COLUMNS = ("t_s", "length_m", "velocity_m_s", "acceleration_m_s2", "tension_n",
-           "theta_rad", "theta_dot_rad_s")
+from tss_dynamics.deployment import PROFILE_COLUMNS, read_profile_table
+
+COLUMNS = PROFILE_COLUMNS
 HEADER = ",".join(COLUMNS)
 _ATTRS = ("t", "length", "velocity", "acceleration", "tension", "theta", "theta_dot")
 _TEXT_KEYS = {"objective", "scenario", "message", "solver_status", "created_by", "model"}
@@ -171,7 +173,8 @@ def _parse_value(key: str, text: str):
 
 
 def read_profile_csv(path) -> Profile:
-    """Read a profile CSV written by :func:`write_profile_csv`.
+    """Read a profile CSV written by :func:`write_profile_csv` (the parser is
+    ``tss_dynamics.deployment.read_profile_table``; every column is required).
 
     Parameters
     ----------
@@ -186,43 +189,12 @@ def read_profile_csv(path) -> Profile:
     Raises
     ------
     ValueError
-        If the file is missing the header, has rows of the wrong width, non-numeric
-        entries or times that do not increase.
+        If the file is missing, lacks a column, has rows of the wrong width,
+        non-numeric entries, no rows or times that do not increase.
     """
-    p = Path(path)
-    if not p.is_file():
-        raise ValueError(f"profile file not found: {p}")
-    meta: dict = {}
-    rows = []
-    header_seen = False
-    for num, line in enumerate(p.read_text().splitlines(), start=1):
-        if not line.strip():
-            continue
-        if not header_seen:
-            if line.startswith("#"):
-                body = line[1:].strip()
-                if ":" in body:
-                    key, _, value = body.partition(":")
-                    meta[key.strip()] = _parse_value(key.strip(), value.strip())
-                continue
-            if line.strip() != HEADER:
-                raise ValueError(f"{p}:{num}: expected the header line {HEADER!r}, got {line!r}")
-            header_seen = True
-            continue
-        parts = line.split(",")
-        if len(parts) != len(COLUMNS):
-            raise ValueError(f"{p}:{num}: expected {len(COLUMNS)} comma-separated values, "
-                             f"got {len(parts)}")
-        try:
-            rows.append([float(v) for v in parts])
-        except ValueError:
-            raise ValueError(f"{p}:{num}: not a number in {line!r}") from None
-    if not header_seen:
-        raise ValueError(f"{p}: no header line {HEADER!r} found; not a profile CSV")
-    if not rows:
-        raise ValueError(f"{p}: the profile has no samples")
-    data = np.array(rows)
+    meta, columns = read_profile_table(path, COLUMNS)
     try:
-        return Profile(*(data[:, i] for i in range(len(COLUMNS))), metadata=meta)
+        return Profile(*(columns[name] for name in COLUMNS),
+                       metadata={k: _parse_value(k, v) for k, v in meta.items()})
     except ValueError as exc:
-        raise ValueError(f"{p}: {exc}") from None
+        raise ValueError(f"{path}: {exc}") from None
