@@ -294,14 +294,15 @@ def test_report_reads_mission_and_simulate_bags_alike(smoke_bags, tmp_path):
     complete, and their metrics agree (the lockstep graph and the offline runner are
     the same arithmetic, so the offline bag is the reference).
 
-    The phases are split at the deployment end detected from the flown pay-out
-    velocity of each bag, which must agree.  (Left to its default, the report takes the
-    mission bag's end from its ``/tss/plan``, which the winch node samples to the
-    scenario's end for a table law: 300 s instead of 250 s here; reported.)"""
+    The report splits the phases at its default deployment end (the plan's, where a
+    bag has one: the winch node publishes a table law sampled to its last row), which
+    must agree with the end detected from the flown pay-out velocity of each bag."""
     bags = [smoke_bags / "mission", smoke_bags / "simulate"]
     ends = [metrics.detect_deployment_end(b.t, b.series["deployment_velocity"]) for b in map(load_bag, bags)]
     assert ends[0] == ends[1] == pytest.approx(250.0, abs=0.5)  # smoke: table to 0 m/s at 250 s
-    result = report(bags, tmp_path / "report", deployment_end=ends[1])
+    result = report(bags, tmp_path / "report")
+    for b, end in zip(bags, ends):
+        assert result[str(b)]["deployment_end_s"] == pytest.approx(end, abs=0.5), result[str(b)]["deployment_end_source"]
     for name in ("report.md", "distance.png", "in_plane_angle.png", "tension.png", "path_xz.png",
                  "configuration.png", "deployment.png"):
         assert (tmp_path / "report" / name).stat().st_size > 0, name
