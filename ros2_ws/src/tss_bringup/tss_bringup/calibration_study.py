@@ -25,6 +25,11 @@ STUDY_CLASSICAL_POINTS = tuple(range(24, 41))
 """LG points of the classical-GPM study (``paper-5.2.1-optimal`` uses 36, the best match) [-]."""
 STUDY_END_S = 4500.0
 """End of the study's ANCF-ALE runs [s]: the deployment plus 1500 s of station keeping."""
+STUDY_STARTUP_MESHES = ((30.0, 45.0, 5), (30.0, 45.0, 3), (5.0, 7.5, 5), (2.5, 3.75, 5))
+"""(element length [m], insert length [m], Gauss points) of the start-up study: the
+default, fewer Gauss points, and two refinements of the 10 m start tether."""
+STUDY_STARTUP_END_S = 20.0
+"""End of the start-up study's runs [s]."""
 STUDY_BANDS_DEG = (0.0, 0.5, 1.0, 2.0)
 """Final angle bands of the planner study [deg]."""
 STUDY_WEIGHTS = (0.01, 0.03, 0.1, 0.3)
@@ -184,11 +189,47 @@ def calibration_study(out: Path, log=sys.stderr) -> Path:
                 lines.append(f"| {e_mod:.3g} | {c:g} | {ea:.4g} | {zeta:.4f} | {obj} | {t_f:.4f} | "
                              f"{_f(rebound_height(t_f, t_eq, lf, ea), '', 3)} | {_f(short, '', 3)} | {n_iv} | "
                              f"{r['slack_events']} | {t_low:.4f} | {t_set:.0f} |")
+    lines += _startup_study(log)
     lines += _classical_points_study(log)
     out.mkdir(parents=True, exist_ok=True)
     path = out / "calibration-study.md"
     path.write_text("\n".join(lines) + "\n")
     return path
+
+
+def _startup_study(log) -> list[str]:
+    """Rows of the start-up study: the two end tensions of the improved deployment in
+    its first :data:`STUDY_STARTUP_END_S` s (output at 20 Hz) for each mesh of
+    :data:`STUDY_STARTUP_MESHES`.  Physically they differ by the tether's mass times its
+    acceleration plus the momentum flux at the exit, micro-newtons here; a larger
+    difference is discretisation error, which must shrink as the elements do."""
+    import tempfile
+
+    from tss_bringup.planning import resolve_deployment
+    from tss_dynamics.runner import run
+    from tss_dynamics.scenario import load_scenario
+
+    lines = ["", f"## Start-up: end tensions of the first {STUDY_STARTUP_END_S:g} s (ANCF-ALE, improved, 20 Hz)",
+             "", "Half the largest difference of the two end tensions after 1 s; the 10 m start tether is one winch "
+             "element at the default 30 m element length.", "",
+             "| element [m] | insert [m] | Gauss points | elements at the start | mean end tension [mN] | "
+             "max \\|T_master − T_sub\\| / 2 [mN] |", "|---|---|---|---|---|---|"]
+    with tempfile.TemporaryDirectory() as tmp:
+        for elem, insert, gauss in STUDY_STARTUP_MESHES:
+            print(f"study: start-up, {elem:g} m elements, {gauss} Gauss points", file=log, flush=True)
+            sc = load_scenario("default", {"output": {"rate_hz": 20.0}, "tether": {
+                "element_length_m": elem, "insert_length_m": insert, "gauss_points": gauss}})
+            sc, _ = resolve_deployment(sc, Path(tmp) / "improved.csv")
+            rec = []
+            run(sc, end_time=STUDY_STARTUP_END_S,
+                on_snapshot=lambda sn: rec.append((sn.t, sn.tension_master, sn.tension_subsatellite,
+                                                   len(sn.axial_force))))
+            t, t1, t2, n_el = (np.asarray(c, dtype=float) for c in zip(*rec))
+            sel = t >= 1.0
+            lines.append(f"| {elem:g} | {insert:g} | {gauss} | {int(n_el[0])} | "
+                         f"{1e3 * np.mean(0.5 * (t1 + t2)[sel]):.3f} | "
+                         f"{1e3 * 0.5 * np.max(np.abs(t1 - t2)[sel]):.3f} |")
+    return lines
 
 
 PAPER_STATION_KEEPING = (("shortfall in the first 1000 s [m]", 28.0), ("shortfall in 7500-8500 s [m]", 15.0),
@@ -237,7 +278,7 @@ def _classical_points_study(log) -> list[str]:
             except Exception as exc:  # a failed plan is a result of the study too
                 rows.append((f"| {n} | plan failed: {exc} |" + " |" * 11, False))
                 continue
-            r, mt, after, _ = _flown(dataclasses.replace(sc, model="ancf"), end)
+            r, mt, _, _ = _flown(dataclasses.replace(sc, model="ancf"), end)
             _, mt_db, _, _ = _flown(dataclasses.replace(sc, model="dumbbell"), end)
             t, td = r["t"], mt["deployment_end_s"]
             short = r["deployed_length"] - r["distance"]
@@ -252,7 +293,7 @@ def _classical_points_study(log) -> list[str]:
             sci = load_scenario("paper-5.2.1-optimal", {"planner": {
                 "objective": "improved", "points_per_interval": n, "tolerance_m": 1e3}})
             sci, msgi = resolve_deployment(sci, Path(tmp) / f"improved-{n}.csv")
-            ri, mti, _, _ = _flown(dataclasses.replace(sci, model="ancf"), STUDY_END_S)
+            _, mti, _, _ = _flown(dataclasses.replace(sci, model="ancf"), STUDY_END_S)
             before_i = sum(min(b, mti["deployment_end_s"]) - a for a, b in mti["slack"]["intervals"]
                            if a < mti["deployment_end_s"])
             smaller = imp_amp < SMALLER * amp
