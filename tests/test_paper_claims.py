@@ -43,7 +43,7 @@ from tss_bringup import metrics
 from tss_bringup.bagio import read_messages
 from tss_bringup.report import bag_metrics, load_bag, report
 from tss_bringup.calibration_study import rebound_height
-from tss_bringup.reproduce import attitude_angle_deg
+from tss_bringup.reproduce import attitude_angle_deg, libration_balance
 from tss_bringup.simulate import simulate
 from tss_dynamics.analytic import orbital_rate
 from tss_dynamics.scenario import load_scenario
@@ -226,14 +226,8 @@ def test_rebound_changes_the_libration_through_angular_momentum(optimal):
     within 0.3 deg (tether mass, 1 Hz samples); driven by the deployed length L(t) - the
     same start without the bounce - it misses by more than 1 deg, i.e. the bounce, not
     the tether's flexibility elsewhere, moves the libration."""
-    bag = optimal["ancf"]["bag"]
-    s, t = bag.series, bag.t
-    t_d = optimal["ancf"]["metrics"]["deployment_end_s"]
-    w = orbital_rate(load_scenario("paper-5.2.1-optimal").orbit.altitude_m)
-    sk = t >= t[int(np.searchsorted(t, t_d))]
-    measured = s["in_plane_angle"][sk]
-    with_bounce = metrics.libration_from_distance(t, s["distance"], s["in_plane_angle"], t_d, w)
-    without = metrics.libration_from_distance(t, s["deployed_length"], s["in_plane_angle"], t_d, w)
+    bal = libration_balance(optimal["ancf"]["bag"])
+    measured, with_bounce, without = bal["measured"], bal["with_distance"], bal["with_length"]
     assert np.degrees(np.max(np.abs(with_bounce - measured))) < 0.3
     assert np.degrees(np.max(np.abs(without - measured))) > 1.0
 

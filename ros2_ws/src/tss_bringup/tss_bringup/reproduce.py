@@ -385,23 +385,57 @@ def claims_521(b: dict) -> list[Row]:
     return rows
 
 
-def _libration_row(ancf, amplitude_deg: float) -> Row:
-    """How the rebound moves the libration: the angular-momentum balance of a central
-    force (:func:`metrics.libration_from_distance`) driven by the run's own distance,
-    against the same start driven by the deployed length (no bounce)."""
+def libration_balance(ancf, scenario_name: str = "paper-5.2.1-optimal") -> dict:
+    """The station-keeping angle of an ANCF-ALE bag against the angular-momentum balance
+    of a central force (:func:`metrics.libration_from_distance`) from the state at the
+    stop, driven by the bag's distance d(t) and by its deployed length L(t) (no bounce).
+
+    Returns
+    -------
+    dict
+        ``t`` [s], ``measured``, ``with_distance``, ``with_length`` [rad], over
+        ``t >= t_d``.
+    """
     from tss_dynamics.analytic import orbital_rate
     from tss_dynamics.scenario import load_scenario
 
-    w = orbital_rate(load_scenario("paper-5.2.1-optimal").orbit.altitude_m)
+    w = orbital_rate(load_scenario(scenario_name).orbit.altitude_m)
     s, t, td = ancf.series, ancf.t, ancf.metrics["deployment_end_s"]
     sk = t >= t[int(np.searchsorted(t, td))]
-    th = s["in_plane_angle"][sk]
-    with_d = metrics.libration_from_distance(t, s["distance"], s["in_plane_angle"], td, w)
-    with_l = metrics.libration_from_distance(t, s["deployed_length"], s["in_plane_angle"], td, w)
-    err_d, err_l = (float(np.degrees(np.max(np.abs(x - th)))) for x in (with_d, with_l))
-    amp_l = float(np.degrees(np.ptp(with_l)) / 2.0)
+    return {"t": t[sk], "measured": s["in_plane_angle"][sk],
+            "with_distance": metrics.libration_from_distance(t, s["distance"], s["in_plane_angle"], td, w),
+            "with_length": metrics.libration_from_distance(t, s["deployed_length"], s["in_plane_angle"], td, w)}
+
+
+def fig_libration_balance(balance: dict, out: Path) -> str:
+    """The rebound's effect on the libration (Sec. 5.2.1): the ANCF-ALE angle with the
+    balance driven by d(t) over it, and the libration without the bounce."""
+    from tss_bringup.report import _figure, _save
+
+    fig, axes = _figure()
+    ax = axes[0, 0]
+    t = balance["t"]
+    ax.plot(t, np.degrees(balance["measured"]), color="C0", linewidth=2.0, label="ANCF-ALE (bag)")
+    ax.plot(t, np.degrees(balance["with_distance"]), color="C1", linestyle="--", linewidth=1.2,
+            label="angular-momentum balance driven by the distance d(t)")
+    ax.plot(t, np.degrees(balance["with_length"]), color="0.4", linestyle=":", linewidth=1.4,
+            label="the same from the stop, driven by L(t): no bounce")
+    ax.set(xlabel="time t [s]", ylabel="in-plane angle θ [deg]",
+           title="Station keeping, optimal profile: the bounce moves the libration")
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="best", fontsize=8)
+    return _save(fig, out, "libration_balance.png")
+
+
+def _libration_row(ancf, amplitude_deg: float) -> Row:
+    """How the rebound moves the libration (:func:`libration_balance`; figure
+    ``5.2.1/libration_balance.png``)."""
+    bal = libration_balance(ancf)
+    th = bal["measured"]
+    err_d, err_l = (float(np.degrees(np.max(np.abs(bal[k] - th)))) for k in ("with_distance", "with_length"))
+    amp_l = float(np.degrees(np.ptp(bal["with_length"])) / 2.0)
     return Row("5.2.1", "why the swing changes: the bounce acts on θ through the angular-momentum balance "
-               "(the tether force is central, slack or taut)",
+               "(the tether force is central, slack or taut; figure 5.2.1/libration_balance.png)",
                "the slack ↔ taut switching changes the in-plane angle's phase and amplitude (conclusion 2)",
                f"balance driven by the ANCF-ALE distance d(t) follows its angle within {_f(err_d, 'deg', 3)}; "
                f"driven by L(t) (same start, no bounce) off by {_f(err_l, 'deg', 3)}, amplitude "
@@ -671,6 +705,9 @@ def write_table(rows: list[Row], runs: dict, out: Path, sections, end_time: floa
                      f"| {run.wall_time_s:.0f} |")
     lines += ["", "## Reports", ""]
     lines += [f"- Sec. {s}: [{s}/report.md]({s}/report.md)" for s in sections if (out / s / "report.md").is_file()]
+    if (out / "5.2.1" / "libration_balance.png").is_file() and "5.2.1" in sections:
+        lines.append("- Sec. 5.2.1, why the rebound moves the libration: "
+                     "[5.2.1/libration_balance.png](5.2.1/libration_balance.png)")
     lines.append("")
     suffix = "" if set(sections) == set(SECTIONS) else "-" + "-".join(sections)
     path = out / f"paper-vs-ours{suffix}.md"
@@ -717,6 +754,10 @@ def reproduce(out: Path, bags_dir: Path, sections=None, reuse: bool = False, end
             print(f"report Sec. {s} -> {out / s}", file=log, flush=True)
             report(paths, out / s)
     bags = load_bags(runs)
+    optimal = bags.get(("paper-5.2.1-optimal", "ancf"))
+    if "5.2.1" in sections and optimal is not None:
+        (out / "5.2.1").mkdir(parents=True, exist_ok=True)
+        fig_libration_balance(libration_balance(optimal), out / "5.2.1")
     rows = all_claims(bags, runs, sections)
     path = write_table(rows, runs, out, sections, end_time)
     print(f"table: {path}", file=log, flush=True)
