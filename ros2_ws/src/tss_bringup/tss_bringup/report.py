@@ -262,7 +262,9 @@ def assign_labels(bags: list[BagData]) -> None:
 
 # ----------------------------------------------------------------------------- figures
 
-def _figure(rows: int = 1, cols: int = 1, size=(9.0, 4.5), **kw):
+def new_figure(rows: int = 1, cols: int = 1, size=(9.0, 4.5), **kw):
+    """A matplotlib Figure (no pyplot state) with a ``rows`` x ``cols`` array of axes;
+    ``size`` in inches, ``kw`` for ``Figure.subplots``."""
     from matplotlib.figure import Figure
 
     fig = Figure(figsize=size, layout="constrained")
@@ -280,7 +282,8 @@ def _mark_deployment_end(ax, bags) -> None:
                    linewidth=0.8, alpha=0.7)
 
 
-def _save(fig, out: Path, name: str) -> str:
+def save_figure(fig, out: Path, name: str) -> str:
+    """Write ``fig`` as ``out / name`` (110 dpi, the report's resolution); returns ``name``."""
     fig.savefig(out / name, dpi=110)
     return name
 
@@ -300,7 +303,7 @@ def fig_distance(bags, out: Path) -> str:
     str
         File name of the PNG written into ``out``.
     """
-    fig, ax = _figure()
+    fig, ax = new_figure()
     ax = ax[0, 0]
     for i, b in enumerate(bags):
         ax.plot(b.t, b.series["distance"], label=b.label, **_style(i))
@@ -312,7 +315,7 @@ def fig_distance(bags, out: Path) -> str:
            title="Relative distance (dotted vertical: deployment end)")
     ax.grid(alpha=0.3)
     ax.legend()
-    return _save(fig, out, "distance.png")
+    return save_figure(fig, out, "distance.png")
 
 
 def fig_angles(bags, out: Path) -> str:
@@ -331,7 +334,7 @@ def fig_angles(bags, out: Path) -> str:
         File name of the PNG written into ``out``.
     """
     oop = any(np.any(np.abs(b.series["out_of_plane_angle"]) > 1e-9) for b in bags)
-    fig, axes = _figure(2 if oop else 1, 1, size=(9.0, 6.5 if oop else 4.5), sharex=True)
+    fig, axes = new_figure(2 if oop else 1, 1, size=(9.0, 6.5 if oop else 4.5), sharex=True)
     for i, b in enumerate(bags):
         axes[0, 0].plot(b.t, np.degrees(b.series["in_plane_angle"]), label=b.label, **_style(i))
         if oop:
@@ -345,7 +348,7 @@ def fig_angles(bags, out: Path) -> str:
         ax.grid(alpha=0.3)
         ax.legend()
     axes[-1, 0].set(xlabel="time t [s]")
-    return _save(fig, out, "in_plane_angle.png")
+    return save_figure(fig, out, "in_plane_angle.png")
 
 
 def fig_tension(bags, out: Path) -> str:
@@ -363,7 +366,7 @@ def fig_tension(bags, out: Path) -> str:
     str
         File name of the PNG written into ``out``.
     """
-    fig, axes = _figure(4, 1, size=(9.0, 9.0), sharex=True, height_ratios=(3, 3, 1.3, 0.25 + 0.35 * len(bags)))
+    fig, axes = new_figure(4, 1, size=(9.0, 9.0), sharex=True, height_ratios=(3, 3, 1.3, 0.25 + 0.35 * len(bags)))
     for i, b in enumerate(bags):
         axes[0, 0].plot(b.t, b.series["tension_master"], label=b.label, **_style(i))
         axes[1, 0].plot(b.t, b.series["tension_subsatellite"], label=b.label, **_style(i))
@@ -382,7 +385,7 @@ def fig_tension(bags, out: Path) -> str:
         _mark_deployment_end(ax, bags)
         ax.grid(alpha=0.3)
     axes[0, 0].legend()
-    return _save(fig, out, "tension.png")
+    return save_figure(fig, out, "tension.png")
 
 
 def _relative(bag: BagData) -> tuple[np.ndarray, np.ndarray]:
@@ -407,7 +410,7 @@ def fig_path(bags, out: Path) -> str:
     str
         File name of the PNG written into ``out``.
     """
-    fig, ax = _figure(size=(7.5, 7.5))
+    fig, ax = new_figure(size=(7.5, 7.5))
     ax = ax[0, 0]
     for i, b in enumerate(bags):
         ns, rel = _relative(b)
@@ -426,7 +429,7 @@ def fig_path(bags, out: Path) -> str:
     ax.invert_yaxis()
     ax.grid(alpha=0.3)
     ax.legend()
-    return _save(fig, out, "path_xz.png")
+    return save_figure(fig, out, "path_xz.png")
 
 
 def snapshot_indices(t: np.ndarray, t_deploy_end: float, n: int) -> list[int]:
@@ -472,7 +475,7 @@ def fig_configuration(bags, out: Path, n: int = 8) -> str:
     from matplotlib import colormaps
 
     cols = len(bags)
-    fig, axes = _figure(1, cols, size=(max(6.5, 5.0 * cols), 6.5))
+    fig, axes = new_figure(1, cols, size=(max(6.5, 5.0 * cols), 6.5))
     cmap = colormaps["viridis"]
     for c, b in enumerate(bags):
         ax = axes[0, c]
@@ -494,7 +497,7 @@ def fig_configuration(bags, out: Path, n: int = 8) -> str:
         ax.invert_yaxis()
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8, loc="best")
-    return _save(fig, out, "configuration.png")
+    return save_figure(fig, out, "configuration.png")
 
 
 def fig_deployment(bags, out: Path) -> str:
@@ -512,7 +515,7 @@ def fig_deployment(bags, out: Path) -> str:
     str
         File name of the PNG written into ``out``.
     """
-    fig, axes = _figure(2, 1, size=(9.0, 6.5), sharex=True)
+    fig, axes = new_figure(2, 1, size=(9.0, 6.5), sharex=True)
     plans = {}
     for i, b in enumerate(bags):
         axes[0, 0].plot(b.t, b.series["deployed_length"], label=b.label, **_style(i))
@@ -530,7 +533,7 @@ def fig_deployment(bags, out: Path) -> str:
         _mark_deployment_end(ax, bags)
         ax.grid(alpha=0.3)
         ax.legend()
-    return _save(fig, out, "deployment.png")
+    return save_figure(fig, out, "deployment.png")
 
 
 def fig_attitude(bags, out: Path) -> str:
@@ -548,7 +551,7 @@ def fig_attitude(bags, out: Path) -> str:
     str
         File name of the PNG written into ``out``.
     """
-    fig, axes = _figure(2, 2, size=(12.0, 7.5), sharex=True)
+    fig, axes = new_figure(2, 2, size=(12.0, 7.5), sharex=True)
     qc = ("tab:blue", "tab:orange", "tab:green", "tab:red")
     for i, b in enumerate(bags):
         ls = _STYLES[i % len(_STYLES)]
@@ -567,7 +570,7 @@ def fig_attitude(bags, out: Path) -> str:
         _mark_deployment_end(ax, bags)
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7, ncol=2)
-    return _save(fig, out, "attitude.png")
+    return save_figure(fig, out, "attitude.png")
 
 
 def make_figures(bags, out: Path, snapshots: int = 8) -> list[tuple[str, str]]:

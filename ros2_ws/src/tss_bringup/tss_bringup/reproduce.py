@@ -410,9 +410,9 @@ def libration_balance(ancf, scenario_name: str = "paper-5.2.1-optimal") -> dict:
 def fig_libration_balance(balance: dict, out: Path) -> str:
     """The rebound's effect on the libration (Sec. 5.2.1): the ANCF-ALE angle with the
     balance driven by d(t) over it, and the libration without the bounce."""
-    from tss_bringup.report import _figure, _save
+    from tss_bringup.report import new_figure, save_figure
 
-    fig, axes = _figure()
+    fig, axes = new_figure()
     ax = axes[0, 0]
     t = balance["t"]
     ax.plot(t, np.degrees(balance["measured"]), color="C0", linewidth=2.0, label="ANCF-ALE (bag)")
@@ -424,7 +424,7 @@ def fig_libration_balance(balance: dict, out: Path) -> str:
            title="Station keeping, optimal profile: the bounce moves the libration")
     ax.grid(True, alpha=0.3)
     ax.legend(loc="best", fontsize=8)
-    return _save(fig, out, "libration_balance.png")
+    return save_figure(fig, out, "libration_balance.png")
 
 
 def _libration_row(ancf, amplitude_deg: float) -> Row:
