@@ -30,6 +30,8 @@ STUDY_STARTUP_MESHES = ((30.0, 45.0, 5), (30.0, 45.0, 3), (5.0, 7.5, 5), (2.5, 3
 default, fewer Gauss points, and two refinements of the 10 m start tether."""
 STUDY_STARTUP_END_S = 20.0
 """End of the start-up study's runs [s]."""
+STUDY_STEPS_S = (0.05, 0.025, 0.0125, 0.00625)
+"""HHT steps of the rebound's time-step study (scenario default 0.05 s) [s]."""
 STUDY_BANDS_DEG = (0.0, 0.5, 1.0, 2.0)
 """Final angle bands of the planner study [deg]."""
 STUDY_WEIGHTS = (0.01, 0.03, 0.1, 0.3)
@@ -190,6 +192,7 @@ def calibration_study(out: Path, log=sys.stderr) -> Path:
                              f"{_f(rebound_height(t_f, t_eq, lf, ea), '', 3)} | {_f(short, '', 3)} | {n_iv} | "
                              f"{r['slack_events']} | {t_low:.4f} | {t_set:.0f} |")
     lines += _startup_study(log)
+    lines += _step_study(log)
     lines += _classical_points_study(log)
     out.mkdir(parents=True, exist_ok=True)
     path = out / "calibration-study.md"
@@ -229,6 +232,43 @@ def _startup_study(log) -> list[str]:
             lines.append(f"| {elem:g} | {insert:g} | {gauss} | {int(n_el[0])} | "
                          f"{1e3 * np.mean(0.5 * (t1 + t2)[sel]):.3f} | "
                          f"{1e3 * 0.5 * np.max(np.abs(t1 - t2)[sel]):.3f} |")
+    return lines
+
+
+def _shortfalls(r: dict, t_d: float) -> tuple[float, float]:
+    """Largest shortfall L - d in [t_d, t_d + 1000 s] and in 7500-8500 s [m] (nan
+    without samples there)."""
+    t, short = r["t"], r["deployed_length"] - r["distance"]
+    first, late = (t >= t_d) & (t <= t_d + 1000.0), (t >= 7500.0) & (t <= 8500.0)
+    return tuple(float(np.max(short[sel])) if np.any(sel) else math.nan for sel in (first, late))
+
+
+def _step_study(log) -> list[str]:
+    """Rows of the time-step study: ``paper-5.2.1-optimal`` flown by ANCF-ALE to its end
+    with each HHT step of :data:`STUDY_STEPS_S` (the step limiter of the snaps active
+    throughout): which rebound numbers the default step has converged."""
+    import dataclasses
+    import tempfile
+    import time
+
+    from tss_bringup.planning import resolve_deployment
+    from tss_dynamics.scenario import load_scenario
+
+    lines = ["", "## Rebound against the time step (`paper-5.2.1-optimal`, ANCF-ALE, full runs)", "",
+             "| HHT step [s] | shortfall first 1000 s [m] | shortfall 7500–8500 s [m] | swing [deg] | "
+             "slack→taut after the stop | wall [s] |", "|---|---|---|---|---|---|"]
+    with tempfile.TemporaryDirectory() as tmp:
+        base = load_scenario("paper-5.2.1-optimal")
+        base, _ = resolve_deployment(base, Path(tmp) / "optimal.csv")
+        for h in STUDY_STEPS_S:
+            print(f"study: rebound with a {h:g} s step", file=log, flush=True)
+            sc = dataclasses.replace(base, integrator=dataclasses.replace(base.integrator, step_s=h))
+            t0 = time.perf_counter()
+            r, mt, _, _ = _flown(sc, base.end_time_s)
+            first, late = _shortfalls(r, mt["deployment_end_s"])
+            lines.append(f"| {h:g} | {_f(first, '', 3)} | {_f(late, '', 3)} | "
+                         f"{mt['swing']['station_keeping_in_plane_amplitude_deg']:.2f} | "
+                         f"{mt['slack']['station_keeping_slack_to_taut']} | {time.perf_counter() - t0:.0f} |")
     return lines
 
 
@@ -281,10 +321,7 @@ def _classical_points_study(log) -> list[str]:
             r, mt, _, _ = _flown(dataclasses.replace(sc, model="ancf"), end)
             _, mt_db, _, _ = _flown(dataclasses.replace(sc, model="dumbbell"), end)
             t, td = r["t"], mt["deployment_end_s"]
-            short = r["deployed_length"] - r["distance"]
-            first = float(np.max(short[(t >= td) & (t <= td + 1000.0)]))
-            late_sel = (t >= 7500.0) & (t <= 8500.0)
-            late = float(np.max(short[late_sel])) if np.any(late_sel) else math.nan
+            first, late = _shortfalls(r, td)
             amp = mt["swing"]["station_keeping_in_plane_amplitude_deg"]
             calm = metrics.libration_from_distance(t, r["deployed_length"], r["in_plane_angle"], td, w)
             before = sum(min(b, td) - a for a, b in mt["slack"]["intervals"] if a < td)

@@ -354,7 +354,8 @@ def claims_521(b: dict) -> list[Row]:
                     _verdict(within(s_first, 28.0, 0.5)), "within a factor 2 (±50 %) of 28 m",
                     {"max_shortfall_m": s_first}))
     rows.append(Row("5.2.1", "rebound amplitude by t ≈ 8000 s (damping)", "≈ 15 m",
-                    f"largest shortfall in 7500–8500 s: {_f(s_late, 'm')}",
+                    f"largest shortfall in 7500–8500 s: {_f(s_late, 'm')} (a lower bound: it grows at finer "
+                    f"time steps, docs/calibration.md)",
                     _verdict(within(s_late, 15.0, 0.5)), "within a factor 2 (±50 %) of 15 m",
                     {"max_shortfall_m": s_late}))
     aa = ma["swing"]["station_keeping_in_plane_amplitude_deg"]
