@@ -18,12 +18,11 @@ import pytest
 
 from tss_dynamics import bench
 from tss_dynamics.ancf import AncfModel
-from tss_dynamics.banded import (KL, KU, band_lu, band_lu_nopivot, band_solve, band_to_dense,
-                                 band_solve_nopivot, dense_to_band)
-from tss_dynamics.integrator import HHTAlpha, assemble_system
+from tss_dynamics.banded import (KL, KU, band_lu, band_lu_nopivot, band_solve, band_solve_nopivot,
+                                 dense_to_band)
+from tss_dynamics.integrator import HHTAlpha
 from tss_dynamics.interface import TetherModel
 from tss_dynamics.scenario import IntegratorSettings, load_scenario
-from tss_dynamics.tether import chain_workspace
 
 
 def station(**over):
@@ -64,7 +63,7 @@ def test_consistent_initial_accelerations_satisfy_the_constraints():
     np.testing.assert_allclose(nodes_a[-1, :3], model.qdd[lay.sub:lay.sub + 3], atol=1e-15)
 
 
-def test_newton_jacobian_matches_finite_differences_of_the_hht_residual():
+def test_newton_jacobian_matches_finite_differences_of_the_hht_residual(newton_jacobian_check):
     # a taut tether (E = 100 GPa, c = 100 N s): with the calibrated c = 2000 N s this
     # instant is slack and the finite differences straddle the tension-only kink
     sc = load_scenario("default", {"deployment": {"kind": "constant", "velocity_m_s": 0.4},
@@ -72,36 +71,7 @@ def test_newton_jacobian_matches_finite_differences_of_the_hht_residual():
                                    "tether": {"youngs_modulus_pa": 1e11, "damping_n_s": 100.0}})
     model = AncfModel(sc, initial_velocity=0.4)
     model.advance(3.0, 0.4, 0.01)
-    hht = HHTAlpha(sc.integrator)
-    h, al, be, ga = 0.05, hht.alpha, hht.beta, hht.gamma
-    lay, dyn, n = model._lay, model._dyn, model.layout.size
-    q0, v0, a0 = model.q.copy(), model.qd.copy(), model.qdd.copy()
-    ws = chain_workspace(len(model._gx))
-    coord = dyn != 0
-
-    def residual(z):
-        a = np.where(coord, z, 0.0)
-        q = np.where(coord, q0 + h * v0 + h * h * (0.5 - be) * a0 + be * h * h * a, z)
-        v = np.where(coord, v0 + h * (1 - ga) * a0 + ga * h * a, 0.0)
-        fin, fout, phi = np.zeros(n), np.zeros(n), np.zeros(n)
-        ngp = np.zeros((model.layout.n_elements, len(model._gx)))
-        ab = np.zeros((34, n))
-        assemble_system(lay, q, v, a, model.lengths, 0.42, 0.01, model._tp, model._ti, model._gx,
-                        model._gw, model._fcode, model._fpar, model._kinds, model._bpar, 1.0,
-                        (1 + al) * be * h * h, (1 + al) * ga * h, 1 + al, True,
-                        fin, fout, phi, ab, ngp, ws)
-        r = np.where(coord, fin + (1 + al) * fout - al * model.fn, phi / (be * h * h))
-        return r, ab
-
-    z0 = np.where(coord, a0, q0)
-    r0, ab = residual(z0)
-    dense = band_to_dense(ab, n)
-    fd = np.zeros((n, n))
-    for j in range(n):
-        d = np.zeros(n)
-        d[j] = 1e-4 * max(1.0, abs(z0[j]))
-        fd[:, j] = (residual(z0 + d)[0] - residual(z0 - d)[0]) / (2 * d[j])
-    np.testing.assert_allclose(dense, fd, rtol=1e-5, atol=1e-7 * np.abs(fd).max())
+    newton_jacobian_check(model, sc.integrator)
 
 
 def test_band_solvers_match_dense_solve():

@@ -28,11 +28,8 @@ import numpy as np
 import pytest
 
 from tss_dynamics.ancf import AncfModel
-from tss_dynamics.banded import LDAB, band_to_dense
-from tss_dynamics.integrator import DOF_COORDINATE, HHTAlpha, assemble_system
 from tss_dynamics.satellite import rotation_matrix, xyzw_to_p
 from tss_dynamics.scenario import load_scenario
-from tss_dynamics.tether import chain_workspace
 
 
 def quat(axis, angle):
@@ -52,7 +49,7 @@ TILTED = {
 
 
 @pytest.mark.parametrize("field", ["hill", "two_body", "uniform"])
-def test_rigid_newton_jacobian_matches_finite_differences(field):
+def test_rigid_newton_jacobian_matches_finite_differences(field, newton_jacobian_check):
     sc = load_scenario("default", {"deployment": {"kind": "constant", "velocity_m_s": 0.4},
                                    "orbit": {"field": field},
                                    "tether": {"material_law": "symmetric"},
@@ -60,39 +57,11 @@ def test_rigid_newton_jacobian_matches_finite_differences(field):
                                    **TILTED})
     model = AncfModel(sc, initial_velocity=0.4)
     model.advance(3.0, 0.4, 0.01)
-    hht = HHTAlpha(sc.integrator)
-    h, al, be, ga = 0.05, hht.alpha, hht.beta, hht.gamma
-    lay, dyn, n = model._lay, model._dyn, model.layout.size
-    q0, v0, a0 = model.q.copy(), model.qd.copy(), model.qdd.copy()
+    q0 = model.q.copy()
     for off in (model.layout.master, model.layout.sub):
         q0[off + 3:off + 7] *= 1.001          # exact also off the unit sphere
     assert np.abs(model._bpar[:, 8:12]).max() > 0.0   # the Arnold-Bruls memory is in use
-    ws = chain_workspace(len(model._gx))
-    coord = dyn != 0
-    fn = np.where(dyn == DOF_COORDINATE, model.fn, 0.0)   # rotation rows: no alpha F_n
-
-    def residual(z):
-        a = np.where(coord, z, 0.0)
-        q = np.where(coord, q0 + h * v0 + h * h * (0.5 - be) * a0 + be * h * h * a, z)
-        v = np.where(coord, v0 + h * (1 - ga) * a0 + ga * h * a, 0.0)
-        fin, fout, phi = np.zeros(n), np.zeros(n), np.zeros(n)
-        ngp = np.zeros((model.layout.n_elements, len(model._gx)))
-        ab = np.zeros((LDAB, n))
-        assemble_system(lay, q, v, a, model.lengths, 0.42, 0.01, model._tp, model._ti, model._gx,
-                        model._gw, model._fcode, model._fpar, model._kinds, model._bpar, 1.0,
-                        (1 + al) * be * h * h, (1 + al) * ga * h, 1 + al, True,
-                        fin, fout, phi, ab, ngp, ws)
-        return np.where(coord, fin + (1 + al) * fout - al * fn, phi / (be * h * h)), ab
-
-    z0 = np.where(coord, a0, q0)
-    _, ab = residual(z0)
-    dense = band_to_dense(ab, n)
-    fd = np.zeros((n, n))
-    for j in range(n):
-        d = np.zeros(n)
-        d[j] = 1e-4 * max(1.0, abs(z0[j]))
-        fd[:, j] = (residual(z0 + d)[0] - residual(z0 - d)[0]) / (2 * d[j])
-    np.testing.assert_allclose(dense, fd, rtol=1e-5, atol=1e-7 * np.abs(fd).max())
+    newton_jacobian_check(model, sc.integrator, q0)
 
 
 def smoke_run(rigid, spin):
