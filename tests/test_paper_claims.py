@@ -43,7 +43,7 @@ from tss_bringup import metrics
 from tss_bringup.bagio import read_messages
 from tss_bringup.report import bag_metrics, load_bag, report
 from tss_bringup.calibration_study import rebound_height
-from tss_bringup.reproduce import attitude_angle_deg, libration_balance
+from tss_bringup.reproduce import attitude_angle_deg, libration_balance, slack_before
 from tss_bringup.simulate import simulate
 from tss_dynamics.analytic import orbital_rate
 from tss_dynamics.scenario import load_scenario
@@ -132,8 +132,7 @@ def test_ancf_tether_is_slack_where_the_dumbbell_would_push(optimal):
     slack = metrics.slack_mask(s["slack_elements"], s["tension_master"], s["tension_subsatellite"])
     assert push.sum() >= 20
     assert (slack & push).sum() >= 0.9 * push.sum()
-    intervals = [iv for iv in optimal["ancf"]["metrics"]["slack"]["intervals"] if iv[0] < 3000.0]
-    assert sum(min(e, 3000.0) - s for s, e in intervals) > 100.0
+    assert slack_before(optimal["ancf"]["metrics"], 3000.0) > 100.0
 
 
 def test_optimal_profile_ancf_rebounds_dumbbell_never_slack(optimal):

@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from tss_bringup import metrics
-from tss_bringup.reproduce import SETTLE_FRACTION, SMALLER, _f, settle_time
+from tss_bringup.reproduce import SETTLE_FRACTION, SMALLER, _f, settle_time, shortfalls, slack_before
 
 STUDY_TETHERS = ((1e11, 100.0), (1e11, 2000.0), (1e11, 10000.0), (3e10, 2000.0),
                  (1e10, 100.0), (1e10, 2000.0), (1e10, 10000.0))
@@ -235,14 +235,6 @@ def _startup_study(log) -> list[str]:
     return lines
 
 
-def _shortfalls(r: dict, t_d: float) -> tuple[float, float]:
-    """Largest shortfall L - d in [t_d, t_d + 1000 s] and in 7500-8500 s [m] (nan
-    without samples there)."""
-    t, short = r["t"], r["deployed_length"] - r["distance"]
-    first, late = (t >= t_d) & (t <= t_d + 1000.0), (t >= 7500.0) & (t <= 8500.0)
-    return tuple(float(np.max(short[sel])) if np.any(sel) else math.nan for sel in (first, late))
-
-
 def _step_study(log) -> list[str]:
     """Rows of the time-step study: ``paper-5.2.1-optimal`` flown by ANCF-ALE to its end
     with each HHT step of :data:`STUDY_STEPS_S` (the step limiter of the snaps active
@@ -265,7 +257,7 @@ def _step_study(log) -> list[str]:
             sc = dataclasses.replace(base, integrator=dataclasses.replace(base.integrator, step_s=h))
             t0 = time.perf_counter()
             r, mt, _, _ = _flown(sc, base.end_time_s)
-            first, late = _shortfalls(r, mt["deployment_end_s"])
+            first, late = shortfalls(r["t"], r["deployed_length"], r["distance"], mt["deployment_end_s"])
             lines.append(f"| {h:g} | {_f(first, '', 3)} | {_f(late, '', 3)} | "
                          f"{mt['swing']['station_keeping_in_plane_amplitude_deg']:.2f} | "
                          f"{mt['slack']['station_keeping_slack_to_taut']} | {time.perf_counter() - t0:.0f} |")
@@ -321,18 +313,17 @@ def _classical_points_study(log) -> list[str]:
             r, mt, _, _ = _flown(dataclasses.replace(sc, model="ancf"), end)
             _, mt_db, _, _ = _flown(dataclasses.replace(sc, model="dumbbell"), end)
             t, td = r["t"], mt["deployment_end_s"]
-            first, late = _shortfalls(r, td)
+            first, late = shortfalls(t, r["deployed_length"], r["distance"], td)
             amp = mt["swing"]["station_keeping_in_plane_amplitude_deg"]
             calm = metrics.libration_from_distance(t, r["deployed_length"], r["in_plane_angle"], td, w)
-            before = sum(min(b, td) - a for a, b in mt["slack"]["intervals"] if a < td)
+            before = slack_before(mt, td)
             scores[n] = match_score((first, late, amp))
             print(f"study: classical GPM, {n} points, improved, ANCF-ALE", file=log, flush=True)
             sci = load_scenario("paper-5.2.1-optimal", {"planner": {
                 "objective": "improved", "points_per_interval": n, "tolerance_m": 1e3}})
             sci, msgi = resolve_deployment(sci, Path(tmp) / f"improved-{n}.csv")
             _, mti, _, _ = _flown(dataclasses.replace(sci, model="ancf"), STUDY_END_S)
-            before_i = sum(min(b, mti["deployment_end_s"]) - a for a, b in mti["slack"]["intervals"]
-                           if a < mti["deployment_end_s"])
+            before_i = slack_before(mti, mti["deployment_end_s"])
             smaller = imp_amp < SMALLER * amp
             rows.append((f"| {n} | {_f(msg.final_state_error, '', 3)} | {min(msg.tension):.3f} / "
                             f"{max(msg.tension):.3f} | {before:.0f} | {mt['slack']['station_keeping_slack_to_taut']} | "

@@ -305,6 +305,21 @@ def claims_512(b: dict) -> list[Row]:
     return rows
 
 
+def shortfalls(t, deployed_length, distance, t_d: float) -> tuple[float, float]:
+    """The rebound's largest shortfall ``L - d`` [m] at the start of station keeping,
+    ``[t_d, t_d + 1000 s]``, and by t = 8000 s, ``[7500 s, 8500 s]`` (the paper's 28 m and
+    15 m, Fig. 10); ``nan`` for a window without samples."""
+    t = np.asarray(t, dtype=float)
+    short = np.asarray(deployed_length, dtype=float) - np.asarray(distance, dtype=float)
+    windows = ((t >= t_d) & (t <= t_d + 1000.0), (t >= 7500.0) & (t <= 8500.0))
+    return tuple(float(np.max(short[sel])) if np.any(sel) else math.nan for sel in windows)
+
+
+def slack_before(m: dict, t_end: float) -> float:
+    """Slack time before ``t_end`` of a run's metrics (``m["slack"]["intervals"]``) [s]."""
+    return float(sum(min(b, t_end) - a for a, b in m["slack"]["intervals"] if a < t_end))
+
+
 def _deployment_rows(section: str, ancf, db, swing_paper: float) -> list[Row]:
     ma, md = ancf.metrics, db.metrics
     t_end = metrics.detect_deployment_end(ancf.t, ancf.series["deployment_velocity"])
@@ -330,7 +345,7 @@ def claims_521(b: dict) -> list[Row]:
                     "agree well", f"max difference {_f(dd, 'm')}", _verdict(dd <= AGREE_FRACTION * 600.0),
                     f"≤ {AGREE_FRACTION:.0%} of 600 m", {"max_diff_m": dd}))
     dep_iv = [iv for iv in ma["slack"]["intervals"] if iv[0] < td]
-    dep_slack = float(sum(min(e, td) - s for s, e in dep_iv))
+    dep_slack = slack_before(ma, td)
     rows.append(Row("5.2.1", "ANCF-ALE tether slack during the deployment (Fig. 10)", "slack at t = 2000–2880 s",
                     f"{len(dep_iv)} interval(s), {_f(dep_slack, 's')} in all" +
                     (f", {_f(dep_iv[0][0], 's')} – {_f(dep_iv[-1][1], 's')}" if dep_iv else ""),
@@ -344,11 +359,7 @@ def claims_521(b: dict) -> list[Row]:
                     (f", last ends {_f(sk_iv[-1][1], 's')}" if sk_iv else "") + f"); dumbbell {nd}",
                     _verdict(na >= 2, nd == 0), "ANCF-ALE ≥ 2 slack→taut transitions after t_d, dumbbell 0",
                     {"ancf_transitions": na, "dumbbell_transitions": nd, "intervals": sk_iv}))
-    short = ancf.series["deployed_length"] - ancf.series["distance"]
-    first = (ancf.t >= td) & (ancf.t <= td + 1000.0)
-    late = (ancf.t >= 7500.0) & (ancf.t <= 8500.0)
-    s_first = float(np.max(short[first])) if np.any(first) else math.nan
-    s_late = float(np.max(short[late])) if np.any(late) else math.nan
+    s_first, s_late = shortfalls(ancf.t, ancf.series["deployed_length"], ancf.series["distance"], td)
     rows.append(Row("5.2.1", "rebound amplitude at the start of station keeping (Fig. 10)", "≈ 28 m",
                     f"largest shortfall L − d in [t_d, t_d + 1000 s]: {_f(s_first, 'm')}",
                     _verdict(within(s_first, 28.0, 0.5)), "within a factor 2 (±50 %) of 28 m",
