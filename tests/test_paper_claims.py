@@ -129,7 +129,7 @@ def test_ancf_tether_is_slack_where_the_dumbbell_would_push(optimal):
     dep = a.t < optimal["ancf"]["metrics"]["deployment_end_s"]
     push = dep & (d.series["tension_master"] < -0.01)
     s = a.series
-    slack = metrics.slack_mask(s["slack_elements"], s["tension_master"], s["tension_subsatellite"])
+    slack = metrics.slack_mask(s["slack_elements"])
     assert push.sum() >= 20
     assert (slack & push).sum() >= 0.9 * push.sum()
     assert slack_before(optimal["ancf"]["metrics"], 3000.0) > 100.0

@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 from tss_bringup import metrics
+from tss_dynamics.interface import slack_count
 
 W_500KM = math.sqrt(3.986004418e14 / (6371e3 + 500e3) ** 3)  # orbital rate at 500 km [rad/s]
 
@@ -26,7 +27,7 @@ def square_wave(t, period, on_from, on_to):
 def test_slack_intervals_of_a_square_wave_sampled_on_its_edges():
     t = np.arange(0.0, 400.0, 0.5)
     slack = square_wave(t, 100.0, 20.0, 50.0)
-    mask = metrics.slack_mask(np.where(slack, 3, 0), np.full(t.size, 0.1), np.full(t.size, 0.1))
+    mask = metrics.slack_mask(np.where(slack, 3, 0))
     s = metrics.slack_summary(t, mask)
     # Edges fall on samples, so the intervals are exact.
     assert s["intervals"] == [[20.0, 50.0], [120.0, 150.0], [220.0, 250.0], [320.0, 350.0]]
@@ -49,13 +50,12 @@ def test_slack_intervals_off_the_sample_grid_within_one_sample():
     assert total == pytest.approx(300.0, abs=10 * dt)
 
 
-def test_tension_at_or_below_zero_counts_as_slack_without_slack_elements():
-    t = np.arange(0.0, 100.0, 1.0)
-    tm = np.full(t.size, 0.05)
-    ts = np.where((t >= 10) & (t < 30), 0.0, 0.05)  # zero tension at the subsatellite end
-    tm[(t >= 60) & (t < 65)] = -1e-6                # a (non-physical) negative value
-    mask = metrics.slack_mask(np.zeros(t.size, dtype=int), tm, ts)
-    assert metrics.slack_intervals(t, mask) == [[10.0, 30.0], [60.0, 65.0]]
+def test_slack_samples_are_those_with_a_slack_element_as_in_the_message():
+    # the message's definition: slack_elements = elements with zero axial force
+    axial = np.array([[0.05, 0.04], [0.0, 0.04], [0.05, 0.0], [0.0, 0.0], [0.01, 0.02]])
+    counts = [slack_count(a) for a in axial]
+    assert counts == [0, 1, 1, 2, 0]
+    assert metrics.slack_mask(counts).tolist() == [False, True, True, True, False]
 
 
 def test_record_starting_and_ending_slack():

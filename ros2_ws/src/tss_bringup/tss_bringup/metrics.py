@@ -75,38 +75,25 @@ def _opt(x) -> float | None:
 
 # ----------------------------------------------------------------------------- slack
 
-def slack_mask(slack_elements, tension_master, tension_subsatellite=None) -> np.ndarray:
-    """Samples at which the tether is slack.
+def slack_mask(slack_elements) -> np.ndarray:
+    """Samples at which the tether is slack: ``slack_elements > 0``.
 
-    A sample is slack when ``slack_elements > 0`` (an element with zero axial force at
-    a Gauss point, ANCF-ALE) or when the tension at the master end or at the
-    subsatellite end is ``<= 0`` (the tension-only tether cannot push; the dumbbell and
-    the analytic model report slack this way).
+    The definition of ``TetherState.slack_elements`` (and
+    :func:`tss_dynamics.interface.slack_count`): at least one element carries no
+    axial force.  Every model reports it that way (the dumbbell and the analytic model
+    count their one element slack when its tension is ``<= 0``), so the report's slack
+    events are the message's.
 
     Parameters
     ----------
     slack_elements : array_like of int, shape (n,)
         Number of slack elements per sample [-] (TetherState.slack_elements).
-    tension_master : array_like, shape (n,)
-        Axial force at the master (winch) end [N].
-    tension_subsatellite : array_like, shape (n,), optional
-        Axial force at the subsatellite end [N].
 
     Returns
     -------
     ndarray of bool, shape (n,)
     """
-    s = np.asarray(slack_elements)
-    tm = np.asarray(tension_master, dtype=float)
-    if s.shape != tm.shape:
-        raise ValueError(f"slack_elements has {s.size} samples but tension_master has {tm.size}")
-    mask = (s > 0) | (tm <= 0.0)
-    if tension_subsatellite is not None:
-        ts = np.asarray(tension_subsatellite, dtype=float)
-        if ts.shape != tm.shape:
-            raise ValueError(f"tension_subsatellite has {ts.size} samples but tension_master has {tm.size}")
-        mask |= ts <= 0.0
-    return mask
+    return np.asarray(slack_elements) > 0
 
 
 def slack_intervals(t, mask) -> list[list[float]]:
@@ -607,7 +594,7 @@ def compute_metrics(t, deployed_length, deployment_velocity, distance, in_plane_
     else:
         t_d, source = detect_deployment_end(t, vel, velocity_threshold), "velocity"
 
-    mask = slack_mask(slack_elements, tm, ts)
+    mask = slack_mask(slack_elements)
     slack = slack_summary(t, mask)
     sk = t >= t_d
     slack["station_keeping_slack_to_taut"] = transitions(mask[sk])[1] if np.any(sk) else 0

@@ -698,7 +698,8 @@ def write_markdown(bags, figures, out: Path, max_intervals: int = 30) -> Path:
         lines += ["No attitude figure: every satellite keeps the identity attitude and zero angular "
                   "velocity throughout (point-mass satellites).", ""]
     lines += ["## Definitions", "",
-              "- **slack**: a sample with `slack_elements > 0` or a tension ≤ 0 at either end; an interval "
+              "- **slack**: a sample with `slack_elements > 0`, i.e. an element with zero axial force "
+              "(the message's definition); an interval "
               "runs from the first slack sample to the first taut sample after it.",
               "- **rebound**: at least one slack → taut transition in station keeping (the tether "
               "alternating between slack and taut, paper Sec. 5.2.1) with a rebound amplitude above "

@@ -463,7 +463,7 @@ def _cause_row(ancf, db, bounded, shortfall_classic: float) -> Row:
     t_low = float(np.min(db.series["tension_master"][dep])) if np.any(dep) else math.nan
     push = (ancf.t < td) & (on_grid(ancf, db, "tension_master") < -0.01)
     s = ancf.series
-    slack = metrics.slack_mask(s["slack_elements"], s["tension_master"], s["tension_subsatellite"])
+    slack = metrics.slack_mask(s["slack_elements"])
     frac = float(np.count_nonzero(push & slack) / max(np.count_nonzero(push), 1))
     mb = bounded.metrics
     tb = mb["deployment_end_s"]

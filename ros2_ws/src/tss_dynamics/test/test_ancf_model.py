@@ -50,8 +50,10 @@ def test_initial_state_and_snapshot():
     np.testing.assert_allclose(s.node_positions[-1], s.subsatellite.position, atol=1e-12)
     # the system's centre of mass at O and at rest
     np.testing.assert_allclose(model.integrals()["momentum"], 0.0, atol=1e-14)
-    # unstretched start: only the smoothed kink's h/4 of tension
-    np.testing.assert_allclose(s.axial_force, model._tp[4] / 4, rtol=1e-6)
+    # unstretched start: only the smoothed kink's h/4 of tension, times the strain
+    # gate's 1/2 at zero strain (tension_only_gated, the default law)
+    assert sc.tether.material_law == "tension_only_gated"
+    np.testing.assert_allclose(s.axial_force, model._tp[4] / 8, rtol=1e-6)
     assert s.constraint_residual < 1e-12
 
 

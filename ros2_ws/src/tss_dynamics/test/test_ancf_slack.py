@@ -73,7 +73,10 @@ def test_taut_again_when_the_subsatellite_catches_up(slack_run):
     w = model.orbit.w
     length = L0 + PAYOUT * T_STOP
     t_star = brentq(lambda t: cw_distance(t, w) - length, T_STOP, 80.0)
-    first = next(r["t"] for r in rows if r["t"] > T_STOP + 2.0 and r["snap"].tension_subsatellite > 0.0)
+    # the snap: the subsatellite-end element pulls with more than 1 N (the snap peaks
+    # at ~20 N; before it the slack tether's own waves make elements pull briefly
+    # with ~0.1 N)
+    first = next(r["t"] for r in rows if r["t"] > T_STOP + 2.0 and r["snap"].tension_subsatellite > 1.0)
     assert first == pytest.approx(t_star, abs=1.5)
     # the rebound: the taut tether turns the separation around
     assert max(r["radial_rate"] for r in rows if r["t"] < t_star - 2) > 0.19
@@ -93,7 +96,8 @@ def test_strongly_damped_slack_tether_is_force_free_to_the_smoothing_band(law):
     the only force is a few uN in the winch element, whose fresh material enters
     unstrained, inside the smoothing band |eps| < 1e-7 (tolerance 10 uN, against the
     0.09 N of station keeping), and the motion is free CW within 1 mm - for the plain
-    tension-only law and the strain-gated one alike."""
+    tension-only law and the strain-gated one alike.  Since that force is not zero,
+    the winch element is not counted slack (the message's definition)."""
     sc = load_scenario("default", {"deployment": {"kind": "constant", "velocity_m_s": 0.0},
                                    "initial": {"length_m": L0, "separation_rate_m_s": SEP},
                                    "tether": {"damping_n_s": 2000.0, "material_law": law}})
@@ -105,6 +109,7 @@ def test_strongly_damped_slack_tether_is_force_free_to_the_smoothing_band(law):
         model.advance(t, PAYOUT)
         if t >= 2.0:
             s = model.snapshot()
-            assert s.slack_elements == len(s.axial_force), t
-            assert s.axial_force.max() < 1e-5 and s.tension_subsatellite == 0.0, t
+            assert not s.axial_force[1:].any() and s.tension_subsatellite == 0.0, t
+            assert 0.0 <= s.axial_force[0] < 1e-5, t
+            assert s.slack_elements == len(s.axial_force) - (s.axial_force[0] > 0.0), t
             assert s.distance == pytest.approx(cw_distance(t, w), abs=1e-3)

@@ -24,7 +24,7 @@ import math
 
 import numpy as np
 
-from tss_dynamics.interface import BodyState, Snapshot, TetherModel, relative_angles
+from tss_dynamics.interface import BodyState, Snapshot, TetherModel, relative_angles, slack_count
 # the orbit constants and rate live in orbit.py; re-exported for the models built here
 from tss_dynamics.orbit import MU_EARTH, R_EARTH, orbital_rate  # noqa: F401
 
@@ -351,7 +351,7 @@ def point_mass_snapshot(*, t, model, scenario, deployed_length, deployment_veloc
         node_positions=np.array([p1, p2]), node_velocities=np.array([u1, u2]),
         node_arc_length=np.array([0.0, float(deployed_length)]),
         axial_force=np.array([tension]), tension_master=tension, tension_subsatellite=tension,
-        slack_elements=1 if tension <= 0.0 else 0,
+        slack_elements=slack_count([tension]),
         master=BodyState("master", p1, u1, np.array(scenario.master.attitude_xyzw, dtype=float)),
         subsatellite=BodyState("subsatellite", p2, u2,
                                np.array(scenario.subsatellite.attitude_xyzw, dtype=float)),

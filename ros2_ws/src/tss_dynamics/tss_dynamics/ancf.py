@@ -56,7 +56,8 @@ from tss_dynamics.integrator import (SNAP_FLOOR_FRACTION, DOF_COORDINATE, DOF_MU
                                      STATUS_MERGE, STATUS_RETRIEVED, ST_ITERS, ST_JACOBIANS, ST_PHI, ST_PIVOTED, ST_REJECTED,
                                      ST_STEPS, HHTAlpha, assemble_system,
                                      consistent_accelerations, hht_steps)
-from tss_dynamics.interface import BodyState, Snapshot, SolverFailure, TetherModel, relative_angles
+from tss_dynamics.interface import (BodyState, Snapshot, SolverFailure, TetherModel,
+                                    relative_angles, slack_count)
 from tss_dynamics.orbit import Orbit
 from tss_dynamics.satellite import make_body
 from tss_dynamics.tether import (MIN_WINCH_LENGTH_M, Layout, chain_integrals, chain_workspace,
@@ -373,6 +374,9 @@ class AncfModel(TetherModel):
         nodes = lay.nodes(self.q)
         nodes_d = lay.nodes(self.qd)
         fout, phi, ngp = self._evaluate()
+        # element forces: the mean over the Gauss points, whose strains oscillate within
+        # an element that pulls as a whole; the end tensions are the end elements'
+        axial = ngp.mean(axis=1)
         rm = self.q[lay.master:lay.master + 3].copy()
         rs = self.q[lay.sub:lay.sub + 3].copy()
         rel = rs - rm
@@ -383,9 +387,9 @@ class AncfModel(TetherModel):
             deployment_velocity=self._v, distance=float(np.linalg.norm(rel)),
             in_plane_angle=theta, out_of_plane_angle=phi_ang,
             node_positions=nodes[:, :3].copy(), node_velocities=nodes_d[:, :3].copy(),
-            node_arc_length=arc, axial_force=ngp.mean(axis=1),
-            tension_master=float(ngp[0, 0]), tension_subsatellite=float(ngp[-1, -1]),
-            slack_elements=int(np.count_nonzero((ngp <= 0.0).any(axis=1))),
+            node_arc_length=arc, axial_force=axial,
+            tension_master=float(axial[0]), tension_subsatellite=float(axial[-1]),
+            slack_elements=slack_count(axial),
             master=self._body_state(self.master, lay.master, rm),
             subsatellite=self._body_state(self.subsatellite, lay.sub, rs),
             newton_iterations=self.newton_iterations,

@@ -23,9 +23,14 @@ Choices made here (physics.md asks to state them):
 * strain: engineering strain ``eps = |r'| - 1``, so ``N = EA eps + c eps_dot`` is the
   axial force of the material law directly; ``eps_dot`` is the material strain rate
   ``t . d(r')/dt`` at fixed ``x`` (includes the ALE term through ``xi(t), l(t)``);
-* bending: energy ``(EJ/2) int kappa^2 dx`` with
-  ``kappa^2 = |r' x r''|^2 / |r'|^6 = (A B - C^2) / A^3`` (``A = r'.r'``,
-  ``B = r''.r''``, ``C = r'.r''``), which is smooth at zero curvature;
+* bending: energy ``(EJ/2) int k^2 dx`` with the regular bending measure
+  ``k^2 = |r' x r''|^2 = A B - C^2`` (``A = r'.r'``, ``B = r''.r''``, ``C = r'.r''``),
+  which is the geometric ``kappa^2 = |r' x r''|^2 / |r'|^6`` of physics.md times
+  ``|r'|^6 = (1 + eps)^6``: the two agree to ``6 eps`` relative (below 1e-3 at the
+  largest taut strains here), but ``kappa`` is singular where a slack element is
+  compressed towards ``|r'| = 0`` (the slack excess of an element shows as axial
+  compression; with ``1 / A^3`` Newton failed there), while ``k^2`` is a polynomial
+  in ``e``, smooth everywhere (physics.md "Slack");
 * material law ``N(u)``, ``u = EA eps + c eps_dot``: ``symmetric`` ``N = u``;
   ``tension_only`` ``N = max(0, u)`` with the kink replaced by the C1 quadratic
   ``(u + h)^2 / (4 h)`` on ``|u| < h``, ``h = EA * slack_smoothing_strain``;
@@ -290,7 +295,7 @@ def axial_energy_density(u, law, hw, ea):
 
 @njit(cache=True, inline="always")
 def _bending_rows(v3, m3, want_hess):
-    """Gradient and Hessian of ``f = kappa^2 = (A B - C^2) / A^3`` w.r.t. ``a = r'``
+    """Gradient and Hessian of the bending measure ``f = k^2 = A B - C^2`` w.r.t. ``a = r'``
     and ``b = r''`` (``A = a.a``, ``B = b.b``, ``C = a.b``; physics.md §3).
 
     Reads rows ``_A1``, ``_B1`` of ``v3``; writes ``df/da``, ``df/db`` to ``_GBA``,
@@ -304,23 +309,19 @@ def _bending_rows(v3, m3, want_hess):
         A += v3[_A1, i] * v3[_A1, i]
         B += v3[_B1, i] * v3[_B1, i]
         C += v3[_A1, i] * v3[_B1, i]
-    iA = 1.0 / A
-    iA2 = iA * iA
-    iA3 = iA2 * iA
-    iA4 = iA3 * iA
-    f = (A * B - C * C) * iA3
-    fA = -2.0 * B * iA3 + 3.0 * C * C * iA4
-    fB = iA2
-    fC = -2.0 * C * iA3
+    f = A * B - C * C
+    fA = B
+    fB = A
+    fC = -2.0 * C
     for i in range(3):
         v3[_GBA, i] = 2.0 * v3[_A1, i] * fA + v3[_B1, i] * fC
         v3[_GBB, i] = 2.0 * v3[_B1, i] * fB + v3[_A1, i] * fC
     if not want_hess:
         return f
-    fAA = 6.0 * B * iA4 - 12.0 * C * C * iA4 * iA
-    fAB = -2.0 * iA3
-    fAC = 6.0 * C * iA4
-    fCC = -2.0 * iA3
+    fAA = 0.0
+    fAB = 1.0
+    fAC = 0.0
+    fCC = -2.0
     # H = fA HA + fB HB + fC HC + sum fij dXi^T dXj with dA = [2a, 0], dB = [0, 2b],
     # dC = [b, a]; HA = diag(2I, 0), HB = diag(0, 2I), HC = [[0, I], [I, 0]]
     # (fBB = fBC = 0).
@@ -346,7 +347,7 @@ def _elastic_scalar(ax, ay, az, adx, ady, adz, bx, by, bz, EA, cd, EJ, law, hw, 
     With ``a = r'``, ``a_dot = d(r')/dt``, ``b = r''`` returns
     ``(N, dN/du, Ne, |a|, fa (3), fb (3))`` where the generalised force of the point is
     ``g_k fa + p_k fb`` per unit length: ``fa = N t + (EJ/2) df/da``,
-    ``fb = (EJ/2) df/db``, ``f = kappa^2 = (A B - C^2) / A^3`` (physics.md §3).
+    ``fb = (EJ/2) df/db``, ``f = k^2 = A B - C^2`` (module docstring).
     """
     N = 0.0
     Np = 0.0
@@ -378,13 +379,10 @@ def _elastic_scalar(ax, ay, az, adx, ady, adz, bx, by, bz, EA, cd, EJ, law, hw, 
         A = ax * ax + ay * ay + az * az
         B = bx * bx + by * by + bz * bz
         C = ax * bx + ay * by + az * bz
-        iA = 1.0 / A
-        iA2 = iA * iA
-        iA3 = iA2 * iA
         hb = 0.5 * EJ
-        fA = hb * (-2.0 * B * iA3 + 3.0 * C * C * iA3 * iA)
-        fB = hb * iA2
-        fC = hb * (-2.0 * C * iA3)
+        fA = hb * B
+        fB = hb * A
+        fC = hb * (-2.0 * C)
         fax += 2.0 * ax * fA + bx * fC
         fay += 2.0 * ay * fA + by * fC
         faz += 2.0 * az * fA + bz * fC

@@ -70,11 +70,15 @@ class Snapshot:
     node_arc_length : ndarray, shape (n,)
         Unstretched arc length of each node from the winch exit [m].
     axial_force : ndarray, shape (n - 1,)
-        Axial force of each element (mean over its Gauss points) [N].
+        Axial force of each element (segment), for ANCF-ALE the mean over its Gauss
+        points [N].
     tension_master, tension_subsatellite : float
-        Axial force at the master end and at the subsatellite end [N].
+        Axial force of the first element (at the winch exit) and of the last one (at
+        the subsatellite), as in ``axial_force`` [N].
     slack_elements : int
-        Elements whose axial force is zero at one or more Gauss points.
+        Elements whose ``axial_force`` is zero or negative (:func:`slack_count`): an
+        element counted here carries no force, and one that carries force is not
+        counted.
     master, subsatellite : BodyState
     newton_iterations : int
         Newton iterations since the start of the run (0 for explicit models).
@@ -100,6 +104,20 @@ class Snapshot:
     subsatellite: BodyState
     newton_iterations: int = 0
     constraint_residual: float = 0.0
+
+
+def slack_count(axial_force) -> int:
+    """Number of slack elements: those whose axial force is ``<= 0`` [-].
+
+    This is the one definition of slack used by every model, the messages
+    (``TetherState.slack_elements``) and the report's slack events.
+
+    Parameters
+    ----------
+    axial_force : array_like, shape (n,)
+        Axial force of each element [N].
+    """
+    return int(np.count_nonzero(np.asarray(axial_force, dtype=float) <= 0.0))
 
 
 def relative_angles(rel: np.ndarray) -> tuple[float, float]:

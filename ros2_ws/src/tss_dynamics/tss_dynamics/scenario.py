@@ -97,12 +97,14 @@ class TetherSettings:
     see docs/calibration.md)."""
     bending: bool = True
     """Include the bending term ``EJ kappa`` (J of a solid circular section)."""
-    material_law: str = field(default="tension_only",
-                              metadata={"choices": ("tension_only", "tension_only_gated", "symmetric")})
-    """``tension_only``: ``N = max(0, EA eps + c eps_dot)`` (physics.md §3, the default);
-    ``tension_only_gated``: the same times a C1 step in the strain, so a tether with
-    ``eps < 0`` is slack even while being straightened (no damping force in slack);
-    ``symmetric``: the tether may push."""
+    material_law: str = field(default="tension_only_gated",
+                              metadata={"choices": ("tension_only_gated", "tension_only", "symmetric")})
+    """``tension_only_gated`` (the default): ``N = G(eps) max(0, EA eps + c eps_dot)``
+    with ``G`` a C1 step in the strain, so a tether with ``eps <= 0`` carries no force,
+    damping included (physics.md §3: a slack tether carries no force at all);
+    ``tension_only``: ``N = max(0, EA eps + c eps_dot)``, under which a compressed
+    tether being straightened pulls with ``c eps_dot``; ``symmetric``: the tether may
+    push."""
     slack_smoothing_strain: float = field(default=1e-7, metadata={"min": 0.0})
     """Half-width of the strain band over which the tension-only kink is smoothed [-]."""
     tension_ignored: bool = False

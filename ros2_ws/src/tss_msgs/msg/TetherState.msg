@@ -31,9 +31,11 @@ float64[] node_arc_length
 # Axial force of each element (node i to node i+1), mean over its Gauss points;
 # zero for a slack element [N].
 float64[] axial_force
-# Axial force at the master (winch) end of the tether [N].
+# Tension at the master (winch) end: the axial_force of the first element [N].
 float64 tension_master
-# Axial force at the subsatellite end of the tether [N].
+# Tension at the subsatellite end: the axial_force of the last element [N].
 float64 tension_subsatellite
-# Number of elements with zero axial force at one or more Gauss points (slack).
+# Number of slack elements: elements whose axial_force is zero or negative, so an
+# element counted here carries no force and an element that pulls is never counted.
+# The report's slack events use the same definition (a sample is slack when this is > 0).
 uint32 slack_elements
