@@ -89,6 +89,9 @@ this angle relative to the orbital frame since the factorisation [rad]: its mass
 Jacobian a few per cent off costs a second Newton iteration in every step.  On the paper
 Sec. 5.1.2 case (1000 s) with offset attachments: 0.78 s with 0.003 rad, 0.80 s with
 0.005, 0.84 s with 0.01, 0.86 s with 0.001, 0.95 s with the age limit alone."""
+MAX_BACKTRACKS = 3
+"""Halvings of a Newton correction that raised the residual (line search), before the
+iteration goes on from the last point reached."""
 PIVOT_THRESHOLD = 1e-10
 """Relative pivot size below which the pivot-free band LU falls back to pivoting."""
 
@@ -444,6 +447,7 @@ def hht_steps(lay, dyn, q, qd, qdd, fn, lengths, t0, h, nsteps, tp, ti, gx, gw, 
     fout = np.empty(n)
     phi = np.empty(n)
     rhs = np.empty(n)
+    dlast = np.zeros(n)
     ws = chain_workspace_nb(gx.shape[0])
     prepare_tables(ws, lengths[-1], tp, gx, gw, fcode, fpar, 1.0, cK, cC)
     ln = lengths.copy()
@@ -497,6 +501,9 @@ def hht_steps(lay, dyn, q, qd, qdd, fn, lengths, t0, h, nsteps, tp, ti, gx, gw, 
             res_prev = np.inf
             finite = True
             iters = 0
+            frac = 1.0          # part of the last correction dlast applied
+            backtracks = 0
+            last_fresh = False  # dlast was computed with a fresh Jacobian
             for it in range(maxit + 1):
                 need = (not jac_valid) or max_age == 0
                 assemble_system(lay, qn, qdn, qddn, ln, v1, a_cmd, tp, ti, gx, gw, fcode, fpar,
@@ -532,6 +539,23 @@ def hht_steps(lay, dyn, q, qd, qdd, fn, lengths, t0, h, nsteps, tp, ti, gx, gw, 
                     break
                 if it == maxit:
                     break
+                if last_fresh and res > res_prev and backtracks < MAX_BACKTRACKS:
+                    # line search: the last correction raised the residual (an iterate
+                    # across the tension-only kinks); take back half of what is applied
+                    back = 0.5 * frac
+                    frac -= back
+                    backtracks += 1
+                    for i in range(n):
+                        d = back * dlast[i]
+                        if dyn[i]:
+                            qddn[i] -= d
+                            qn[i] -= bh2 * d
+                            qdn[i] -= gh * d
+                        else:
+                            qn[i] -= d
+                    continue
+                frac = 1.0
+                backtracks = 0
                 if not need and it >= 1 and res > JACOBIAN_RATE * res_prev:
                     # slow with the kept Jacobian: evaluate it at this iterate
                     assemble_system(lay, qn, qdn, qddn, ln, v1, a_cmd, tp, ti, gx, gw, fcode,
@@ -561,6 +585,9 @@ def hht_steps(lay, dyn, q, qd, qdd, fn, lengths, t0, h, nsteps, tp, ti, gx, gw, 
                     band_solve_nopivot(ab, n, KL, KU, rhs)
                 iters += 1
                 res_prev = res
+                for i in range(n):
+                    dlast[i] = rhs[i]
+                last_fresh = need
                 dqmax = 0.0
                 qmax = 0.0
                 for i in range(n):
