@@ -49,6 +49,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from scipy.integrate import trapezoid
 
 from tss_dynamics.banded import LDAB
 from tss_dynamics.element import gauss_legendre_01, tether_parameters
@@ -180,7 +181,7 @@ class AncfModel(TetherModel):
         d_nodes = np.interp(s_nodes, sf, df)
         eps_nodes = strain(s_nodes)
         dL = float(df[-1])
-        D = float(np.trapezoid(df, sf))                     # int_0^L d(s) ds
+        D = float(trapezoid(df, sf))                        # int_0^L d(s) ds
         # master at the origin and at rest first, then shift to the requested origin;
         # the attachment point and its velocity (a spinning rigid master moves it)
         anchor, v_anchor = self.master.initial_anchor()
