@@ -127,3 +127,18 @@ def test_bad_key_gives_a_clear_settings_error(tmp_path):
         load_scenario(str(bad))
     with pytest.raises(SettingsError, match="no scenario named 'nope'"):
         load_scenario("nope")
+
+
+@pytest.mark.parametrize("written", ["1e9", "1.0e9", "1.0E9", "1.0e+9", "1e+09", "+1e9", "10e8"])
+def test_numbers_with_any_exponent_form_are_floats(tmp_path, written):
+    # YAML 1.1 (PyYAML) reads 1e9 and 1.0e9 as strings; the scenario loader reads them as 1e9.
+    f = tmp_path / "mine.yaml"
+    f.write_text(f"base: smoke\ntether:\n  youngs_modulus_pa: {written}\n")
+    assert load_scenario(str(f)).tether.youngs_modulus_pa == 1.0e9
+
+
+def test_a_word_is_still_not_a_number(tmp_path):
+    f = tmp_path / "mine.yaml"
+    f.write_text("base: smoke\ntether:\n  youngs_modulus_pa: e9\n")
+    with pytest.raises(SettingsError, match="youngs_modulus_pa: expected a number, got 'e9'"):
+        load_scenario(str(f))

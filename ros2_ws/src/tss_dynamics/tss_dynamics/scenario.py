@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import math
 import os
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import List, Optional
@@ -22,6 +23,21 @@ from typing import List, Optional
 import yaml
 
 from tss_dynamics.settings import SettingsError, as_dict, build, deep_merge
+
+
+class ScenarioLoader(yaml.SafeLoader):
+    """PyYAML's safe loader with YAML 1.2's float rule.
+
+    PyYAML follows YAML 1.1, where a float needs a dot and a signed exponent
+    (``1.0e+9``): ``1e9`` and ``1.0e9`` would load as strings.  Users write them that
+    way, so numbers with an unsigned or dot-less exponent are floats here too.
+    """
+
+
+ScenarioLoader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(r"^[-+]?(?:[0-9][0-9_]*(?:\.[0-9_]*)?|\.[0-9_]+)[eE][-+]?[0-9]+$"),
+    list("-+0123456789."))
 
 PACKAGE = "tss_dynamics"
 
@@ -339,7 +355,7 @@ def _read_chain(path: Path, seen: tuple = ()) -> dict:
     if path in seen:
         raise SettingsError(f"scenario base chain loops: {' -> '.join(map(str, seen + (path,)))}")
     try:
-        doc = yaml.safe_load(path.read_text()) or {}
+        doc = yaml.load(path.read_text(), Loader=ScenarioLoader) or {}
     except yaml.YAMLError as exc:
         raise SettingsError(f"{path}: not valid YAML: {exc}") from None
     if not isinstance(doc, dict):
