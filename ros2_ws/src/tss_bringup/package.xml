@@ -7,20 +7,31 @@
   <maintainer email="maintainers@tss-sim.org">TSS simulator maintainers</maintainer>
   <license>Apache-2.0</license>
 
+  <!-- Every key is what the package's modules import (tests/test_package_deps.py checks
+       it). The -pip keys and mcap-ros2-support (which brings mcap and zstandard) install
+       from PyPI: with rosdep on Ubuntu 24.04 set PIP_BREAK_SYSTEM_PACKAGES=1 (README,
+       "Stock install"). The live view's foxglove-sdk has no rosdep key: pip install it
+       (README, "Viewers"). -->
+  <buildtool_depend>python3-setuptools</buildtool_depend>
+
   <exec_depend>rclpy</exec_depend>
-  <exec_depend>std_msgs</exec_depend>
+  <exec_depend>launch</exec_depend>
+  <exec_depend>launch_ros</exec_depend>
+  <exec_depend>rosgraph_msgs</exec_depend>
+  <!-- imported by name by the recorder and replay (the types of tss_dynamics.convert.TOPICS) -->
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>visualization_msgs</exec_depend>
-  <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>tss_msgs</exec_depend>
   <exec_depend>tss_dynamics</exec_depend>
   <exec_depend>tss_planner</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
-  <!-- numba, casadi, rosbags, mcap: pip packages (no rosdep keys); see README -->
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
+  <exec_depend>python3-rosbags-pip</exec_depend>
+  <exec_depend>mcap-ros2-support</exec_depend>
 
+  <test_depend>builtin_interfaces</test_depend>
   <test_depend>python3-pytest</test_depend>
 
   <export>

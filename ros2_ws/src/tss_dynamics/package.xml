@@ -7,15 +7,24 @@
   <maintainer email="maintainers@tss-sim.org">TSS simulator maintainers</maintainer>
   <license>Apache-2.0</license>
 
+  <!-- Every key is what the package's modules import (tests/test_package_deps.py checks
+       it). The -pip keys install from PyPI: with rosdep on Ubuntu 24.04 set
+       PIP_BREAK_SYSTEM_PACKAGES=1 (README, "Stock install"). -->
+  <buildtool_depend>python3-setuptools</buildtool_depend>
+
   <exec_depend>rclpy</exec_depend>
+  <exec_depend>ament_index_python</exec_depend>
+  <exec_depend>builtin_interfaces</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>visualization_msgs</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
+  <!-- /tf_static for RViz (convert.view_frame_tf; optional where the wheels lack it) -->
+  <exec_depend>tf2_msgs</exec_depend>
   <exec_depend>tss_msgs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
-  <!-- numba, casadi, rosbags, mcap: pip packages (no rosdep keys); see README -->
   <exec_depend>python3-scipy</exec_depend>
+  <exec_depend>python3-numba</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
 
   <test_depend>python3-pytest</test_depend>

@@ -7,13 +7,17 @@
   <maintainer email="maintainers@tss-sim.org">TSS simulator maintainers</maintainer>
   <license>Apache-2.0</license>
 
+  <!-- Every key is what the package's modules import (tests/test_package_deps.py checks
+       it). casadi-pip installs CasADi (with IPOPT) from PyPI: with rosdep on Ubuntu 24.04
+       set PIP_BREAK_SYSTEM_PACKAGES=1 (README, "Stock install"). -->
+  <buildtool_depend>python3-setuptools</buildtool_depend>
+
   <exec_depend>rclpy</exec_depend>
   <exec_depend>tss_msgs</exec_depend>
   <exec_depend>tss_dynamics</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
-  <!-- numba, casadi, rosbags, mcap: pip packages (no rosdep keys); see README -->
   <exec_depend>python3-scipy</exec_depend>
-  <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>casadi-pip</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
 
   <test_depend>python3-pytest</test_depend>

@@ -3,6 +3,9 @@
 Shared by ``./tss simulate`` and the mission runner so that both fly exactly the same
 profile: a ``plan`` deployment is solved once, written as a profile CSV, and the
 scenario is switched to ``kind: profile`` on that file.
+
+The plan -> law resolution lives here, not in ``tss_dynamics``: this package depends on
+both the dynamics core and the planner, while the core depends on neither.
 """
 
 from __future__ import annotations
@@ -11,10 +14,31 @@ import dataclasses
 from pathlib import Path
 
 from tss_dynamics import convert
+from tss_dynamics import deployment
 
 
 class PlanFailed(RuntimeError):
     """The planner found no verified profile; the message is the planner's sentence."""
+
+
+def plan_law(scenario) -> deployment.ProfileLaw:
+    """Solve ``scenario.planner`` and return the planned law (``deployment.kind: plan``).
+
+    Raises
+    ------
+    tss_dynamics.deployment.DeploymentError
+        When the plan failed (with the planner's message).
+    """
+    from tss_planner.planner import plan
+
+    return deployment.ProfileLaw.from_plan(plan(scenario))
+
+
+def make_law(scenario) -> deployment.DeploymentLaw:
+    """:func:`tss_dynamics.deployment.make_law`, with ``kind: plan`` solved by the planner."""
+    if scenario.deployment.kind == "plan":
+        return plan_law(scenario)
+    return deployment.make_law(scenario)
 
 
 def profile_to_message(profile, objective: str, cost: float, error: float):

@@ -7,7 +7,6 @@ paid-out length, and the winch limits of the scenario.
 
 import math
 import sys
-import types
 from types import SimpleNamespace
 
 import numpy as np
@@ -125,31 +124,12 @@ def test_make_law_profile_path_is_relative_to_the_scenario(tmp_path):
     assert isinstance(make_law(load_scenario("paper-5.1.1")), ConstantLaw)
 
 
-def fake_planner(monkeypatch, result):
-    module = types.ModuleType("tss_planner.planner")
-    calls = []
-
-    def plan(scenario):
-        calls.append(scenario.name)
-        return result
-
-    module.plan = plan
-    monkeypatch.setitem(sys.modules, "tss_planner.planner", module)
-    return calls
-
-
-def test_plan_law_calls_the_planner_and_reports_failure(monkeypatch):
-    t = np.arange(0.0, 601.0, 10.0)
-    _, v, a = smooth_profile(t)
-    good = SimpleNamespace(success=True, message="ok",
-                           profile=SimpleNamespace(t=t, velocity=v, acceleration=a, length=t))
-    calls = fake_planner(monkeypatch, good)
-    law = make_law(load_scenario("default"))
-    assert calls == ["default"] and isinstance(law, ProfileLaw)
-    assert law.velocity(300.0) == pytest.approx(0.3, rel=1e-9)
-    fake_planner(monkeypatch, SimpleNamespace(success=False, message="IPOPT: infeasible",
-                                              profile=None))
-    with pytest.raises(DeploymentError, match="plan failed: IPOPT: infeasible"):
+def test_make_law_refuses_a_plan_without_importing_the_planner(monkeypatch):
+    # The core does not depend on tss_planner (the plan is solved by tss_bringup.planning):
+    # a plan deployment is one clear error, and the planner is never imported.
+    monkeypatch.setitem(sys.modules, "tss_planner", None)
+    monkeypatch.setitem(sys.modules, "tss_planner.planner", None)
+    with pytest.raises(DeploymentError, match="deployment.kind 'plan' needs the planner"):
         make_law(load_scenario("default"))
 
 

@@ -24,6 +24,7 @@ import math
 
 import numpy as np
 
+from tss_dynamics.deployment import make_law
 from tss_dynamics.interface import BodyState, Snapshot, TetherModel, relative_angles
 # the orbit constants and rate live in orbit.py; re-exported for the models built here
 from tss_dynamics.orbit import MU_EARTH, R_EARTH, orbital_rate  # noqa: F401
@@ -224,8 +225,8 @@ def initial_separation_rate(scenario, initial_velocity=None) -> float:
     """Initial rate of change of the distance L'(0) [m/s].
 
     ``scenario.initial.separation_rate_m_s`` when set, else ``initial_velocity`` when
-    given, else the deployment law's velocity at t = 0 (for ``deployment.kind: plan``
-    this runs the planner; the runner passes ``initial_velocity`` to avoid that).
+    given, else the deployment law's velocity at t = 0 (``deployment.kind: plan`` needs
+    ``initial_velocity``: the core does not run the planner; the runner passes it).
 
     Parameters
     ----------
@@ -245,7 +246,6 @@ def initial_separation_rate(scenario, initial_velocity=None) -> float:
         if not math.isfinite(v):
             raise ValueError(f"initial_velocity must be finite, got {initial_velocity!r}")
         return v
-    from tss_dynamics.deployment import make_law  # deferred: deployment imports the planner lazily
     return float(make_law(scenario).velocity(0.0))
 
 

@@ -9,9 +9,9 @@ Cases
     the default scenario's parameters (10 m -> 600 m in 3000 s, station keeping to
     10 000 s, h = 0.05 s) with a stand-in pay-out law instead of the planner's profile:
     ``v(t) = v0 (1 - t / 3000 s)`` for ``t < 3000 s`` and 0 after, ``v0 = 2 * 590 / 3000``
-    m/s, so 590 m are paid out; the subsatellite is launched at ``v0``.  ``--plan``
-    uses the scenario's own ``plan`` law (:func:`tss_dynamics.deployment.make_law`)
-    instead.
+    m/s, so 590 m are paid out; the subsatellite is launched at ``v0``.
+    ``--profile FILE`` follows a planner profile CSV instead (``./tss plan --scenario
+    default --out FILE``; the core does not run the planner itself).
 
 Both are driven like the runner drives a model: one :meth:`AncfModel.advance` per winch
 control period (``winch.control_period_s``), with the law's velocity at the start of
@@ -41,15 +41,15 @@ def _stand_in_velocity(t: float) -> float:
     return v0 * (1.0 - t / DEPLOY_TIME_S) if t < DEPLOY_TIME_S else 0.0
 
 
-def case_setup(name: str, plan: bool = False, sim_seconds: float | None = None):
+def case_setup(name: str, profile: str | None = None, sim_seconds: float | None = None):
     """Scenario, velocity law ``v(t)`` and simulated duration of a benchmark case.
 
     Parameters
     ----------
     name : str
         One of :data:`CASES`.
-    plan : bool
-        ``deployment_mission`` only: follow the planner's profile.
+    profile : str, optional
+        ``deployment_mission`` only: follow this planner profile CSV.
     sim_seconds : float, optional
         Override the simulated duration [s] (shorter smoke runs).
 
@@ -63,10 +63,9 @@ def case_setup(name: str, plan: bool = False, sim_seconds: float | None = None):
         law, duration = (lambda t: 0.0), 1000.0
     elif name == "deployment_mission":
         sc = load_scenario("default", {"integrator": {"step_s": 0.05}})
-        if plan:
-            from tss_dynamics.deployment import make_law
-            law_obj = make_law(sc)
-            law = law_obj.velocity
+        if profile:
+            from tss_dynamics.deployment import ProfileLaw
+            law = ProfileLaw.read_csv(profile).velocity
         else:
             law = _stand_in_velocity
         duration = sc.end_time_s
@@ -90,7 +89,7 @@ def _drive(model: AncfModel, law, duration: float, period: float) -> None:
         k += 1
 
 
-def run_case(name: str, plan: bool = False, sim_seconds: float | None = None) -> dict:
+def run_case(name: str, profile: str | None = None, sim_seconds: float | None = None) -> dict:
     """Run one case and return its figures (see the module docstring).
 
     Returns
@@ -101,7 +100,7 @@ def run_case(name: str, plan: bool = False, sim_seconds: float | None = None) ->
         ``newton_iterations``, ``jacobians``, ``tolerance``, ``insertions``,
         ``warmup_seconds``, ``final_distance_m``, ``final_tension_n``.
     """
-    sc, law, duration = case_setup(name, plan, sim_seconds)
+    sc, law, duration = case_setup(name, profile, sim_seconds)
     period = sc.winch.control_period_s
     tw = time.perf_counter()
     warm = AncfModel(sc, initial_velocity=float(law(0.0)))
@@ -128,13 +127,13 @@ def main(argv=None) -> int:
     parser.add_argument("--json", action="store_true", help="one JSON object per line")
     parser.add_argument("--case", choices=CASES, action="append",
                         help="run only this case (repeatable); default: all")
-    parser.add_argument("--plan", action="store_true",
-                        help="deployment_mission follows the scenario's planned profile")
+    parser.add_argument("--profile", metavar="CSV", default=None,
+                        help="deployment_mission follows this planner profile CSV (./tss plan --out)")
     parser.add_argument("--sim-seconds", type=float, default=None,
                         help="override the simulated duration of every case [s]")
     args = parser.parse_args(argv)
     for name in args.case or CASES:
-        res = run_case(name, plan=args.plan, sim_seconds=args.sim_seconds)
+        res = run_case(name, profile=args.profile, sim_seconds=args.sim_seconds)
         if args.json:
             print(json.dumps(res), flush=True)
         else:

@@ -3,6 +3,13 @@
 Used by the dynamics node (publishing) and by the offline simulator (serializing into a
 bag), so both produce the same messages on the same topics.  All frames are
 ``orbital`` (x flight direction, z nadir, y = z × x).
+
+Viewers draw +z up, which would put the Earth above the tether.  :data:`VIEW_FRAME`
+(``orbital_zup``: x flight direction, z zenith, y = z × x, the negative orbit normal) is
+the orbital frame turned by 180 deg about its x axis; the static transform
+``orbital_zup -> orbital`` (:func:`view_frame_transform`, quaternion x=1, w=0, no
+translation) is published latched on :data:`VIEW_FRAME_TOPIC`, recorded in every bag,
+and on a stock install also on ``/tf_static`` (:func:`view_frame_tf`, for RViz).
 """
 
 from __future__ import annotations
@@ -11,7 +18,7 @@ import math
 
 import numpy as np
 from builtin_interfaces.msg import Duration, Time
-from geometry_msgs.msg import Point, Pose, PoseArray, Quaternion, Vector3
+from geometry_msgs.msg import Point, Pose, PoseArray, Quaternion, Transform, TransformStamped, Vector3
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import ColorRGBA, Header
 from tss_msgs.msg import SatelliteState, TetherState, WinchCommand
@@ -20,6 +27,8 @@ from visualization_msgs.msg import Marker, MarkerArray
 from tss_dynamics.interface import BodyState, Snapshot
 
 FRAME = "orbital"
+VIEW_FRAME = "orbital_zup"
+VIEW_FRAME_TOPIC = "/tss/view_frame"
 
 #: Topic names and types shared by the dynamics node, the simulator and the recorder.
 TOPICS = {
@@ -31,8 +40,9 @@ TOPICS = {
     "/tss/subsatellite/state": "tss_msgs/msg/SatelliteState",
     "/tss/winch/command": "tss_msgs/msg/WinchCommand",
     "/tss/plan": "tss_msgs/msg/DeploymentProfile",
+    VIEW_FRAME_TOPIC: "geometry_msgs/msg/TransformStamped",
 }
-LATCHED_TOPICS = ("/tss/plan",)
+LATCHED_TOPICS = ("/tss/plan", VIEW_FRAME_TOPIC)
 
 
 def to_time(t: float) -> Time:
@@ -145,6 +155,31 @@ def markers(s: Snapshot) -> MarkerArray:
         cube.color = ColorRGBA(r=0.6, g=0.7, b=1.0, a=1.0)
         out.markers.append(cube)
     return out
+
+
+def view_frame_transform(t: float = 0.0) -> TransformStamped:
+    """Static transform ``orbital_zup -> orbital``: 180 deg about x (module docstring).
+
+    A point ``p`` of the orbital frame is ``(p_x, -p_y, -p_z)`` in ``orbital_zup`` [m].
+    """
+    m = TransformStamped()
+    m.header = Header(stamp=to_time(t), frame_id=VIEW_FRAME)
+    m.child_frame_id = FRAME
+    m.transform = Transform(translation=Vector3(), rotation=Quaternion(x=1.0, y=0.0, z=0.0, w=0.0))
+    return m
+
+
+def view_frame_tf(t: float = 0.0):
+    """:func:`view_frame_transform` as the ``tf2_msgs/TFMessage`` of ``/tf_static``.
+
+    Raises
+    ------
+    ImportError
+        Where ``tf2_msgs`` is not installed (the pip set-up; a stock install has it).
+    """
+    from tf2_msgs.msg import TFMessage
+
+    return TFMessage(transforms=[view_frame_transform(t)])
 
 
 def winch_command(t: float, velocity: float, acceleration: float) -> WinchCommand:

@@ -15,8 +15,10 @@ built from ``scenario.deployment`` by :func:`make_law`:
     C1 and the acceleration continuous and equal to the planned L'' at the rows); the
     last velocity holds after the last row (zero for a finished deployment).
 ``plan``
-    solves ``scenario.planner`` with :func:`tss_planner.planner.plan` (imported only
-    then) and follows the resulting profile like ``profile``.
+    is not resolved here: the core does not depend on the planner.  The caller solves
+    the plan first (:func:`tss_bringup.planning.make_law`, or
+    :func:`tss_bringup.planning.resolve_deployment` which writes a ``profile``) and
+    :func:`make_law` raises :class:`DeploymentError` for it.
 
 The winch turns a law into one command per control period ``[k P, (k + 1) P)``
 (:class:`WinchController`): the velocity ``v(k P)`` and the feed-forward acceleration
@@ -448,22 +450,6 @@ class ProfileLaw(_PiecewiseLaw):
                     + v1 * (s3 - 0.5 * s4) + h * a1 * (0.25 * s4 - s3 / 3.0))
 
 
-def plan_law(scenario) -> ProfileLaw:
-    """Solve ``scenario.planner`` and return the planned law (``deployment.kind: plan``).
-
-    Raises
-    ------
-    DeploymentError
-        When ``tss_planner`` is not importable or the plan failed.
-    """
-    try:
-        from tss_planner.planner import plan
-    except ImportError as exc:
-        raise DeploymentError(f"deployment.kind 'plan' needs the tss_planner package "
-                              f"(tss_planner.planner.plan): {exc}") from None
-    return ProfileLaw.from_plan(plan(scenario))
-
-
 def make_law(scenario) -> DeploymentLaw:
     """The deployment law of ``scenario.deployment`` (module docstring).
 
@@ -478,7 +464,7 @@ def make_law(scenario) -> DeploymentLaw:
     Raises
     ------
     DeploymentError
-        When the profile cannot be read or the plan fails.
+        When the profile cannot be read, or for ``kind: plan`` (module docstring).
     """
     dep = scenario.deployment
     if dep.kind == "constant":
@@ -488,7 +474,9 @@ def make_law(scenario) -> DeploymentLaw:
     if dep.kind == "profile":
         return ProfileLaw.read_csv(scenario.resolve_path(dep.profile_file))
     if dep.kind == "plan":
-        return plan_law(scenario)
+        raise DeploymentError("deployment.kind 'plan' needs the planner, which the dynamics core "
+                              "does not import: solve it first (tss_bringup.planning.make_law, "
+                              "./tss simulate or ./tss mission; the winch node: source:=planner)")
     raise DeploymentError(f"deployment.kind {dep.kind!r} is unknown")
 
 
@@ -647,7 +635,7 @@ class WinchController:
 
     @classmethod
     def from_scenario(cls, scenario) -> "WinchController":
-        """Controller of ``scenario.deployment`` (may run the planner) and ``scenario.winch``."""
+        """Controller of ``scenario.deployment`` (not ``kind: plan``) and ``scenario.winch``."""
         return cls(make_law(scenario), scenario.winch)
 
     def period_index(self, t: float) -> int:

@@ -41,7 +41,7 @@ from rclpy.duration import Duration
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy, HistoryPolicy, DurabilityPolicy
 from rosgraph_msgs.msg import Clock
-from geometry_msgs.msg import PoseArray
+from geometry_msgs.msg import PoseArray, TransformStamped
 from tss_msgs.msg import SatelliteState, TetherState, WinchCommand
 from visualization_msgs.msg import MarkerArray
 
@@ -96,6 +96,7 @@ class DynamicsNode(Node):
         }
         self.create_subscription(WinchCommand, "/tss/winch/command", self.on_command, qos)
         self.counts: Counter = Counter()
+        self._publish_view_frame()
         self.rejected = 0
         self.commands: dict[int, tuple[float, float]] = {}
         self.current = (0.0, 0.0)
@@ -189,6 +190,20 @@ class DynamicsNode(Node):
         self.model = make_model(self.scenario, self.model_name, initial_velocity=initial_velocity)
         self.wall_start = time.monotonic()
         self._publish_state()
+
+    def _publish_view_frame(self) -> None:
+        """Latch the z-up view frame (:func:`tss_dynamics.convert.view_frame_transform`)."""
+        latched = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                             durability=DurabilityPolicy.TRANSIENT_LOCAL)
+        self.view_pub = self.create_publisher(TransformStamped, convert.VIEW_FRAME_TOPIC, latched)
+        self.view_pub.publish(convert.view_frame_transform())
+        self.counts[convert.VIEW_FRAME_TOPIC] += 1
+        try:  # /tf_static for RViz where tf2_msgs exists (a stock install; not the pip wheels)
+            tf = convert.view_frame_tf()
+        except ImportError:
+            return
+        self.tf_pub = self.create_publisher(type(tf), "/tf_static", latched)
+        self.tf_pub.publish(tf)
 
     def _publish(self, topic: str, msg) -> None:
         self.pub[topic].publish(msg)

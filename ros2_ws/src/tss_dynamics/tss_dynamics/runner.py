@@ -138,8 +138,8 @@ def run(scenario, model=None, on_snapshot=None, on_command=None, progress=None, 
     on_reject : callable(WinchCommand), optional
         Called for every command the limiter refuses (also logged as a warning).
     law : DeploymentLaw, optional
-        Default :func:`~tss_dynamics.deployment.make_law` (runs the planner for
-        ``deployment.kind: plan``).
+        Default :func:`~tss_dynamics.deployment.make_law` (which refuses
+        ``deployment.kind: plan``: pass :func:`tss_bringup.planning.make_law`'s law).
 
     Returns
     -------
