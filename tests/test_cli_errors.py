@@ -40,3 +40,27 @@ def test_bag_info_on_a_missing_or_damaged_bag(tmp_path):
     (tmp_path / "junk" / "junk_0.mcap").write_bytes(b"\x89MCAP0\r\n garbage")
     code, out = run("tss_bringup.bag", "recover", str(tmp_path / "junk"))
     assert code == 1 and "nothing to recover" in out and "Traceback" not in out
+
+
+def tss(*args, env=None):
+    import os
+
+    from rosproc import ROOT
+
+    p = subprocess.run([str(ROOT / "tss"), *args], capture_output=True, text=True, timeout=120,
+                       env=dict(os.environ, **(env or {})))
+    return p.returncode, p.stdout, p.stderr
+
+
+def test_an_unknown_subcommand_fails_before_any_set_up(tmp_path):
+    # A venv path that does not exist: set-up would try to create it, so it must not start.
+    code, out, err = tss("frobnicate", env={"TSS_VENV": str(tmp_path / "no-venv")})
+    assert code == 2 and "unknown command 'frobnicate'" in err and "[setup]" not in err
+    assert not (tmp_path / "no-venv").exists()
+
+
+@pytest.mark.parametrize("args, code", [(["--help"], 0), (["-h"], 0), ([], 2), (["nope"], 2)])
+def test_node_help_exits_0_and_a_bad_node_2(args, code):
+    got, out = run("tss_bringup.node", *args)
+    assert got == code and "usage: ./tss node" in out and "live" in out
+    assert ("unknown node 'nope'" in out) == (args == ["nope"])

@@ -9,7 +9,7 @@ data_files = [
     ("share/ament_index/resource_index/packages", ["resource/" + PACKAGE]),
     ("share/" + PACKAGE, ["package.xml"]),
 ]
-for folder in ("launch", "config"):
+for folder in ("launch", "config", "viewers"):
     files = sorted(glob(folder + "/*.*"))
     if files:
         data_files.append(("share/" + PACKAGE + "/" + folder, files))
@@ -29,6 +29,7 @@ setup(
     entry_points={
         "console_scripts": [
             "recorder_node=tss_bringup.recorder_node:main",
+            "live_view=tss_bringup.live_view:main",
         ],
     },
 )

@@ -27,6 +27,7 @@ NODES = {
     "dynamics": "tss_dynamics.dynamics_node",
     "winch": "tss_dynamics.winch_node",
     "recorder": "tss_bringup.recorder_node",
+    "live": "tss_bringup.live_view",  # only with --live (tss_bringup.live_view)
 }
 
 
@@ -96,7 +97,7 @@ class Mission:
 
     def stop_all(self) -> dict:
         codes = {}
-        for name in ("winch", "planner", "dynamics", "recorder"):
+        for name in ("winch", "planner", "dynamics", "recorder", "live"):
             codes[name] = self.stop(name)
         return codes
 
@@ -158,8 +159,11 @@ def summarize(bag: Path, stats: Path) -> dict:
 
 def run_mission(scenario_name: str, bag: Path, *, objective: str = "", model: str = "",
                 domain_id: int | None = None, timeout_s: float = 30.0, show_progress: bool = True,
-                real_time_factor: float = 0.0) -> dict:
-    """Run one mission to the end and return its summary (see :func:`summarize`)."""
+                real_time_factor: float = 0.0, live: dict | None = None) -> dict:
+    """Run one mission to the end and return its summary (see :func:`summarize`).
+
+    ``live``: parameters of a live-view node to start too (``./tss mission --live``).
+    """
     from tss_dynamics.scenario import load_scenario
 
     scenario = load_scenario(scenario_name)
@@ -174,9 +178,13 @@ def run_mission(scenario_name: str, bag: Path, *, objective: str = "", model: st
     source = "planner" if scenario.deployment.kind == "plan" else "scenario"
     model = model or scenario.model
     params = mission_params(scenario_name, bag, stats, objective, model, real_time_factor, timeout_s, source)
+    if live is not None:
+        params["live"] = live
     m = Mission(params, env, stats)
     failure = ""
     try:
+        if live is not None:
+            m.start("live")
         m.start("recorder")
         m.start("planner")
         m.start("dynamics")
@@ -215,6 +223,8 @@ def main(argv=None) -> int:
     ap.add_argument("--domain-id", type=int, help="ROS_DOMAIN_ID for all nodes")
     ap.add_argument("--real-time-factor", type=float, default=0.0, help="0 = as fast as possible")
     ap.add_argument("--json", action="store_true")
+    ap.add_argument("--live", nargs="?", type=int, const=8765, metavar="PORT",
+                    help="stream to Foxglove on ws://127.0.0.1:PORT (default 8765; README, Viewers)")
     args = ap.parse_args(argv)
     root = Path(os.environ.get("TSS_ROOT", "."))
     stamp = datetime.now().strftime("%Y%m%d-%H%M%S")
@@ -222,7 +232,8 @@ def main(argv=None) -> int:
     bag = args.bag or root / "bags" / f"mission-{name}-{stamp}"
     out = run_mission(args.scenario, bag, objective=args.objective, model=args.model,
                       domain_id=args.domain_id, real_time_factor=args.real_time_factor,
-                      show_progress=not args.json)
+                      show_progress=not args.json,
+                      live=None if args.live is None else {"port": args.live})
     if args.json:
         print(json.dumps(out))
     else:
