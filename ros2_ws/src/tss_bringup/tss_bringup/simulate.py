@@ -57,6 +57,7 @@ def simulate(scenario, bag_path: Path, model_name: str | None = None, end_time: 
             writer.add_topic(topic, msgtype, latched=topic in convert.LATCHED_TOPICS)
         if plan_msg is not None:
             writer.write("/tss/plan", 0, serialize_message(plan_msg))
+        writer.write(convert.VIEW_FRAME_TOPIC, 0, serialize_message(convert.view_frame_transform()))
 
         def on_command(t, velocity, acceleration):
             ns = convert.time_ns(t)

@@ -29,6 +29,8 @@ from tss_dynamics.interface import BodyState, Snapshot
 FRAME = "orbital"
 VIEW_FRAME = "orbital_zup"
 VIEW_FRAME_TOPIC = "/tss/view_frame"
+#: Edge of the cube drawn for each satellite in the viewers [m] (not its physical size).
+SATELLITE_MARKER_SIZE_M = {"master": 4.0, "subsatellite": 2.0}
 
 #: Topic names and types shared by the dynamics node, the simulator and the recorder.
 TOPICS = {
@@ -146,7 +148,8 @@ def markers(s: Snapshot) -> MarkerArray:
     line.points = [_point(p) for p in s.node_positions]
     line.lifetime = Duration(sec=0)
     out = MarkerArray(markers=[line])
-    for i, (b, size) in enumerate(((s.master, 4.0), (s.subsatellite, 2.0)), start=1):
+    for i, b in enumerate((s.master, s.subsatellite), start=1):
+        size = SATELLITE_MARKER_SIZE_M[b.name]
         q = b.orientation_xyzw
         cube = Marker(header=st, ns="tss", id=i, type=Marker.CUBE, action=Marker.ADD)
         cube.pose = Pose(position=_point(b.position),
