@@ -67,7 +67,7 @@ cp "$VENV/local_setup.sh" "$VENV/local_setup.bash"
 build_inputs() {
   (cd "$WS/src" && find . -type f \( -name package.xml -o -name CMakeLists.txt -o -name setup.py \
       -o -name setup.cfg -o -name '*.msg' -o -name '*.srv' -o -path '*/resource/*' \
-      -o -path '*/launch/*' -o -path '*/config/*' -o -path '*/scenarios/*' \) -print | LC_ALL=C sort)
+      -o -path '*/launch/*' -o -path '*/config/*' -o -path '*/scenarios/*' -o -path '*/viewers/*' \) -print | LC_ALL=C sort)
 }
 build_hash="$( (build_inputs; cd "$WS/src" && build_inputs | xargs cat; cat "$ROOT/tools/cmake/drop_opt_python_includes.cmake"; echo "$req_hash") | sha256sum | cut -c1-32)"
 if [[ $FORCE == 1 || "$(cat "$STAMPS/colcon" 2>/dev/null)" != "$build_hash" || ! -f "$WS/install/setup.bash" ]]; then
