@@ -135,3 +135,16 @@ def test_live_view_streams_tether_satellites_and_series(start_node, ros_context)
     assert (r.x, r.y, r.z, r.w) == (1.0, 0.0, 0.0, 0.0)
     node.destroy_node()
     assert proc.stop() == 0, proc.log()
+
+
+def test_a_taken_port_is_one_clear_error(start_node, tmp_path):
+    import foxglove
+
+    taken = foxglove.start_server(port=0, context=foxglove.Context())
+    try:
+        proc = start_node("tss_bringup.live_view", "live", port=taken.port)
+        assert proc.proc.wait(60) == 2
+        assert f"cannot serve the live view on 127.0.0.1:{taken.port}" in proc.log()
+        assert "Traceback" not in proc.log()
+    finally:
+        taken.stop()

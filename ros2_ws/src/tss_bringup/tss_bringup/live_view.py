@@ -141,7 +141,10 @@ class FoxgloveStream:
         if not scene_rate_hz > 0.0:
             raise ValueError(f"scene_rate_hz must be > 0, got {scene_rate_hz!r}")
         self.context = foxglove.Context()
-        self.server = foxglove.start_server(name="tss mission", host=host, port=port, context=self.context)
+        try:
+            self.server = foxglove.start_server(name="tss mission", host=host, port=port, context=self.context)
+        except RuntimeError as exc:  # FoxgloveError: the port is taken, the host is not ours
+            raise ValueError(f"cannot serve the live view on {host}:{port}: {exc}") from None
         self.scene = SceneUpdateChannel(SCENE_TOPIC, context=self.context)
         self.tf = FrameTransformChannel(TF_TOPIC, context=self.context)
         self.series = foxglove.Channel(SERIES_TOPIC, schema=SERIES_SCHEMA, context=self.context)

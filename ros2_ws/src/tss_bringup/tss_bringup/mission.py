@@ -245,6 +245,9 @@ def main(argv=None) -> int:
         print(f"slack events: {out['slack_events']}")
         if out["failure"]:
             print(f"mission failed: {out['failure']}")
+    if args.live is not None and out["exit_codes"].get("live"):
+        print(f"live view failed (log: {Path(out['bag']).parent / (Path(out['bag']).name + '.stats')}/live.log)",
+              file=sys.stderr)
     return 1 if out["failure"] else 0
 
 
