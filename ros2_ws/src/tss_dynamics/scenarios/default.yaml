@@ -84,7 +84,9 @@ planner:                     # optimal deployment by the Gauss pseudospectral me
   points_per_interval: 12    # Legendre-Gauss points per interval [-]
   clustering_ratio: 2.0      # geometric growth of the interval lengths from the start [-]
   control_bounds: bernstein  # where Tmin <= T <= Tmax holds: bernstein (everywhere) | dense (extra points) | lg (collocation points only: the classical GPM)
-  max_refinements: 5         # mesh refinements allowed when the verified error exceeds tolerance_m [-]
+  max_refinements: 5         # mesh refinement passes allowed (switch, residual and verified-error passes) [-]
+  refinement: switches       # switches: breaks at the detected bang/singular switch times (optimal objective), residual refinement | error: verified-error refinement only
+  strict: false              # true: IPOPT's Solved_To_Acceptable_Level counts as a failure
   tolerance_m: 0.1           # largest accepted final-state error of the verified plan [m]
   sample_rate_hz: 1.0        # sampling of the written profile [Hz]
 

@@ -3,7 +3,9 @@
 # clustered intervals, the tension bounded everywhere (Bernstein coefficients) and
 # mesh refinement - so the flown tension stays within 0 <= T <= 0.4 N between the
 # collocation points too.  The ANCF-ALE tether then stays taut through the deployment
-# and shows no metre-scale rebound (`./tss reproduce`, Sec. 5.2.1).
+# and shows no metre-scale rebound (`./tss reproduce`, Sec. 5.2.1).  It keeps the
+# verified-error refinement the reproduction used (`refinement: error`), so its plan
+# and the reproduced numbers stay as they are.
 base: paper-5.2.1-optimal
 description: "Sec. 5.2.1 objective with the tension bounded everywhere (no rebound expected)"
 planner:
@@ -12,4 +14,5 @@ planner:
   clustering_ratio: 2.0
   control_bounds: bernstein
   max_refinements: 5
+  refinement: error          # the plan of the reproduction (docs/reproduction): no switch resolution
   tolerance_m: 0.1

@@ -213,6 +213,13 @@ class PlannerSettings:
     paper's; between the points the flown tension may leave the bounds)."""
     max_refinements: int = field(default=5, metadata={"min": 0})
     """Mesh refinements allowed when the verified error exceeds the tolerance."""
+    refinement: str = field(default="switches", metadata={"choices": ("switches", "error")})
+    """``switches``: for the optimal objective, meshes with breaks at the detected
+    switch times (as NLP variables) and ph refinement on the collocation residual, then
+    on the verified error; ``error``: ph refinement on the verified error only (the
+    planner before switch resolution).  ``control_bounds: lg`` always uses ``error``."""
+    strict: bool = False
+    """Treat IPOPT's ``Solved_To_Acceptable_Level`` as a failure."""
     tolerance_m: float = field(default=0.1, metadata={"gt": 0.0})
     """Largest accepted final-state error of the verified plan [m]."""
     sample_rate_hz: float = field(default=1.0, metadata={"gt": 0.0})

@@ -38,14 +38,15 @@ def test_cost_agrees_with_a_much_finer_mesh(make_problem, default_plans):
     assert default_plans["improved"].cost == pytest.approx(fine_result.cost, rel=1e-3)
 
 
-def test_optimal_cost_converges_more_slowly(make_problem, default_plans):
-    """The optimal objective is linear in the tension (bang and singular arcs), and the
-    Bernstein bound smooths the switches on coarse intervals: the default mesh is within
-    0.5 % of the fine-mesh cost and above it (a restriction, not an error)."""
+def test_without_switch_resolution_the_optimal_cost_sits_above_a_finer_mesh(make_problem):
+    """The optimal objective is linear in the tension (bang and singular arcs); with the
+    verified-error refinement only (``refinement: error``) the Bernstein bound smooths
+    the switches: the 8 x 12 mesh is above a 16 x 12 one, by less than 0.5 %."""
+    coarse = plan(make_problem("optimal").with_changes(mesh={"refinement": "error"}))
     fine = plan(make_problem("optimal", mesh=(16, 12, 1.35), refinements=0))
-    assert fine.success, fine.message
-    coarse = default_plans["optimal"].cost
-    assert fine.cost <= coarse <= fine.cost * 1.005
+    assert coarse.success and fine.success, (coarse.message, fine.message)
+    assert fine.cost <= coarse.cost <= fine.cost * 1.005
+    assert coarse.mesh.switches == ()
 
 
 def test_station_keeping_is_solved_exactly(make_problem):

@@ -70,7 +70,9 @@ def test_result_and_profile_are_complete(default_plans):
     assert 0.0 <= prof.velocity[0] <= r.problem.initial_velocity_max_m_s
     assert set(r.summary()) == {"success", "message", "objective", "cost",
                                 "final_state_error_m", "solve_time_s", "iterations",
-                                "collocation_points"}
+                                "collocation_points", "solver_status", "solver_statuses",
+                                "start_time_s"}
+    assert r.summary()["solver_status"] == "Solve_Succeeded"
 
 
 def test_retrieval(make_problem):

@@ -27,6 +27,8 @@ def build_parser() -> argparse.ArgumentParser:
                     help="override the scenario's planner objective")
     ap.add_argument("--out", type=Path, help="write the profile CSV here (and a PNG beside it)")
     ap.add_argument("--json", action="store_true", help="print one JSON object")
+    ap.add_argument("--strict", action="store_true",
+                    help="treat IPOPT's Solved_To_Acceptable_Level as a failure")
     return ap
 
 
@@ -37,7 +39,8 @@ def _human(result) -> str:
              f"  cost                 {s['cost']}",
              f"  final-state error    {s['final_state_error_m']} m",
              f"  build + solve time   {s['solve_time_s']:.3f} s",
-             f"  IPOPT iterations     {s['iterations']} ({result.solver_status})",
+             f"  IPOPT iterations     {s['iterations']} (status {result.solver_status}; "
+             f"passes: {', '.join(result.solver_statuses) or 'none'})",
              f"  collocation points   {s['collocation_points']} in {result.intervals} intervals"
              f" ({result.refinements} refinements)"]
     m = result.metrics
@@ -61,11 +64,14 @@ def main(argv=None) -> int:
         if args.json:
             print(json.dumps({"success": False, "message": msg, "objective": args.objective,
                               "cost": None, "final_state_error_m": None, "solve_time_s": None,
-                              "iterations": 0, "collocation_points": 0}))
+                              "iterations": 0, "collocation_points": 0,
+                              "solver_status": "invalid_input", "solver_statuses": [],
+                              "start_time_s": 0.0}))
         else:
             print(msg, file=sys.stderr)
         return 2
-    result = plan(scenario, objective=args.objective)
+    extra = {"strict": True} if args.strict else {}
+    result = plan(scenario, objective=args.objective, **extra)
     written = []
     if args.out is not None and result.profile is not None and result.success:
         from tss_planner.plot import plot_profile

@@ -59,6 +59,12 @@ def check_points(nodes: np.ndarray, density: int) -> np.ndarray:
     return np.sort(np.concatenate(([-1.0, 1.0], inner)))
 
 
+MIN_PHASE = 1e-5
+"""Shortest phase between free breaks, as a fraction of the horizon [-]."""
+
+SWITCH_WINDOW = 0.1
+"""Largest move of a free break from its guess, as a fraction of the horizon [-]."""
+
 BERNSTEIN_MAX_POINTS = 17
 """Largest polynomial (number of values) whose bounds go on Bernstein coefficients."""
 
@@ -206,7 +212,7 @@ class GaussPseudospectral(Transcription):
         mesh = self.mesh
         par = ca.SX.sym("par", 4)
         tau_f, weights = par[0], [par[1], par[2], par[3]]
-        fractions = mesh.fractions()
+        fractions, free, edges = self._fractions()
         xs, g, kinds = [], [], []
         cost = 0
         layout = {"intervals": [], "g": []}
@@ -245,9 +251,43 @@ class GaussPseudospectral(Transcription):
                 kinds.append(("velocity", B.shape[0]))
         g.append(prev_end)  # terminal conditions on the quadrature end state
         kinds.append(("final", 4))
+        if free is not None:  # switch times: phases keep a non-negative duration
+            xs.append(free)
+            layout["S"] = offset
+            offset += free.numel()
+            g.append(ca.diff(edges))
+            kinds.append(("order", edges.numel() - 1))
         layout["g"] = kinds
         layout["size"] = offset
         return ca.vertcat(*xs), par, cost, ca.vertcat(*g), layout
+
+    def switch_bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """Window of each free break around its guess (fractions of the horizon).
+
+        ``+- min(SWITCH_WINDOW, 0.45 x the shorter neighbouring phase)``: a switch may
+        move to where the optimum puts it, but not swallow a phase (whose inner
+        breaks, e.g. the clustering at the start, scale with it).
+        """
+        b = np.asarray(self.mesh.breaks, dtype=float)
+        edges = b[[0, *self.mesh.switches, self.mesh.intervals]]
+        guess = edges[1:-1]
+        span = np.minimum(np.diff(edges)[:-1], np.diff(edges)[1:])
+        half = np.minimum(SWITCH_WINDOW, 0.45 * span)
+        return np.maximum(guess - half, 0.0), np.minimum(guess + half, 1.0)
+
+    def _fractions(self):
+        """Interval lengths as fractions of the horizon: numbers, or CasADi expressions
+        of the free breaks ``S`` (:attr:`Mesh.switches`) with the phase edges."""
+        mesh = self.mesh
+        if not mesh.switches:
+            return mesh.fractions(), None, None
+        free = ca.SX.sym("S", len(mesh.switches))
+        edges = ca.vertcat(0.0, free, 1.0)
+        rel = mesh.relative_lengths()
+        out = []
+        for j, (first, last) in enumerate(mesh.phases()):
+            out += [rel[k] * (edges[j + 1] - edges[j]) for k in range(first, last)]
+        return out, free, edges
 
     def parameters(self, p: DeploymentProblem) -> np.ndarray:
         """``(tau_f [rad], angle, rate, acceleration weights)`` of ``p``."""
@@ -258,7 +298,6 @@ class GaussPseudospectral(Transcription):
         """Variable and constraint bounds of ``p`` (physics.md §5, DeploymentProblem)."""
         umin = p.tension_min_n / p.tension_scale_n
         umax = p.tension_max_n / p.tension_scale_n
-        v0_lo, v0_hi = p.initial_velocity_bounds()
         band = p.final_angle_band_rad
         inf = np.inf
         lbx, ubx = [], []
@@ -272,10 +311,13 @@ class GaussPseudospectral(Transcription):
             elif p.monotone and p.direction < 0:
                 hi[1, :] = 0.0
             if k == 0:  # initial state
-                lo[:, 0] = hi[:, 0] = [p.lambda_initial, 0.0, 0.0, 0.0]
-                lo[1, 0], hi[1, 0] = v0_lo, v0_hi
+                lo[:, 0], hi[:, 0] = p.initial_state_bounds()
             lbx += [lo.ravel(order="F"), np.full(n, umin)]
             ubx += [hi.ravel(order="F"), np.full(n, umax)]
+        if "S" in layout:
+            lo_s, hi_s = self.switch_bounds()
+            lbx.append(lo_s)
+            ubx.append(hi_s)
         lbg, ubg = [], []
         for kind, size in layout["g"]:
             if kind == "zero":
@@ -287,6 +329,9 @@ class GaussPseudospectral(Transcription):
             elif kind == "velocity":  # free unless a monotone deployment or retrieval
                 lbg.append(np.full(size, 0.0 if p.monotone and p.direction > 0 else -inf))
                 ubg.append(np.full(size, 0.0 if p.monotone and p.direction < 0 else inf))
+            elif kind == "order":  # phase durations >= MIN_PHASE of the horizon
+                lbg.append(np.full(size, MIN_PHASE))
+                ubg.append(np.full(size, inf))
             else:  # final: Lambda = 1, Lambda' = 0, |theta|, |theta'| <= band
                 lbg.append(np.array([1.0, 0.0, -band, -band]))
                 ubg.append(np.array([1.0, 0.0, band, band]))
@@ -320,9 +365,17 @@ class GaussPseudospectral(Transcription):
                 X[0] = lam0 + (1.0 - lam0) * z
                 X[1] = (1.0 - lam0) / tf
                 ddlam = np.zeros(n)
+            X[2] = p.initial_angle_rad * (1.0 - z) ** 2  # the start angle dies out
+            X[3] = -2.0 * p.initial_angle_rad * (1.0 - z) / tf
             x0[info["X"]:info["X"] + 4 * (n + 1)] = X.ravel(order="F")
             x0[info["U"]:info["U"] + n] = np.clip(3.0 * X[0, 1:] - ddlam, umin, umax)
+        self._guess_switches(layout, x0)
         return x0
+
+    def _guess_switches(self, layout: dict, x0: np.ndarray) -> None:
+        if "S" in layout:
+            x0[layout["S"]:layout["S"] + len(self.mesh.switches)] = [
+                self.mesh.breaks[j] for j in self.mesh.switches]
 
     def guess_from(self, program: Program, solution: Solution) -> np.ndarray:
         """Interpolate any solution's state and tension onto this program's points."""
@@ -338,13 +391,24 @@ class GaussPseudospectral(Transcription):
             U = solution.control(tau[1:] / w) / p.tension_scale_n
             x0[info["X"]:info["X"] + 4 * (n + 1)] = X.ravel(order="F")
             x0[info["U"]:info["U"] + n] = U
+        self._guess_switches(program.layout, x0)
         return x0
 
     # ------------------------------------------------------------------ unpack
     def unpack(self, program: Program, x: np.ndarray, **info) -> GPMSolution:
         """Split the decision vector into intervals; end states by Gauss quadrature."""
         p = program.problem
-        breaks = np.asarray(self.mesh.breaks) * p.tau_final
+        mesh = self.mesh
+        if "S" in program.layout:
+            b = np.array(mesh.breaks, dtype=float)
+            b[list(mesh.switches)] = x[program.layout["S"]:program.layout["S"] + len(mesh.switches)]
+            edges = b[[0, *mesh.switches, mesh.intervals]]
+            rel = mesh.relative_lengths()
+            for j, (first, last) in enumerate(mesh.phases()):
+                b[first + 1:last + 1] = edges[j] + np.cumsum(rel[first:last]) * (edges[j + 1] - edges[j])
+            b[-1] = 1.0
+            mesh = mesh.with_breaks(np.maximum.accumulate(b))
+        breaks = np.asarray(mesh.breaks) * p.tau_final
         pieces = []
         for k, lay in enumerate(program.layout["intervals"]):
             n = lay["n"]
@@ -355,7 +419,7 @@ class GaussPseudospectral(Transcription):
             F = np.array(scaled_dynamics([X[i, 1:] for i in range(4)], U, np.sin, np.cos))
             XF = X[:, 0] + 0.5 * h * F @ weights
             pieces.append(_Interval(float(breaks[k]), float(breaks[k + 1]), X.copy(), U, XF))
-        return GPMSolution(p, self.mesh, pieces, **info)
+        return GPMSolution(p, mesh, pieces, **info)
 
 
 @dataclass

@@ -24,10 +24,16 @@ class Mesh:
         ``0 = b_0 < b_1 < ... < b_K = 1`` [-].
     points : tuple of int
         Number of LG points of each of the K intervals.
+    switches : tuple of int
+        Indices (1 .. K-1) of the breaks that are decision variables of the NLP (the
+        switch times of :mod:`tss_planner.switches`); ``breaks`` then holds their
+        initial guess.  The fixed breaks between two free ones (or the ends) keep their
+        relative position inside that "phase".
     """
 
     breaks: tuple
     points: tuple
+    switches: tuple = ()
 
     def __post_init__(self):
         b = np.asarray(self.breaks, dtype=float)
@@ -35,6 +41,26 @@ class Mesh:
             raise ValueError("mesh breaks must increase from 0 to 1")
         if len(self.points) != b.size - 1 or any(int(n) < 1 for n in self.points):
             raise ValueError("every mesh interval needs at least one Legendre-Gauss point")
+        if any(not 0 < int(j) < b.size - 1 for j in self.switches) or \
+                list(self.switches) != sorted(set(self.switches)):
+            raise ValueError("free mesh breaks must be distinct interior break indices, increasing")
+
+    def phases(self) -> list:
+        """``(first, last)`` break indices of each phase (between free breaks and the ends)."""
+        edges = [0, *[int(j) for j in self.switches], self.intervals]
+        return list(zip(edges[:-1], edges[1:]))
+
+    def relative_lengths(self) -> np.ndarray:
+        """Each interval's length as a fraction of its phase, shape (K,) [-]."""
+        b = np.asarray(self.breaks, dtype=float)
+        out = np.empty(self.intervals)
+        for first, last in self.phases():
+            out[first:last] = np.diff(b[first:last + 1]) / (b[last] - b[first])
+        return out
+
+    def with_breaks(self, breaks) -> "Mesh":
+        """The same mesh with new break positions (e.g. the solved switch times)."""
+        return Mesh(tuple(float(v) for v in breaks), self.points, self.switches)
 
     @property
     def intervals(self) -> int:
@@ -65,6 +91,7 @@ class Mesh:
         """
         breaks = [0.0]
         counts = []
+        index = {0: 0}  # old break index -> new break index (free breaks stay free)
         for k, n in enumerate(self.points):
             a, b = self.breaks[k], self.breaks[k + 1]
             new = [int(v) for v in points.get(k, [n])]
@@ -73,8 +100,9 @@ class Mesh:
             for j in range(1, len(new) + 1):
                 breaks.append(a + (b - a) * j / len(new))
             counts += new
+            index[k + 1] = len(counts)
         breaks[-1] = 1.0
-        return Mesh(tuple(breaks), tuple(counts))
+        return Mesh(tuple(breaks), tuple(counts), tuple(index[j] for j in self.switches))
 
 
 def ph_refinement(mesh: Mesh, errors: np.ndarray, target: float, n_min: int,

@@ -18,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from tss_planner import verify
+from tss_planner import switches, verify
 from tss_planner.gpm import GaussPseudospectral
 from tss_planner.mesh import Mesh, geometric_mesh, ph_refinement
 from tss_planner.problem import OBJECTIVES, DeploymentProblem
@@ -52,7 +52,10 @@ class PlanResult:
     collocation_points : int
         LG points of the last mesh.
     solver_status : str
-        IPOPT's return status of the last solve, or ``invalid_input``.
+        IPOPT's own return status of the last solve (``Solve_Succeeded``,
+        ``Solved_To_Acceptable_Level``, ``Maximum_Iterations_Exceeded``,
+        ``Restoration_Failed``, ...), or ``invalid_input``, ``infeasible`` (refused
+        before solving) or ``exception``.
     profile : Profile or None
         The verified trajectory sampled at ``sample_rate_hz``.
     intervals : int
@@ -66,6 +69,8 @@ class PlanResult:
     problem : DeploymentProblem or None
     solution : tss_planner.transcription.Solution or None
     mesh : Mesh or None
+    solver_statuses : list of str
+        IPOPT's status of every solve, in order (first guess, second guess, passes).
     """
 
     success: bool
@@ -85,6 +90,12 @@ class PlanResult:
     problem: DeploymentProblem | None = None
     solution: Any = None
     mesh: Mesh | None = None
+    solver_statuses: list = field(default_factory=list)
+
+    @property
+    def converged(self) -> bool:
+        """Whether IPOPT's last solve met its tolerances (requested or acceptable)."""
+        return self.solver_status in ("Solve_Succeeded", ACCEPTABLE)
 
     def summary(self) -> dict:
         """The JSON summary (non-finite numbers become ``None``)."""
@@ -99,13 +110,17 @@ class PlanResult:
             "solve_time_s": num(self.solve_time_s),
             "iterations": int(self.iterations),
             "collocation_points": int(self.collocation_points),
+            "solver_status": self.solver_status,
+            "solver_statuses": list(self.solver_statuses),
+            "start_time_s": float(self.problem.start_time_s) if self.problem else 0.0,
         }
 
     def metadata(self) -> dict:
         """``key: value`` pairs for the profile CSV header."""
         meta = {"created_by": "tss_planner (Gauss pseudospectral, dumbbell)",
                 "scenario": self.problem.scenario_name if self.problem else "",
-                **self.summary(), "solver_status": self.solver_status,
+                **{k: v for k, v in self.summary().items() if k != "solver_statuses"},
+                "solver_statuses": " ".join(self.solver_statuses),
                 "intervals": self.intervals, "refinements": self.refinements}
         if self.problem is not None:
             p = self.problem
@@ -229,27 +244,94 @@ def plan(source=None, *, objective: str | None = None, initial_mesh: Mesh | None
                         problem.objective, status="exception", problem=problem)
 
 
+ACCEPTABLE = "Solved_To_Acceptable_Level"
+"""IPOPT's status when it met only its acceptable tolerances (a failure if ``strict``)."""
+SWITCH_PASSES = 3
+"""Most solves on meshes built from the detected arcs (:mod:`tss_planner.switches`)."""
+SWITCH_SETTLED = 0.005
+"""Arcs count as settled when their labels repeat and no switch moved by more than this
+fraction of the horizon [-]."""
+RESIDUAL_PASSES = 1
+"""ph refinements on the collocation residual after the switch passes."""
+RESIDUAL_TOL_M = 1.0
+"""Residual (:func:`tss_planner.switches.residual_errors`) that triggers a refinement [m]."""
+WARM_IPOPT = {"ipopt.mu_init": 1e-4}
+"""IPOPT options of the switch passes: they start from the previous pass's solution, so
+the barrier starts small instead of re-centring far from it."""
+
+
+def _settled(old: list, new: list) -> bool:
+    if [a[0] for a in old] != [a[0] for a in new]:
+        return False
+    return all(abs(a[2] - b[2]) <= SWITCH_SETTLED for a, b in zip(old[:-1], new[:-1]))
+
+
+def _next_mesh(state: dict, sol, base: Mesh, problem: DeploymentProblem):
+    """The switch-resolving step: meshes of the detected arcs, then residual ph refinement.
+
+    Returns ``None`` when this step has nothing left to do (one smooth arc, or the
+    arcs settled and the residual within :data:`RESIDUAL_TOL_M`).
+    """
+    if state["switch"] < SWITCH_PASSES:
+        state["switch"] += 1
+        arcs = switches.detect_arcs(sol)
+        if len(arcs) > 1 and not _settled(state["arcs"], arcs):
+            state["arcs"] = arcs
+            return switches.arc_mesh(arcs, base)
+        if len(arcs) <= 1 and not state["arcs"]:
+            return None  # one smooth arc: nothing to resolve
+        state["switch"] = SWITCH_PASSES
+    if not sol.mesh.switches or state["residual"] >= RESIDUAL_PASSES:
+        return None
+    state["residual"] += 1
+    errors = switches.residual_errors(sol)
+    n_max = problem.mesh.max_points_per_interval
+    new = ph_refinement(sol.mesh, errors, RESIDUAL_TOL_M, min(switches.POINTS, n_max), n_max)
+    return None if new is sol.mesh else new
+
+
 def _solve_verified(problem: DeploymentProblem, mesh: Mesh | None, options: dict) -> PlanResult:
     m = problem.mesh
     mesh = mesh or geometric_mesh(m.intervals, m.points_per_interval, m.clustering_ratio)
+    base = mesh
     solve_time = verify_time = 0.0
     iterations = 0
     guess = None
+    statuses = []
     options = {"control_bounds": m.control_bounds, **options}
+    # Switches exist only where the running cost leaves the tension out (``optimal``;
+    # ``improved`` penalises Lambda''^2, strictly convex in u, so its tension is
+    # continuous); the classical GPM (``lg``) keeps the paper's refinement.
+    resolve = (m.refinement == "switches" and m.control_bounds != "lg"
+               and problem.objective == "optimal")
+    state = {"switch": 0, "residual": 0, "arcs": []}
+    best = None
     for refinement in range(m.max_refinements + 1):
-        program = GaussPseudospectral(mesh, **options).transcribe(problem)
+        extra = {}
+        if mesh.switches and "ipopt_options" not in options:
+            extra["ipopt_options"] = WARM_IPOPT
+        program = GaussPseudospectral(mesh, **options, **extra).transcribe(problem)
         sol, elapsed = program.solve(guess)
         solve_time += program.build_time_s + elapsed
         iterations += sol.iterations
         if not sol.success and guess is None:  # a second opinion before calling it infeasible
+            statuses.append(sol.status)
             sol, elapsed = program.solve("linear")
             solve_time += elapsed
             iterations += sol.iterations
+        statuses.append(sol.status)
         common = dict(objective=problem.objective, cost=sol.cost, solve_time_s=solve_time,
-                      iterations=iterations, collocation_points=mesh.total_points,
-                      solver_status=sol.status, intervals=mesh.intervals,
-                      refinements=refinement, problem=problem, solution=sol, mesh=mesh)
+                      iterations=iterations, collocation_points=sol.mesh.total_points,
+                      solver_status=sol.status, intervals=sol.mesh.intervals,
+                      refinements=refinement, problem=problem, solution=sol, mesh=sol.mesh,
+                      solver_statuses=list(statuses))
         if not sol.success:
+            if best is not None:  # a refinement pass failed: keep the last verified plan
+                sol, traj, mesh = best
+                note = (f" A refinement pass stopped with IPOPT status {statuses[-1]}; the "
+                        f"plan of the previous pass is kept.")
+                return _finish(problem, sol, traj, solve_time, verify_time, iterations,
+                               refinement, statuses, note)
             if sol.status in INFEASIBLE_STATUSES or guess is None:
                 text = (_infeasible_sentence(problem, sol.status, mesh)
                         if sol.status in INFEASIBLE_STATUSES else
@@ -262,38 +344,83 @@ def _solve_verified(problem: DeploymentProblem, mesh: Mesh | None, options: dict
         traj = verify.integrate(sol)
         verify_time += time.perf_counter() - start
         err = traj.final_state_error_m
-        if err <= problem.tolerance_m or refinement == m.max_refinements or not traj.complete:
+        if traj.complete and (best is None or not resolve or _better(sol, traj, best, problem)):
+            best = (sol, traj, sol.mesh)
+        if refinement == m.max_refinements or not traj.complete:
             break
-        start = time.perf_counter()
-        errors = verify.local_errors(sol)
-        verify_time += time.perf_counter() - start
-        mesh = _refine(mesh, errors, problem)
+        nxt = _next_mesh(state, sol, base, problem) if resolve else None
+        if nxt is None:
+            if err <= problem.tolerance_m:
+                break
+            start = time.perf_counter()
+            errors = verify.local_errors(sol)
+            verify_time += time.perf_counter() - start
+            nxt = _refine(sol.mesh, errors, problem)
+        mesh = nxt
         guess = sol
+    note = ""
+    if resolve and best is not None and best[0] is not sol and traj.complete:
+        note = (f" The last refinement pass found a higher cost ({sol.cost:.6g}, another local "
+                f"optimum); the verified plan of lower cost is kept.")
+        sol, traj = best[0], best[1]
+    return _finish(problem, sol, traj, solve_time, verify_time, iterations, refinement,
+                   statuses, note)
+
+
+def _better(sol, traj, best, problem: DeploymentProblem) -> bool:
+    """Whether a verified pass beats the best so far: within tolerance and of lower cost
+    (passes that only refine cannot raise the optimum beyond the discretisation error;
+    a rise means IPOPT settled in another local optimum)."""
+    ok = traj.final_state_error_m <= problem.tolerance_m
+    ok_best = best[1].final_state_error_m <= problem.tolerance_m
+    if ok != ok_best:
+        return ok
+    return sol.cost <= best[0].cost
+
+
+def _finish(problem, sol, traj, solve_time, verify_time, iterations, refinement, statuses,
+            note) -> PlanResult:
+    """Sample the verified trajectory, judge the plan and say so (issue: honest status)."""
+    err = traj.final_state_error_m
     profile = None
     metrics = {}
+    p = problem
     if traj.complete:
-        profile = Profile(**traj.sample(sample_times(problem.duration_s, problem.sample_rate_hz)))
+        profile = Profile(**traj.sample(sample_times(p.duration_s, p.sample_rate_hz)))
         # The plan ends at rest (L'(tf) = 0 is one of its constraints): the winch stops
         # there.  The verified trajectory's residual end velocity belongs to the
         # final-state error; held as a command it would creep the tether after tf.
         profile.velocity[-1] = 0.0
         metrics = profile_metrics(profile)
-    ok = traj.complete and err <= problem.tolerance_m
-    p = problem
-    if ok:
+        profile.t = profile.t + p.start_time_s  # mission time of a re-plan
+    acceptable = sol.status == ACCEPTABLE
+    ok = traj.complete and err <= p.tolerance_m and not (acceptable and p.strict)
+    if not traj.complete:
+        text = f"The plan did not survive forward integration ({traj.message})."
+    elif err > p.tolerance_m:
+        text = (f"IPOPT stopped ({sol.status}) but the verified final-state error {err:.3g} m "
+                f"exceeds the tolerance {p.tolerance_m:g} m after {refinement} mesh "
+                f"refinements; raise the mesh size or the tolerance.")
+    elif acceptable and p.strict:
+        text = (f"IPOPT stopped at {ACCEPTABLE} (it met only its acceptable tolerances, not "
+                f"the requested ones) and the request is strict; the verified final-state "
+                f"error was {err:.2g} m.")
+    else:
         kind = {1: "deployment", -1: "retrieval", 0: "station keeping"}[p.direction]
         text = (f"Planned an {p.objective} {kind} "
                 f"from {p.initial_length_m:g} m to {p.final_length_m:g} m in {p.duration_s:g} s; "
                 f"the verified final-state error is {err:.2g} m (tolerance {p.tolerance_m:g} m).")
+        if acceptable:
+            text += (f" IPOPT stopped at {ACCEPTABLE}: converged to its acceptable "
+                     f"tolerances only (the plan is verified; strict requests refuse it).")
         text += _bound_warning(profile, p)
-    elif not traj.complete:
-        text = f"The plan did not survive forward integration ({traj.message})."
-    else:
-        text = (f"IPOPT converged but the verified final-state error {err:.3g} m exceeds the "
-                f"tolerance {p.tolerance_m:g} m after {refinement} mesh refinements; "
-                f"raise the mesh size or the tolerance.")
-    result = PlanResult(ok, text, final_state_error_m=err, profile=profile, metrics=metrics,
-                        verify_time_s=verify_time, **common)
+    text += note
+    result = PlanResult(ok, text, objective=p.objective, cost=sol.cost, solve_time_s=solve_time,
+                        iterations=iterations, collocation_points=sol.mesh.total_points,
+                        solver_status=sol.status, intervals=sol.mesh.intervals,
+                        refinements=refinement, problem=p, solution=sol, mesh=sol.mesh,
+                        final_state_error_m=err, profile=profile, metrics=metrics,
+                        verify_time_s=verify_time, solver_statuses=list(statuses))
     if profile is not None:
         profile.metadata.update(result.metadata())
     return result

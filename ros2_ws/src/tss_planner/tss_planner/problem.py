@@ -28,6 +28,11 @@ from tss_dynamics.orbit import orbital_rate as orbit_rate  # the one orbit-rate 
 OBJECTIVES = ("optimal", "improved")
 CONTROL_BOUNDS = ("bernstein", "dense", "lg")
 """Where the tension bounds may hold (:class:`tss_planner.gpm.GaussPseudospectral`)."""
+REFINEMENTS = ("switches", "error")
+"""Mesh refinement of :mod:`tss_planner.planner`: ``switches`` (arcs located, breaks at
+the switch times as variables, residual refinement; :mod:`tss_planner.switches`) or
+``error`` (ph refinement on the verified end-state error only).  ``lg`` bounds always
+use ``error``: the classical GPM of the paper is reproduced unchanged."""
 LAMBDA_FLOOR = 0.2
 """During the solve the length is kept above ``LAMBDA_FLOOR * min(L0, Lf)``: the
 dumbbell is singular at L = 0 and IPOPT must not step there."""
@@ -83,6 +88,8 @@ class MeshOptions:
     control_bounds: str = "bernstein"
     """Where the tension (and monotone pay-out) bounds hold, ``bernstein``, ``dense``
     or ``lg`` (:class:`tss_planner.gpm.GaussPseudospectral`)."""
+    refinement: str = "switches"
+    """``switches`` or ``error`` (:data:`REFINEMENTS`)."""
 
 
 @dataclass(frozen=True)
@@ -90,7 +97,8 @@ class DeploymentProblem:
     """A deployment (Lf > L0) or retrieval (Lf < L0) of the planar dumbbell (physics.md §5).
 
     Constraints (the paper's Table 2 is lost; this is the project's choice, physics.md §7):
-    ``L(0) = L0``, ``theta(0) = theta'(0) = 0``, ``L'(0)`` free in
+    ``L(0) = L0``, ``theta(0) = theta0``, ``theta'(0) = theta0'`` (default 0),
+    ``L'(0) = initial_velocity`` if given, else free in
     ``[0, initial_velocity_max]`` (``[-initial_velocity_max, 0]`` for retrieval,
     ``[-v, v]`` if L0 = Lf), ``L(tf) = Lf``, ``L'(tf) = 0``, ``|theta(tf)| <= band`` and
     ``|d theta/d tau (tf)| <= band`` (equalities for band 0),
@@ -99,7 +107,9 @@ class DeploymentProblem:
     zero-cost optimum is then station keeping, since theta = 0 throughout forces
     L' = 0 by the theta equation).
 
-    Attributes are SI; see :meth:`problems` for what is accepted.
+    Attributes are SI; see :meth:`problems` for what is accepted.  The plan runs on
+    its own clock ``[0, duration]``; ``start_time_s`` is the mission time of its
+    initial state (a re-plan), added to the profile's times.
     """
 
     initial_length_m: float = 10.0
@@ -108,6 +118,16 @@ class DeploymentProblem:
     tension_min_n: float = 0.0
     tension_max_n: float = 0.4
     initial_velocity_max_m_s: float = 10.0
+    initial_velocity_m_s: float | None = None
+    """Pay-out velocity L'(0) [m/s], a constraint; ``None`` leaves it free (see above)."""
+    initial_angle_rad: float = 0.0
+    """In-plane angle theta(0) from the local vertical [rad]."""
+    initial_angle_rate_rad_s: float = 0.0
+    """theta'(0) relative to the orbital frame [rad/s]."""
+    start_time_s: float = 0.0
+    """Mission time of the initial state [s]."""
+    strict: bool = False
+    """If True, an IPOPT stop at ``Solved_To_Acceptable_Level`` is a failure."""
     reduced_mass_kg: float = 40.0
     orbit_rate_rad_s: float = orbit_rate(500e3)
     objective: str = "improved"
@@ -128,7 +148,9 @@ class DeploymentProblem:
         Parameters
         ----------
         scenario : tss_dynamics.scenario.Scenario
-            Uses ``planner``, ``initial.length_m`` (L0), ``orbit.altitude_m`` (w) and
+            Uses ``planner``, ``initial`` (``length_m`` L0, ``in_plane_angle_rad``
+            theta0, ``in_plane_rate_rad_s`` theta0', ``separation_rate_m_s`` L'(0) if
+            not null), ``orbit.altitude_m`` (w) and
             ``master.mass_kg``, ``subsatellite.mass_kg`` (reduced mass).
         **overrides
             Any field of :class:`DeploymentProblem`, replacing the scenario's value.
@@ -142,8 +164,14 @@ class DeploymentProblem:
         """
         p = scenario.planner
         w = p.weights
+        init = scenario.initial
+        v0 = getattr(init, "separation_rate_m_s", None)
         kwargs = dict(
-            initial_length_m=float(scenario.initial.length_m),
+            initial_length_m=float(init.length_m),
+            initial_velocity_m_s=None if v0 is None else float(v0),
+            initial_angle_rad=float(getattr(init, "in_plane_angle_rad", 0.0)),
+            initial_angle_rate_rad_s=float(getattr(init, "in_plane_rate_rad_s", 0.0)),
+            strict=bool(getattr(p, "strict", False)),
             final_length_m=float(p.final_length_m),
             duration_s=float(p.duration_s),
             tension_min_n=float(p.tension_min_n),
@@ -164,6 +192,7 @@ class DeploymentProblem:
                 clustering_ratio=float(p.clustering_ratio),
                 max_refinements=int(p.max_refinements),
                 control_bounds=str(p.control_bounds),
+                refinement=str(getattr(p, "refinement", MeshOptions.refinement)),
             ),
             scenario_name=str(getattr(scenario, "name", "")),
         )
@@ -208,6 +237,20 @@ class DeploymentProblem:
         band = number("final_angle_band_rad", "final angle band", "rad")
         tol = number("tolerance_m", "final-state tolerance", "m")
         fs = number("sample_rate_hz", "profile sample rate", "Hz")
+        number("initial_angle_rad", "initial in-plane angle", "rad")
+        number("initial_angle_rate_rad_s", "initial in-plane rate", "rad/s")
+        number("start_time_s", "start time", "s")
+        v0 = (None if self.initial_velocity_m_s is None else
+              number("initial_velocity_m_s", "initial pay-out velocity", "m/s"))
+        th0 = self.initial_angle_rad
+        if isinstance(th0, (int, float)) and not isinstance(th0, bool) and abs(th0) >= math.pi / 2:
+            out.append(f"The initial in-plane angle must lie within +-90 deg of the local "
+                       f"vertical, got {th0} rad.")
+        if (v0 is not None and l0 is not None and lf is not None and self.monotone
+                and self.direction * v0 < 0.0):
+            out.append(f"A monotone {'deployment' if self.direction > 0 else 'retrieval'} "
+                       f"cannot start with a pay-out velocity of {v0} m/s (its sign is "
+                       f"the other way); set monotone false or correct the velocity.")
         if l0 is not None and l0 <= 0.0:
             out.append(f"The initial tether length must be positive (the dumbbell is singular "
                        f"at zero length), got {l0} m.")
@@ -249,6 +292,11 @@ class DeploymentProblem:
         r = m.clustering_ratio
         if isinstance(r, bool) or not isinstance(r, (int, float)) or not math.isfinite(r) or r < 1.0:
             out.append(f"The mesh clustering ratio must be a number >= 1, got {r!r}.")
+        if m.refinement not in REFINEMENTS:
+            out.append(f"The mesh refinement must be one of {', '.join(REFINEMENTS)}, "
+                       f"got {m.refinement!r}.")
+        if not isinstance(self.strict, bool):
+            out.append(f"The strict option must be true or false, got {self.strict!r}.")
         if m.control_bounds not in CONTROL_BOUNDS:
             out.append(f"The control bounds must be one of {', '.join(CONTROL_BOUNDS)}, "
                        f"got {m.control_bounds!r}.")
@@ -266,12 +314,15 @@ class DeploymentProblem:
 
         With ``T >= 0`` and ``L' >= 0`` the Jacobi integral of the relative motion,
         ``C = |v|^2 / 2 - 3 w^2 z^2 / 2`` (physics.md §1: Coriolis does no work), can
-        only decrease, ``dC/dt = -T L' / m``.  Starting on the vertical at rest but for
-        the pay-out ``L'(0) <= v0max``, this gives
-        ``L' <= |v| <= sqrt(v0max^2 + 3 w^2 (L^2 - L0^2))`` and so
+        only decrease, ``dC/dt = -T L' / m``.  With ``|v|^2 = L'^2 + L^2 theta'^2`` and
+        ``z = L cos theta`` this gives ``L'^2 <= |v|^2 <= a^2 + b^2 L^2``, ``b = sqrt(3) w``,
+        ``a^2 = 2 C(0) = L'(0)^2 + L0^2 theta0'^2 - b^2 L0^2 cos^2 theta0`` (``L'(0)`` at
+        its largest allowed value), and so
 
-            tf >= (1 / (sqrt(3) w)) ln[ (b Lf + sqrt(v0max^2 + b^2 (Lf^2 - L0^2)))
-                                         / (b L0 + v0max) ],   b = sqrt(3) w.
+            tf >= (1 / b) ln[ (b Lf + sqrt(a^2 + b^2 Lf^2)) / (b L0 + sqrt(a^2 + b^2 L0^2)) ],
+
+        which for a start at rest on the vertical (``a^2 = v0^2 - b^2 L0^2``) is the
+        bound with ``b L0 + v0`` in the denominator.
 
         Returns
         -------
@@ -281,10 +332,14 @@ class DeploymentProblem:
         if not (self.monotone and self.direction > 0 and self.tension_min_n >= 0.0):
             return 0.0
         b = math.sqrt(3.0) * self.orbit_rate_rad_s
-        v = self.initial_velocity_max_m_s
+        v = (self.initial_velocity_max_m_s if self.initial_velocity_m_s is None
+             else self.initial_velocity_m_s)
         l0, lf = self.initial_length_m, self.final_length_m
-        top = b * lf + math.sqrt(v * v + b * b * (lf * lf - l0 * l0))
-        return math.log(top / (b * l0 + v)) / b
+        a2 = (v * v + (l0 * self.initial_angle_rate_rad_s) ** 2
+              - (b * l0 * math.cos(self.initial_angle_rad)) ** 2)
+        top = b * lf + math.sqrt(max(a2 + b * b * lf * lf, 0.0))
+        bottom = b * l0 + math.sqrt(max(a2 + b * b * l0 * l0, 0.0))
+        return math.log(top / bottom) / b
 
     def feasibility_problems(self) -> list[str]:
         """Sentences for requests provably infeasible before any solve (valid input assumed).
@@ -299,10 +354,15 @@ class DeploymentProblem:
             out.append(
                 f"The final length {self.final_length_m:g} m cannot be reached in "
                 f"{self.duration_s:g} s: even with no tension at all, a monotone pay-out that "
-                f"starts at {self.initial_velocity_max_m_s:g} m/s needs at least {t_min:.4g} s "
+                f"starts at {self._start_velocity_text()} needs at least {t_min:.4g} s "
                 f"(Jacobi-integral bound); lengthen the duration or raise the initial "
                 f"velocity limit.")
         return out
+
+    def _start_velocity_text(self) -> str:
+        if self.initial_velocity_m_s is None:
+            return f"{self.initial_velocity_max_m_s:g} m/s"
+        return f"{self.initial_velocity_m_s:g} m/s (fixed)"
 
     # ------------------------------------------------------------------ scaling
     @property
@@ -341,12 +401,25 @@ class DeploymentProblem:
 
     def initial_velocity_bounds(self) -> tuple[float, float]:
         """Bounds of the scaled initial pay-out velocity ``d Lambda / d tau (0)`` [-]."""
+        if self.initial_velocity_m_s is not None:
+            v0 = self.initial_velocity_m_s / self.velocity_scale_m_s
+            return v0, v0
         v = self.initial_velocity_max_m_s / self.velocity_scale_m_s
         if self.direction > 0:
             return 0.0, v
         if self.direction < 0:
             return -v, 0.0
         return -v, v
+
+    def initial_state_bounds(self) -> tuple[list, list]:
+        """Lower and upper bounds of the scaled initial state ``X(0)``.
+
+        ``(Lambda, Lambda', theta, d theta / d tau)``: ``L0 / Lf``, the velocity bounds of
+        :meth:`initial_velocity_bounds`, ``theta0`` and ``theta0' / w``.
+        """
+        lo_v, hi_v = self.initial_velocity_bounds()
+        th, dth = self.initial_angle_rad, self.initial_angle_rate_rad_s / self.orbit_rate_rad_s
+        return ([self.lambda_initial, lo_v, th, dth], [self.lambda_initial, hi_v, th, dth])
 
     def lambda_floor(self) -> float:
         """Lower bound on Lambda during the solve (see :data:`LAMBDA_FLOOR`) [-]."""
