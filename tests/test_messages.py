@@ -15,9 +15,12 @@ def test_messages_have_the_documented_fields():
         DeploymentProfile: ["header", "objective", "time", "length", "velocity", "acceleration",
                             "tension", "in_plane_angle", "in_plane_rate", "cost", "final_state_error"],
         PlanDeployment.Request: ["initial_length", "final_length", "duration", "tension_min",
-                                 "tension_max", "objective", "collocation_points"],
+                                 "tension_max", "objective", "collocation_points", "from_state",
+                                 "initial_velocity", "initial_angle", "initial_angle_rate",
+                                 "start_time", "strict"],
         PlanDeployment.Response: ["success", "message", "profile", "cost", "final_state_error",
-                                  "solve_time", "iterations"],
+                                  "solve_time", "iterations", "solver_status",
+                                  "collocation_points"],
     }
     for cls, fields in expected.items():
         assert list(cls.get_fields_and_field_types()) == fields, cls.__name__

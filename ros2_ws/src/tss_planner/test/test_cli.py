@@ -45,3 +45,5 @@ def test_bench_reports_both_objectives():
     for r in rows:
         assert r["success"] and r["final_state_error_m"] < bench.TARGET_ERROR_M
         assert r["cold_solve_time_s"] > 0 and r["warm_solve_time_s"] > 0
+        assert r["solver_status"] in ("Solve_Succeeded", "Solved_To_Acceptable_Level")
+        assert r["solver_statuses"][-1] == r["solver_status"] and r["cost"] > 0

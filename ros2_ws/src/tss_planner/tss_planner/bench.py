@@ -1,10 +1,12 @@
 """Benchmark: ``python -m tss_planner.bench [--json] [--scenario NAME]``.
 
 For the default scenario (physics.md §7 calibration: 10 m -> 600 m in 3000 s, 500 km)
-and both objectives it reports the build + solve time of a cold call (solver built
-from scratch) and of a warm call (solver reused from the cache), the verified
-final-state error and the §7 comparison figures.  Target: cold build plus solve under
-1 s at a verified error under 0.1 m; the exit code is 1 if a target is missed.
+and both objectives it reports the cost, IPOPT's status (of the last solve, and of
+every pass), the build + solve time of a cold call (solvers built from scratch) and of
+a warm call (solvers reused from the cache), the verified final-state error and the §7
+comparison figures.  Target (issue 17): cold build plus solve, every refinement pass
+included, under 2 s at a verified error under 0.1 m; the exit code is 1 if a target is
+missed.
 """
 
 from __future__ import annotations
@@ -13,7 +15,7 @@ import argparse
 import json
 import sys
 
-TARGET_TIME_S = 1.0
+TARGET_TIME_S = 2.0
 TARGET_ERROR_M = 0.1
 
 
@@ -31,6 +33,8 @@ def run(scenario: str = "default") -> list[dict]:
                "cold_solve_time_s": cold.solve_time_s, "warm_solve_time_s": warm.solve_time_s,
                "verify_time_s": cold.verify_time_s,
                "final_state_error_m": cold.final_state_error_m, "cost": cold.cost,
+               "solver_status": cold.solver_status, "solver_statuses": cold.solver_statuses,
+               "switches": len(cold.mesh.switches) if cold.mesh else 0,
                "iterations": cold.iterations, "collocation_points": cold.collocation_points,
                "refinements": cold.refinements, **cold.metrics}
         row["meets_target"] = bool(cold.success and cold.solve_time_s < TARGET_TIME_S
@@ -54,10 +58,13 @@ def main(argv=None) -> int:
         print(f"scenario {args.scenario}: target build+solve < {TARGET_TIME_S} s, "
               f"verified error < {TARGET_ERROR_M} m")
         for r in rows:
-            print(f"  {r['objective']:9s} cold {r['cold_solve_time_s']:.3f} s  warm "
-                  f"{r['warm_solve_time_s']:.3f} s  error {r['final_state_error_m']:.2e} m  "
-                  f"cost {r['cost']:.6g}  iter {r['iterations']}  points "
-                  f"{r['collocation_points']}  {'OK' if r['meets_target'] else 'MISSED'}")
+            print(f"  {r['objective']:9s} cost {r['cost']:.7g}  status {r['solver_status']}  "
+                  f"cold {r['cold_solve_time_s']:.3f} s  warm {r['warm_solve_time_s']:.3f} s  "
+                  f"error {r['final_state_error_m']:.2e} m  "
+                  f"{'OK' if r['meets_target'] else 'MISSED'}")
+            print(f"            {len(r['solver_statuses'])} solves "
+                  f"({', '.join(r['solver_statuses'])}), {r['iterations']} iterations, "
+                  f"{r['collocation_points']} points, {r['switches']} free switch breaks")
             if "peak_swing_m" in r:
                 print(f"            swing {r['peak_swing_m']:.1f} m  angle "
                       f"{r['peak_angle_deg']:.1f} deg  v0 {r['start_velocity_m_s']:.2f} m/s  "

@@ -452,7 +452,8 @@ def _mesh_for_points(problem: DeploymentProblem, points: int) -> dict:
 
 def plan_request(scenario=None, initial_length=None, final_length=None, duration=None,
                  tension_min=None, tension_max=None, objective=None,
-                 collocation_points: int = 0) -> PlanResult:
+                 collocation_points: int = 0, *, initial_velocity=None, initial_angle=None,
+                 initial_angle_rate=None, start_time=None, strict=None) -> PlanResult:
     """Entry point of the ROS planning service: a scenario plus explicit overrides.
 
     Parameters
@@ -462,13 +463,22 @@ def plan_request(scenario=None, initial_length=None, final_length=None, duration
     initial_length, final_length : float, optional
         L0 and Lf [m]; ``None`` keeps the scenario's.
     duration : float, optional
-        tf [s]; ``None`` keeps the scenario's.
+        tf [s], counted from ``start_time``; ``None`` keeps the scenario's.
     tension_min, tension_max : float, optional
         Tension bounds [N]; ``None`` keeps the scenario's.
     objective : {"optimal", "improved"}, optional
         ``None`` or ``""`` keeps the scenario's.
     collocation_points : int
         Total LG points of the first mesh; 0 is the planner default.
+    initial_velocity : float, optional
+        L'(0) [m/s], a constraint; ``None`` keeps the scenario's (free if its
+        ``initial.separation_rate_m_s`` is null).
+    initial_angle, initial_angle_rate : float, optional
+        theta(0) [rad] and theta'(0) [rad/s]; ``None`` keeps the scenario's.
+    start_time : float, optional
+        Mission time of the start state [s] (the profile's first time).
+    strict : bool, optional
+        IPOPT's ``Solved_To_Acceptable_Level`` is then a failure.
 
     Returns
     -------
@@ -488,7 +498,9 @@ def plan_request(scenario=None, initial_length=None, final_length=None, duration
         return _refused("The plan request was refused: at least 2 collocation points are "
                         "needed (0 = planner default).", objective or "")
     values = {"initial_length_m": initial_length, "final_length_m": final_length,
-              "duration_s": duration, "tension_min_n": tension_min, "tension_max_n": tension_max}
+              "duration_s": duration, "tension_min_n": tension_min, "tension_max_n": tension_max,
+              "initial_velocity_m_s": initial_velocity, "initial_angle_rad": initial_angle,
+              "initial_angle_rate_rad_s": initial_angle_rate, "start_time_s": start_time}
     overrides = {}
     for key, value in values.items():
         if value is None:
@@ -497,6 +509,11 @@ def plan_request(scenario=None, initial_length=None, final_length=None, duration
             return _refused(f"The plan request was refused: {key} must be a number, got "
                             f"{value!r}.", objective or "")
         overrides[key] = float(value)
+    if start_time is not None and not (math.isfinite(float(start_time)) and start_time >= 0.0):
+        return _refused(f"The plan request was refused: the start time must be a finite "
+                        f"number >= 0 s, got {start_time!r}.", objective or "")
+    if strict is not None:
+        overrides["strict"] = bool(strict)
     try:
         problem = _problem_from(scenario if scenario != "" else None, objective, overrides)
     except Exception as exc:

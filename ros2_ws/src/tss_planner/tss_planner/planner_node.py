@@ -8,7 +8,9 @@ scenario : str
 service_name : str
     Name of the service (default ``/tss/plan_deployment``).
 
-Requests are served one at a time in arrival order: a request that arrives while a
+A request plans from the scenario's initial state, or (``from_state``) from the start
+state and mission time it carries, so a running mission can ask for a re-plan; the
+response carries IPOPT's own status.  Requests are served one at a time in arrival order: a request that arrives while a
 solve runs is queued (single-threaded executor), never dropped.  Bad or infeasible
 requests return ``success: false`` with the reason; the node keeps serving.
 """
@@ -42,9 +44,16 @@ class PlannerNode(Node):
         """Solve one request; never raises (a failure is a ``success: false`` response)."""
         self.served += 1
         try:
+            state = {}
+            if request.from_state:  # a re-plan from the state of a running mission
+                state = dict(initial_velocity=request.initial_velocity,
+                             initial_angle=request.initial_angle,
+                             initial_angle_rate=request.initial_angle_rate)
             result = plan_request(self.scenario, request.initial_length, request.final_length,
                                   request.duration, request.tension_min, request.tension_max,
-                                  request.objective or None, int(request.collocation_points))
+                                  request.objective or None, int(request.collocation_points),
+                                  start_time=request.start_time, strict=True if request.strict else None,
+                                  **state)
             fill_response(response, result)
         except Exception as exc:  # a bug must not take the service down
             self.get_logger().error(f"planner crashed on request {self.served}: {exc!r}")
@@ -70,10 +79,13 @@ def fill_response(response: PlanDeployment.Response, result) -> None:
     response.final_state_error = float(result.final_state_error_m)
     response.solve_time = float(result.solve_time_s)
     response.iterations = int(result.iterations)
+    response.solver_status = str(result.solver_status)
+    response.collocation_points = int(result.collocation_points)
     if result.success and result.profile is not None:
         p = result.profile
+        start = result.problem.start_time_s if result.problem is not None else 0.0
         response.profile = convert.profile_message(
-            0.0, result.objective, p.t, p.length, p.velocity, p.acceleration, p.tension,
+            start, result.objective, p.t, p.length, p.velocity, p.acceleration, p.tension,
             p.theta, p.theta_dot, result.cost, result.final_state_error_m)
 
 

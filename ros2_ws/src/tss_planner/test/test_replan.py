@@ -1,0 +1,121 @@
+"""Plans from any state (issue 17): a start off the vertical, the scenario's initial
+section, and a re-plan from the state of a running simulation (tss_dynamics.runner,
+dumbbell model), which must continue the commanded velocity without a jump."""
+
+import math
+
+import numpy as np
+import pytest
+
+from tss_dynamics import runner
+from tss_dynamics.deployment import make_law
+from tss_dynamics.models import make_model
+from tss_dynamics.scenario import load_scenario
+from tss_planner.planner import plan, plan_request
+from tss_planner.problem import DeploymentProblem
+from tss_planner.verify import dumbbell_rhs
+from scipy.integrate import solve_ivp
+
+TH0 = math.radians(5.0)
+
+
+@pytest.fixture(scope="module")
+def tilted(make_problem):
+    return plan(make_problem("improved", initial_angle_rad=TH0))
+
+
+def test_a_plan_from_five_degrees_reaches_its_end_state(tilted):
+    r = tilted
+    assert r.success, r.message
+    assert r.profile.theta[0] == pytest.approx(TH0, abs=1e-9)
+    assert r.profile.theta_dot[0] == pytest.approx(0.0, abs=1e-12)
+    assert r.final_state_error_m <= r.problem.tolerance_m
+
+
+def test_the_five_degree_plan_flown_by_an_independent_integration(tilted):
+    """solve_ivp (Radau, not the verifier's DOP853) of the SI dumbbell from the requested
+    start under the plan's tension: final L, L', theta, theta' meet the end conditions."""
+    r = tilted
+    p = r.problem
+    sol = r.solution
+    y0 = [p.initial_length_m, r.profile.velocity[0], TH0, 0.0]
+
+    def rhs(t, y):
+        return dumbbell_rhs(y, float(sol.control(t)[0]), p.reduced_mass_kg, p.orbit_rate_rad_s)
+
+    out = solve_ivp(rhs, (0.0, p.duration_s), y0, method="Radau", rtol=1e-10, atol=1e-12,
+                    max_step=5.0)
+    assert out.success
+    length, velocity, theta, rate = out.y[:, -1]
+    assert length == pytest.approx(p.final_length_m, abs=0.1)
+    assert abs(velocity) < 0.1 * p.orbit_rate_rad_s  # 0.1 m per radian of orbit
+    band = p.final_angle_band_rad
+    assert abs(theta) <= band + 1e-4 and abs(rate) <= band * p.orbit_rate_rad_s + 1e-7
+
+
+def test_the_scenario_initial_section_is_the_start_state():
+    sc = load_scenario("default", {"initial": {"in_plane_angle_rad": 0.05,
+                                               "in_plane_rate_rad_s": 1e-4,
+                                               "separation_rate_m_s": 1.5}})
+    p = DeploymentProblem.from_scenario(sc)
+    assert (p.initial_angle_rad, p.initial_angle_rate_rad_s, p.initial_velocity_m_s) == (
+        0.05, 1e-4, 1.5)
+    lo, hi = p.initial_state_bounds()
+    assert lo == hi  # every initial state component fixed
+    assert lo[3] == pytest.approx(1e-4 / p.orbit_rate_rad_s)
+    # null separation rate: the start velocity stays free in [0, v0max]
+    free = DeploymentProblem.from_scenario(load_scenario("default"))
+    assert free.initial_velocity_m_s is None and free.initial_velocity_bounds()[0] == 0.0
+
+
+def test_a_wrong_direction_start_velocity_is_refused(make_problem):
+    r = plan(make_problem("improved", initial_velocity_m_s=-1.0))
+    assert not r.success and r.solver_status == "invalid_input"
+    assert "cannot start with a pay-out velocity of -1.0 m/s" in r.message
+
+
+def test_the_jacobi_bound_uses_the_start_state(make_problem):
+    """A start velocity fixed at 0.1 m/s needs far longer than the free 10 m/s."""
+    fixed = make_problem("improved", initial_velocity_m_s=0.1)
+    free = make_problem("improved")
+    assert fixed.minimum_deployment_time_s() > 2.0 * free.minimum_deployment_time_s()
+    r = plan(fixed.with_changes(duration_s=0.9 * fixed.minimum_deployment_time_s()))
+    assert not r.success and "0.1 m/s (fixed)" in r.message
+
+
+@pytest.fixture(scope="module")
+def running_mission():
+    """The default scenario (improved plan) flown offline by the dumbbell for 1000 s."""
+    sc = load_scenario("default", {"model": "dumbbell"})
+    law = make_law(sc)
+    model = make_model(sc, initial_velocity=float(law.velocity(0.0)),
+                       initial_acceleration=float(law.acceleration(0.0)))
+    summary = runner.run(sc, model=model, law=law, end_time=1000.0)
+    assert summary.success, summary.message
+    return sc, law, model
+
+
+def test_a_replan_from_a_running_mission_continues_the_commanded_velocity(running_mission):
+    sc, law, model = running_mission
+    s = model.state
+    t0 = model.t
+    assert t0 == pytest.approx(1000.0)
+    r = plan_request(sc, initial_length=s["length"], final_length=600.0,
+                     duration=3000.0 - t0, initial_velocity=s["length_rate"],
+                     initial_angle=s["theta"], initial_angle_rate=s["theta_rate"],
+                     start_time=t0)
+    assert r.success, r.message
+    prof = r.profile
+    assert prof.t[0] == pytest.approx(t0) and prof.t[-1] == pytest.approx(3000.0)
+    # no jump: the re-plan's first command is the velocity the winch was commanding
+    assert prof.velocity[0] == pytest.approx(law.velocity(t0), abs=1e-6)
+    assert prof.length[-1] == pytest.approx(600.0, abs=0.1)
+    # principle of optimality: from (nearly) the planned state, the optimal remainder is
+    # the original plan's tail; the winch's 0.1 s command steps leave a small difference
+    tail = law.velocity(prof.t)
+    assert np.max(np.abs(prof.velocity - tail)) < 0.02 * np.max(np.abs(tail))
+
+
+def test_replan_request_validates_the_start_time(scenario):
+    r = plan_request(scenario, start_time=-5.0)
+    assert not r.success and "start time" in r.message
