@@ -51,6 +51,7 @@ def test_round_trip_and_bad_requests_keep_the_node_serving(planner):
     assert prof.length[0] == pytest.approx(10.0, abs=1e-6)
     assert prof.length[-1] == pytest.approx(600.0, abs=0.1)
     assert ok.final_state_error < 0.1 and ok.iterations > 0 and ok.solve_time > 0
+    assert ok.solver_status == "Solve_Succeeded" and ok.collocation_points > 0
     assert min(prof.tension) >= -1e-6 and max(prof.tension) <= 0.4 + 1e-6
 
     bad = [
@@ -68,4 +69,14 @@ def test_round_trip_and_bad_requests_keep_the_node_serving(planner):
         assert len(r.profile.time) == 0
     again = call(planner, objective="optimal")
     assert again.success, again.message
+    assert again.solver_status in ("Solve_Succeeded", "Solved_To_Acceptable_Level")
+    # a re-plan from a state off the vertical, at mission time 500 s
+    state = dict(from_state=True, initial_length=100.0, initial_velocity=0.5,
+                 initial_angle=0.1, initial_angle_rate=-1e-4, start_time=500.0, duration=2500.0)
+    replan = call(planner, **state)
+    assert replan.success, replan.message
+    assert replan.profile.time[0] == pytest.approx(500.0) and replan.profile.time[-1] == 3000.0
+    assert replan.profile.velocity[0] == pytest.approx(0.5, abs=1e-6)
+    assert replan.profile.in_plane_angle[0] == pytest.approx(0.1, abs=1e-9)
+    assert replan.profile.header.stamp.sec == 500
     assert proc.proc.poll() is None, "planner node died:\n" + proc.log()
