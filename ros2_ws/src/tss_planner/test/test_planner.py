@@ -224,3 +224,46 @@ def test_unknown_control_bounds_are_refused(make_problem):
     result = plan(make_problem("improved").with_changes(mesh={"control_bounds": "nowhere"}))
     assert not result.success and result.solver_status == "invalid_input"
     assert "control bounds must be one of bernstein, dense, lg" in result.message
+
+
+@pytest.mark.parametrize("objective", ["optimal", "improved"])
+def test_the_documented_cost_formula_gives_the_reported_cost(default_plans, objective):
+    """physics.md §5, SI form: J = integral (a w theta^2 + (r / w) theta_dot^2
+    [+ c / (Lf^2 w^3) L_ddot^2]) dt with a = r = 1, c = 0.1, recomputed by Simpson's rule
+    from the verified trajectory sampled every 0.05 s (not from the collocation
+    quadrature); 1e-4 relative covers the verified/collocated difference."""
+    from scipy.integrate import simpson
+    r = default_plans[objective]
+    p = r.problem
+    assert (p.weights.angle, p.weights.rate, p.weights.acceleration) == (1.0, 1.0, 0.1)
+    t = np.linspace(0.0, p.duration_s, 60001)
+    s = verify.integrate(r.solution).sample(t)
+    w = p.orbit_rate_rad_s
+    g = w * s["theta"] ** 2 + s["theta_dot"] ** 2 / w
+    if objective == "improved":
+        g = g + 0.1 * s["acceleration"] ** 2 / (p.final_length_m ** 2 * w ** 3)
+    assert simpson(g, x=t) == pytest.approx(r.cost, rel=1e-4)
+
+
+# ------------------------------------------------------------------ paper 5.2.1 unchanged
+@pytest.mark.parametrize("name", ["paper-5.2.1-optimal", "paper-5.2.1-optimal-bounded"])
+def test_the_paper_5_2_1_plans_skip_the_switch_refinement(name):
+    """Issue 17: the switch-resolving refinement must not change the reproduction's
+    plans.  ``lg`` skips it whatever ``refinement`` says; the bounded variant sets
+    ``refinement: error``.  Either way the profile is bit for bit the one of the
+    verified-error refinement (the algorithm of the reproduction)."""
+    r = plan(name)
+    assert r.success, r.message
+    assert r.mesh.switches == () and len(r.solver_statuses) == r.refinements + 1
+    again = plan(name, mesh={"refinement": "error"})
+    np.testing.assert_array_equal(r.profile.columns(), again.profile.columns())
+
+
+def test_the_paper_5_2_1_classical_plan_keeps_its_ringing():
+    """The reproduction's known properties of this plan (README, scenario file): the
+    single 36-point polynomial rings down to -0.14 N and misses the planned end
+    state by 4.6 m when flown."""
+    r = plan("paper-5.2.1-optimal")
+    assert r.problem.mesh.control_bounds == "lg" and r.collocation_points == 36
+    assert r.metrics["tension_min_n"] == pytest.approx(-0.14, abs=0.005)
+    assert r.final_state_error_m == pytest.approx(4.6, abs=0.05)
