@@ -11,9 +11,10 @@ JSON_KEYS = {"success", "message", "objective", "cost", "final_state_error_m", "
 
 
 def test_json_summary_and_exit_code(capsys):
-    assert cli.main(["--objective", "optimal", "--json"]) == 0
+    # (optimal: its switch passes cost seconds; test_reference.py checks that objective)
+    assert cli.main(["--objective", "improved", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
-    assert set(out) == JSON_KEYS and out["success"] and out["objective"] == "optimal"
+    assert set(out) == JSON_KEYS and out["success"] and out["objective"] == "improved"
     assert out["final_state_error_m"] < 0.1
 
 

@@ -33,7 +33,7 @@ def test_a_plan_from_five_degrees_reaches_its_end_state(tilted):
 
 
 def test_the_five_degree_plan_flown_by_an_independent_integration(tilted):
-    """solve_ivp (Radau, not the verifier's DOP853) of the SI dumbbell from the requested
+    """solve_ivp (LSODA, not the verifier's DOP853) of the SI dumbbell from the requested
     start under the plan's tension: final L, L', theta, theta' meet the end conditions."""
     r = tilted
     p = r.problem
@@ -43,8 +43,8 @@ def test_the_five_degree_plan_flown_by_an_independent_integration(tilted):
     def rhs(t, y):
         return dumbbell_rhs(y, float(sol.control(t)[0]), p.reduced_mass_kg, p.orbit_rate_rad_s)
 
-    out = solve_ivp(rhs, (0.0, p.duration_s), y0, method="Radau", rtol=1e-10, atol=1e-12,
-                    max_step=5.0)
+    out = solve_ivp(rhs, (0.0, p.duration_s), y0, method="LSODA", rtol=1e-10,
+                    atol=[1e-9, 1e-12, 1e-12, 1e-15], max_step=5.0)
     assert out.success
     length, velocity, theta, rate = out.y[:, -1]
     assert length == pytest.approx(p.final_length_m, abs=0.1)
