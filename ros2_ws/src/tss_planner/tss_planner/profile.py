@@ -24,7 +24,8 @@ from tss_dynamics.deployment import PROFILE_COLUMNS, read_profile_table
 COLUMNS = PROFILE_COLUMNS
 HEADER = ",".join(COLUMNS)
 _ATTRS = ("t", "length", "velocity", "acceleration", "tension", "theta", "theta_dot")
-_TEXT_KEYS = {"objective", "scenario", "message", "solver_status", "created_by", "model"}
+_TEXT_KEYS = {"objective", "scenario", "message", "solver_status", "solver_statuses", "created_by",
+              "model"}
 
 
 @dataclass
