@@ -6,13 +6,15 @@ from tss_planner import bench, cli
 from tss_planner.profile import read_profile_csv
 
 JSON_KEYS = {"success", "message", "objective", "cost", "final_state_error_m", "solve_time_s",
-             "iterations", "collocation_points"}
+             "iterations", "collocation_points", "solver_status", "solver_statuses",
+             "start_time_s"}
 
 
 def test_json_summary_and_exit_code(capsys):
-    assert cli.main(["--objective", "optimal", "--json"]) == 0
+    # (optimal: its switch passes cost seconds; test_reference.py checks that objective)
+    assert cli.main(["--objective", "improved", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
-    assert set(out) == JSON_KEYS and out["success"] and out["objective"] == "optimal"
+    assert set(out) == JSON_KEYS and out["success"] and out["objective"] == "improved"
     assert out["final_state_error_m"] < 0.1
 
 
@@ -44,3 +46,5 @@ def test_bench_reports_both_objectives():
     for r in rows:
         assert r["success"] and r["final_state_error_m"] < bench.TARGET_ERROR_M
         assert r["cold_solve_time_s"] > 0 and r["warm_solve_time_s"] > 0
+        assert r["solver_status"] in ("Solve_Succeeded", "Solved_To_Acceptable_Level")
+        assert r["solver_statuses"][-1] == r["solver_status"] and r["cost"] > 0
