@@ -5,7 +5,8 @@ std_msgs/Header header
 # Objective the profile minimises: "optimal" or "improved".
 string objective
 
-# Sample times from the start of the deployment [s].
+# Sample times in mission time [s]: from 0 for a plan from the scenario's start, from the
+# request's start_time for a re-plan (PlanDeployment.srv, from_state).
 float64[] time
 # Deployed (unstretched) tether length L [m].
 float64[] length
