@@ -39,7 +39,7 @@ monte_carlo:
     subsatellite.mass_kg: {{distribution: uniform, low: 0.8, high: 1.2, mode: factor}}
 metrics: [tension_n.master.overall.max, final_distance_m, slack.count, run.final_time]
 """
-TIMING = ("wall_time_s", "worker")
+TIMING = ("wall_time_s", "cpu_time_s", "worker")
 
 
 def write(tmp_path: Path, name: str, text: str) -> Path:
@@ -48,8 +48,9 @@ def write(tmp_path: Path, name: str, text: str) -> Path:
     return p
 
 
-def mc_sweep(tmp_path, name="mc", seed=7, samples=2, end=60.0):
-    return load_sweep(write(tmp_path, name, SMOKE.format(name=name, end=end) + MC.format(seed=seed, samples=samples)))
+def mc_sweep(tmp_path, name="mc", seed=7, samples=2, end=60.0, extra=""):
+    text = SMOKE.format(name=name, end=end) + MC.format(seed=seed, samples=samples) + extra
+    return load_sweep(write(tmp_path, name, text))
 
 
 @pytest.fixture(scope="module")
@@ -67,7 +68,7 @@ def read_table(path: Path) -> list[dict]:
 
 
 def test_four_runs_on_two_workers_match_the_report_metrics(tmp_path, client):
-    spec = mc_sweep(tmp_path)
+    spec = mc_sweep(tmp_path, extra="keep_bags: {worst: 1, by: tension_n.master.overall.max}\n")
     res = sweep.run_sweep(spec, tmp_path / "out", client, progress=False)
     assert len(client.scheduler_info()["workers"]) == 2
     rows = read_table(res["table"])
@@ -92,17 +93,33 @@ def test_four_runs_on_two_workers_match_the_report_metrics(tmp_path, client):
     by_mass = sorted((r["subsatellite.mass_kg"], r["tension_n.master.overall.max"]) for r in rows
                      if r["tether.damping_n_s"] == 2000.0)
     assert by_mass[0][1] < by_mass[1][1]
+    # the one bag kept is the run of the largest tension, and ./tss report reads the same value from it
+    kept = [r for r in rows if r["bag"]]
+    assert len(kept) == 1 and kept[0]["tension_n.master.overall.max"] == max(r["tension_n.master.overall.max"]
+                                                                              for r in rows)
+    assert (Path(kept[0]["bag"]) / "metadata.yaml").is_file()
+    records = [json.loads(line) for line in (tmp_path / "out" / "rows.jsonl").read_text().splitlines()]
+    first, again = [r["metrics"] for r in records if r["key"] == kept[0]["key"]]  # in memory, then from the bag
+    assert again["tension_n.master.overall.max"] == pytest.approx(first["tension_n.master.overall.max"], rel=1e-9)
+    assert again["final_distance_m"] == pytest.approx(first["final_distance_m"], rel=1e-9)
     series = res["journal"].series(row["key"])
     assert series["t"][-1] == pytest.approx(60.0) and np.all(np.isfinite(series["tension_master"]))
 
 
 def test_same_seed_same_table_other_seed_other_draws(tmp_path, client):
-    a = sweep.run_sweep(mc_sweep(tmp_path, "a", seed=11), tmp_path / "a", client, progress=False)
+    spec_a = mc_sweep(tmp_path, "a", seed=11)
+    a = sweep.run_sweep(spec_a, tmp_path / "a", client, progress=False)
     b = sweep.run_sweep(mc_sweep(tmp_path, "b", seed=11), tmp_path / "b", client, progress=False)
     ta, tb = read_table(a["table"]), read_table(b["table"])
     assert len(ta) == len(tb) == 4
     for ra, rb in zip(ta, tb):
         assert {k: v for k, v in ra.items() if k not in TIMING} == {k: v for k, v in rb.items() if k not in TIMING}
+    from tss_bringup.sweep_plots import make_plots
+
+    pngs = make_plots(spec_a, a["rows"], a["tasks"], a["journal"], tmp_path / "plots")
+    names = {p.name for p in pngs}
+    assert {"bands.png", "distributions.png", "line-final_distance_m-vs-tether.damping_n_s.png"} <= names
+    assert all(p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" for p in pngs)
     c = mc_sweep(tmp_path, "c", seed=12)
     other = [t.params["subsatellite.mass_kg"] for t in sweep.expand(c)]
     assert other != [r["subsatellite.mass_kg"] for r in ta]

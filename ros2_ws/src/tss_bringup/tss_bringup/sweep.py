@@ -123,9 +123,8 @@ def table_rows(spec, tasks: list, rows: dict, keep: list) -> list[dict]:
         flat.update({f"{p} (flown)": v for p, v in r.get("applied", {}).items()})
         m = r.get("metrics", {})
         flat.update({name: m.get(name) for name in keep})
-        flat.update({"status": r["status"], "error": r.get("error", ""),
-                     "wall_time_s": r.get("wall_time_s"), "worker": r.get("worker", ""),
-                     "bag": r.get("bag", "")})
+        flat.update({"status": r["status"], "error": r.get("error", ""), "wall_time_s": r.get("wall_time_s"),
+                     "cpu_time_s": r.get("cpu_time_s"), "worker": r.get("worker", ""), "bag": r.get("bag", "")})
         out.append(flat)
     return out
 
@@ -160,14 +159,14 @@ def write_table(out: Path, flat: list[dict]) -> Path | None:
     return out / "results.parquet"
 
 
-def wilson(k: int, n: int, z: float = 1.96) -> tuple[float, float]:
-    """Wilson score interval of a proportion ``k / n`` (95 % for z = 1.96)."""
+def wilson(k: int, n: int, confidence: float = 0.95) -> tuple[float, float]:
+    """Wilson score interval of the proportion ``k / n`` (SciPy's ``binomtest``)."""
+    from scipy.stats import binomtest
+
     if n == 0:
         return math.nan, math.nan
-    p = k / n
-    c = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
-    mid = (p + z * z / (2 * n)) / (1 + z * z / n)
-    return max(0.0, mid - c), min(1.0, mid + c)
+    ci = binomtest(k, n).proportion_ci(confidence_level=confidence, method="wilson")
+    return float(ci.low), float(ci.high)
 
 
 def point_label(params: dict, spec) -> str:
@@ -263,7 +262,8 @@ def _failed_result(exc: BaseException) -> dict:
     text = str(exc).splitlines()[0] if str(exc) else ""
     return {"status": "lost" if lost else "error", "metrics": {}, "applied": {}, "bag": "",
             "error": (f"the run took {ALLOWED_FAILURES + 1} workers down with it ({text})" if lost
-                      else f"{type(exc).__name__}: {text}"), "wall_time_s": None, "worker": ""}
+                      else f"{type(exc).__name__}: {text}"),
+            "wall_time_s": None, "cpu_time_s": None, "worker": ""}
 
 
 def run_tasks(client, spec, tasks: list, journal: Journal, bags: dict | None = None,
@@ -425,6 +425,10 @@ def main(argv=None) -> int:
     t0 = time.perf_counter()
     try:
         res = run_sweep(spec, out, client, retry_errors=args.retry_errors)
+    except KeyboardInterrupt:  # outside the run loop (submission, table): the journal is whole
+        print(f"tss sweep: interrupted; every finished row is in {out}: rerun the same command to resume",
+              file=sys.stderr)
+        return 130
     finally:
         close_client(client)
     if not args.no_plots and res["rows"]:

@@ -6,7 +6,9 @@ cluster is warmed first (modules imported, Numba kernels loaded from the cache b
 short run per worker), so the figures are the campaign's own: wall time from the first
 submission to the last row, the mean wall time of one run inside its worker, the
 speed-up ``T1 / T2`` and the parallel efficiency ``T1 / (2 T2)``.  From those it prints
-what a 1000-run campaign of such runs costs on N workers at the measured efficiency.
+what a 1000-run campaign of such runs costs on N workers at the measured efficiency,
+with the per-run cost as measured and as the run's CPU time (its cost on a dedicated
+core, which a machine shared with other jobs does not give).
 """
 
 from __future__ import annotations
@@ -57,11 +59,12 @@ def bench(workers: int, spec_path: Path, out: Path) -> dict:
         wall = time.perf_counter() - t1
     finally:
         close_client(client)
-    runs = [r["wall_time_s"] for r in res["rows"] if r["status"] == "ok"]
-    if len(runs) != len(res["rows"]):
-        raise RuntimeError(f"bench: {len(res['rows']) - len(runs)} run(s) did not finish ok")
-    return {"workers": workers, "runs": len(runs), "startup_s": startup, "wall_s": wall,
-            "run_mean_s": sum(runs) / len(runs)}
+    ok = [r for r in res["rows"] if r["status"] == "ok"]
+    if len(ok) != len(res["rows"]):
+        raise RuntimeError(f"bench: {len(res['rows']) - len(ok)} run(s) did not finish ok")
+    return {"workers": workers, "runs": len(ok), "startup_s": startup, "wall_s": wall,
+            "run_mean_s": sum(r["wall_time_s"] for r in ok) / len(ok),
+            "run_cpu_mean_s": sum(r["cpu_time_s"] for r in ok) / len(ok)}
 
 
 def main(out: Path | None = None) -> int:
@@ -75,10 +78,13 @@ def main(out: Path | None = None) -> int:
     eff = speedup / 2.0
     for r in results:
         print(f"{r['workers']} worker(s): {r['runs']} runs in {r['wall_s']:.1f} s wall "
-              f"({r['run_mean_s']:.2f} s per run inside a worker; cluster start + warm-up {r['startup_s']:.1f} s)")
+              f"({r['run_mean_s']:.2f} s wall, {r['run_cpu_mean_s']:.2f} s CPU per run inside a worker; "
+              f"cluster start + warm-up {r['startup_s']:.1f} s)")
     print(f"speed-up 1 -> 2 workers: {speedup:.2f}x (parallel efficiency {100 * eff:.0f} %)")
     per_run = one["wall_s"] / one["runs"]
-    est = ", ".join(f"{n} workers {1000 * per_run / (n * eff) / 60:.1f} min" for n in (2, 8, 32, 128))
-    print(f"1000 runs of this kind ({per_run:.2f} s each on one worker) at that efficiency: {est}")
+    cpu = one["run_cpu_mean_s"]
+    for label, cost in (("as measured here", per_run), ("on dedicated cores (CPU time per run)", cpu)):
+        est = ", ".join(f"{n} workers {1000 * cost / (n * eff) / 60:.1f} min" for n in (2, 8, 32, 128))
+        print(f"1000 runs of this kind, {label}: {cost:.2f} s per run at {100 * eff:.0f} % efficiency: {est}")
     print(json.dumps({"results": results, "speedup": speedup, "efficiency": eff}), file=sys.stderr)
     return 0

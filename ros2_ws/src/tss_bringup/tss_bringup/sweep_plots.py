@@ -141,7 +141,7 @@ def plot_probability(rows: list, metric: str, spec, out: Path) -> str:
         lo, hi = wilson(k, n)
         p = k / n
         ax.bar(i, p, color=_COLORS[i % len(_COLORS)], alpha=0.8)
-        ax.errorbar(i, p, yerr=[[p - lo], [hi - p]], color="k", capsize=6)
+        ax.errorbar(i, p, yerr=[[max(0.0, p - lo)], [max(0.0, hi - p)]], color="k", capsize=6)
         ax.text(i, min(hi + 0.03, 1.02), f"{k}/{n}", ha="center")
     ax.set_xticks(range(len(groups)), [lb.replace(", ", "\n") for lb in groups], fontsize=8)
     ax.set_ylim(0, 1.1)
@@ -180,7 +180,7 @@ def plot_bands(rows: list, tasks: list, journal, spec, out: Path) -> str | None:
     """Percentile bands (5-95, 25-75, median) of theta, L and d, and T per grid point."""
     groups = _groups(_done(rows), spec)
     fig, axes = new_figure(3, 1, size=(9.0, 8.0), sharex=True)
-    drawn = False
+    drawn, tops = False, []
     for i, (label, rs) in enumerate(groups.items()):
         series = [s for s in (journal.series(r["key"]) for r in rs) if s is not None]
         if not series:
@@ -199,11 +199,16 @@ def plot_bands(rows: list, tasks: list, journal, spec, out: Path) -> str | None:
                 if k == 1 or name != "deployed_length":
                     ax.fill_between(t, q[0], q[4], color=color, alpha=0.15, linewidth=0)
                     ax.fill_between(t, q[1], q[3], color=color, alpha=0.3, linewidth=0)
+                if name == "tension_master" and np.any(np.isfinite(q[3])):
+                    tops.append(3.0 * float(np.nanpercentile(q[3], 99)))
             ax.set_ylabel(ylabel, fontsize=8)
             ax.grid(alpha=0.3)
     if not drawn:
         return None
-    axes[0, 0].set_title(f"{spec.name}: median, 25–75 % and 5–95 % of the samples per grid point", fontsize=9)
+    if tops and max(tops) > 0:  # snap peaks would flatten the bands: clip at 3x the 75 % line's 99 % point
+        axes[2, 0].set_ylim(-0.05 * max(tops), max(tops))
+    axes[0, 0].set_title(f"{spec.name}: median, 25–75 % and 5–95 % of the samples per grid point "
+                         "(snap peaks of T clipped)", fontsize=9)
     axes[1, 0].legend(fontsize=7)
     axes[-1, 0].set_xlabel("time [s]")
     return save_figure(fig, out, "bands.png")

@@ -149,12 +149,13 @@ def run_task(doc: dict, draws: dict, plan_csv: str | None = None, bag: str | Non
     dict
         ``status`` (``ok``, ``failed``: the solver ended the run early, metrics up to
         there; ``error``: an exception, no metrics), ``error``, ``wall_time_s``,
-        ``worker``, ``metrics`` (flattened, :func:`flatten`), ``applied`` (value of
+        ``cpu_time_s`` (CPU time of the worker process: the run's cost on a shared
+        machine), ``worker``, ``metrics`` (flattened, :func:`flatten`), ``applied`` (value of
         each drawn key as flown), ``series`` (:data:`SERIES`) and ``bag``.
     """
     from tss_dynamics.scenario import scenario_from_dict
 
-    wall0 = time.perf_counter()
+    wall0, cpu0 = time.perf_counter(), time.process_time()
     row = {"status": "error", "error": "", "metrics": {}, "applied": {}, "series": None, "bag": bag or "",
            "worker": f"{socket.gethostname()}:{os.getpid()}"}
     try:
@@ -184,4 +185,5 @@ def run_task(doc: dict, draws: dict, plan_csv: str | None = None, bag: str | Non
         row["error"] = f"{type(exc).__name__}: {exc}"
         row["traceback"] = traceback.format_exc(limit=8)
     row["wall_time_s"] = time.perf_counter() - wall0
+    row["cpu_time_s"] = time.process_time() - cpu0
     return row
