@@ -5,7 +5,8 @@
 # metric per (step, element length); the converged value is where a refinement along
 # either axis stops changing it (docs/calibration.md found the first shortfall and the
 # swing converged at the default 0.05 s, the late decay of the rebound not).
-# Cost: the finest cell (0.025 s, 15 m) has about 8 times the default cell's work.
+# Cost: the finest cell (0.025 s, 15 m) has about 4-8 times the default cell's work
+# (the table's cpu_time_s column says what each cell cost).
 name: convergence
 description: "Time step x element length on paper-5.2.1-optimal (ANCF-ALE): rebound and libration metrics"
 base: paper-5.2.1-optimal
@@ -25,4 +26,3 @@ metrics:
   - swing.deployment_max_m
   - swing.station_keeping_in_plane_amplitude_deg
   - run.final_time
-  - run.steps
