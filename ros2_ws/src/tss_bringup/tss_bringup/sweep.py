@@ -30,6 +30,7 @@ import logging
 import math
 import os
 import shutil
+import signal
 import sys
 import time
 from pathlib import Path
@@ -225,8 +226,15 @@ def open_client(scheduler: str | None, workers: int, timeout_s: float = 10.0):
         raise SweepError(f"--workers must be at least 1, got {workers}")
     dask.config.set({"distributed.scheduler.allowed-failures": ALLOWED_FAILURES,
                      "distributed.worker.daemon": False})
-    cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                           dashboard_address=None, silence_logs=logging.ERROR)
+    # The worker processes inherit an ignored SIGINT: Ctrl-C in the terminal reaches the
+    # whole process group, and only this process should act on it (stop, keep the rows,
+    # close the cluster); workers that also caught it would each print a traceback.
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                               dashboard_address=None, silence_logs=logging.ERROR)
+    finally:
+        signal.signal(signal.SIGINT, previous)
     return Client(cluster)
 
 
