@@ -247,7 +247,7 @@ def close_client(client) -> None:
 
 # ----------------------------------------------------------------------------- running
 
-def _submit(client, spec, tasks: list, out: Path, bags: dict) -> dict:
+def _submit(client, spec, tasks: list, bags: dict) -> dict:
     """Futures of the runs (and of the nominal plans they need), by future."""
     plans = {}
     futures = {}
@@ -282,7 +282,7 @@ def run_tasks(client, spec, tasks: list, journal: Journal, bags: dict | None = N
 
     if not tasks:
         return 0, False
-    futures = _submit(client, spec, tasks, journal.out, bags or {})
+    futures = _submit(client, spec, tasks, bags or {})
     counts = {"ok": 0, "failed": 0, "error": 0, "lost": 0}
     bar = tqdm(total=len(tasks), unit="run", desc=spec.name, disable=not progress, file=sys.stderr,
                dynamic_ncols=True, mininterval=0.5)

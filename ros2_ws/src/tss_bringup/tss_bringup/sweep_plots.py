@@ -176,7 +176,7 @@ def plot_distributions(rows: list, metrics: list, spec, out: Path) -> str | None
     return save_figure(fig, out, "distributions.png")
 
 
-def plot_bands(rows: list, tasks: list, journal, spec, out: Path) -> str | None:
+def plot_bands(rows: list, journal, spec, out: Path) -> str | None:
     """Percentile bands (5-95, 25-75, median) of theta, L and d, and T per grid point."""
     groups = _groups(_done(rows), spec)
     fig, axes = new_figure(3, 1, size=(9.0, 8.0), sharex=True)
@@ -246,5 +246,5 @@ def make_plots(spec, rows: list, tasks: list, journal, out: Path) -> list[Path]:
         else:
             names.append(plot_probability(rows, p["metric"], spec, out))
     if spec.samples > 1:
-        names += [plot_distributions(rows, keep, spec, out), plot_bands(rows, tasks, journal, spec, out)]
+        names += [plot_distributions(rows, keep, spec, out), plot_bands(rows, journal, spec, out)]
     return [out / n for n in names if n]

@@ -27,7 +27,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from tss_dynamics.scenario import Scenario, find_scenario, load_scenario
+from tss_dynamics.scenario import Scenario, load_scenario
 from tss_dynamics.settings import SettingsError, build, deep_merge
 
 DISTRIBUTIONS = ("normal", "uniform", "lognormal")
@@ -522,7 +522,3 @@ def expand(spec: SweepSpec) -> list[Task]:
         raise _err(spec.source, "two runs of the sweep are identical (repeated grid values or draws)")
     return tasks
 
-
-def find_base(spec: SweepSpec) -> Path:
-    """The file of the sweep's base scenario (for messages)."""
-    return find_scenario(_scenario_ref(spec, spec.base))
