@@ -155,7 +155,9 @@ def test_interrupted_sweep_keeps_its_rows_and_resumes(tmp_path, client):
     env = dict(os.environ, PYTHONUNBUFFERED="1")
     proc = subprocess.Popen([sys.executable, "-m", "tss_bringup.sweep", str(spec_path), "--workers", "1",
                              "--out", str(out), "--no-plots"], env=env, stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)
+                            stderr=subprocess.PIPE, text=True,
+                            # as from a terminal, even where this test runs with SIGINT ignored
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     journal = out / "rows.jsonl"
     deadline = time.monotonic() + 90
     while time.monotonic() < deadline and not (journal.is_file() and journal.read_text().count("\n") >= 1):
