@@ -30,6 +30,9 @@
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-rosbags-pip</exec_depend>
   <exec_depend>mcap-ros2-support</exec_depend>
+  <exec_depend>python3-tqdm</exec_depend>
+  <!-- ./tss sweep also needs dask[distributed] and pyarrow, which have no rosdep key:
+       pip install them on a stock install (README, "Sweeps"). -->
 
   <test_depend>builtin_interfaces</test_depend>
   <test_depend>python3-pytest</test_depend>

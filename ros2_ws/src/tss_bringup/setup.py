@@ -30,6 +30,8 @@ setup(
         "console_scripts": [
             "recorder_node=tss_bringup.recorder_node:main",
             "live_view=tss_bringup.live_view:main",
+            "sweep=tss_bringup.sweep:main",
+            "converge=tss_bringup.converge:main",
         ],
     },
 )
