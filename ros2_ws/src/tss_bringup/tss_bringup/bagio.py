@@ -27,8 +27,6 @@ from pathlib import Path
 from typing import Any, Iterable, Iterator
 
 import yaml
-from mcap.records import Channel, Message, Schema
-from mcap.stream_reader import StreamReader
 from mcap.writer import CompressionType, IndexType, Writer
 from rosbags.interfaces import Qos, QosDurability, QosHistory, QosLiveliness, QosReliability, QosTime
 from rosbags.rosbag2.metadata import dump_qos_v9
@@ -42,6 +40,11 @@ _INFINITE = QosTime(sec=9223372036, nsec=854775807)
 
 class BagError(RuntimeError):
     """A bag cannot be written or read; the message says why in plain words."""
+
+
+EARLY_METADATA = "tss_custom_data"
+"""Name of the MCAP metadata record written first in every bag: its ``custom_data``
+(scenario, model, run id) as known at the start."""
 
 
 def qos_profile(latched: bool = False, depth: int = 1000) -> Qos:
@@ -137,6 +140,9 @@ class BagWriter:
         self._topics: dict[str, _Topic] = {}
         self._schemas: dict[str, int] = {}
         self.custom_data = {str(k): str(v) for k, v in (custom_data or {}).items()}
+        # at the head of the file too, so that a recovered bag keeps scenario and model
+        self._writer.add_metadata(EARLY_METADATA, dict(self.custom_data))
+        self._file.flush()
         self.start_ns: int | None = None
         self.end_ns = 0
         self.closed = False
@@ -247,10 +253,39 @@ class BagWriter:
             return
         self.closed = True
         meta = yaml.safe_dump(self.metadata(), default_flow_style=False, sort_keys=False)
-        self._writer.add_metadata("rosbag2", {"serialized_metadata": meta})
-        self._writer.finish()
+        try:
+            self._writer.add_metadata("rosbag2", {"serialized_metadata": meta})
+            self._writer.finish()
+        except OSError as exc:
+            self._file.close()
+            raise BagError(f"cannot finish {self.mcap_path}: {exc.strerror or exc}; it holds the "
+                           f"chunks written before (`./tss bag recover {self.path}`)") from None
         self._file.close()
         (self.path / "metadata.yaml").write_text(meta)
+
+
+def update_custom_data(path, items: dict) -> None:
+    """Add ``items`` (strings) to ``custom_data`` of a closed bag's ``metadata.yaml``
+    (the mission's outcome, known only after the recorder closed the bag)."""
+    f = Path(path) / "metadata.yaml"
+    doc = yaml.safe_load(f.read_text())
+    info = doc["rosbag2_bagfile_information"]
+    info["custom_data"] = {**(info.get("custom_data") or {}), **{str(k): str(v) for k, v in items.items()}}
+    tmp = f.with_suffix(".yaml.tmp")
+    tmp.write_text(yaml.safe_dump(doc, default_flow_style=False, sort_keys=False))
+    tmp.replace(f)
+
+
+def custom_data(path) -> dict:
+    """``custom_data`` of a closed bag (``metadata.yaml``)."""
+    try:
+        info = yaml.safe_load((Path(path) / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    except FileNotFoundError:
+        raise BagError(f"{path} has no metadata.yaml: not a closed bag (run `./tss bag recover "
+                       f"{path}`)") from None
+    except Exception as exc:
+        raise BagError(f"{path}/metadata.yaml is not rosbag2 metadata: {exc}") from None
+    return dict(info.get("custom_data") or {})
 
 
 # ----------------------------------------------------------------------------- reading
@@ -373,12 +408,50 @@ def bag_topics(path) -> dict[str, TopicInfo]:
     return out
 
 
-def recover_bag(path, out=None) -> dict[str, int]:
-    """Rebuild a complete bag from the readable records of a damaged or unfinished one.
+def check_bag(path) -> list[str]:
+    """What is damaged in a bag: one sentence per problem, ``[]`` for an intact bag.
 
-    Reads the ``.mcap`` sequentially up to the first damaged or missing record (the
-    chunk a killed writer was filling), and writes every complete message into a new
-    bag with summary and ``metadata.yaml``.
+    Every chunk's CRC, the data-section and summary CRCs, the framing of the file
+    (:func:`tss_bringup.bagscan.scan_mcap`) and ``metadata.yaml`` against the file.
+    """
+    from tss_bringup.bagscan import scan_mcap
+
+    f = _mcap_file(path)
+    scan = scan_mcap(f)
+    problems = [f"{f.name}: {p}" for p in scan.problems]
+    if Path(path).is_dir():
+        try:
+            listed = {name: t.count for name, t in bag_topics(path).items()}
+        except BagError as exc:
+            problems.append(str(exc))
+        else:
+            found: dict[str, int] = {}
+            for m in scan.messages:
+                ch = scan.channels.get(m.channel_id)
+                if ch is not None:
+                    found[ch.topic] = found.get(ch.topic, 0) + 1
+            for topic, n in listed.items():
+                if found.get(topic, 0) != n:
+                    problems.append(f"{topic}: metadata.yaml lists {n} messages, the intact chunks hold "
+                                    f"{found.get(topic, 0)}")
+    return problems
+
+
+def _read_text(path: Path) -> str | None:
+    try:
+        return path.read_text()
+    except (OSError, UnicodeDecodeError):
+        return None
+
+
+def recover_bag(path, out=None) -> dict[str, int]:
+    """Rebuild a complete bag from the intact chunks of a damaged or unfinished one.
+
+    Scans the whole ``.mcap`` (:func:`tss_bringup.bagscan.scan_mcap`): a chunk whose CRC
+    fails is skipped and the scan goes on after it, so every intact chunk's messages
+    are kept; the ``custom_data`` of the original (scenario, model, run id: from the
+    metadata record at the head of the file, or the closing one) is carried over, so
+    ``./tss replay --resimulate`` works on the result.
 
     Parameters
     ----------
@@ -392,33 +465,33 @@ def recover_bag(path, out=None) -> dict[str, int]:
     dict
         Messages recovered per topic.
     """
+    from tss_bringup.bagscan import scan_mcap
+
     src = _mcap_file(path)
     out = Path(out) if out else Path(str(Path(path)).rstrip("/") + "-recovered")
-    schemas: dict[int, Schema] = {}
-    channels: dict[int, Channel] = {}
-    messages: list[Message] = []
-    with open(src, "rb") as stream:
-        reader = StreamReader(stream, skip_magic=False, emit_chunks=False, validate_crcs=True)
-        try:
-            for record in reader.records:
-                if isinstance(record, Schema):
-                    schemas[record.id] = record
-                elif isinstance(record, Channel):
-                    channels[record.id] = record
-                elif isinstance(record, Message):
-                    messages.append(record)
-        except Exception:  # McapError, EOFError, ...: the end of the readable part
-            pass
+    scan = scan_mcap(src)
+    channels = {k: c for k, c in scan.channels.items() if c.schema_id in scan.schemas}
     if not channels:
         raise BagError(f"{src}: no complete chunk with topic definitions; nothing to recover")
-    writer = BagWriter(out, custom_data={"recovered_from": str(src)})
+    if not any(m.channel_id in channels for m in scan.messages):
+        raise BagError(f"{src}: no intact chunk holds a message; nothing to recover "
+                       f"({'; '.join(scan.problems)})")
+    meta = dict(scan.metadata.get(EARLY_METADATA, {}))
+    closing = scan.metadata.get("rosbag2", {}).get("serialized_metadata")
+    for text in (closing, _read_text(Path(path) / "metadata.yaml")):
+        try:
+            meta.update(yaml.safe_load(text)["rosbag2_bagfile_information"].get("custom_data") or {})
+        except Exception:  # absent or damaged: what was found before stands
+            pass
+    meta["recovered_from"] = str(src)
+    meta["recovery"] = "; ".join(scan.problems) or "nothing was damaged"
+    writer = BagWriter(out, custom_data=meta)
     for ch in channels.values():
-        sc = schemas[ch.schema_id]
+        sc = scan.schemas[ch.schema_id]
         qos = yaml.safe_load(ch.metadata.get("offered_qos_profiles", "") or "[]") or []
         latched = any(q.get("durability") == "transient_local" for q in qos)
         writer.add_topic(ch.topic, sc.name, latched=latched)
-    messages.sort(key=lambda m: m.log_time)
-    for m in messages:
+    for m in sorted((m for m in scan.messages if m.channel_id in channels), key=lambda m: m.log_time):
         writer.write(channels[m.channel_id].topic, m.log_time, m.data, m.publish_time)
     writer.close()
     return writer.counts

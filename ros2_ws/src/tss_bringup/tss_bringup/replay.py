@@ -20,14 +20,9 @@ import sys
 import time
 from pathlib import Path
 
-import yaml
-
-from tss_bringup.bagio import BagError, bag_topics, iter_raw_messages, read_messages
+from tss_bringup.bagio import BagError, bag_topics, custom_data, iter_raw_messages, read_messages
 
 
-def _bag_custom_data(bag: Path) -> dict:
-    info = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
-    return info.get("custom_data") or {}
 
 
 def replay(bag, rate: float = 1.0, context=None, wait_for_subscribers: int = 0,
@@ -116,7 +111,7 @@ def resimulate(bag, domain_id: int | None = None, timeout_s: float = 60.0, progr
     from tss_dynamics import convert
 
     bag = Path(bag)
-    meta = _bag_custom_data(bag)
+    meta = custom_data(bag)
     scenario, model = meta.get("scenario", ""), meta.get("model", "")
     if not scenario:
         raise BagError(f"{bag}: the bag does not name its scenario (custom_data.scenario)")
