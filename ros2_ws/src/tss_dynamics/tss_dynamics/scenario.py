@@ -231,6 +231,11 @@ class WinchSettings:
     velocity_min_m_s: float = -10.0
     acceleration_max_m_s2: float = field(default=1.0, metadata={"min": 0.0})
 
+    def validate(self):
+        if self.velocity_min_m_s > self.velocity_max_m_s:
+            raise ValueError(f"velocity_min_m_s = {self.velocity_min_m_s:g} exceeds "
+                             f"velocity_max_m_s = {self.velocity_max_m_s:g}")
+
 
 @dataclass
 class IntegratorSettings:
@@ -255,6 +260,10 @@ class IntegratorSettings:
     this plus 25 % is rejected and retried with half the step, down to ``step_s / 64``
     [N].  A slack tether snapping taut is a stiff impact that large steps integrate
     with a spurious energy gain; 0 switches the limit off."""
+
+    def validate(self):
+        if self.min_step_s > self.step_s:
+            raise ValueError(f"min_step_s = {self.min_step_s:g} s exceeds step_s = {self.step_s:g} s")
 
 
 @dataclass
@@ -335,18 +344,40 @@ def find_scenario(name_or_path: str) -> Path:
         f"no scenario named {name_or_path!r}; available: {', '.join(available_scenarios())}")
 
 
+def find_base(base: str, child: Path) -> Path:
+    """The file of ``base:`` written in the scenario ``child``: a shipped name, or a
+    path, which is relative to ``child``'s directory (as ``profile_file`` is)."""
+    p = Path(base).expanduser()
+    if not p.is_absolute() and (p.suffix in (".yaml", ".yml") or os.sep in base):
+        p = child.parent / p
+        if not p.is_file():
+            raise SettingsError(f"{child}: base scenario file not found: {p}")
+        return p.resolve()
+    return find_scenario(base)
+
+
 def _read_chain(path: Path, seen: tuple = ()) -> dict:
     if path in seen:
         raise SettingsError(f"scenario base chain loops: {' -> '.join(map(str, seen + (path,)))}")
     try:
-        doc = yaml.safe_load(path.read_text()) or {}
+        doc = yaml.safe_load(path.read_text())
     except yaml.YAMLError as exc:
-        raise SettingsError(f"{path}: not valid YAML: {exc}") from None
+        mark = getattr(exc, "problem_mark", None)
+        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark is not None else ""
+        what = " ".join(f"{getattr(exc, 'context', '') or ''} {getattr(exc, 'problem', '') or exc}".split())
+        raise SettingsError(f"{path}: not valid YAML{where}: {what}") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise SettingsError(f"{path}: cannot be read: {exc}") from None
+    if doc is None:
+        raise SettingsError(f"{path}: the scenario file is empty (write `base: default` to "
+                            f"start from the defaults)")
     if not isinstance(doc, dict):
         raise SettingsError(f"{path}: a scenario must be a mapping")
     base = doc.get("base")
     if base:
-        parent = _read_chain(find_scenario(base), seen + (path,))
+        if not isinstance(base, str):
+            raise SettingsError(f"{path}: base: expected a scenario name or file, got {base!r}")
+        parent = _read_chain(find_base(base, path), seen + (path,))
         doc = deep_merge(parent, doc)
     return doc
 
