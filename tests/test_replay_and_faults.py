@@ -2,7 +2,8 @@
 - replay republishes every message (a second recorder records it back, byte for byte);
 - --resimulate reproduces the recorded run from its winch commands;
 - a recorder killed with SIGKILL leaves a bag that bagio recovers and reads;
-- a NaN / over-limit command is refused and the run goes on;
+- a NaN / over-limit command is refused and the run goes on, and the run is then
+  reported as failed (exit code, summary, bag custom_data);
 - a dynamics solver failure ends the run with a clear message and a readable bag.
 """
 
@@ -90,16 +91,17 @@ def test_recorder_killed_with_sigkill_leaves_a_recoverable_bag(tmp_path, module_
     assert np.all(np.diff(ts) > 0)
 
 
-def test_bad_winch_commands_are_refused_and_the_run_goes_on(tmp_path, module_domain):
+def test_bad_winch_commands_are_refused_the_run_goes_on_and_fails(tmp_path, module_domain):
     # a table whose middle asks for 25 m/s (limit 10 m/s): the winch refuses those
-    # commands and holds; the dynamics never sees anything over the limit
+    # commands and holds; the dynamics never sees anything over the limit; the run
+    # flies to its end but is a failure (the tether is not where the profile says)
     path = scenario_file(tmp_path, "overlimit", {
         "base": "smoke", "model": "dumbbell", "end_time_s": 60.0,
         "deployment": {"kind": "table", "table": [[0.0, 0.5], [20.0, 0.5], [20.1, 25.0], [30.0, 25.0],
                                                   [30.1, 0.2]]}})
     bag = tmp_path / "bag"
     out = run_mission(path, bag, domain_id=module_domain, show_progress=False)
-    assert not out["failure"], out
+    assert out["failure"].startswith("the winch refused"), out["failure"]
     assert out["nodes"]["winch"]["refused"] > 50
     cmds = [m.msg for m in read_messages(bag, ["/tss/winch/command"])]
     assert max(c.velocity for c in cmds) <= 10.0

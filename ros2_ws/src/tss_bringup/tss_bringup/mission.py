@@ -6,21 +6,39 @@ progress line from ``/tss/tether/state``, waits for the dynamics node to reach t
 scenario's end time, stops the others with SIGINT (the recorder closes its bag), and
 prints a summary read back from the bag.
 
-Every process gets the same ``ROS_DOMAIN_ID`` (``--domain-id``, default the
-environment's or 0) and discovery stays on loopback.
+Guarantees (README, "Guarantees"):
+
+* Before any node starts, the scenario is validated and the bag path checked
+  (:mod:`tss_bringup.outcome`); a bad one is one line and exit code 2.
+* Every run has a ROS domain of its own (a free ``ROS_DOMAIN_ID`` from
+  ``domain_coordinator`` unless ``--domain-id`` is given) and a run id: its nodes live in
+  the namespace ``/tss_run_<id>`` and stop the run when another run's node shows up
+  (:mod:`tss_dynamics.guard`).
+* Parameters reach the nodes verbatim through generated parameter files.
+* The nodes die with the runner (kernel parent-death signal); SIGINT / SIGTERM of the
+  runner stop the run and still print the summary.
+* The wait for the plan follows the planner: solving, refused (its reason), or dead.
+* A run that fails in any way exits non-zero with the reason in the summary and in
+  the bag's ``custom_data`` (``outcome``, ``failure``).
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import os
 import signal
 import subprocess
 import sys
 import time
+import uuid
 from datetime import datetime
 from pathlib import Path
+
+import yaml
+
+from tss_bringup.outcome import MissionError, judge, planned_final_length, preflight
 
 NODES = {
     "planner": "tss_planner.planner_node",
@@ -28,58 +46,115 @@ NODES = {
     "winch": "tss_dynamics.winch_node",
     "recorder": "tss_bringup.recorder_node",
 }
+INTERRUPTED = {signal.SIGINT: 130, signal.SIGTERM: 143}
+"""Exit codes of a run stopped by a signal to the runner."""
 
 
-def node_command(module: str, params: dict) -> list[str]:
+def _yaml_value(v) -> str:
+    """A parameter value as YAML that parses back to exactly ``v`` (strings quoted)."""
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, str):
+        return json.dumps(v)  # a JSON string is a YAML double-quoted scalar
+    return repr(v)
+
+
+def write_params_file(path: Path, params: dict) -> Path:
+    """A ``--params-file`` for any node name (``/**``), values written verbatim."""
+    path.write_text(yaml.safe_dump({"/**": {"ros__parameters": dict(params)}}, default_flow_style=False))
+    return path
+
+
+def node_command(module: str, params: dict, params_file: Path | None = None,
+                 namespace: str = "") -> list[str]:
     """Command line of a node: ``python -m module`` (or an executable path, such as an
-    installed ``lib/<pkg>/<exe>``) with ``--ros-args -p name:=value`` for each parameter."""
+    installed ``lib/<pkg>/<exe>``) with ``--ros-args``: the parameters in ``params_file``
+    when given (written from ``params``), else as ``-p name:=value`` with every string
+    quoted so that it arrives verbatim; ``namespace`` remaps the node's namespace."""
     cmd = [module] if "/" in module else [sys.executable, "-m", module]
     cmd.append("--ros-args")
-    for k, v in params.items():
-        if isinstance(v, bool):
-            v = "true" if v else "false"
-        elif v == "":
-            v = "''"
-        cmd += ["-p", f"{k}:={v}"]
+    if params_file is not None:
+        cmd += ["--params-file", str(write_params_file(params_file, params))]
+    else:
+        for k, v in params.items():
+            cmd += ["-p", f"{k}:={_yaml_value(v)}"]
+    if namespace:
+        cmd += ["-r", f"__ns:={namespace}"]
     return cmd
 
 
 def mission_params(scenario: str, bag: Path, stats: Path, objective: str = "", model: str = "",
-                   real_time_factor: float = 0.0, timeout_s: float = 30.0, source: str = "planner") -> dict:
+                   real_time_factor: float = 0.0, timeout_s: float = 30.0, source: str = "planner",
+                   plan_timeout_s: float = 600.0, run_id: str = "") -> dict:
     """Parameters of each node for one mission (the same values the launch file sets).
 
     ``source`` is where the winch controller takes its profile: ``planner`` (the
     service, for ``deployment.kind: plan``) or ``scenario`` (constant, table, profile).
+    ``timeout_s`` bounds every wait once the run flies; ``plan_timeout_s`` bounds the
+    wait for the plan, the planner's start included (0 = no limit).  The planner's
+    death is the runner's to see, so no other wait before the first command is bounded.
     """
+    timeout_s, plan_timeout_s = float(timeout_s), float(plan_timeout_s)
     return {
         "recorder": {"bag": str(bag), "stats_file": str(stats / "recorder.json"), "scenario": scenario,
-                     "model": model},
+                     "model": model, "run_id": run_id},
         "planner": {"scenario": scenario},
         "dynamics": {"scenario": scenario, "model": model, "lockstep": True,
-                     "real_time_factor": real_time_factor, "command_timeout_s": timeout_s,
-                     "min_subscribers": 1, "stats_file": str(stats / "dynamics.json")},
+                     "real_time_factor": float(real_time_factor), "command_timeout_s": timeout_s,
+                     "first_command_timeout_s": 0.0, "min_subscribers": 1,
+                     "stats_file": str(stats / "dynamics.json")},
         "winch": {"scenario": scenario, "source": source, "objective": objective,
-                  "min_subscribers": 2, "service_timeout_s": timeout_s,
+                  "min_subscribers": 2, "service_timeout_s": 0.0, "plan_timeout_s": plan_timeout_s,
                   "stats_file": str(stats / "winch.json")},
     }
 
 
-class Mission:
-    """The four processes of one mission and their shutdown."""
+def describe_exit(code: int) -> str:
+    return f"was killed by signal {-code}" if code < 0 else f"exited with code {code}"
 
-    def __init__(self, params: dict, env: dict, log_dir: Path):
+
+class Mission:
+    """The four processes of one mission, their supervision and their shutdown."""
+
+    def __init__(self, params: dict, env: dict, log_dir: Path, namespace: str = ""):
         self.params = params
         self.env = env
         self.log_dir = log_dir
+        self.namespace = namespace
         self.procs: dict[str, subprocess.Popen] = {}
 
     def start(self, name: str) -> None:
         log = open(self.log_dir / f"{name}.log", "w")
-        self.procs[name] = subprocess.Popen(node_command(NODES[name], self.params[name]), env=self.env,
-                                            stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+        cmd = node_command(NODES[name], self.params[name], self.log_dir / f"{name}.params.yaml", self.namespace)
+        self.procs[name] = subprocess.Popen(cmd, env=self.env, stdout=log, stderr=subprocess.STDOUT,
+                                            start_new_session=True)
 
     def alive(self, name: str) -> bool:
-        return self.procs[name].poll() is None
+        return name in self.procs and self.procs[name].poll() is None
+
+    def log_reason(self, name: str, lines: int = 3) -> str:
+        """The node's last error lines (what it said before it went), for the terminal."""
+        try:
+            text = (self.log_dir / f"{name}.log").read_text(errors="replace").splitlines()
+        except OSError:
+            return ""
+        errors = [ln.strip() for ln in text if "ERROR" in ln or "error" in ln.lower() or "Error" in ln]
+        return " | ".join((errors or text)[-lines:])
+
+    def node_failure(self, plan_received: bool) -> str:
+        """Why the run cannot go on: a node that exited before the dynamics ended it."""
+        for name in ("planner", "winch", "recorder", "dynamics"):
+            p = self.procs.get(name)
+            code = p.poll() if p is not None else None
+            if code is None or name == "dynamics" and code == 0:
+                continue
+            what = f"{name} node {describe_exit(code)}"
+            if name == "planner":
+                what += (" after delivering the plan" if plan_received
+                         else " while the winch waited for its plan (mid-solve)")
+            reason = self.log_reason(name)
+            return f"{what} (log {self.log_dir / (name + '.log')}): {reason}" if reason else what
+        return ""
 
     def stop(self, name: str, timeout: float = 15.0) -> int:
         p = self.procs.get(name)
@@ -101,44 +176,82 @@ class Mission:
         return codes
 
 
-def watch_progress(env: dict, end_time: float, until, label: str) -> None:
-    """Show a progress line from /tss/tether/state until ``until()`` is true."""
-    os.environ.update({k: env[k] for k in ("ROS_DOMAIN_ID",) if k in env})
-    import rclpy
-    from rclpy.qos import QoSProfile
-    from tss_msgs.msg import TetherState
+class Monitor:
+    """The runner's own node (in the run's namespace): progress, the plan's arrival, and
+    the same foreign-traffic check as the nodes."""
 
-    from tss_bringup.progress import Progress
+    def __init__(self, env: dict, namespace: str, end_time: float, label: str, show: bool,
+                 planning: bool = False):
+        import rclpy
+        from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+        from rclpy.signals import SignalHandlerOptions
+        from tss_msgs.msg import DeploymentProfile, TetherState
 
-    prog = Progress(label)
-    ctx = rclpy.Context()
-    rclpy.init(context=ctx)
-    node = rclpy.create_node("mission_monitor", context=ctx)
-    last = {}
+        from tss_bringup.progress import Progress
+        from tss_dynamics.guard import RunGuard
 
-    def on_state(msg):
+        self.end_time = end_time
+        self.prog = Progress(label) if show else None
+        self.ctx = rclpy.Context()
+        rclpy.init(context=self.ctx, domain_id=int(env.get("ROS_DOMAIN_ID", "0")),
+                   signal_handler_options=SignalHandlerOptions.NO)  # the runner handles signals
+        self.node = rclpy.create_node("mission_monitor", namespace=namespace or None, context=self.ctx)
+        self.last_t = 0.0
+        self.plan_received = False
+        self.planning = planning
+        self.started = time.monotonic()
+        latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                             durability=DurabilityPolicy.TRANSIENT_LOCAL)
+        self.node.create_subscription(TetherState, "/tss/tether/state", self.on_state, QoSProfile(depth=100))
+        self.node.create_subscription(DeploymentProfile, "/tss/plan", self.on_plan, latched)
+        self.guard = RunGuard(self.node, ["/tss/winch/command", "/tss/tether/state", "/clock"]) \
+            if namespace else None
+        self.executor = rclpy.executors.SingleThreadedExecutor(context=self.ctx)
+        self.executor.add_node(self.node)
+
+    def on_plan(self, msg) -> None:
+        self.plan_received = True
+
+    def on_state(self, msg) -> None:
         t = msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec
-        last["t"] = t
-        prog(t / end_time, f"t = {t:8.1f} s  L = {msg.deployed_length:7.2f} m  "
-                           f"T = {msg.tension_master:7.4f} N  slack = {msg.slack_elements}")
+        self.last_t = t
+        if self.prog is not None:
+            self.prog(t / self.end_time, f"t = {t:8.1f} s  L = {msg.deployed_length:7.2f} m  "
+                                         f"T = {msg.tension_master:7.4f} N  slack = {msg.slack_elements}")
 
-    node.create_subscription(TetherState, "/tss/tether/state", on_state, QoSProfile(depth=100))
-    executor = rclpy.executors.SingleThreadedExecutor(context=ctx)
-    executor.add_node(node)
-    try:
-        while not until():
-            executor.spin_once(timeout_sec=0.2)
-    finally:
-        prog.done(f"t = {last.get('t', 0.0):.1f} s")
-        node.destroy_node()
-        ctx.try_shutdown()
+    def spin(self, duration: float, caught: list) -> None:
+        """Spin for about ``duration`` s (less if a signal is ``caught``); raise
+        ForeignTraffic if another run's publisher is seen."""
+        end = time.monotonic() + duration
+        while time.monotonic() < end and not caught:
+            self.executor.spin_once(timeout_sec=0.05)
+        if self.guard is not None:
+            self.guard.check()
+        if self.prog is not None and self.planning and not self.plan_received and self.last_t == 0.0:
+            self.prog(0.0, f"waiting for the plan: the planner is solving "
+                           f"({time.monotonic() - self.started:.0f} s)")
+
+    def close(self) -> None:
+        if self.prog is not None:
+            self.prog.done(f"t = {self.last_t:.1f} s")
+        self.node.destroy_node()
+        self.ctx.try_shutdown()
 
 
 def summarize(bag: Path, stats: Path) -> dict:
     """Messages per topic, final length, peak tension and slack events, from the bag."""
-    from tss_bringup.bagio import bag_topics, read_messages
+    from tss_bringup.bagio import BagError, bag_topics, read_messages
 
-    topics = bag_topics(bag)
+    published = {}
+    for f in sorted(stats.glob("*.json")):
+        published[f.stem] = json.loads(f.read_text())
+    out = {"bag": str(bag), "messages": {}, "final_length_m": 0.0, "peak_tension_n": 0.0,
+           "slack_events": 0, "nodes": published}
+    try:
+        topics = bag_topics(bag)
+    except BagError as exc:
+        out["bag_error"] = str(exc)
+        return out
     final_length = peak = 0.0
     slack_events = 0
     was_slack = False
@@ -148,71 +261,142 @@ def summarize(bag: Path, stats: Path) -> dict:
         slack = m.msg.slack_elements > 0
         slack_events += int(slack and not was_slack)
         was_slack = slack
-    published = {}
-    for f in sorted(stats.glob("*.json")):
-        published[f.stem] = json.loads(f.read_text())
-    return {"bag": str(bag), "messages": {k: v.count for k, v in topics.items()},
-            "final_length_m": final_length, "peak_tension_n": peak, "slack_events": slack_events,
-            "nodes": published}
+    out.update({"messages": {k: v.count for k, v in topics.items()}, "final_length_m": final_length,
+                "peak_tension_n": peak, "slack_events": slack_events})
+    return out
+
+
+@contextlib.contextmanager
+def _signals_noted():
+    """SIGINT and SIGTERM of the runner are noted (not raised: the run is stopped in
+    order, and the summary printed); yields the list the signal number goes into."""
+    caught: list[int] = []
+
+    def handler(signum, frame):
+        caught.append(signum)
+        for s in INTERRUPTED:  # one is enough: the shutdown that follows must not be cut short
+            signal.signal(s, signal.SIG_IGN)
+
+    old = {s: signal.signal(s, handler) for s in INTERRUPTED}
+    try:
+        yield caught
+    finally:
+        for s, h in old.items():
+            signal.signal(s, h)
+
+
+@contextlib.contextmanager
+def _domain(domain_id: int | None):
+    """The given ROS domain, or a free one held for the run (``domain_coordinator``)."""
+    if domain_id is not None:
+        yield int(domain_id)
+        return
+    import domain_coordinator
+
+    with domain_coordinator.domain_id() as did:
+        yield int(did)
+
+
+def _fly(m: Mission, monitor: Monitor, caught: list) -> str:
+    """Start the nodes and supervise them until the dynamics ends, a node fails or a
+    signal came; the failure or ''."""
+    from tss_dynamics.guard import ForeignTraffic
+
+    for name in ("recorder", "planner", "dynamics", "winch"):
+        if not caught:
+            m.start(name)
+    while not caught:
+        try:
+            monitor.spin(0.2, caught)
+        except ForeignTraffic as exc:
+            return f"foreign traffic: {exc}"
+        failure = m.node_failure(monitor.plan_received)
+        if failure:
+            return failure
+        if not m.alive("dynamics"):
+            return ""
+    return f"interrupted by {signal.Signals(caught[0]).name} at t = {monitor.last_t:.1f} s"
 
 
 def run_mission(scenario_name: str, bag: Path, *, objective: str = "", model: str = "",
-                domain_id: int | None = None, timeout_s: float = 30.0, show_progress: bool = True,
-                real_time_factor: float = 0.0) -> dict:
-    """Run one mission to the end and return its summary (see :func:`summarize`)."""
-    from tss_dynamics.scenario import load_scenario
+                domain_id: int | None = None, timeout_s: float = 30.0, plan_timeout_s: float = 600.0,
+                show_progress: bool = True, real_time_factor: float = 0.0) -> dict:
+    """Run one mission to the end and return its summary (see :func:`summarize`), with
+    ``failure`` (``''`` on success), ``exit_codes``, ``run_id`` and ``domain_id``.
 
-    scenario = load_scenario(scenario_name)
-    bag = Path(bag).resolve()
+    Raises
+    ------
+    SettingsError, MissionError
+        Before any node starts: a bad scenario, or a bag path in use.
+    """
+    bag = Path(bag).absolute()
     stats = bag.parent / f"{bag.name}.stats"
+    scenario = preflight(scenario_name, bag, stats, model)
     stats.mkdir(parents=True, exist_ok=True)
-    env = dict(os.environ)
-    if domain_id is not None:
-        env["ROS_DOMAIN_ID"] = str(domain_id)
-    env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
-    env.pop("_ROS_WHEELS_BOOTSTRAP_COMPLETE", None)
+    run_id = uuid.uuid4().hex[:12]
+    from tss_dynamics.guard import run_namespace
+
+    namespace = run_namespace(run_id)
     source = "planner" if scenario.deployment.kind == "plan" else "scenario"
     model = model or scenario.model
-    params = mission_params(scenario_name, bag, stats, objective, model, real_time_factor, timeout_s, source)
-    m = Mission(params, env, stats)
-    failure = ""
-    try:
-        m.start("recorder")
-        m.start("planner")
-        m.start("dynamics")
-        m.start("winch")
+    failure, codes = "", {}
+    with _domain(domain_id) as did:
+        env = dict(os.environ, ROS_DOMAIN_ID=str(did), TSS_RUNNER_PID=str(os.getpid()))
+        env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+        env.pop("_ROS_WHEELS_BOOTSTRAP_COMPLETE", None)
+        params = mission_params(scenario_name, bag, stats, objective, model, real_time_factor, timeout_s,
+                                source, plan_timeout_s, run_id)
+        params["recorder"]["scenario_file"] = scenario.source
+        m = Mission(params, env, stats, namespace)
+        monitor = None
+        with _signals_noted() as caught:
+            try:
+                monitor = Monitor(env, namespace, scenario.end_time_s, f"mission {scenario.name}", show_progress,
+                                  source == "planner")
+                failure = _fly(m, monitor, caught)
+            finally:
+                codes = m.stop_all()
+                if monitor is not None:
+                    monitor.close()
+            interrupted = caught[0] if caught else 0
+    return _conclude(scenario, bag, stats, failure, codes, run_id, did, interrupted)
 
-        def finished():
-            return not m.alive("dynamics") or not m.alive("winch") or not m.alive("recorder")
 
-        if show_progress:
-            watch_progress(env, scenario.end_time_s, finished, f"mission {scenario.name}")
-        else:
-            while not finished():
-                time.sleep(0.2)
-        for name in ("dynamics", "winch", "recorder"):
-            code = m.procs[name].poll()
-            if code not in (None, 0):
-                failure = f"{name} node exited with code {code} (log: {stats / (name + '.log')})"
-                break
-        if not m.alive("dynamics") and not failure:
-            m.procs["dynamics"].wait()
-    finally:
-        codes = m.stop_all()
+def _conclude(scenario, bag, stats, failure, codes, run_id, did, interrupted) -> dict:
+    """Summary, verdict, and the verdict written into the bag's custom_data."""
+    from tss_bringup.bagio import BagError, update_custom_data
+
     out = summarize(bag, stats)
-    out["exit_codes"] = codes
-    out["failure"] = failure
+    if "bag_error" not in out:
+        try:
+            out["planned_final_length_m"] = planned_final_length(scenario, bag)
+        except BagError as exc:
+            out["bag_error"] = str(exc)
+    failure = failure or (f"the bag is not readable: {out['bag_error']}" if "bag_error" in out else "")
+    out["failure"] = judge(scenario, out, failure)
+    out.update({"exit_codes": codes, "run_id": run_id, "domain_id": did, "interrupted": interrupted})
+    if (bag / "metadata.yaml").is_file():
+        update_custom_data(bag, {"outcome": "failed" if out["failure"] else "success",
+                                 "failure": out["failure"], "run_id": run_id})
     return out
 
 
 def main(argv=None) -> int:
+    from tss_dynamics.settings import SettingsError
+
     ap = argparse.ArgumentParser(prog="tss mission", description=__doc__.split("\n")[0])
     ap.add_argument("--scenario", default="default", help="shipped scenario name or YAML file")
-    ap.add_argument("--bag", type=Path, help="bag directory (default bags/mission-<scenario>-<time>)")
+    ap.add_argument("--bag", type=Path, help="new bag directory (default bags/mission-<scenario>-<time>)")
     ap.add_argument("--objective", default="", choices=("", "optimal", "improved"),
                     help="planner objective (default: the scenario's)")
     ap.add_argument("--model", default="", choices=("", "ancf", "dumbbell"), help="default: the scenario's")
-    ap.add_argument("--domain-id", type=int, help="ROS_DOMAIN_ID for all nodes")
+    ap.add_argument("--domain-id", type=int, help="ROS_DOMAIN_ID for all nodes (default: a free one)")
+    ap.add_argument("--timeout", type=float, default=30.0,
+                    help="wall seconds a wait may take once the run flies (a lockstep command, the "
+                         "subscribers) (default 30)")
+    ap.add_argument("--plan-timeout", type=float, default=600.0,
+                    help="wall seconds the planner may take to start and solve; 0 = no limit "
+                         "(default 600)")
     ap.add_argument("--real-time-factor", type=float, default=0.0, help="0 = as fast as possible")
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args(argv)
@@ -220,21 +404,31 @@ def main(argv=None) -> int:
     stamp = datetime.now().strftime("%Y%m%d-%H%M%S")
     name = Path(args.scenario).stem
     bag = args.bag or root / "bags" / f"mission-{name}-{stamp}"
-    out = run_mission(args.scenario, bag, objective=args.objective, model=args.model,
-                      domain_id=args.domain_id, real_time_factor=args.real_time_factor,
-                      show_progress=not args.json)
-    if args.json:
-        print(json.dumps(out))
-    else:
-        print(f"bag: {out['bag']}")
-        for topic, n in sorted(out["messages"].items()):
-            print(f"  {topic:28s} {n:8d}")
-        print(f"final length: {out['final_length_m']:.3f} m")
-        print(f"peak tension: {out['peak_tension_n']:.4f} N")
-        print(f"slack events: {out['slack_events']}")
-        if out["failure"]:
-            print(f"mission failed: {out['failure']}")
+    try:
+        out = run_mission(args.scenario, bag, objective=args.objective, model=args.model,
+                          domain_id=args.domain_id, timeout_s=args.timeout, plan_timeout_s=args.plan_timeout,
+                          real_time_factor=args.real_time_factor, show_progress=not args.json)
+    except (SettingsError, MissionError) as exc:
+        print(f"tss mission: {exc}", file=sys.stderr)
+        return 2
+    print_summary(out, args.json)
+    if out["interrupted"]:
+        return INTERRUPTED[out["interrupted"]]
     return 1 if out["failure"] else 0
+
+
+def print_summary(out: dict, as_json: bool) -> None:
+    if as_json:
+        print(json.dumps(out))
+        return
+    print(f"bag: {out['bag']}  (run {out['run_id']}, ROS domain {out['domain_id']})")
+    for topic, n in sorted(out["messages"].items()):
+        print(f"  {topic:28s} {n:8d}")
+    print(f"final length: {out['final_length_m']:.3f} m")
+    print(f"peak tension: {out['peak_tension_n']:.4f} N")
+    print(f"slack events: {out['slack_events']}")
+    if out["failure"]:
+        print(f"mission failed: {out['failure']}")
 
 
 if __name__ == "__main__":

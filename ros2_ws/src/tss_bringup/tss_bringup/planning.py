@@ -39,7 +39,7 @@ def resolve_deployment(scenario, csv_path: Path):
         The scenario to fly (``kind: profile`` when a plan was involved) and the
         profile message for ``/tss/plan``.
     """
-    from tss_planner.profile import read_profile_csv, write_profile_csv
+    from tss_planner.profile import write_profile_csv
 
     kind = scenario.deployment.kind
     if kind == "plan":
@@ -54,11 +54,9 @@ def resolve_deployment(scenario, csv_path: Path):
         scenario = dataclasses.replace(scenario, deployment=deployment)
         return scenario, profile_to_message(result.profile, result.objective, result.cost,
                                             result.final_state_error_m)
-    if kind == "profile":
-        path = scenario.resolve_path(scenario.deployment.profile_file)
-        profile = read_profile_csv(path)
-        meta = getattr(profile, "metadata", {}) or {}
-        return scenario, profile_to_message(profile, str(meta.get("objective", "")),
-                                            float(meta.get("cost", "nan")),
-                                            float(meta.get("final_state_error_m", "nan")))
+    if kind == "profile":  # read as the winch node reads it: one rule for the columns
+        from tss_dynamics.deployment import ProfileLaw
+
+        law = ProfileLaw.read_csv(scenario.resolve_path(scenario.deployment.profile_file))
+        return scenario, convert.law_profile_message(law, scenario.initial.length_m)
     return scenario, None

@@ -18,8 +18,13 @@ chunk_size : int
     MCAP chunk size [bytes] (the most a SIGKILL can lose).
 stats_file : str
     If set, a JSON file with the messages recorded per topic, written at close.
-scenario, model : str
+scenario, model, scenario_file, run_id : str
     Written into the bag's ``custom_data`` (replay and report read them).
+
+A recorder that cannot write (disk full, file-size limit) stops recording, closes what
+it can, says so on stderr and in ``custom_data`` (``outcome: failed``, ``failure``) and
+exits with code 4.  One stopped because its mission runner died (SIGTERM from the
+kernel, see ``tss_dynamics.guard``) closes the bag with ``outcome: failed`` too.
 
 The log time of each message is the receive time on the simulation clock (the node
 runs with ``use_sim_time``), so replay follows simulation time.
@@ -28,7 +33,9 @@ runs with ``use_sim_time``), so replay follows simulation time.
 from __future__ import annotations
 
 import json
+import os
 import sys
+import time
 
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
@@ -36,11 +43,15 @@ from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 import importlib
 
-from tss_bringup.bagio import BagWriter
+from tss_bringup.bagio import BagError, BagWriter
 
 from tss_dynamics.convert import LATCHED_TOPICS as LATCHED
 from tss_dynamics.convert import TOPICS
+from tss_dynamics.guard import guard_node
 from tss_dynamics.spin import run_node
+
+WRITE_FAILURE_EXIT = 4
+"""Exit code of a recorder that could not write its bag."""
 
 
 def import_message_type(msgtype: str):
@@ -56,6 +67,18 @@ def qos_for(topic: str) -> QoSProfile:
                       durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)
 
 
+def runner_died(pid: int, wait_s: float = 0.5) -> bool:
+    """Whether the parent ``pid`` is gone.  The kernel's parent-death signal comes when
+    the runner's main thread ends, possibly while its other threads still exit, so the
+    re-parenting is waited for a little."""
+    end = time.monotonic() + wait_s
+    while os.getppid() == pid:
+        if time.monotonic() > end:
+            return False
+        time.sleep(0.02)
+    return True
+
+
 class RecorderNode(Node):
     """Raw-subscription recorder writing through :class:`tss_bringup.bagio.BagWriter`."""
 
@@ -68,18 +91,29 @@ class RecorderNode(Node):
         self.declare_parameter("stats_file", "")
         self.declare_parameter("scenario", "")
         self.declare_parameter("model", "")
+        self.declare_parameter("scenario_file", "")
+        self.declare_parameter("run_id", "")
         p = self.get_parameter
         self.prefix = p("topics_prefix").value
+        self.parent = os.getppid()
+        self.failure = ""
         self.writer = BagWriter(p("bag").value, chunk_size=int(p("chunk_size").value),
                                 custom_data={"producer": "tss recorder_node", "scenario": p("scenario").value,
-                                             "model": p("model").value})
+                                             "model": p("model").value, "scenario_file": p("scenario_file").value,
+                                             "run_id": p("run_id").value})
         self.subs = {}
-        for topic, msgtype in TOPICS.items():  # the mission's topics, before they even exist
-            self.record(topic, msgtype)
-        self.scan()
-        # wall-clock timer: with use_sim_time a ROS-time timer would wait for /clock
-        self.timer = self.create_timer(float(p("scan_period_s").value), self.scan,
-                                       clock=Clock(clock_type=ClockType.STEADY_TIME))
+        self.guard = None
+        try:  # a signal during start-up invalidates the context: the bag is closed all the same
+            self.guard = guard_node(self, list(TOPICS))
+            for topic, msgtype in TOPICS.items():  # the mission's topics, before they even exist
+                self.record(topic, msgtype)
+            self.scan()
+            # wall-clock timer: with use_sim_time a ROS-time timer would wait for /clock
+            self.timer = self.create_timer(float(p("scan_period_s").value), self.scan,
+                                           clock=Clock(clock_type=ClockType.STEADY_TIME))
+        except Exception:
+            self.on_shutdown()
+            raise
         self.get_logger().info(f"recording {self.prefix}* and /clock into {self.writer.path}")
 
     def scan(self) -> None:
@@ -87,6 +121,8 @@ class RecorderNode(Node):
         for topic, types in self.get_topic_names_and_types():
             if topic not in self.subs and (topic.startswith(self.prefix) or topic == "/clock"):
                 self.record(topic, types[0])
+                if self.guard is not None:
+                    self.guard.topics.append(topic)
 
     def record(self, topic: str, msgtype: str) -> None:
         """Declare ``topic`` in the bag and subscribe to it raw."""
@@ -96,19 +132,40 @@ class RecorderNode(Node):
             cls, topic, lambda data, topic=topic: self.on_message(topic, data), qos_for(topic), raw=True)
 
     def on_message(self, topic: str, data: bytes) -> None:
-        self.writer.write(topic, self.get_clock().now().nanoseconds, data)
+        if self.guard is not None:
+            self.guard.check_topic(topic)
+        if self.failure:
+            return
+        try:
+            self.writer.write(topic, self.get_clock().now().nanoseconds, data)
+        except OSError as exc:
+            n = sum(self.writer.counts.values())
+            self.failure = (f"the recorder cannot write {self.writer.mcap_path} ({exc.strerror or exc}); "
+                            f"recording stopped after {n} messages")
+            raise SystemExit(WRITE_FAILURE_EXIT) from None
 
     def on_shutdown(self) -> None:
-        """Close the bag (also after SIGINT/SIGTERM)."""
+        """Close the bag (also after SIGINT/SIGTERM) and say how it ended."""
         if self.writer.closed:
             return
-        self.writer.close()
+        if not self.failure and self.get_parameter("run_id").value and runner_died(self.parent):
+            self.failure = f"the mission runner (pid {self.parent}) died before the end of the run"
+        if self.failure:
+            self.writer.custom_data.update({"outcome": "failed", "failure": self.failure})
+        closed = "bag closed"
+        try:
+            self.writer.close()
+        except (BagError, OSError) as exc:
+            self.failure = self.failure or str(exc)
+            closed = f"bag left unfinished ({exc})"
         stats = self.get_parameter("stats_file").value
         if stats:
             with open(stats, "w") as f:
-                json.dump({"node": "recorder", "recorded": self.writer.counts}, f)
+                json.dump({"node": "recorder", "recorded": self.writer.counts, "failure": self.failure}, f)
         # the context may already be shut down (signal): no rosout, plain stderr
-        print(f"[recorder] bag closed: {self.writer.path} ({sum(self.writer.counts.values())} messages)",
+        if self.failure:
+            print(f"[recorder] error: {self.failure}", file=sys.stderr)
+        print(f"[recorder] {closed}: {self.writer.path} ({sum(self.writer.counts.values())} messages)",
               file=sys.stderr)
 
 

@@ -6,7 +6,8 @@ winch_controller:
     objective: ""                   # optimal | improved; "" = the scenario's planner.objective
     profile_file: ""                # profile CSV for source=profile ("" = scenario deployment.profile_file)
     service_name: /tss/plan_deployment
-    service_timeout_s: 60.0         # wall time to wait for the planner [s]
+    service_timeout_s: 60.0         # wall time to wait for the planner service to appear [s]
+    plan_timeout_s: 600.0           # wall time the planner may take to answer [s]; 0 = no limit
     # plan request (source=planner); defaults are the scenario's initial/planner sections
     initial_length_m: 10.0          # L0 [m]
     final_length_m: 600.0           # Lf [m]

@@ -181,3 +181,21 @@ def profile_message(t_stamp: float, objective: str, time, length, velocity, acce
     m.cost = float(cost)
     m.final_state_error = float(final_state_error)
     return m
+
+
+def law_profile_message(law, initial_length: float):
+    """DeploymentProfile of a profile law read from CSV (``ProfileLaw``): its rows, the
+    ``length_m`` column or, where the file has none, ``initial_length`` plus the law's
+    displacement [m]; tension and angles only where the file has them.  The one
+    conversion of a profile file, for the winch node and ``simulate`` alike."""
+    import numpy as np
+
+    c = law.columns
+    t = np.asarray(law.times, dtype=float)
+    length = c.get("length_m")
+    if length is None:
+        length = initial_length + np.asarray(law.displacement(t), dtype=float)
+    return profile_message(0.0, str(law.metadata.get("objective", "")), t, length, law.velocities,
+                           law.accelerations, c.get("tension_n", []), c.get("theta_rad", []),
+                           c.get("theta_dot_rad_s", []), float(law.metadata.get("cost", "nan")),
+                           float(law.metadata.get("final_state_error_m", "nan")))

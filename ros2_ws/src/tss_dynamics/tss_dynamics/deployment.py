@@ -543,7 +543,9 @@ class WinchLimiter:
         ``velocity_min_m_s`` .. ``velocity_max_m_s`` bound the velocity at both ends of
         a period, ``acceleration_max_m_s2`` bounds ``|acceleration|``.
     velocity : float
-        Winch velocity before the first command [m/s] (held if the first is refused).
+        Winch velocity before the first command [m/s] (held if the first is refused);
+        one outside the limits (or not finite) is replaced by the limit-respecting
+        velocity nearest to rest, so that no hold ever breaks a limit.
     """
 
     def __init__(self, winch, velocity: float = 0.0):
@@ -552,6 +554,8 @@ class WinchLimiter:
                              f"winch.velocity_max_m_s = {winch.velocity_max_m_s}")
         self.winch = winch
         self._velocity = float(velocity)
+        if self.check(self._velocity, 0.0):
+            self._velocity = min(max(0.0, winch.velocity_min_m_s), winch.velocity_max_m_s)
         self.last: WinchCommand | None = None
         """The last applied command."""
         self.rejected = 0

@@ -14,7 +14,12 @@ lockstep : bool
     Wait at the start of every control period for the winch command stamped for it
     (deterministic runs faster than real time).
 command_timeout_s : float
-    Wall time a lockstep period may wait for its command before the run ends.
+    Wall time a lockstep period may wait for its command before the run ends (after the
+    first command), and the wait for ``min_subscribers`` at the start.
+first_command_timeout_s : float
+    Wall time to wait for the first command (the winch may still be waiting for its
+    plan); 0 = as long as it takes (the mission runner watches the planner and the
+    winch and stops the run with the reason when either fails).
 end_time_s : float
     0 = the scenario's ``end_time_s``.
 exit_at_end : bool
@@ -50,6 +55,7 @@ from tss_dynamics.interface import SolverFailure
 from tss_dynamics.models import make_model
 from tss_dynamics.scenario import load_scenario
 from tss_dynamics.deployment import WinchLimiter
+from tss_dynamics.guard import guard_node
 from tss_dynamics.spin import run_node
 
 STATE_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=5000,
@@ -67,6 +73,7 @@ class DynamicsNode(Node):
         self.declare_parameter("real_time_factor", 0.0)
         self.declare_parameter("lockstep", True)
         self.declare_parameter("command_timeout_s", 10.0)
+        self.declare_parameter("first_command_timeout_s", 60.0)
         self.declare_parameter("end_time_s", 0.0)
         self.declare_parameter("exit_at_end", True)
         self.declare_parameter("stats_file", "")
@@ -82,6 +89,7 @@ class DynamicsNode(Node):
         self.rtf = float(p("real_time_factor").value)
         self.lockstep = bool(p("lockstep").value)
         self.timeout = float(p("command_timeout_s").value)
+        self.first_timeout = float(p("first_command_timeout_s").value)
         self.end_time = p("end_time_s").value or self.scenario.end_time_s
         self.n_periods = int(math.ceil(self.end_time / self.period - 1e-9))
         self.limiter = WinchLimiter(self.scenario.winch)
@@ -95,6 +103,8 @@ class DynamicsNode(Node):
             "/tss/subsatellite/state": self.create_publisher(SatelliteState, "/tss/subsatellite/state", qos),
         }
         self.create_subscription(WinchCommand, "/tss/winch/command", self.on_command, qos)
+        self.guard = guard_node(self, ["/tss/winch/command", *self.pub])
+        self.stats_written = False
         self.counts: Counter = Counter()
         self.rejected = 0
         self.commands: dict[int, tuple[float, float]] = {}
@@ -116,6 +126,8 @@ class DynamicsNode(Node):
         """Store the command for the period its stamp falls in, after the limit check:
         a non-finite or over-limit command is rejected, logged, and the winch holds the
         velocity it had reached for that period (the run goes on)."""
+        if self.guard is not None:
+            self.guard.check_topic("/tss/winch/command")
         t = msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec
         k = int(round(t / self.period))
         if k < self.k:
@@ -143,11 +155,11 @@ class DynamicsNode(Node):
         if self.k in self.commands:  # lockstep: the command stamped for this period
             self.current = self.commands.pop(self.k)
         elif self.lockstep or self.model is None and not self.commands:
+            limit = self.first_timeout if self.model is None else self.timeout
             if self.waiting_since is None:
                 self.waiting_since = now
-            elif now - self.waiting_since > self.timeout:
-                self._finish(f"no winch command for t = {self.k * self.period:.3f} s within "
-                             f"{self.timeout} s (lockstep); is the winch controller running?", error=True)
+            elif limit > 0.0 and now - self.waiting_since > limit:
+                self._finish(self._timeout_reason(limit), error=True)
             elif now - self.last_clock_wall > 0.5:   # late joiners: repeat the clock
                 self._publish("/clock", convert.clock(self.k * self.period))
                 self.last_clock_wall = now
@@ -168,6 +180,13 @@ class DynamicsNode(Node):
         self.last_clock_wall = now
 
     # -- helpers -------------------------------------------------------------------
+    def _timeout_reason(self, limit: float) -> str:
+        if self.model is None:
+            return (f"no first winch command within {limit:g} s (first_command_timeout_s): the winch "
+                    f"controller is not running or is still waiting for its plan")
+        return (f"no winch command for t = {self.k * self.period:.3f} s within {limit:g} s "
+                f"(command_timeout_s, lockstep): the winch controller stopped sending")
+
     def _start(self, now: float) -> None:
         """Publish the initial state once the required subscribers are matched."""
         need = int(self.get_parameter("min_subscribers").value)
@@ -206,16 +225,25 @@ class DynamicsNode(Node):
             self.get_logger().error(f"run ended at t = {t:.3f} s: {why}")
         else:
             self.get_logger().info(f"run ended at t = {t:.3f} s: {why}")
-        stats = self.get_parameter("stats_file").value
-        if stats:
-            with open(stats, "w") as f:
-                json.dump({"node": "dynamics", "published": dict(self.counts), "failure": self.failure,
-                       "rejected_commands": self.rejected,
-                           "t_end": t}, f)
+        self._write_stats()
         for pub in self.pub.values():  # deliver everything before going away
             pub.wait_for_all_acked(Duration(seconds=5.0))
         if self.get_parameter("exit_at_end").value:
             raise SystemExit(1 if error else 0)
+
+    def _write_stats(self) -> None:
+        stats = self.get_parameter("stats_file").value
+        if stats and not self.stats_written:
+            self.stats_written = True
+            t = self.model.t if self.model is not None else 0.0
+            failure = self.failure or ("" if self.finished else f"stopped at t = {t:.3f} s before the end")
+            with open(stats, "w") as f:
+                json.dump({"node": "dynamics", "published": dict(self.counts), "failure": failure,
+                           "rejected_commands": self.rejected, "t_end": t}, f)
+
+    def on_shutdown(self) -> None:
+        """Statistics also when stopped by a signal or by foreign traffic."""
+        self._write_stats()
 
 
 def main(args=None) -> int:

@@ -4,21 +4,35 @@ rclpy's own signal handlers turn SIGINT and SIGTERM into a context shutdown, whi
 wakes the executor even while it blocks in ``rcl_wait``; the node's ``on_shutdown()``
 (if it has one: the recorder closes its bag, the winch writes its statistics) runs on
 the way out in every case.  A bad scenario or parameter is one line on stderr and exit
-code 2; a node that ends its run with ``SystemExit(code)`` exits with that code.
+code 2; a node that ends its run with ``SystemExit(code)`` exits with that code; a node
+that finds another run's traffic (:class:`~tss_dynamics.guard.ForeignTraffic`) says so
+and exits with code 3.
+
+A node started by the mission runner (environment ``TSS_RUNNER_PID``) gets SIGTERM from
+the kernel when the runner dies (:func:`~tss_dynamics.guard.die_with_parent`), so no
+node outlives its mission.
 """
 
 from __future__ import annotations
 
+import os
 import sys
 
 import rclpy
 from rclpy.executors import ExternalShutdownException
 
+from tss_dynamics.guard import ForeignTraffic, die_with_parent
 from tss_dynamics.settings import SettingsError
+
+FOREIGN_TRAFFIC_EXIT = 3
+"""Exit code of a node that stopped its run because of another run's traffic."""
 
 
 def run_node(node_class, args=None, name: str | None = None) -> int:
     """Create ``node_class()`` and spin it until shutdown; return the exit code."""
+    runner = os.environ.get("TSS_RUNNER_PID")
+    if runner:
+        die_with_parent(int(runner))
     rclpy.init(args=args)
     node = None
     code = 0
@@ -27,11 +41,21 @@ def run_node(node_class, args=None, name: str | None = None) -> int:
         rclpy.spin(node)
     except SystemExit as exc:
         code = int(exc.code or 0)
+    except ForeignTraffic as exc:
+        print(f"{name or node_class.__name__}: stopping the run: {exc}", file=sys.stderr)
+        if node is not None and hasattr(node, "failure"):
+            node.failure = f"foreign traffic: {exc}"
+        code = FOREIGN_TRAFFIC_EXIT
     except (SettingsError, ValueError) as exc:
         print(f"{name or node_class.__name__}: {exc}", file=sys.stderr)
         code = 2
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except Exception:
+        if rclpy.ok():
+            raise
+        # SIGINT/SIGTERM during start-up shut the context down under the constructor
+        print(f"{name or node_class.__name__}: stopped by a signal while starting", file=sys.stderr)
     finally:
         if node is not None:
             hook = getattr(node, "on_shutdown", None)

@@ -14,7 +14,9 @@ refused and logged, never sent; the hold command goes out instead.
 
 Parameters (defaults in ``config/winch.yaml``)
 -----------------------------------------------
-scenario, source, objective, profile_file, service_name, service_timeout_s;
+scenario, source, objective, profile_file, service_name, service_timeout_s (for the
+service to appear; 0 = no limit), plan_timeout_s (for the answer, from the start of the
+wait; 0 = no limit);
 the plan request initial_length_m, final_length_m, duration_s, tension_min_n,
 tension_max_n (defaults: the scenario's ``initial`` and ``planner`` sections);
 control_period_s, velocity_min_m_s, velocity_max_m_s, acceleration_max_m_s2
@@ -36,6 +38,7 @@ from tss_msgs.srv import PlanDeployment
 
 from tss_dynamics import convert
 from tss_dynamics.deployment import DeploymentError, ProfileLaw, WinchController, make_law
+from tss_dynamics.guard import guard_node
 from tss_dynamics.scenario import load_scenario
 from tss_dynamics.spin import run_node
 
@@ -58,6 +61,7 @@ class WinchNode(Node):
         self.declare_parameter("profile_file", "")
         self.declare_parameter("service_name", "/tss/plan_deployment")
         self.declare_parameter("service_timeout_s", 60.0)
+        self.declare_parameter("plan_timeout_s", 600.0)
         self.declare_parameter("control_period_s", w.control_period_s)
         self.declare_parameter("velocity_min_m_s", w.velocity_min_m_s)
         self.declare_parameter("velocity_max_m_s", w.velocity_max_m_s)
@@ -83,11 +87,13 @@ class WinchNode(Node):
         self.pending_k: int | None = None
         self.published = 0
         self.refused = 0
+        self.first_refusal = ""
         self.failure = ""
         self.client = None
         self.future = None
         self.request_started = None
         self.plans_published = 0
+        self.guard = guard_node(self, ["/clock"])
         self.timer = self.create_timer(0.05, self.on_setup)
 
     # -- obtaining the profile -------------------------------------------------------
@@ -119,9 +125,11 @@ class WinchNode(Node):
             self.client = self.create_client(PlanDeployment, self.get_parameter("service_name").value)
             self.request_started = now
         if self.future is not None:
+            self._watch_request(now)
             return
         if not self.client.service_is_ready():
-            if now - self.request_started > self.get_parameter("service_timeout_s").value:
+            limit = self.get_parameter("service_timeout_s").value
+            if limit > 0.0 and now - self.request_started > limit:
                 self._fail("the planner service did not appear; is planner_node running?")
             return
         p = self.get_parameter
@@ -134,6 +142,18 @@ class WinchNode(Node):
                                f"{req.final_length} m in {req.duration} s")
         self.future = self.client.call_async(req)
         self.future.add_done_callback(self.on_plan)
+
+    def _watch_request(self, now: float) -> None:
+        """The planner is solving: fail with what happened if it vanished or took too long."""
+        if self.future.done():
+            return
+        if not self.client.service_is_ready():
+            self._fail("the planner service went away while solving the plan request "
+                       "(did planner_node die?)")
+        limit = self.get_parameter("plan_timeout_s").value
+        if limit > 0.0 and now - self.request_started > limit:
+            self._fail(f"no plan {limit:g} s after the winch started asking: the planner was still "
+                       f"solving (plan_timeout_s, `./tss mission --plan-timeout`)")
 
     def on_plan(self, future) -> None:
         res = future.result()
@@ -148,18 +168,7 @@ class WinchNode(Node):
         self._use(law, prof)
 
     def _profile_msg_from_law(self, law: ProfileLaw):
-        c = law.columns
-        n = len(law.times)
-        zeros = [0.0] * n
-
-        def col(name):
-            return c.get(name, zeros)
-
-        return convert.profile_message(0.0, str(law.metadata.get("objective", "")), law.times,
-                                       col("length_m"), law.velocities, law.accelerations,
-                                       col("tension_n"), col("theta_rad"), col("theta_dot_rad_s"),
-                                       float(law.metadata.get("cost", "nan")),
-                                       float(law.metadata.get("final_state_error_m", "nan")))
+        return convert.law_profile_message(law, self.scenario.initial.length_m)
 
     def _profile_msg_sampled(self, law):
         """The profile a constant or table law flies, sampled at 1 Hz to the law's last
@@ -205,9 +214,13 @@ class WinchNode(Node):
             cmd = self.controller.command(k)
             if not cmd.accepted:
                 self.refused += 1
+                self.first_refusal = self.first_refusal or f"t = {cmd.t:.3f} s: {cmd.reason}"
                 self.get_logger().error(
                     f"command for t = {cmd.t:.3f} s refused ({cmd.reason}); sending hold "
                     f"velocity {cmd.velocity:.6g} m/s instead")
+            unsafe = self.controller.limiter.check(cmd.velocity, cmd.acceleration, cmd.duration)
+            if unsafe:  # the hold itself would break a limit: never sent
+                self._fail(f"internal error: the command for t = {cmd.t:.3f} s breaks a limit ({unsafe})")
             self.sent = {k: cmd}  # keep only the latest (repeat requests for it)
         self.cmd_pub.publish(convert.winch_command(cmd.t, cmd.velocity, cmd.acceleration))
         self.published += 1
@@ -224,7 +237,8 @@ class WinchNode(Node):
             with open(stats, "w") as f:
                 json.dump({"node": "winch", "published": {"/tss/winch/command": self.published,
                                                           "/tss/plan": self.plans_published},
-                           "refused": self.refused, "failure": self.failure}, f)
+                           "refused": self.refused, "first_refusal": self.first_refusal,
+                           "failure": self.failure}, f)
         if self.context.ok():
             self.cmd_pub.wait_for_all_acked(Duration(seconds=2.0))
 

@@ -1,0 +1,114 @@
+"""Isolation and lifetime of the nodes of one mission.
+
+A mission runner starts every node of one run in the namespace ``/tss_run_<run id>``
+(topics stay absolute: ``/tss/...`` and ``/clock``), normally on a ROS domain of its
+own.  :class:`RunGuard` is the second line of defence, for runs that share a domain
+anyway (``--domain-id`` given twice): every node of a run checks the ROS graph, on a
+timer and whenever the number of publishers of a topic it listens to changes, and
+stops its run with an error as soon as a node outside its run publishes on one of its
+topics.  (Publishers, not mere nodes: the participant of a runner killed a moment ago
+lingers on the graph until its lease expires, but publishes nothing.)
+
+:func:`die_with_parent` makes the kernel send SIGTERM to a node when the process that
+started it (the runner) dies, however it dies (SIGKILL included); rclpy turns SIGTERM
+into a clean shutdown, so the recorder still closes its bag.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import os
+import signal
+
+RUN_NAMESPACE_PREFIX = "/tss_run_"
+"""Node namespace of a mission run: this prefix and the run id."""
+_PR_SET_PDEATHSIG = 1
+UNKNOWN_NODE = "_NODE_NAME_UNKNOWN_"
+"""What the graph names the node of an endpoint whose node information has not arrived
+(checked again at the next look)."""
+
+
+def run_namespace(run_id: str) -> str:
+    """The node namespace of run ``run_id``."""
+    return f"{RUN_NAMESPACE_PREFIX}{run_id}"
+
+
+def die_with_parent(parent_pid: int, sig: int = signal.SIGTERM) -> bool:
+    """Ask the kernel for ``sig`` when the parent process dies (Linux ``prctl``).
+
+    Parameters
+    ----------
+    parent_pid : int
+        The pid the caller expects as its parent (the runner's).  If the parent is
+        already gone (re-parented before the call), ``sig`` is raised at once.
+
+    Returns
+    -------
+    bool
+        Whether the request was registered (``False`` off Linux).
+    """
+    try:
+        libc = ctypes.CDLL(None, use_errno=True)
+        ok = libc.prctl(_PR_SET_PDEATHSIG, int(sig), 0, 0, 0) == 0
+    except (OSError, AttributeError):
+        return False
+    if ok and os.getppid() != parent_pid:
+        os.kill(os.getpid(), sig)
+    return ok
+
+
+class ForeignTraffic(RuntimeError):
+    """Another run's node is on the graph, or a foreign node publishes on a run topic."""
+
+
+class RunGuard:
+    """Checks that a node's run has the ROS graph to itself.
+
+    Parameters
+    ----------
+    node : rclpy.node.Node
+        A node in its run's namespace (``/tss_run_<id>``).
+    topics : iterable of str
+        Topics whose every publisher must belong to the run.
+    """
+
+    def __init__(self, node, topics):
+        self.node = node
+        self.namespace = node.get_namespace()
+        self.topics = list(topics)
+        self._counts: dict[str, int] = {}
+
+    def check(self) -> None:
+        """Raise :class:`ForeignTraffic` naming the intruder, if there is one."""
+        for topic in self.topics:
+            known = True
+            for info in self.node.get_publishers_info_by_topic(topic):
+                if info.node_name == UNKNOWN_NODE:  # its node's name is not discovered yet
+                    known = False
+                elif info.node_namespace != self.namespace:
+                    where = f"{info.node_namespace.rstrip('/')}/{info.node_name}"
+                    other = ("of another mission run" if info.node_namespace.startswith(RUN_NAMESPACE_PREFIX)
+                             else "not of this run")
+                    raise ForeignTraffic(f"node {where}, {other}, publishes on {topic} (ROS domain "
+                                         f"{self.domain()}); two runs must not share a domain")
+            self._counts[topic] = self.node.count_publishers(topic) if known else None
+
+    def check_topic(self, topic: str) -> None:
+        """Cheap per-message check: the full graph check when ``topic``'s publisher count changed."""
+        if self.node.count_publishers(topic) != self._counts.get(topic):
+            self.check()
+
+    def domain(self) -> int:
+        return self.node.context.get_domain_id()
+
+
+def guard_node(node, topics, period_s: float = 0.2) -> RunGuard | None:
+    """A :class:`RunGuard` checking ``topics`` every ``period_s`` of wall time, when
+    ``node`` runs in a mission run's namespace; ``None`` for a node run by hand."""
+    if not node.get_namespace().startswith(RUN_NAMESPACE_PREFIX):
+        return None
+    from rclpy.clock import Clock, ClockType
+
+    guard = RunGuard(node, topics)
+    node.create_timer(period_s, guard.check, clock=Clock(clock_type=ClockType.STEADY_TIME))
+    return guard
