@@ -11,10 +11,18 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 
 
+def loopback_env() -> dict:
+    """The DDS settings of ``./tss`` (the Fast DDS loopback profile, which the rmw must
+    leave alone), for processes started from a test."""
+    from tss_bringup.mission import dds_env
+
+    return dds_env()
+
+
 def node_env(domain: int) -> dict:
     env = dict(os.environ)
     env["ROS_DOMAIN_ID"] = str(domain)
-    env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+    env.update(loopback_env())
     env.pop("_ROS_WHEELS_BOOTSTRAP_COMPLETE", None)
     return env
 

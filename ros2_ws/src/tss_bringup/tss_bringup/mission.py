@@ -109,6 +109,19 @@ def mission_params(scenario: str, bag: Path, stats: Path, objective: str = "", m
     }
 
 
+def dds_env() -> dict:
+    """Environment that keeps DDS on loopback: the Fast DDS profile
+    ``tools/fastdds_loopback.xml`` (every socket on 127.0.0.1, no multicast), which
+    ``ROS_AUTOMATIC_DISCOVERY_RANGE=SYSTEM_DEFAULT`` leaves to itself; without the
+    profile file, the rmw's ``LOCALHOST`` range."""
+    profile = os.environ.get("FASTRTPS_DEFAULT_PROFILES_FILE") or str(
+        Path(os.environ.get("TSS_ROOT", Path(__file__).resolve().parents[3])) / "tools" / "fastdds_loopback.xml")
+    if not Path(profile).is_file():
+        return {"ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST"}
+    return {"FASTRTPS_DEFAULT_PROFILES_FILE": profile, "ROS_AUTOMATIC_DISCOVERY_RANGE": "SYSTEM_DEFAULT",
+            "RMW_IMPLEMENTATION": os.environ.get("RMW_IMPLEMENTATION", "rmw_fastrtps_cpp")}
+
+
 def describe_exit(code: int) -> str:
     return f"was killed by signal {-code}" if code < 0 else f"exited with code {code}"
 
@@ -342,7 +355,7 @@ def run_mission(scenario_name: str, bag: Path, *, objective: str = "", model: st
     failure, codes = "", {}
     with _domain(domain_id) as did:
         env = dict(os.environ, ROS_DOMAIN_ID=str(did), TSS_RUNNER_PID=str(os.getpid()))
-        env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+        env.update(dds_env())
         env.pop("_ROS_WHEELS_BOOTSTRAP_COMPLETE", None)
         params = mission_params(scenario_name, bag, stats, objective, model, real_time_factor, timeout_s,
                                 source, plan_timeout_s, run_id)
