@@ -53,8 +53,9 @@ def finish(proc: subprocess.Popen, timeout: float = 120.0) -> tuple[int, dict, s
     return proc.returncode, (json.loads(lines[-1]) if lines else {}), err
 
 
-def node_pids(stats: Path) -> list[int]:
-    """Processes whose command line names the mission's statistics directory (its nodes)."""
+def node_pids(where: Path) -> list[int]:
+    """Node processes whose command line names a path under ``where`` (the test's own
+    directory: its scenario file, bag and parameter files), the runner excluded."""
     pids = []
     for d in Path("/proc").iterdir():
         if d.name.isdigit():
@@ -62,7 +63,7 @@ def node_pids(stats: Path) -> list[int]:
                 cmd = (d / "cmdline").read_bytes().replace(b"\0", b" ").decode(errors="replace")
             except OSError:
                 continue
-            if str(stats) in cmd and "tss_bringup.mission" not in cmd:
+            if str(where) in cmd and "tss_bringup.mission" not in cmd:
                 pids.append(int(d.name))
     return pids
 
@@ -83,11 +84,11 @@ def test_concurrent_missions_on_default_settings_are_isolated(tmp_path):
     pa, pb = start_mission(a, tmp_path / "bag_a"), start_mission(b, tmp_path / "bag_b")
     (ca, oa, ea), (cb, ob, eb) = finish(pa), finish(pb)
     assert ca == 0 and cb == 0, (oa.get("failure"), ea[-2000:], ob.get("failure"), eb[-2000:])
-    assert oa["domain_id"] != ob["domain_id"]
     assert oa["final_length_m"] == pytest.approx(SHORT_FINAL_M, abs=1e-3)
     assert ob["final_length_m"] == pytest.approx(10.0 + 0.2 * 20.0, abs=1e-3)
     cmds_b = [m.msg.velocity for m in read_messages(tmp_path / "bag_b", ["/tss/winch/command"])]
     assert len(cmds_b) >= 200 and all(v == pytest.approx(0.2, abs=1e-12) for v in cmds_b)
+    assert oa["domain_id"] != ob["domain_id"]
 
 
 def test_missions_forced_onto_one_domain_stop_with_an_error(tmp_path, ros_domain):
@@ -114,8 +115,8 @@ def test_no_node_outlives_its_runner_and_the_bag_is_closed(tmp_path, sig):
     proc = start_mission(scenario, bag)
     assert wait_until(lambda: (stats / "dynamics.log").is_file()
                       and "control periods" in (stats / "dynamics.log").read_text(), 60.0)
-    assert wait_until(lambda: len(node_pids(stats)) == 4, 20.0), node_pids(stats)
-    pids = node_pids(stats)
+    assert wait_until(lambda: len(node_pids(tmp_path)) == 4, 20.0), node_pids(tmp_path)
+    pids = node_pids(tmp_path)
     time.sleep(1.0)  # let it fly a little
     proc.send_signal(sig)
     code, out, err = finish(proc, 60.0)
@@ -199,8 +200,8 @@ def test_a_planner_killed_mid_solve_is_reported_as_such(tmp_path):
     proc = start_mission(scenario, tmp_path / "bag")
     assert wait_until(lambda: (stats / "winch.log").is_file()
                       and "requesting" in (stats / "winch.log").read_text(), 120.0)
-    planner = [p for p in node_pids(stats)
-               if "planner.params" in Path(f"/proc/{p}/cmdline").read_bytes().decode(errors="replace")]
+    planner = [p for p in node_pids(tmp_path)
+               if b"tss_planner.planner_node" in Path(f"/proc/{p}/cmdline").read_bytes()]
     assert len(planner) == 1
     os.kill(planner[0], signal.SIGKILL)
     code, out, err = finish(proc, 60.0)
@@ -396,8 +397,8 @@ def test_every_dds_socket_of_a_running_mission_is_on_loopback(tmp_path):
     try:
         assert wait_until(lambda: (stats / "dynamics.log").is_file()
                           and "control periods" in (stats / "dynamics.log").read_text(), 60.0)
-        assert wait_until(lambda: len(node_pids(stats)) == 4, 20.0)
-        pids = node_pids(stats) + [proc.pid]
+        assert wait_until(lambda: len(node_pids(tmp_path)) == 4, 20.0)
+        pids = node_pids(tmp_path) + [proc.pid]
         assert wait_until(lambda: all(udp_bindings(p) for p in pids), 60.0)  # DDS is up in every process
         time.sleep(1.0)
         bound = {pid: udp_bindings(pid) for pid in pids}
