@@ -398,10 +398,10 @@ def test_every_dds_socket_of_a_running_mission_is_on_loopback(tmp_path):
         assert wait_until(lambda: (stats / "dynamics.log").is_file()
                           and "control periods" in (stats / "dynamics.log").read_text(), 60.0)
         assert wait_until(lambda: len(node_pids(tmp_path)) == 4, 20.0)
-        pids = node_pids(tmp_path) + [proc.pid]
-        assert wait_until(lambda: all(udp_bindings(p) for p in pids), 60.0)  # DDS is up in every process
+        nodes = node_pids(tmp_path)
+        assert wait_until(lambda: all(udp_bindings(p) for p in nodes), 60.0)  # DDS is up in every node
         time.sleep(1.0)
-        bound = {pid: udp_bindings(pid) for pid in pids}
+        bound = {pid: udp_bindings(pid) for pid in nodes + [proc.pid]}  # the runner's monitor too
         off_loopback = {pid: [a for a in addrs if not a.startswith("127.")] for pid, addrs in bound.items()}
         assert not any(off_loopback.values()), off_loopback
     finally:
