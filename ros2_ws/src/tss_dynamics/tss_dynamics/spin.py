@@ -26,6 +26,8 @@ from tss_dynamics.settings import SettingsError
 
 FOREIGN_TRAFFIC_EXIT = 3
 """Exit code of a node that stopped its run because of another run's traffic."""
+DESTROY_TIMEOUT_S = 5.0
+"""Wall time the teardown of a node may take before the process exits regardless [s]."""
 
 
 def run_node(node_class, args=None, name: str | None = None) -> int:
@@ -61,7 +63,20 @@ def run_node(node_class, args=None, name: str | None = None) -> int:
             hook = getattr(node, "on_shutdown", None)
             if hook is not None:
                 hook()
+            _exit_if_stuck(code)
             node.destroy_node()
         if rclpy.ok():
             rclpy.shutdown()
     return code
+
+
+def _exit_if_stuck(code: int, after_s: float = DESTROY_TIMEOUT_S) -> None:
+    """Exit with ``code`` if tearing the node down takes longer than ``after_s``: Fast DDS
+    2.14 can spin forever in ``DomainParticipant::set_listener`` while destroying a
+    participant after a peer vanished (seen when a runner was SIGKILLed).  Everything
+    that matters (bag, statistics) is written by ``on_shutdown`` before this point."""
+    import threading
+
+    timer = threading.Timer(after_s, os._exit, args=(code,))
+    timer.daemon = True
+    timer.start()
