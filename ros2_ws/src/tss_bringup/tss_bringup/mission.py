@@ -211,7 +211,7 @@ def main(argv=None) -> int:
     ap.add_argument("--bag", type=Path, help="bag directory (default bags/mission-<scenario>-<time>)")
     ap.add_argument("--objective", default="", choices=("", "optimal", "improved"),
                     help="planner objective (default: the scenario's)")
-    ap.add_argument("--model", default="", choices=("", "ancf", "dumbbell"), help="default: the scenario's")
+    ap.add_argument("--model", default="", choices=("", "ancf", "dumbbell", "lumped"), help="default: the scenario's")
     ap.add_argument("--domain-id", type=int, help="ROS_DOMAIN_ID for all nodes")
     ap.add_argument("--real-time-factor", type=float, default=0.0, help="0 = as fast as possible")
     ap.add_argument("--json", action="store_true")

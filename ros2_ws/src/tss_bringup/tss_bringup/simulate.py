@@ -88,7 +88,7 @@ def summary_dict(summary) -> dict:
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="tss simulate", description=__doc__.split("\n")[0])
     ap.add_argument("--scenario", default="default", help="shipped scenario name or YAML file")
-    ap.add_argument("--model", choices=("ancf", "dumbbell", "analytic"), help="default: the scenario's")
+    ap.add_argument("--model", choices=("ancf", "dumbbell", "analytic", "lumped"), help="default: the scenario's")
     ap.add_argument("--out", type=Path, help="bag directory to create (default bags/sim-<scenario>-<model>)")
     ap.add_argument("--end-time", type=float, help="override the scenario's end time [s]")
     ap.add_argument("--json", action="store_true", help="print the summary as one JSON object")

@@ -2,7 +2,7 @@
 dynamics:
   ros__parameters:
     scenario: default          # shipped scenario name or path of a scenario YAML
-    model: ""                  # ancf | dumbbell | analytic; "" = the scenario's model
+    model: ""                  # ancf | dumbbell | analytic | lumped; "" = the scenario's model
     publish_rate_hz: 0.0       # state rate in simulation time [Hz]; 0 = scenario output.rate_hz
     real_time_factor: 0.0      # simulated s per wall s; 0 = as fast as possible
     lockstep: true             # wait for the winch command of every control period

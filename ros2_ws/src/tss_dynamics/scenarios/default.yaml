@@ -13,7 +13,7 @@
 # inherit the name "default".
 description: "Paper Sec. 5.2.2: improved optimal deployment 10 m -> 600 m in 3000 s, station keeping to 10 000 s (ANCF-ALE)"  # one line for listings
 base: ""                     # shipped scenario to inherit from ("" = none)
-model: ancf                  # ancf (ANCF-ALE flexible tether) | dumbbell (rigid massless rod) | analytic (tension-free CW)
+model: ancf                  # ancf (ANCF-ALE flexible tether) | dumbbell (rigid massless rod) | analytic (tension-free CW) | lumped (bead-spring tether, the lumped section)
 end_time_s: 10000.0          # simulated duration [s]
 
 orbit:
@@ -102,6 +102,15 @@ integrator:                  # HHT-alpha for the index-3 DAE of the ANCF-ALE mod
   min_step_s: 1.0e-05        # a failing step is halved down to this, then the run fails [s]
   max_tension_change_n: 0.02 # ANCF: a step whose axial force changes by more than this + 25 % (or a slope by > 0.05) is halved, down to step/64 [N]
   jacobian_reuse_steps: 50   # ANCF: keep the factorised exact Jacobian up to this many steps while Newton contracts fast; 0 = full Newton
+
+lumped:                      # the lumped-mass model (model: lumped): beads every tether.element_length_m, TR-BDF2 with error control and slack/taut event location
+  rtol: 1.0e-06              # relative error tolerance on bead positions and velocities [-]
+  atol_position_m: 1.0e-04   # absolute error tolerance on bead positions [m]
+  atol_velocity_m_s: 1.0e-05 # absolute error tolerance on bead velocities [m/s]
+  strain_tolerance: 1.0e-08  # error tolerance on each segment's strain [-] (EA eps: 0.2 mN at EA = 2.4e4 N)
+  max_step_s: 1.0            # largest integration step [s]
+  min_step_s: 1.0e-10        # the run fails when error control asks for a smaller step [s]
+  max_events_per_advance: 200000  # most slack/taut transitions of segments in one winch period before the run fails [-]
 
 output:
   rate_hz: 1.0               # rate of the state snapshots / topics [Hz of simulation time]

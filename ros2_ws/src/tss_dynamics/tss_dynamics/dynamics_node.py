@@ -5,7 +5,7 @@ Parameters (defaults in ``config/dynamics.yaml``)
 scenario : str
     Shipped scenario name or YAML path.
 model : str
-    ``ancf`` | ``dumbbell`` | ``analytic``; empty = the scenario's.
+    ``ancf`` | ``dumbbell`` | ``analytic`` | ``lumped``; empty = the scenario's.
 publish_rate_hz : float
     State publication rate in simulation time; 0 = the scenario's ``output.rate_hz``.
 real_time_factor : float

@@ -56,7 +56,7 @@ class Snapshot:
     t : float
         Simulation time since the start of the scenario [s].
     model : str
-        ``ancf``, ``dumbbell`` or ``analytic``.
+        ``ancf``, ``dumbbell``, ``analytic`` or ``lumped``.
     deployed_length : float
         Unstretched tether length paid out [m].
     deployment_velocity : float

@@ -1,8 +1,9 @@
 """Model factory: a :class:`~tss_dynamics.interface.TetherModel` by name.
 
 ``ancf`` (the ANCF-ALE flexible tether, :mod:`tss_dynamics.ancf`, imported only when
-asked for), ``dumbbell`` (:mod:`tss_dynamics.dumbbell`) and ``analytic``
-(:mod:`tss_dynamics.analytic`).
+asked for), ``dumbbell`` (:mod:`tss_dynamics.dumbbell`), ``analytic``
+(:mod:`tss_dynamics.analytic`) and ``lumped`` (the bead–spring tether,
+:mod:`tss_dynamics.lumped`).
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ MODELS = {
     "ancf": ("tss_dynamics.ancf", "AncfModel"),
     "dumbbell": ("tss_dynamics.dumbbell", "DumbbellModel"),
     "analytic": ("tss_dynamics.analytic", "AnalyticModel"),
+    "lumped": ("tss_dynamics.lumped", "LumpedModel"),
 }
 """Model name -> (module, class)."""
 
@@ -44,7 +46,7 @@ def make_model(scenario, name: str | None = None, **options) -> TetherModel:
     ----------
     scenario : Scenario
     name : str, optional
-        ``ancf``, ``dumbbell`` or ``analytic``; default ``scenario.model``.
+        ``ancf``, ``dumbbell``, ``analytic`` or ``lumped``; default ``scenario.model``.
     **options
         Keyword arguments for the model's constructor.  Those a constructor does not
         accept (e.g. ``initial_velocity`` [m/s] for a model that takes only the

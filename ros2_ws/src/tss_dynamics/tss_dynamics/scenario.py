@@ -258,6 +258,31 @@ class IntegratorSettings:
 
 
 @dataclass
+class LumpedSettings:
+    """Lumped-mass tether (``model: lumped``, :mod:`tss_dynamics.lumped`).
+
+    The segment lengths, insertion and merging follow ``tether.element_length_m``,
+    ``insert_length_m`` and ``merge_length_m``; these are the integrator's settings
+    (TR-BDF2 with error control and slack/taut event location)."""
+
+    rtol: float = field(default=1e-6, metadata={"gt": 0.0})
+    """Relative error tolerance on bead positions and velocities [-]."""
+    atol_position_m: float = field(default=1e-4, metadata={"gt": 0.0})
+    """Absolute error tolerance on bead positions [m]."""
+    atol_velocity_m_s: float = field(default=1e-5, metadata={"gt": 0.0})
+    """Absolute error tolerance on bead velocities [m/s]."""
+    strain_tolerance: float = field(default=1e-8, metadata={"gt": 0.0})
+    """Error tolerance on every segment's strain [-] (1e-8: 0.2 mN of EA eps at the
+    default EA = 2.4e4 N)."""
+    max_step_s: float = field(default=1.0, metadata={"gt": 0.0})
+    """Largest integration step [s]."""
+    min_step_s: float = field(default=1e-10, metadata={"gt": 0.0})
+    """The run fails when error control asks for a step below this [s]."""
+    max_events_per_advance: int = field(default=200000, metadata={"min": 1})
+    """Most slack/taut transitions in one winch period before the run fails."""
+
+
+@dataclass
 class OutputSettings:
     rate_hz: float = field(default=1.0, metadata={"gt": 0.0})
     """Rate of the state topics in the bag / on the graph [Hz of simulation time]."""
@@ -271,7 +296,7 @@ class Scenario:
     description: str = ""
     base: str = ""
     """Name of a shipped scenario this one overrides (already merged when loaded)."""
-    model: str = field(default="ancf", metadata={"choices": ("ancf", "dumbbell", "analytic")})
+    model: str = field(default="ancf", metadata={"choices": ("ancf", "dumbbell", "analytic", "lumped")})
     end_time_s: float = field(default=10000.0, metadata={"gt": 0.0})
     orbit: OrbitSettings = field(default_factory=OrbitSettings)
     master: BodySettings = field(default_factory=_master)
@@ -282,6 +307,7 @@ class Scenario:
     planner: PlannerSettings = field(default_factory=PlannerSettings)
     winch: WinchSettings = field(default_factory=WinchSettings)
     integrator: IntegratorSettings = field(default_factory=IntegratorSettings)
+    lumped: LumpedSettings = field(default_factory=LumpedSettings)
     output: OutputSettings = field(default_factory=OutputSettings)
     source: str = ""
     """File the scenario was read from (set by the loader)."""

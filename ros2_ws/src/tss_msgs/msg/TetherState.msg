@@ -7,7 +7,8 @@
 std_msgs/Header header
 
 # Model that produced this state: "ancf" (ANCF-ALE flexible tether), "dumbbell"
-# (massless rigid rod) or "analytic" (tension-free Clohessy-Wiltshire solution).
+# (massless rigid rod), "analytic" (tension-free Clohessy-Wiltshire solution) or
+# "lumped" (beads and tension-only springs; elements are its segments).
 string model
 
 # Unstretched tether length paid out by the winch [m].

@@ -1,0 +1,558 @@
+"""Compiled kernels of the lumped-mass tether (:mod:`tss_dynamics.lumped`).
+
+A chain of beads ``0..n`` (bead 0 the master, bead n the subsatellite) joined by n
+straight tension-only Kelvin–Voigt segments (physics.md §8), integrated by TR-BDF2
+(Bank et al. 1985; Hosea & Shampine 1996), an L-stable, stiffly accurate ESDIRK of
+order 2 with an embedded order-3 solution for the error estimate, written in the
+second-order form of the equations so that each stage solves one block-tridiagonal
+system of 3 x 3 blocks (size 3 (n + 1)), with the error estimate filtered through the
+same matrix, and with event location of every segment's ``eps = 0`` crossing (see
+:func:`advance_chain`).
+
+Segment j (beads j, j + 1), unstretched length ``l_j`` (``l_0(t)`` grows with the
+pay-out ``v(t)``): ``d = x_{j+1} - x_j``, ``e = d / |d|``, ``eps = (|d| - l) / l``,
+``eps_dot = e . (v_{j+1} - v_j) / l - |d| l_dot / l^2``; axial force
+
+    N = max(0, EA eps + c eps_dot)   while eps > 0,        N = 0   while eps <= 0.
+
+Bead masses: segments j >= 1 put ``rhoA l_j / 2`` on each end bead, the winch segment
+puts ``rhoA l_0`` on bead 1; the master has ``m1 - rhoA P(t)`` (``P = int v dt``) and
+the subsatellite ``m2`` on top.  Pay-out momentum: material leaves the winch at
+``v_exit = v_0 + v e_0``; with ``mdot = rhoA v`` the master feels ``-mdot v e_0`` and
+bead 1 ``mdot (v_exit - v_1)``, so the total momentum is conserved.
+
+The Numba cache of these kernels is the one of :mod:`tss_dynamics.jit` (keyed on the
+ANCF kernel sources, which include :mod:`tss_dynamics.orbit` whose
+:func:`~tss_dynamics.orbit.field_rows` is called here); Numba itself invalidates them
+when this file changes.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from tss_dynamics.jit import njit
+from tss_dynamics.orbit import field_rows
+
+# parameter vector p
+(P_EA, P_C, P_RHOA, P_M1, P_M2, P_TI, P_RTOL, P_ATOLX, P_ATOLV, P_STRAIN, P_HMAX, P_HMIN,
+ P_INSERT, P_MERGE, P_UX, P_UY, P_UZ, P_MINLEN, P_MAXEV) = range(19)
+N_PARAMS = 19
+# pay-out law tl: v(t) = tl[1] + tl[2] (t - tl[0]); tl[3] = time of (l0, P) = (tl[4], tl[5])
+TL_TREF, TL_VREF, TL_AREF, TL_TCUR, TL_L0, TL_P = range(6)
+# statistics
+ST_STEPS, ST_REJECTED, ST_EVENTS, ST_NEWTON, ST_JACOBIANS = range(5)
+# status of advance_chain
+STATUS_DONE, STATUS_INSERT, STATUS_MERGE, STATUS_RETRIEVED, STATUS_UNDERFLOW, STATUS_EVENTS = range(6)
+
+GAMMA = 2.0 - math.sqrt(2.0)
+D_TR = GAMMA / 2.0
+W_BDF = math.sqrt(2.0) / 4.0
+EB1 = (4.0 * W_BDF - 1.0) / 3.0      # b - b_hat of the embedded order-3 solution
+EB2 = -1.0 / 3.0
+EB3 = 2.0 * D_TR / 3.0
+NEWTON_KAPPA = 0.1
+NEWTON_MAXIT = 10
+THETA_MIN = 1e-6
+
+
+@njit(cache=True)
+def payout(t, tl):
+    """``(v(t), l_0(t), P(t))`` of the pay-out law ``tl`` [m/s, m, m]."""
+    v = tl[TL_VREF] + tl[TL_AREF] * (t - tl[TL_TREF])
+    a0 = t - tl[TL_TREF]
+    a1 = tl[TL_TCUR] - tl[TL_TREF]
+    s = tl[TL_VREF] * (t - tl[TL_TCUR]) + 0.5 * tl[TL_AREF] * (a0 * a0 - a1 * a1)
+    return v, tl[TL_L0] + s, tl[TL_P] + s
+
+
+@njit(cache=True)
+def bead_masses(lengths, l0, paid, p, m):
+    """Lumped masses of the module docstring [kg] into ``m``."""
+    nb = m.size
+    ra = p[P_RHOA]
+    for i in range(nb):
+        m[i] = 0.0
+    m[0] = p[P_M1] - ra * paid
+    m[1] += ra * l0
+    for j in range(1, nb - 1):
+        m[j] += 0.5 * ra * lengths[j]
+        m[j + 1] += 0.5 * ra * lengths[j]
+    m[nb - 1] += p[P_M2]
+
+
+@njit(cache=True)
+def segment_strain(X, V, j, l, ldot, e):
+    """``(|d|, eps, eps_dot)`` of segment j and its unit vector into ``e``."""
+    dx = X[j + 1, 0] - X[j, 0]
+    dy = X[j + 1, 1] - X[j, 1]
+    dz = X[j + 1, 2] - X[j, 2]
+    dl = math.sqrt(dx * dx + dy * dy + dz * dz)
+    if dl < 1e-12:
+        e[0] = e[1] = e[2] = 0.0
+        return dl, -1.0, 0.0
+    e[0], e[1], e[2] = dx / dl, dy / dl, dz / dl
+    rv = (e[0] * (V[j + 1, 0] - V[j, 0]) + e[1] * (V[j + 1, 1] - V[j, 1])
+          + e[2] * (V[j + 1, 2] - V[j, 2]))
+    return dl, (dl - l) / l, rv / l - dl * ldot / (l * l)
+
+
+@njit(cache=True)
+def axial_forces(X, V, lengths, l0, vpay, p, N):
+    """The law of the module docstring for every segment (no mode) [N] into ``N``."""
+    e = np.empty(3)
+    for j in range(N.size):
+        l = l0 if j == 0 else lengths[j]
+        ld = vpay if j == 0 else 0.0
+        _, eps, epsd = segment_strain(X, V, j, l, ld, e)
+        s = p[P_EA] * eps + p[P_C] * epsd
+        N[j] = s if (eps > 0.0 and s > 0.0 and p[P_TI] == 0.0) else 0.0
+
+
+@njit(cache=True)
+def chain_forces(X, V, lengths, l0, vpay, mode, m, p, fcode, fpar, F, jac, G, H, AR, AV, sx, sj):
+    """Forces on the beads [N] into ``F``; with ``jac`` also their Jacobian blocks.
+
+    Segment j uses the frozen ``mode[j]`` (1: ``max(0, EA eps + c eps_dot)`` whatever
+    the sign of eps, 0: no force), so the right-hand side is smooth across eps = 0
+    within a step.  ``G[j] = d(N e)/d d`` [N/m], ``H[j] = d(N e)/d(dv)`` [N s/m];
+    ``AR[i]``, ``AV[i]`` the field's ``da/dr`` [1/s^2] and ``da/dv`` [1/s] of bead i.
+    """
+    nb = X.shape[0]
+    e = np.empty(3)
+    for i in range(nb):
+        for k in range(3):
+            sx[0, k] = X[i, k]
+            sx[1, k] = V[i, k]
+        field_rows(fcode, fpar, sx, 0, 1, 2, sj, 0, 1)
+        for k in range(3):
+            F[i, k] = m[i] * sx[2, k]
+            if jac:
+                for q in range(3):
+                    AR[i, k, q] = sj[0, k, q]
+                    AV[i, k, q] = sj[1, k, q]
+    for j in range(nb - 1):
+        l = l0 if j == 0 else lengths[j]
+        ld = vpay if j == 0 else 0.0
+        dl, eps, epsd = segment_strain(X, V, j, l, ld, e)
+        s = p[P_EA] * eps + p[P_C] * epsd
+        on = mode[j] == 1 and s > 0.0 and p[P_TI] == 0.0 and dl > 1e-12
+        nf = s if on else 0.0
+        for k in range(3):
+            F[j, k] += nf * e[k]
+            F[j + 1, k] -= nf * e[k]
+        if jac:
+            if not on:
+                for k in range(3):
+                    for q in range(3):
+                        G[j, k, q] = 0.0
+                        H[j, k, q] = 0.0
+                continue
+            # dN/dd = EA e / l + c [(I - e e^T) dv / (|d| l) - e l_dot / l^2]
+            dv0 = V[j + 1, 0] - V[j, 0]
+            dv1 = V[j + 1, 1] - V[j, 1]
+            dv2 = V[j + 1, 2] - V[j, 2]
+            ev = e[0] * dv0 + e[1] * dv1 + e[2] * dv2
+            pv = (dv0 - ev * e[0], dv1 - ev * e[1], dv2 - ev * e[2])
+            for q in range(3):
+                dn = p[P_EA] * e[q] / l + p[P_C] * (pv[q] / (dl * l) - e[q] * ld / (l * l))
+                for k in range(3):
+                    proj = (1.0 if k == q else 0.0) - e[k] * e[q]
+                    G[j, k, q] = e[k] * dn + nf * proj / dl
+                    H[j, k, q] = p[P_C] / l * e[k] * e[q]
+    # momentum of the paid-out material
+    mdot = p[P_RHOA] * vpay
+    if mdot != 0.0:
+        dl, _, _ = segment_strain(X, V, 0, max(l0, 1e-12), 0.0, e)
+        if dl < 1e-9:
+            e[0], e[1], e[2] = p[P_UX], p[P_UY], p[P_UZ]
+        for k in range(3):
+            F[0, k] -= mdot * vpay * e[k]
+            F[1, k] += mdot * (V[0, k] + vpay * e[k] - V[1, k])
+
+
+@njit(cache=True)
+def _inv3(A, out):
+    a, b, c = A[0, 0], A[0, 1], A[0, 2]
+    d, e, f = A[1, 0], A[1, 1], A[1, 2]
+    g, h, k = A[2, 0], A[2, 1], A[2, 2]
+    c00 = e * k - f * h
+    c01 = f * g - d * k
+    c02 = d * h - e * g
+    det = a * c00 + b * c01 + c * c02
+    if det == 0.0 or not math.isfinite(det):
+        return False
+    r = 1.0 / det
+    out[0, 0], out[0, 1], out[0, 2] = c00 * r, (c * h - b * k) * r, (b * f - c * e) * r
+    out[1, 0], out[1, 1], out[1, 2] = c01 * r, (a * k - c * g) * r, (c * d - a * f) * r
+    out[2, 0], out[2, 1], out[2, 2] = c02 * r, (b * g - a * h) * r, (a * e - b * d) * r
+    return True
+
+
+@njit(cache=True)
+def factor_matrix(m, G, H, AR, AV, hd, D, Lo, Up, Dinv, C):
+    """Assemble ``S = M - hd dF/dv - hd^2 dF/dx`` (block tridiagonal) and factor it.
+
+    Block Thomas algorithm without pivoting (``S`` is the mass matrix plus
+    positive semi-definite damping and stiffness terms and the small field terms).
+    Returns False if a pivot block is singular.
+    """
+    nb = m.size
+    h2 = hd * hd
+    for i in range(nb):
+        for k in range(3):
+            for q in range(3):
+                D[i, k, q] = (m[i] if k == q else 0.0) - m[i] * (hd * AV[i, k, q] + h2 * AR[i, k, q])
+                Lo[i, k, q] = 0.0
+                Up[i, k, q] = 0.0
+    for j in range(nb - 1):
+        for k in range(3):
+            for q in range(3):
+                kk = hd * H[j, k, q] + h2 * G[j, k, q]
+                D[j, k, q] += kk
+                D[j + 1, k, q] += kk
+                Up[j, k, q] -= kk
+                Lo[j + 1, k, q] -= kk
+    tmp = np.empty((3, 3))
+    for i in range(nb):
+        for k in range(3):
+            for q in range(3):
+                tmp[k, q] = D[i, k, q]
+                if i > 0:
+                    for r in range(3):
+                        tmp[k, q] -= Lo[i, k, r] * C[i - 1, r, q]
+        if not _inv3(tmp, Dinv[i]):
+            return False
+        for k in range(3):
+            for q in range(3):
+                s = 0.0
+                for r in range(3):
+                    s += Dinv[i, k, r] * Up[i, r, q]
+                C[i, k, q] = s
+    return True
+
+
+@njit(cache=True)
+def block_solve(Dinv, C, Lo, r, out):
+    """Solve the factored system of :func:`factor_matrix` for ``r`` into ``out``."""
+    nb = r.shape[0]
+    t = np.empty(3)
+    for i in range(nb):
+        for k in range(3):
+            t[k] = r[i, k]
+            if i > 0:
+                for q in range(3):
+                    t[k] -= Lo[i, k, q] * out[i - 1, q]
+        for k in range(3):
+            out[i, k] = Dinv[i, k, 0] * t[0] + Dinv[i, k, 1] * t[1] + Dinv[i, k, 2] * t[2]
+    for i in range(nb - 2, -1, -1):
+        for k in range(3):
+            out[i, k] -= C[i, k, 0] * out[i + 1, 0] + C[i, k, 1] * out[i + 1, 1] + C[i, k, 2] * out[i + 1, 2]
+
+
+@njit(cache=True)
+def _newton(ti, hd, Xt, Vt, V, Xs, lengths, mode, m, p, fcode, fpar, tl, F, R, dV, Dinv, C, Lo,
+            G, H, AR, AV, sx, sj, stats):
+    """Solve the stage equation ``m (V - Vt) = hd F(Xt + hd V, V)`` for V (in place).
+
+    Simplified Newton with the factored matrix; converged when the scaled correction
+    (velocities, and strains of the position change ``hd dV``) is below NEWTON_KAPPA.
+    """
+    vpay, l0, paid = payout(ti, tl)
+    bead_masses(lengths, l0, paid, p, m)
+    nb = m.size
+    prev = 1e300
+    for it in range(NEWTON_MAXIT):
+        for i in range(nb):
+            for k in range(3):
+                Xs[i, k] = Xt[i, k] + hd * V[i, k]
+        chain_forces(Xs, V, lengths, l0, vpay, mode, m, p, fcode, fpar, F, False, G, H, AR, AV, sx, sj)
+        for i in range(nb):
+            for k in range(3):
+                R[i, k] = hd * F[i, k] - m[i] * (V[i, k] - Vt[i, k])
+        block_solve(Dinv, C, Lo, R, dV)
+        norm = 0.0
+        for i in range(nb):
+            for k in range(3):
+                V[i, k] += dV[i, k]
+                q = abs(dV[i, k]) / (p[P_ATOLV] + p[P_RTOL] * abs(V[i, k]))
+                if q > norm:
+                    norm = q
+                if i + 1 < nb:
+                    l = l0 if i == 0 else lengths[i]
+                    q = hd * abs(dV[i + 1, k] - dV[i, k]) / (max(l, 1e-9) * p[P_STRAIN])
+                    if q > norm:
+                        norm = q
+        stats[ST_NEWTON] += 1
+        if not math.isfinite(norm):
+            return False
+        if norm < NEWTON_KAPPA:
+            for i in range(nb):
+                for k in range(3):
+                    Xs[i, k] = Xt[i, k] + hd * V[i, k]
+            return True
+        if it >= 1 and norm > 0.9 * prev:
+            return False
+        prev = norm
+    return False
+
+
+@njit(cache=True)
+def _jacobian(t, X, V, lengths, mode, m, p, fcode, fpar, tl, hd, F, G, H, AR, AV, D, Lo, Up, Dinv,
+              C, sx, sj, stats):
+    vpay, l0, paid = payout(t, tl)
+    bead_masses(lengths, l0, paid, p, m)
+    chain_forces(X, V, lengths, l0, vpay, mode, m, p, fcode, fpar, F, True, G, H, AR, AV, sx, sj)
+    stats[ST_JACOBIANS] += 1
+    return factor_matrix(m, G, H, AR, AV, hd, D, Lo, Up, Dinv, C)
+
+
+@njit(cache=True)
+def _error_norm(X, X3, V3, EX, EV, lengths, l0, p, m, G, AR, Dinv, C, Lo, hd, R, FX, FV, e):
+    """Filtered error estimate ``(I - hd J)^-1 est`` in the scaled max norm.
+
+    Second-order form: ``S ev~ = M ev + hd dF/dx ex``, ``ex~ = ex + hd ev~``; scales:
+    ``atol_x + rtol |x|`` for positions, ``atol_v + rtol |v|`` for velocities, and
+    ``strain_tolerance`` for the strain change of each segment.
+    """
+    nb = m.size
+    for i in range(nb):
+        for k in range(3):
+            s = 0.0
+            for q in range(3):
+                s += AR[i, k, q] * EX[i, q]
+            R[i, k] = m[i] * (EV[i, k] + hd * s)
+    for j in range(nb - 1):
+        for k in range(3):
+            s = 0.0
+            for q in range(3):
+                s += G[j, k, q] * (EX[j + 1, q] - EX[j, q])
+            R[j, k] += hd * s
+            R[j + 1, k] -= hd * s
+    block_solve(Dinv, C, Lo, R, FV)
+    err = 0.0
+    for i in range(nb):
+        for k in range(3):
+            FX[i, k] = EX[i, k] + hd * FV[i, k]
+            q = abs(FX[i, k]) / (p[P_ATOLX] + p[P_RTOL] * max(abs(X[i, k]), abs(X3[i, k])))
+            err = max(err, q)
+            q = abs(FV[i, k]) / (p[P_ATOLV] + p[P_RTOL] * abs(V3[i, k]))
+            err = max(err, q)
+    for j in range(nb - 1):
+        l = l0 if j == 0 else lengths[j]
+        segment_strain(X3, X3, j, max(l, 1e-9), 0.0, e)
+        s = 0.0
+        for k in range(3):
+            s += e[k] * (FX[j + 1, k] - FX[j, k])
+        err = max(err, abs(s) / (max(l, 1e-9) * p[P_STRAIN]))
+    return err
+
+
+(W_F, W_R, W_DV, W_XT, W_VT, W_X2, W_V2, W_A2, W_X3, W_V3, W_A3, W_A1, W_XS, W_EX, W_EV, W_FX,
+ W_FV) = range(17)
+N_SLOTS = 17
+B_G, B_H, B_AR, B_AV, B_D, B_LO, B_UP, B_DINV, B_C = range(9)
+N_BLOCKS = 9
+
+
+@njit(cache=True)
+def _step(t, h, X, V, lengths, mode, m, p, fcode, fpar, tl, W, B, sx, sj, e, stats):
+    """One TR-BDF2 step of size h from (X, V); the result in W[W_X3], W[W_V3].
+
+    Returns ``(converged, scaled error)``.
+    """
+    nb = m.size
+    hd = D_TR * h
+    G, H, AR, AV = B[B_G], B[B_H], B[B_AR], B[B_AV]
+    Dinv, C, Lo = B[B_DINV], B[B_C], B[B_LO]
+    F, A1 = W[W_F], W[W_A1]
+    if not _jacobian(t, X, V, lengths, mode, m, p, fcode, fpar, tl, hd, F, G, H, AR, AV, B[B_D],
+                     Lo, B[B_UP], Dinv, C, sx, sj, stats):
+        return False, 1e300
+    for i in range(nb):
+        for k in range(3):
+            A1[i, k] = F[i, k] / m[i]
+    Xt, Vt = W[W_XT], W[W_VT]
+    X2, V2, A2 = W[W_X2], W[W_V2], W[W_A2]
+    X3, V3, A3 = W[W_X3], W[W_V3], W[W_A3]
+    # stage 2 (trapezoidal rule to t + gamma h)
+    for i in range(nb):
+        for k in range(3):
+            Xt[i, k] = X[i, k] + hd * V[i, k]
+            Vt[i, k] = V[i, k] + hd * A1[i, k]
+            V2[i, k] = V[i, k]
+    if not _newton(t + GAMMA * h, hd, Xt, Vt, V2, X2, lengths, mode, m, p, fcode, fpar, tl, F,
+                   W[W_R], W[W_DV], Dinv, C, Lo, G, H, AR, AV, sx, sj, stats):
+        return False, 1e300
+    for i in range(nb):
+        for k in range(3):
+            A2[i, k] = (V2[i, k] - Vt[i, k]) / hd
+    # stage 3 (BDF2 to t + h)
+    for i in range(nb):
+        for k in range(3):
+            Xt[i, k] = X[i, k] + h * W_BDF * (V[i, k] + V2[i, k])
+            Vt[i, k] = V[i, k] + h * W_BDF * (A1[i, k] + A2[i, k])
+            V3[i, k] = V2[i, k]
+    if not _newton(t + h, hd, Xt, Vt, V3, X3, lengths, mode, m, p, fcode, fpar, tl, F,
+                   W[W_R], W[W_DV], Dinv, C, Lo, G, H, AR, AV, sx, sj, stats):
+        return False, 1e300
+    EX, EV = W[W_EX], W[W_EV]
+    for i in range(nb):
+        for k in range(3):
+            A3[i, k] = (V3[i, k] - Vt[i, k]) / hd
+            EX[i, k] = h * (EB1 * V[i, k] + EB2 * V2[i, k] + EB3 * V3[i, k])
+            EV[i, k] = h * (EB1 * A1[i, k] + EB2 * A2[i, k] + EB3 * A3[i, k])
+    _, l0, _ = payout(t + h, tl)
+    err = _error_norm(X, X3, V3, EX, EV, lengths, l0, p, m, G, AR, Dinv, C, Lo, hd, W[W_R],
+                      W[W_FX], W[W_FV], e)
+    return True, err
+
+
+@njit(cache=True)
+def _strain_at(theta, j, X, X2, X3, lengths, t, h, tl, e):
+    """eps of segment j on the quadratic through the stage positions (0, gamma, 1)."""
+    c0 = (theta - GAMMA) * (theta - 1.0) / GAMMA
+    c1 = theta * (theta - 1.0) / (GAMMA * (GAMMA - 1.0))
+    c2 = theta * (theta - GAMMA) / (1.0 - GAMMA)
+    d2 = 0.0
+    for k in range(3):
+        a = c0 * X[j, k] + c1 * X2[j, k] + c2 * X3[j, k]
+        b = c0 * X[j + 1, k] + c1 * X2[j + 1, k] + c2 * X3[j + 1, k]
+        d2 += (b - a) * (b - a)
+    if j == 0:
+        _, l, _ = payout(t + theta * h, tl)
+    else:
+        l = lengths[j]
+    return (math.sqrt(d2) - l) / l
+
+
+@njit(cache=True)
+def _inconsistent(eps, mode_j):
+    """A slack segment with eps > 0, or a taut one with eps <= 0."""
+    return (mode_j == 0 and eps > 0.0) or (mode_j == 1 and eps <= 0.0)
+
+
+@njit(cache=True)
+def locate_event(X, X2, X3, lengths, mode, t, h, tl, e):
+    """Earliest eps = 0 crossing in the step: ``(theta_b, j)`` or ``(2, -1)`` if none.
+
+    Crossings are detected at the stage times (gamma h and h) and located by bisection
+    on the quadratic dense output; ``theta_b`` is the bracket end past the crossing.
+    """
+    best, jbest = 2.0, -1
+    for j in range(mode.size):
+        lo, hi = 0.0, 0.0
+        if _inconsistent(_strain_at(GAMMA, j, X, X2, X3, lengths, t, h, tl, e), mode[j]):
+            hi = GAMMA
+        elif _inconsistent(_strain_at(1.0, j, X, X2, X3, lengths, t, h, tl, e), mode[j]):
+            lo, hi = GAMMA, 1.0
+        else:
+            continue
+        if lo >= best:
+            continue
+        for _ in range(50):
+            mid = 0.5 * (lo + hi)
+            if _inconsistent(_strain_at(mid, j, X, X2, X3, lengths, t, h, tl, e), mode[j]):
+                hi = mid
+            else:
+                lo = mid
+            if hi - lo < 1e-12:
+                break
+        if hi < best:
+            best, jbest = hi, j
+    return best, jbest
+
+
+@njit(cache=True)
+def flip_modes(X, V, lengths, l0, mode, e):
+    """Set every segment's mode to the sign of its strain (taut iff eps > 0); count flips."""
+    flips = 0
+    for j in range(mode.size):
+        l = l0 if j == 0 else lengths[j]
+        _, eps, _ = segment_strain(X, V, j, l, 0.0, e)
+        if _inconsistent(eps, mode[j]):
+            mode[j] = 1 - mode[j]
+            flips += 1
+    return flips
+
+
+@njit(cache=True)
+def advance_chain(X, V, lengths, mode, t, t_end, h, p, fcode, fpar, tl, stats):
+    """Integrate the chain from t to t_end (or to the first remeshing need).
+
+    Error control: a step is accepted when the filtered error of :func:`_step` is at
+    most 1 (max norm), the next step is ``0.9 err^(-1/3)`` times this one (within
+    0.2 ... 4).  Events: an accepted step in which some segment's strain crosses 0
+    (:func:`locate_event`) is redone from its start up to the located crossing (at
+    least THETA_MIN of the step), the modes are set from the new state's strains
+    (:func:`flip_modes`) and the integration restarts there with the force law of the
+    new modes.  ``X``, ``V``, ``lengths[0]``, ``mode``, ``tl`` hold the state reached.
+
+    Returns
+    -------
+    (status, t, h_next)
+        ``STATUS_DONE`` at t_end; ``STATUS_INSERT`` / ``STATUS_MERGE`` when the winch
+        segment passes ``insert_length`` / ``merge_length``; ``STATUS_RETRIEVED``;
+        ``STATUS_UNDERFLOW`` when the step fell below ``min_step``; ``STATUS_EVENTS``
+        after more than ``max_events`` slack/taut transitions in one call.
+    """
+    nb = X.shape[0]
+    W = np.empty((N_SLOTS, nb, 3))
+    B = np.zeros((N_BLOCKS, nb, 3, 3))
+    m = np.empty(nb)
+    sx = np.empty((3, 3))
+    sj = np.empty((2, 3, 3))
+    e = np.empty(3)
+    events = 0
+    tiny = 1e-12 * max(1.0, abs(t_end))
+    while t_end - t > tiny:
+        hh = min(h, p[P_HMAX])
+        trunc = hh >= t_end - t - tiny
+        if trunc:
+            hh = t_end - t
+        ok, err = _step(t, hh, X, V, lengths, mode, m, p, fcode, fpar, tl, W, B, sx, sj, e, stats)
+        if not ok or err > 1.0:
+            stats[ST_REJECTED] += 1
+            h = hh * (0.25 if not ok else max(0.2, 0.9 * err ** (-1.0 / 3.0)))
+            if h < p[P_HMIN]:
+                return STATUS_UNDERFLOW, t, h
+            continue
+        fac = 4.0 if err == 0.0 else min(4.0, max(0.2, 0.9 * err ** (-1.0 / 3.0)))
+        h_next = max(hh * fac, h) if trunc else hh * fac
+        t_new = t_end if trunc else t + hh
+        if p[P_TI] == 0.0:
+            theta, jev = locate_event(X, W[W_X2], W[W_X3], lengths, mode, t, hh, tl, e)
+            if jev >= 0 and theta < 1.0 - 1e-12:
+                hr = max(theta, THETA_MIN) * hh
+                ok, err = _step(t, hr, X, V, lengths, mode, m, p, fcode, fpar, tl, W, B, sx, sj,
+                                e, stats)
+                if not ok or err > 1.0:
+                    stats[ST_REJECTED] += 1
+                    h = 0.5 * hr
+                    if h < p[P_HMIN]:
+                        return STATUS_UNDERFLOW, t, h
+                    continue
+                t_new, h_next = t + hr, hh
+        X[:, :] = W[W_X3]
+        V[:, :] = W[W_V3]
+        vpay, l0, paid = payout(t_new, tl)
+        t = t_new
+        tl[TL_TCUR], tl[TL_L0], tl[TL_P] = t, l0, paid
+        lengths[0] = l0
+        h = h_next
+        stats[ST_STEPS] += 1
+        if p[P_TI] == 0.0:
+            n_flip = flip_modes(X, V, lengths, l0, mode, e)
+            events += n_flip
+            stats[ST_EVENTS] += n_flip
+            if events > p[P_MAXEV]:
+                return STATUS_EVENTS, t, h
+        if l0 > p[P_INSERT]:
+            return STATUS_INSERT, t, h
+        if nb > 2 and l0 < p[P_MERGE]:
+            return STATUS_MERGE, t, h
+        if nb == 2 and l0 < p[P_MINLEN]:
+            return STATUS_RETRIEVED, t, h
+    return STATUS_DONE, t, h
