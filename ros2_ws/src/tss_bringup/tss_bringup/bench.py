@@ -1,4 +1,4 @@
-"""``./tss bench [--json] [--case NAME] [--only dynamics|planner]``: every benchmark.
+"""``./tss bench [--json] [--case NAME] [--model M] [--only dynamics|planner]``: every benchmark.
 
 Runs the dynamics benchmarks (:mod:`tss_dynamics.bench`) and the planner benchmark
 (:mod:`tss_planner.bench`) in turn, each in its own process so that one's JIT and
@@ -15,6 +15,7 @@ def main(argv=None) -> int:
     ap.add_argument("--json", action="store_true", help="one JSON object per case")
     ap.add_argument("--case", help="run only this dynamics case")
     ap.add_argument("--only", choices=("dynamics", "planner"))
+    ap.add_argument("--model", action="append", help="dynamics cases: run only this model (repeatable)")
     args = ap.parse_args(argv)
     code = 0
     suites = [("dynamics", "tss_dynamics.bench"), ("planner", "tss_planner.bench")]
@@ -24,6 +25,9 @@ def main(argv=None) -> int:
         cmd = [sys.executable, "-m", module] + (["--json"] if args.json else [])
         if args.case:
             cmd += ["--case", args.case]
+        if name == "dynamics":
+            for model in args.model or ():
+                cmd += ["--model", model]
         code |= subprocess.call(cmd)
     return code
 

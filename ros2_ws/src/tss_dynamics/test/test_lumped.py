@@ -103,3 +103,18 @@ def test_radial_equilibrium_tension_of_a_hanging_tether():
     snap = model.snapshot()
     assert snap.tension_master > snap.tension_subsatellite > 0 and snap.slack_elements == 0
     assert np.linalg.norm(snap.subsatellite.velocity) < 1e-5
+
+
+def test_bench_case_abrupt_stop_runs_the_lumped_model():
+    import io
+    import json
+    from contextlib import redirect_stdout
+
+    from tss_dynamics import bench
+    buf = io.StringIO()
+    with redirect_stdout(buf):
+        bench.main(["--json", "--case", "abrupt_stop_1000m", "--model", "lumped",
+                    "--sim-seconds", "3"])
+    res = json.loads(buf.getvalue().strip().splitlines()[-1])
+    assert res["name"] == "abrupt_stop_1000m" and res["model"] == "lumped" and res["success"]
+    assert res["sim_seconds"] == pytest.approx(3.0) and res["steps"] >= 30

@@ -122,7 +122,7 @@ def test_bad_key_gives_a_clear_settings_error(tmp_path):
     bad.write_text("base: smoke\ninitial:\n  length_m: -1\n")
     with pytest.raises(SettingsError, match=r"initial.length_m: must be >= 0"):
         load_scenario(str(bad))
-    bad.write_text("base: smoke\nmodel: lumped\n")
+    bad.write_text("base: smoke\nmodel: beads\n")
     with pytest.raises(SettingsError, match="model: must be one of"):
         load_scenario(str(bad))
     with pytest.raises(SettingsError, match="no scenario named 'nope'"):

@@ -1,4 +1,4 @@
-"""Speed benchmark of the ANCF-ALE model: ``python -m tss_dynamics.bench [--json] [--case NAME]``.
+"""Speed benchmarks of the tether models: ``python -m tss_dynamics.bench [--json] [--case NAME] [--model M]``.
 
 Cases
 -----
@@ -12,8 +12,18 @@ Cases
     m/s, so 590 m are paid out; the subsatellite is launched at ``v0``.  ``--plan``
     uses the scenario's own ``plan`` law (:func:`tss_dynamics.deployment.make_law`)
     instead.
+``abrupt_stop_1000m``
+    the slack case ``slack-abrupt-stop-1000m`` as shipped (10 m elements / segments,
+    0.37 m/s to ~1000 m, the winch stopped within 5 s at 2678 s, 7680 s in all: the
+    tether goes slack and snaps taut).  Run with both models by default, one row each
+    (``--model`` picks one); a model that fails is reported as a row with its message
+    and the time it reached.
 
-Both are driven like the runner drives a model: one :meth:`AncfModel.advance` per winch
+``--model`` (``ancf`` or ``lumped``, repeatable) selects the models of every case;
+by default the first two cases run the ANCF-ALE model only and ``abrupt_stop_1000m``
+both.
+
+All are driven like the runner drives a model: one ``advance`` per winch
 control period (``winch.control_period_s``), with the law's velocity at the start of
 the period and the secant acceleration.  Numba compilation is excluded: a short warm-up
 run of the same scenario is made (and timed separately) before the clock starts.
@@ -27,10 +37,14 @@ import math
 import sys
 import time
 
-from tss_dynamics.ancf import AncfModel
+from tss_dynamics.interface import SolverFailure
+from tss_dynamics.models import make_model
 from tss_dynamics.scenario import load_scenario
 
-CASES = ("station_keeping_600m", "deployment_mission")
+CASES = ("station_keeping_600m", "deployment_mission", "abrupt_stop_1000m")
+BENCH_MODELS = ("ancf", "lumped")
+DEFAULT_MODELS = {"station_keeping_600m": ("ancf",), "deployment_mission": ("ancf",),
+                  "abrupt_stop_1000m": ("lumped", "ancf")}
 DEPLOY_TIME_S = 3000.0
 DEPLOY_LENGTH_M = 590.0
 
@@ -70,6 +84,10 @@ def case_setup(name: str, plan: bool = False, sim_seconds: float | None = None):
         else:
             law = _stand_in_velocity
         duration = sc.end_time_s
+    elif name == "abrupt_stop_1000m":
+        from tss_dynamics.deployment import make_law
+        sc = load_scenario("slack-abrupt-stop-1000m")
+        law, duration = make_law(sc).velocity, sc.end_time_s
     else:
         raise ValueError(f"unknown benchmark case {name!r}; choose one of {list(CASES)}")
     if sim_seconds is not None:
@@ -79,7 +97,7 @@ def case_setup(name: str, plan: bool = False, sim_seconds: float | None = None):
     return sc, law, duration
 
 
-def _drive(model: AncfModel, law, duration: float, period: float) -> None:
+def _drive(model, law, duration: float, period: float) -> None:
     k = 0
     while model.t < duration - 1e-9:
         t0 = k * period
@@ -90,37 +108,72 @@ def _drive(model: AncfModel, law, duration: float, period: float) -> None:
         k += 1
 
 
-def run_case(name: str, plan: bool = False, sim_seconds: float | None = None) -> dict:
-    """Run one case and return its figures (see the module docstring).
+def run_case(name: str, plan: bool = False, sim_seconds: float | None = None,
+             model: str = "ancf") -> dict:
+    """Run one case with one model and return its figures (see the module docstring).
 
     Returns
     -------
     dict
-        ``name``, ``elements`` (at the end), ``dof``, ``dt`` [s], ``sim_seconds``,
-        ``wall_seconds`` (compilation excluded), ``real_time_factor``, ``steps``,
-        ``newton_iterations``, ``jacobians``, ``tolerance``, ``insertions``,
-        ``warmup_seconds``, ``final_distance_m``, ``final_tension_n``.
+        ``name``, ``model``, ``success``, ``message`` (the failure, '' on success),
+        ``elements`` (at the end), ``dof``, ``dt`` [s] (the ANCF step; 0 for the
+        adaptive lumped model), ``sim_seconds`` (reached), ``wall_seconds``
+        (compilation excluded), ``real_time_factor``, ``cpu_seconds`` (this process's
+        CPU time over the same run: the wall time on a shared machine), ``steps``, ``newton_iterations``,
+        ``jacobians``, ``tolerance``, ``insertions``, ``warmup_seconds``,
+        ``final_distance_m``, ``final_tension_n``; the lumped model adds ``events``.
     """
+    if model not in BENCH_MODELS:
+        raise ValueError(f"unknown benchmark model {model!r}; choose one of {list(BENCH_MODELS)}")
     sc, law, duration = case_setup(name, plan, sim_seconds)
     period = sc.winch.control_period_s
     tw = time.perf_counter()
-    warm = AncfModel(sc, initial_velocity=float(law(0.0)))
+    warm = make_model(sc, model, initial_velocity=float(law(0.0)))
     _drive(warm, law, min(duration, 20.0 * period), period)
     warmup = time.perf_counter() - tw
-    model = AncfModel(sc, initial_velocity=float(law(0.0)))
-    t0 = time.perf_counter()
-    _drive(model, law, duration, period)
-    wall = time.perf_counter() - t0
-    snap = model.snapshot()
-    return {
-        "name": name, "elements": model.layout.n_elements, "dof": model.dof,
-        "dt": sc.integrator.step_s, "sim_seconds": duration, "wall_seconds": wall,
-        "real_time_factor": duration / wall if wall > 0 else math.inf,
-        "steps": model.steps, "newton_iterations": model.newton_iterations,
-        "jacobians": model.jacobian_evaluations, "tolerance": sc.integrator.newton_tolerance,
-        "insertions": model.insertions, "warmup_seconds": warmup,
+    mod = make_model(sc, model, initial_velocity=float(law(0.0)))
+    message = ""
+    t0, c0 = time.perf_counter(), time.process_time()
+    try:
+        _drive(mod, law, duration, period)
+    except SolverFailure as exc:
+        message = str(exc)
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+    snap = mod.snapshot()
+    lumped = model == "lumped"
+    res = {
+        "name": name, "model": model, "success": not message, "message": message,
+        "elements": len(mod.lengths) if lumped else mod.layout.n_elements,
+        "dof": 3 * (len(mod.lengths) + 1) if lumped else mod.dof,
+        "dt": 0.0 if lumped else sc.integrator.step_s, "sim_seconds": mod.t,
+        "wall_seconds": wall, "real_time_factor": mod.t / wall if wall > 0 else math.inf,
+        "cpu_seconds": cpu,
+        "steps": mod.steps, "newton_iterations": mod.newton_iterations,
+        "jacobians": int(mod._stats[4]) if lumped else mod.jacobian_evaluations,
+        "tolerance": sc.lumped.rtol if lumped else sc.integrator.newton_tolerance,
+        "insertions": mod.insertions, "warmup_seconds": warmup,
         "final_distance_m": snap.distance, "final_tension_n": snap.tension_subsatellite,
     }
+    if lumped:
+        res["events"] = mod.events
+    return res
+
+
+def _line(res: dict) -> str:
+    step = "adaptive steps" if res["model"] == "lumped" else f"h = {res['dt']} s"
+    head = (f"{res['name']} [{res['model']}]: {res['elements']} elements, {res['dof']} DOF, "
+            f"{step}, ")
+    if not res["success"]:
+        return (head + f"FAILED at t = {res['sim_seconds']:.1f} s after {res['wall_seconds']:.2f} s "
+                f"wall: {res['message']}")
+    tol = "rtol" if res["model"] == "lumped" else "tolerance"
+    extra = f", {res['events']} slack/taut events" if "events" in res else ""
+    return (head + f"{res['sim_seconds']:.0f} s simulated in {res['wall_seconds']:.2f} s wall = "
+            f"{res['real_time_factor']:.0f}x real time ({res['cpu_seconds']:.2f} s CPU); "
+            f"{res['steps']} steps, "
+            f"{res['newton_iterations']} Newton iterations ({res['jacobians']} Jacobians), "
+            f"{tol} {res['tolerance']:g}; {res['insertions']} insertions{extra} (compile/warm-up "
+            f"{res['warmup_seconds']:.1f} s, excluded)")
 
 
 def main(argv=None) -> int:
@@ -132,19 +185,13 @@ def main(argv=None) -> int:
                         help="deployment_mission follows the scenario's planned profile")
     parser.add_argument("--sim-seconds", type=float, default=None,
                         help="override the simulated duration of every case [s]")
+    parser.add_argument("--model", choices=BENCH_MODELS, action="append",
+                        help="run only this model (repeatable); default: see the module doc")
     args = parser.parse_args(argv)
     for name in args.case or CASES:
-        res = run_case(name, plan=args.plan, sim_seconds=args.sim_seconds)
-        if args.json:
-            print(json.dumps(res), flush=True)
-        else:
-            print(f"{res['name']}: {res['elements']} elements, {res['dof']} DOF, "
-                  f"h = {res['dt']} s, {res['sim_seconds']:.0f} s simulated in "
-                  f"{res['wall_seconds']:.2f} s wall = {res['real_time_factor']:.0f}x real "
-                  f"time; {res['steps']} steps, {res['newton_iterations']} Newton iterations "
-                  f"({res['jacobians']} Jacobians), tolerance {res['tolerance']:g}; "
-                  f"{res['insertions']} insertions (compile/warm-up "
-                  f"{res['warmup_seconds']:.1f} s, excluded)", flush=True)
+        for model in args.model or DEFAULT_MODELS[name]:
+            res = run_case(name, plan=args.plan, sim_seconds=args.sim_seconds, model=model)
+            print(json.dumps(res) if args.json else _line(res), flush=True)
     return 0
 
 

@@ -148,7 +148,7 @@ class LumpedModel(TetherModel):
         self._v = v0
         self._paid = 0.0
         self._h = min(1e-3, ls.max_step_s)
-        self._stats = np.zeros(5)
+        self._stats = np.zeros(6)
         self.insertions = 0
         self.merges = 0
         self._build_initial_state(v0, u, ud)
@@ -191,7 +191,8 @@ class LumpedModel(TetherModel):
             V -= (m @ V) / m.sum()
         self.X, self.V = np.ascontiguousarray(X), np.ascontiguousarray(V)
         self.mode = np.zeros(len(lengths), dtype=np.int64)
-        lk.flip_modes(self.X, self.V, self.lengths, self.lengths[0], self.mode, np.empty(3))
+        lk.flip_modes(self.X, self.V, self.lengths, self.lengths[0], self._v, self.mode, self._p,
+                      np.empty(3))
 
     # ------------------------------------------------------------------ state
     @property
@@ -312,7 +313,8 @@ class LumpedModel(TetherModel):
         self.V += (momentum_before - m @ self.V) / m.sum()
         self.X = np.ascontiguousarray(self.X)
         self.V = np.ascontiguousarray(self.V)
-        lk.flip_modes(self.X, self.V, self.lengths, self.lengths[0], self.mode, np.empty(3))
+        lk.flip_modes(self.X, self.V, self.lengths, self.lengths[0], self._v, self.mode, self._p,
+                      np.empty(3))
 
     def _insert(self) -> None:
         """Split the winch segment: a new bead at material distance element_length_m from bead 1."""

@@ -43,7 +43,7 @@ N_PARAMS = 19
 # pay-out law tl: v(t) = tl[1] + tl[2] (t - tl[0]); tl[3] = time of (l0, P) = (tl[4], tl[5])
 TL_TREF, TL_VREF, TL_AREF, TL_TCUR, TL_L0, TL_P = range(6)
 # statistics
-ST_STEPS, ST_REJECTED, ST_EVENTS, ST_NEWTON, ST_JACOBIANS = range(5)
+ST_STEPS, ST_REJECTED, ST_EVENTS, ST_NEWTON, ST_JACOBIANS, ST_NEWTON_FAILED = range(6)
 # status of advance_chain
 STATUS_DONE, STATUS_INSERT, STATUS_MERGE, STATUS_RETRIEVED, STATUS_UNDERFLOW, STATUS_EVENTS = range(6)
 
@@ -115,9 +115,12 @@ def axial_forces(X, V, lengths, l0, vpay, p, N):
 def chain_forces(X, V, lengths, l0, vpay, mode, m, p, fcode, fpar, F, jac, G, H, AR, AV, sx, sj):
     """Forces on the beads [N] into ``F``; with ``jac`` also their Jacobian blocks.
 
-    Segment j uses the frozen ``mode[j]`` (1: ``max(0, EA eps + c eps_dot)`` whatever
-    the sign of eps, 0: no force), so the right-hand side is smooth across eps = 0
-    within a step.  ``G[j] = d(N e)/d d`` [N/m], ``H[j] = d(N e)/d(dv)`` [N s/m];
+    Segment j uses the frozen ``mode[j]`` (1, taut: ``N = max(0, EA eps + c eps_dot)``
+    whatever the sign of eps; 0, slack: ``N = 0``), so the right-hand side has no jump
+    within a step; :func:`locate_event` ends a step where eps crosses 0.  The kink of
+    ``max(0, .)`` is left to Newton (a crossing of ``EA eps + c eps_dot = 0`` at
+    ``eps > 0`` is continuous in N, and a segment relaxing faster than ``EA / c``
+    slides along it).  ``G[j] = d(N e)/d d`` [N/m], ``H[j] = d(N e)/d(dv)`` [N s/m];
     ``AR[i]``, ``AV[i]`` the field's ``da/dr`` [1/s^2] and ``da/dv`` [1/s] of bead i.
     """
     nb = X.shape[0]
@@ -257,8 +260,9 @@ def _newton(ti, hd, Xt, Vt, V, Xs, lengths, mode, m, p, fcode, fpar, tl, F, R, d
             G, H, AR, AV, sx, sj, stats):
     """Solve the stage equation ``m (V - Vt) = hd F(Xt + hd V, V)`` for V (in place).
 
-    Simplified Newton with the factored matrix; converged when the scaled correction
-    (velocities, and strains of the position change ``hd dV``) is below NEWTON_KAPPA.
+    Simplified Newton with the factored matrix; converged when the scaled RMS
+    correction (velocities, and strains of the position change ``hd dV``), times
+    ``rate / (1 - rate)`` (Hairer & Wanner IV.8), is below NEWTON_KAPPA.
     """
     vpay, l0, paid = payout(ti, tl)
     bead_masses(lengths, l0, paid, p, m)
@@ -277,18 +281,19 @@ def _newton(ti, hd, Xt, Vt, V, Xs, lengths, mode, m, p, fcode, fpar, tl, F, R, d
         for i in range(nb):
             for k in range(3):
                 V[i, k] += dV[i, k]
-                q = abs(dV[i, k]) / (p[P_ATOLV] + p[P_RTOL] * abs(V[i, k]))
-                if q > norm:
-                    norm = q
+                q = dV[i, k] / (p[P_ATOLV] + p[P_RTOL] * abs(V[i, k]))
+                norm += q * q
                 if i + 1 < nb:
                     l = l0 if i == 0 else lengths[i]
-                    q = hd * abs(dV[i + 1, k] - dV[i, k]) / (max(l, 1e-9) * p[P_STRAIN])
-                    if q > norm:
-                        norm = q
+                    q = hd * (dV[i + 1, k] - dV[i, k]) / (max(l, 1e-9) * p[P_STRAIN])
+                    norm += q * q
+        norm = math.sqrt(norm / (6 * nb - 3))
         stats[ST_NEWTON] += 1
         if not math.isfinite(norm):
             return False
-        if norm < NEWTON_KAPPA:
+        rate = norm / prev if it >= 1 else 0.5
+        if (it == 0 and norm < 0.1 * NEWTON_KAPPA) or (it >= 1 and rate < 1.0
+                                                        and rate / (1.0 - rate) * norm < NEWTON_KAPPA):
             for i in range(nb):
                 for k in range(3):
                     Xs[i, k] = Xt[i, k] + hd * V[i, k]
@@ -311,7 +316,7 @@ def _jacobian(t, X, V, lengths, mode, m, p, fcode, fpar, tl, hd, F, G, H, AR, AV
 
 @njit(cache=True)
 def _error_norm(X, X3, V3, EX, EV, lengths, l0, p, m, G, AR, Dinv, C, Lo, hd, R, FX, FV, e):
-    """Filtered error estimate ``(I - hd J)^-1 est`` in the scaled max norm.
+    """Filtered error estimate ``(I - hd J)^-1 est`` in the scaled RMS norm.
 
     Second-order form: ``S ev~ = M ev + hd dF/dx ex``, ``ex~ = ex + hd ev~``; scales:
     ``atol_x + rtol |x|`` for positions, ``atol_v + rtol |v|`` for velocities, and
@@ -336,17 +341,19 @@ def _error_norm(X, X3, V3, EX, EV, lengths, l0, p, m, G, AR, Dinv, C, Lo, hd, R,
     for i in range(nb):
         for k in range(3):
             FX[i, k] = EX[i, k] + hd * FV[i, k]
-            q = abs(FX[i, k]) / (p[P_ATOLX] + p[P_RTOL] * max(abs(X[i, k]), abs(X3[i, k])))
-            err = max(err, q)
-            q = abs(FV[i, k]) / (p[P_ATOLV] + p[P_RTOL] * abs(V3[i, k]))
-            err = max(err, q)
+            q = FX[i, k] / (p[P_ATOLX] + p[P_RTOL] * max(abs(X[i, k]), abs(X3[i, k])))
+            err += q * q
+            q = FV[i, k] / (p[P_ATOLV] + p[P_RTOL] * abs(V3[i, k]))
+            err += q * q
     for j in range(nb - 1):
         l = l0 if j == 0 else lengths[j]
         segment_strain(X3, X3, j, max(l, 1e-9), 0.0, e)
         s = 0.0
         for k in range(3):
             s += e[k] * (FX[j + 1, k] - FX[j, k])
-        err = max(err, abs(s) / (max(l, 1e-9) * p[P_STRAIN]))
+        q = s / (max(l, 1e-9) * p[P_STRAIN])
+        err += q * q
+    err = math.sqrt(err / (7 * nb - 1))
     return err
 
 
@@ -355,6 +362,28 @@ def _error_norm(X, X3, V3, EX, EV, lengths, l0, p, m, G, AR, Dinv, C, Lo, hd, R,
 N_SLOTS = 17
 B_G, B_H, B_AR, B_AV, B_D, B_LO, B_UP, B_DINV, B_C = range(9)
 N_BLOCKS = 9
+
+
+@njit(cache=True)
+def _stage(ti, hd, Xt, Vt, V0, V, Xs, lengths, mode, m, p, fcode, fpar, tl, W, B, sx, sj, stats):
+    """Newton for one stage from the guess ``V``; if it fails, once more from ``V0`` with
+    the Jacobian refreshed at the failed iterate (a segment's ``max(0, .)`` kink)."""
+    G, H, AR, AV = B[B_G], B[B_H], B[B_AR], B[B_AV]
+    Dinv, C, Lo = B[B_DINV], B[B_C], B[B_LO]
+    if _newton(ti, hd, Xt, Vt, V, Xs, lengths, mode, m, p, fcode, fpar, tl, W[W_F], W[W_R],
+               W[W_DV], Dinv, C, Lo, G, H, AR, AV, sx, sj, stats):
+        return True
+    for i in range(m.size):
+        for k in range(3):
+            Xs[i, k] = Xt[i, k] + hd * V[i, k]
+            if not math.isfinite(Xs[i, k] + V[i, k]):
+                return False
+    if not _jacobian(ti, Xs, V, lengths, mode, m, p, fcode, fpar, tl, hd, W[W_F], G, H, AR, AV,
+                     B[B_D], Lo, B[B_UP], Dinv, C, sx, sj, stats):
+        return False
+    V[:, :] = V0
+    return _newton(ti, hd, Xt, Vt, V, Xs, lengths, mode, m, p, fcode, fpar, tl, W[W_F], W[W_R],
+                   W[W_DV], Dinv, C, Lo, G, H, AR, AV, sx, sj, stats)
 
 
 @njit(cache=True)
@@ -383,8 +412,8 @@ def _step(t, h, X, V, lengths, mode, m, p, fcode, fpar, tl, W, B, sx, sj, e, sta
             Xt[i, k] = X[i, k] + hd * V[i, k]
             Vt[i, k] = V[i, k] + hd * A1[i, k]
             V2[i, k] = V[i, k]
-    if not _newton(t + GAMMA * h, hd, Xt, Vt, V2, X2, lengths, mode, m, p, fcode, fpar, tl, F,
-                   W[W_R], W[W_DV], Dinv, C, Lo, G, H, AR, AV, sx, sj, stats):
+    if not _stage(t + GAMMA * h, hd, Xt, Vt, V, V2, X2, lengths, mode, m, p, fcode, fpar, tl,
+                  W, B, sx, sj, stats):
         return False, 1e300
     for i in range(nb):
         for k in range(3):
@@ -395,8 +424,8 @@ def _step(t, h, X, V, lengths, mode, m, p, fcode, fpar, tl, W, B, sx, sj, e, sta
             Xt[i, k] = X[i, k] + h * W_BDF * (V[i, k] + V2[i, k])
             Vt[i, k] = V[i, k] + h * W_BDF * (A1[i, k] + A2[i, k])
             V3[i, k] = V2[i, k]
-    if not _newton(t + h, hd, Xt, Vt, V3, X3, lengths, mode, m, p, fcode, fpar, tl, F,
-                   W[W_R], W[W_DV], Dinv, C, Lo, G, H, AR, AV, sx, sj, stats):
+    if not _stage(t + h, hd, Xt, Vt, V2, V3, X3, lengths, mode, m, p, fcode, fpar, tl,
+                  W, B, sx, sj, stats):
         return False, 1e300
     EX, EV = W[W_EX], W[W_EV]
     for i in range(nb):
@@ -411,42 +440,39 @@ def _step(t, h, X, V, lengths, mode, m, p, fcode, fpar, tl, W, B, sx, sj, e, sta
 
 
 @njit(cache=True)
-def _strain_at(theta, j, X, X2, X3, lengths, t, h, tl, e):
-    """eps of segment j on the quadratic through the stage positions (0, gamma, 1)."""
+def _taut_at(theta, j, X, X2, X3, lengths, t, h, tl):
+    """Whether eps > 0 for segment j on the quadratic through the stage positions
+    (0, gamma, 1) of the step."""
     c0 = (theta - GAMMA) * (theta - 1.0) / GAMMA
     c1 = theta * (theta - 1.0) / (GAMMA * (GAMMA - 1.0))
     c2 = theta * (theta - GAMMA) / (1.0 - GAMMA)
     d2 = 0.0
     for k in range(3):
-        a = c0 * X[j, k] + c1 * X2[j, k] + c2 * X3[j, k]
-        b = c0 * X[j + 1, k] + c1 * X2[j + 1, k] + c2 * X3[j + 1, k]
-        d2 += (b - a) * (b - a)
+        dd = (c0 * (X[j + 1, k] - X[j, k]) + c1 * (X2[j + 1, k] - X2[j, k])
+              + c2 * (X3[j + 1, k] - X3[j, k]))
+        d2 += dd * dd
     if j == 0:
         _, l, _ = payout(t + theta * h, tl)
     else:
         l = lengths[j]
-    return (math.sqrt(d2) - l) / l
+    return math.sqrt(d2) > l
 
 
 @njit(cache=True)
-def _inconsistent(eps, mode_j):
-    """A slack segment with eps > 0, or a taut one with eps <= 0."""
-    return (mode_j == 0 and eps > 0.0) or (mode_j == 1 and eps <= 0.0)
+def locate_event(X, X2, X3, lengths, mode, t, h, tl):
+    """Earliest eps = 0 crossing in the step: ``(theta_b, j)``, ``(2, -1)`` if none.
 
-
-@njit(cache=True)
-def locate_event(X, X2, X3, lengths, mode, t, h, tl, e):
-    """Earliest eps = 0 crossing in the step: ``(theta_b, j)`` or ``(2, -1)`` if none.
-
-    Crossings are detected at the stage times (gamma h and h) and located by bisection
-    on the quadratic dense output; ``theta_b`` is the bracket end past the crossing.
+    Crossings (slack <-> taut) are detected at the stage times (gamma h and h) and
+    located by bisection on the quadratic dense output; ``theta_b`` is the bracket end
+    past the crossing.
     """
     best, jbest = 2.0, -1
     for j in range(mode.size):
         lo, hi = 0.0, 0.0
-        if _inconsistent(_strain_at(GAMMA, j, X, X2, X3, lengths, t, h, tl, e), mode[j]):
+        on = mode[j] == 1
+        if _taut_at(GAMMA, j, X, X2, X3, lengths, t, h, tl) != on:
             hi = GAMMA
-        elif _inconsistent(_strain_at(1.0, j, X, X2, X3, lengths, t, h, tl, e), mode[j]):
+        elif _taut_at(1.0, j, X, X2, X3, lengths, t, h, tl) != on:
             lo, hi = GAMMA, 1.0
         else:
             continue
@@ -454,7 +480,7 @@ def locate_event(X, X2, X3, lengths, mode, t, h, tl, e):
             continue
         for _ in range(50):
             mid = 0.5 * (lo + hi)
-            if _inconsistent(_strain_at(mid, j, X, X2, X3, lengths, t, h, tl, e), mode[j]):
+            if _taut_at(mid, j, X, X2, X3, lengths, t, h, tl) != on:
                 hi = mid
             else:
                 lo = mid
@@ -466,14 +492,17 @@ def locate_event(X, X2, X3, lengths, mode, t, h, tl, e):
 
 
 @njit(cache=True)
-def flip_modes(X, V, lengths, l0, mode, e):
-    """Set every segment's mode to the sign of its strain (taut iff eps > 0); count flips."""
+def flip_modes(X, V, lengths, l0, vpay, mode, p, e):
+    """Set every segment's mode from its strain at the state (taut, 1: eps > 0); count the
+    switches."""
     flips = 0
     for j in range(mode.size):
         l = l0 if j == 0 else lengths[j]
-        _, eps, _ = segment_strain(X, V, j, l, 0.0, e)
-        if _inconsistent(eps, mode[j]):
-            mode[j] = 1 - mode[j]
+        ld = vpay if j == 0 else 0.0
+        _, eps, _ = segment_strain(X, V, j, l, ld, e)
+        on = 1 if eps > 0.0 else 0
+        if on != mode[j]:
+            mode[j] = on
             flips += 1
     return flips
 
@@ -486,7 +515,7 @@ def advance_chain(X, V, lengths, mode, t, t_end, h, p, fcode, fpar, tl, stats):
     most 1 (max norm), the next step is ``0.9 err^(-1/3)`` times this one (within
     0.2 ... 4).  Events: an accepted step in which some segment's strain crosses 0
     (:func:`locate_event`) is redone from its start up to the located crossing (at
-    least THETA_MIN of the step), the modes are set from the new state's strains
+    least THETA_MIN of the step, ten times more after each redo that did not reach it), the modes are set from the new state's strains
     (:func:`flip_modes`) and the integration restarts there with the force law of the
     new modes.  ``X``, ``V``, ``lengths[0]``, ``mode``, ``tl`` hold the state reached.
 
@@ -506,6 +535,7 @@ def advance_chain(X, V, lengths, mode, t, t_end, h, p, fcode, fpar, tl, stats):
     sj = np.empty((2, 3, 3))
     e = np.empty(3)
     events = 0
+    thmin = THETA_MIN
     tiny = 1e-12 * max(1.0, abs(t_end))
     while t_end - t > tiny:
         hh = min(h, p[P_HMAX])
@@ -515,6 +545,8 @@ def advance_chain(X, V, lengths, mode, t, t_end, h, p, fcode, fpar, tl, stats):
         ok, err = _step(t, hh, X, V, lengths, mode, m, p, fcode, fpar, tl, W, B, sx, sj, e, stats)
         if not ok or err > 1.0:
             stats[ST_REJECTED] += 1
+            if not ok:
+                stats[ST_NEWTON_FAILED] += 1
             h = hh * (0.25 if not ok else max(0.2, 0.9 * err ** (-1.0 / 3.0)))
             if h < p[P_HMIN]:
                 return STATUS_UNDERFLOW, t, h
@@ -522,10 +554,11 @@ def advance_chain(X, V, lengths, mode, t, t_end, h, p, fcode, fpar, tl, stats):
         fac = 4.0 if err == 0.0 else min(4.0, max(0.2, 0.9 * err ** (-1.0 / 3.0)))
         h_next = max(hh * fac, h) if trunc else hh * fac
         t_new = t_end if trunc else t + hh
+        redo = False
         if p[P_TI] == 0.0:
-            theta, jev = locate_event(X, W[W_X2], W[W_X3], lengths, mode, t, hh, tl, e)
+            theta, jev = locate_event(X, W[W_X2], W[W_X3], lengths, mode, t, hh, tl)
             if jev >= 0 and theta < 1.0 - 1e-12:
-                hr = max(theta, THETA_MIN) * hh
+                hr = max(theta, thmin) * hh
                 ok, err = _step(t, hr, X, V, lengths, mode, m, p, fcode, fpar, tl, W, B, sx, sj,
                                 e, stats)
                 if not ok or err > 1.0:
@@ -534,7 +567,7 @@ def advance_chain(X, V, lengths, mode, t, t_end, h, p, fcode, fpar, tl, stats):
                     if h < p[P_HMIN]:
                         return STATUS_UNDERFLOW, t, h
                     continue
-                t_new, h_next = t + hr, hh
+                t_new, h_next, redo = t + hr, hh, True
         X[:, :] = W[W_X3]
         V[:, :] = W[W_V3]
         vpay, l0, paid = payout(t_new, tl)
@@ -544,7 +577,10 @@ def advance_chain(X, V, lengths, mode, t, t_end, h, p, fcode, fpar, tl, stats):
         h = h_next
         stats[ST_STEPS] += 1
         if p[P_TI] == 0.0:
-            n_flip = flip_modes(X, V, lengths, l0, mode, e)
+            n_flip = flip_modes(X, V, lengths, l0, vpay, mode, p, e)
+            # a redone step that did not reach its crossing (round-off at a crossing
+            # at the very start): the next one covers ten times more of its step
+            thmin = min(1.0, 10.0 * thmin) if (redo and n_flip == 0) else THETA_MIN
             events += n_flip
             stats[ST_EVENTS] += n_flip
             if events > p[P_MAXEV]:
