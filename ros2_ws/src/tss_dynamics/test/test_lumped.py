@@ -21,7 +21,6 @@ import pytest
 from scipy.special import ellipk
 
 from tss_dynamics.analytic import cw_state
-from tss_dynamics.interface import SolverFailure
 from tss_dynamics.lumped import LumpedModel
 from tss_dynamics.models import make_model
 from tss_dynamics.scenario import load_scenario
