@@ -117,3 +117,20 @@ def test_bench_case_abrupt_stop_runs_the_lumped_model():
     res = json.loads(buf.getvalue().strip().splitlines()[-1])
     assert res["name"] == "abrupt_stop_1000m" and res["model"] == "lumped" and res["success"]
     assert res["sim_seconds"] == pytest.approx(3.0) and res["steps"] >= 30
+
+
+def test_bench_reports_a_failing_model_as_a_row(monkeypatch):
+    from tss_dynamics import bench
+    from tss_dynamics.interface import SolverFailure
+
+    class Failing(LumpedModel):
+        def advance(self, t_end, velocity, acceleration=0.0):
+            if t_end > 1.0:
+                raise SolverFailure("gave up on purpose")
+            super().advance(t_end, velocity, acceleration)
+
+    monkeypatch.setattr(bench, "make_model", lambda sc, name, **kw: Failing(sc, **kw))
+    res = bench.run_case("abrupt_stop_1000m", sim_seconds=5.0, model="lumped")
+    assert not res["success"] and res["message"] == "gave up on purpose"
+    assert res["sim_seconds"] == pytest.approx(1.0)
+    assert "FAILED at t = 1.0 s" in bench._line(res)

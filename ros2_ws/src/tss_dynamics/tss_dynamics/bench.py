@@ -129,7 +129,10 @@ def run_case(name: str, plan: bool = False, sim_seconds: float | None = None,
     period = sc.winch.control_period_s
     tw = time.perf_counter()
     warm = make_model(sc, model, initial_velocity=float(law(0.0)))
-    _drive(warm, law, min(duration, 20.0 * period), period)
+    try:
+        _drive(warm, law, min(duration, 20.0 * period), period)
+    except SolverFailure:
+        pass                 # the timed run below reports it
     warmup = time.perf_counter() - tw
     mod = make_model(sc, model, initial_velocity=float(law(0.0)))
     message = ""
