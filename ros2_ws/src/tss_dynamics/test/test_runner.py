@@ -160,7 +160,7 @@ def test_make_model_by_name():
     model = make_model(sc, "analytic", initial_velocity=0.2, not_an_option=1)
     assert model.name == "analytic"
     with pytest.raises(ValueError, match="unknown model"):
-        make_model(sc, "lumped")
+        make_model(sc, "beads")
     assert model_class("dumbbell").name == "dumbbell"
 
 
