@@ -409,7 +409,7 @@ def main(argv=None) -> int:
     ap.add_argument("--bag", type=Path, help="new bag directory (default bags/mission-<scenario>-<time>)")
     ap.add_argument("--objective", default="", choices=("", "optimal", "improved"),
                     help="planner objective (default: the scenario's)")
-    ap.add_argument("--model", default="", choices=("", "ancf", "dumbbell"), help="default: the scenario's")
+    ap.add_argument("--model", default="", choices=("", "ancf", "dumbbell", "lumped"), help="default: the scenario's")
     ap.add_argument("--domain-id", type=int, help="ROS_DOMAIN_ID for all nodes (default: a free one)")
     ap.add_argument("--timeout", type=float, default=30.0,
                     help="wall seconds a wait may take once the run flies (a lockstep command, the "
