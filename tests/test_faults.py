@@ -95,8 +95,10 @@ def test_missions_forced_onto_one_domain_stop_with_an_error(tmp_path, ros_domain
     a = write_scenario(tmp_path / "a.yaml", SHORT)
     b = write_scenario(tmp_path / "b.yaml", {**SHORT, "deployment": {"kind": "constant", "velocity_m_s": 0.2}})
     d = str(ros_domain)
-    pa = start_mission(a, tmp_path / "bag_a", "--domain-id", d)
-    pb = start_mission(b, tmp_path / "bag_b", "--domain-id", d)
+    # paced at 4x real time (5 s of flight each), so that the two runs overlap however
+    # fast the machine: as fast as possible, one could end before the other starts
+    pa = start_mission(a, tmp_path / "bag_a", "--domain-id", d, "--real-time-factor", "4")
+    pb = start_mission(b, tmp_path / "bag_b", "--domain-id", d, "--real-time-factor", "4")
     (ca, oa, _), (cb, ob, _) = finish(pa), finish(pb)
     assert ca != 0 and cb != 0, (oa, ob)
     for out, bag in ((oa, tmp_path / "bag_a"), (ob, tmp_path / "bag_b")):
@@ -176,12 +178,13 @@ def test_mission_refuses_an_existing_file_or_non_empty_dir_before_starting(tmp_p
 # -- 4: waits follow the planner -----------------------------------------------------------
 
 SLOW_PLAN = {
-    # a planned 10 m -> 100 m deployment (as test_mission_planned) on a mesh that takes
-    # the planner a few seconds, longer than the command timeout given below
+    # a planned 10 m -> 100 m deployment (as test_mission_planned) on a mesh of 400
+    # points that takes the planner several seconds, longer than the command timeout
+    # given below (10 x 16 points took 1.7 s on an idle machine: too close)
     "base": "smoke", "model": "dumbbell", "end_time_s": 3010.0, "output": {"rate_hz": 0.1},
     "winch": {"control_period_s": 5.0}, "deployment": {"kind": "plan"},
     "planner": {"objective": "improved", "final_length_m": 100.0, "duration_s": 3000.0,
-                "tension_min_n": 0.0, "tension_max_n": 0.4, "intervals": 10, "points_per_interval": 16}}
+                "tension_min_n": 0.0, "tension_max_n": 0.4, "intervals": 20, "points_per_interval": 20}}
 
 
 def test_a_plan_slower_than_the_command_timeout_still_flies(tmp_path):

@@ -19,17 +19,19 @@ KEYS = {
     "numpy": "python3-numpy", "scipy": "python3-scipy", "numba": "python3-numba",
     "yaml": "python3-yaml", "matplotlib": "python3-matplotlib", "casadi": "casadi-pip",
     "rosbags": "python3-rosbags-pip", "mcap": "mcap-ros2-support", "mcap_ros2": "mcap-ros2-support",
+    "zstandard": "mcap-ros2-support",  # no key of its own; the mcap wheels bring it
     "pytest": "python3-pytest", "websockets": "python3-websockets", "tqdm": "python3-tqdm",
     "setuptools": "python3-setuptools",
 }
 ROS_PACKAGES = {"rclpy", "launch", "launch_ros", "ament_index_python", "builtin_interfaces",
                 "std_msgs", "geometry_msgs", "visualization_msgs", "rosgraph_msgs", "tf2_msgs",
-                "tss_msgs", "tss_dynamics", "tss_planner", "tss_bringup"}
+                "domain_coordinator", "tss_msgs", "tss_dynamics", "tss_planner", "tss_bringup"}
 #: Imported by name at run time (importlib), not by an import statement.
 DYNAMIC = {"tss_bringup": {"geometry_msgs", "visualization_msgs"}}
 #: No rosdep key exists: optional, installed by pip by hand (README, "Viewers" for the
-#: live view, "Sweeps" for ./tss sweep on a stock install).
-UNKEYED = {"foxglove", "dask", "distributed", "pyarrow"}
+#: live view, "Sweeps" for ./tss sweep on a stock install; lz4 only reads lz4-compressed
+#: bags written elsewhere, this project writes zstd).
+UNKEYED = {"foxglove", "dask", "distributed", "pyarrow", "lz4"}
 
 
 def imported_modules(files) -> set[str]:

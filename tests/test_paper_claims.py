@@ -43,7 +43,7 @@ from tss_bringup import metrics
 from tss_bringup.bagio import read_messages
 from tss_bringup.report import bag_metrics, load_bag, report
 from tss_bringup.calibration_study import rebound_height
-from tss_bringup.reproduce import attitude_angle_deg, libration_balance, slack_before
+from tss_bringup.reproduce import NO_TENSION_N, attitude_angle_deg, libration_balance, slack_before
 from tss_bringup.simulate import simulate
 from tss_dynamics.analytic import orbital_rate
 from tss_dynamics.scenario import load_scenario
@@ -121,17 +121,20 @@ def test_optimal_profile_asks_the_tether_to_push_between_collocation_points(opti
 
 def test_ancf_tether_is_slack_where_the_dumbbell_would_push(optimal):
     """Where the dumbbell flown with the same profile needs a compressive force
-    (T < -0.01 N), the ANCF-ALE tether, which cannot push, is slack: at >= 90 % of those
-    samples (the rest lie at their edges, 1 Hz samples); and it is slack during the
-    deployment for more than 100 s (paper: 2000-2880 s)."""
+    (T < -0.01 N), the ANCF-ALE tether, which cannot push, carries no tension: at >= 90 %
+    of those samples (the rest lie at their edges, 1 Hz samples) its least loaded element
+    pulls with less than 1 mN, 0.25 % of the 0.4 N bound.  That element is either slack
+    (zero force, counted in slack_elements) or the winch element, whose freshly paid-out
+    material enters unstrained and so sits inside the smoothing band of the tension-only
+    law (h / 8 = 0.3 mN at a Gauss point at zero strain).  And the tether is slack during
+    the deployment for more than 100 s (paper: 2000-2880 s)."""
     a, d = optimal["ancf"]["bag"], optimal["dumbbell"]["bag"]
     assert np.array_equal(a.t, d.t)
     dep = a.t < optimal["ancf"]["metrics"]["deployment_end_s"]
     push = dep & (d.series["tension_master"] < -0.01)
-    s = a.series
-    slack = metrics.slack_mask(s["slack_elements"])
+    least = a.series["least_axial_force"]
     assert push.sum() >= 20
-    assert (slack & push).sum() >= 0.9 * push.sum()
+    assert (push & (least < NO_TENSION_N)).sum() >= 0.9 * push.sum()
     assert slack_before(optimal["ancf"]["metrics"], 3000.0) > 100.0
 
 

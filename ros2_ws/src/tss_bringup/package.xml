@@ -18,6 +18,7 @@
   <exec_depend>launch</exec_depend>
   <exec_depend>launch_ros</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
+  <exec_depend>domain_coordinator</exec_depend>
   <!-- imported by name by the recorder and replay (the types of tss_dynamics.convert.TOPICS) -->
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>visualization_msgs</exec_depend>

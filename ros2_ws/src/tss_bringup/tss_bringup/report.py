@@ -92,7 +92,8 @@ class BagData:
     series : dict of ndarray, shape (n,)
         TetherState fields ``deployed_length`` [m], ``deployment_velocity`` [m/s],
         ``distance`` [m], ``in_plane_angle``, ``out_of_plane_angle`` [rad],
-        ``tension_master``, ``tension_subsatellite`` [N], ``slack_elements`` [-].
+        ``tension_master``, ``tension_subsatellite`` [N], ``slack_elements`` [-], and
+        ``least_axial_force``, the smallest element force of each sample [N].
     nodes : list
         TetherState.node_positions per sample (decoded Points, orbital frame [m]).
     master, subsatellite : Body
@@ -187,7 +188,7 @@ def load_bag(path) -> BagData:
         msg = m.msg
         if m.topic == TETHER:
             tether.append((_stamp_ns(msg),) + tuple(float(getattr(msg, f)) for f in _FIELDS)
-                          + (msg.node_positions,))
+                          + (min(msg.axial_force, default=math.nan), msg.node_positions))
             model_seen = model_seen or str(msg.model)
         elif m.topic in bodies:
             p, q, w = msg.pose.position, msg.pose.orientation, msg.twist.angular
@@ -201,6 +202,7 @@ def load_bag(path) -> BagData:
     tether = _unique_sorted(tether)
     ns = np.array([r[0] for r in tether], dtype=np.int64)
     series = {f: np.array([r[1 + k] for r in tether], dtype=float) for k, f in enumerate(_FIELDS)}
+    series["least_axial_force"] = np.array([r[-2] for r in tether], dtype=float)
     meta = _custom_data(path)
     return BagData(path=path, model=str(meta.get("model") or model_seen or "unknown"),
                    scenario=str(meta.get("scenario") or ""), ns=ns, series=series,

@@ -97,6 +97,10 @@ class Row:
 
 # ----------------------------------------------------------------------------- helpers
 
+NO_TENSION_N = 1e-3
+"""An element force below this carries no tension worth the name [N]: 0.25 % of the
+0.4 N bound, above the smoothing band's 0.3 mN (tests/test_paper_claims.py uses it too)."""
+
 def on_grid(ref, other, key: str) -> np.ndarray:
     """Series ``key`` of bag ``other`` linearly interpolated onto the times of ``ref``.
 
@@ -465,6 +469,10 @@ def _cause_row(ancf, db, bounded, shortfall_classic: float) -> Row:
     s = ancf.series
     slack = metrics.slack_mask(s["slack_elements"])
     frac = float(np.count_nonzero(push & slack) / max(np.count_nonzero(push), 1))
+    # no tension: the least loaded element pulls with < 1 mN (slack, or the winch element
+    # whose fresh unstrained material sits in the law's smoothing band)
+    untaut = push & (s["least_axial_force"] < NO_TENSION_N)
+    frac_free = float(np.count_nonzero(untaut) / max(np.count_nonzero(push), 1))
     mb = bounded.metrics
     tb = mb["deployment_end_s"]
     sk = bounded.t >= tb
@@ -474,14 +482,17 @@ def _cause_row(ancf, db, bounded, shortfall_classic: float) -> Row:
     return Row("5.2.1", "cause: the improper profile (paper: \"improper variation rate of the tether velocity\"); "
                "ours: the classical GPM bounds the tension at its LG points only",
                "rebound caused by the optimal profile; removed by a better profile",
-               f"flown dumbbell tension down to {_f(t_low, 'N')} between the points; ANCF-ALE slack at "
-               f"{frac:.0%} of the samples where the dumbbell pushes (< −0.01 N). Same objective, tension bounded "
+               f"flown dumbbell tension down to {_f(t_low, 'N')} between the points; where the dumbbell pushes "
+               f"(< −0.01 N) the ANCF-ALE tether carries no tension (least element force < 1 mN) at "
+               f"{frac_free:.0%} of the samples, an element is slack (zero force) at {frac:.0%}. Same objective, "
+               f"tension bounded "
                f"everywhere (`paper-5.2.1-optimal-bounded`): largest station-keeping shortfall "
                f"{_f(short_b, 'm')} (classical: {_f(shortfall_classic, 'm')}), {nb} slack→taut transitions",
-               _verdict(t_low < 0.0, frac >= 0.9, short_b < 0.1),
-               "dumbbell tension < 0 somewhere; ANCF-ALE slack at ≥ 90 % of those samples; bounded plan: "
-               "shortfall < 0.1 m",
-               {"dumbbell_min_n": t_low, "slack_fraction_where_pushing": frac, "bounded_shortfall_m": short_b,
+               _verdict(t_low < 0.0, frac_free >= 0.9, short_b < 0.1),
+               "dumbbell tension < 0 somewhere; ANCF-ALE without tension at ≥ 90 % of those samples; bounded "
+               "plan: shortfall < 0.1 m",
+               {"dumbbell_min_n": t_low, "slack_fraction_where_pushing": frac,
+                "no_tension_fraction_where_pushing": frac_free, "bounded_shortfall_m": short_b,
                 "bounded_transitions": nb})
 
 

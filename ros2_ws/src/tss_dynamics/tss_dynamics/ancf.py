@@ -58,7 +58,7 @@ from tss_dynamics.integrator import (SNAP_FLOOR_FRACTION, DOF_COORDINATE, DOF_MU
                                      ST_STEPS, HHTAlpha, assemble_system,
                                      consistent_accelerations, hht_steps)
 from tss_dynamics.interface import (BodyState, Snapshot, SolverFailure, TetherModel,
-                                    relative_angles, slack_count)
+                                    check_advance, relative_angles, slack_count)
 from tss_dynamics.orbit import Orbit
 from tss_dynamics.satellite import make_body
 from tss_dynamics.tether import (MIN_WINCH_LENGTH_M, Layout, chain_integrals, chain_workspace,
@@ -321,10 +321,7 @@ class AncfModel(TetherModel):
             Newton failed down to ``integrator.min_step_s``, or the tether was fully
             retrieved.
         """
-        if not (math.isfinite(t_end) and math.isfinite(velocity) and math.isfinite(acceleration)):
-            raise ValueError("advance() needs finite t_end, velocity and acceleration")
-        if t_end < self._t - _TIME_EPS:
-            raise ValueError(f"t_end = {t_end} s is before the model time {self._t} s")
+        check_advance(self._t, t_end, velocity, acceleration, _TIME_EPS)
         t_cmd = self._t
         fp = self._fp
         fp[FP_TCMD], fp[FP_VCMD], fp[FP_ACMD] = t_cmd, float(velocity), float(acceleration)

@@ -106,6 +106,30 @@ class Snapshot:
     constraint_residual: float = 0.0
 
 
+def check_advance(t_now: float, t_end: float, velocity: float, acceleration: float,
+                  eps: float = 1e-12) -> None:
+    """Refuse an :meth:`TetherModel.advance` call that cannot be integrated.
+
+    Parameters
+    ----------
+    t_now, t_end : float
+        Model time and requested end time [s].
+    velocity, acceleration : float
+        Pay-out velocity [m/s] and its rate [m/s^2].
+    eps : float
+        Times closer than this are the same instant [s].
+
+    Raises
+    ------
+    ValueError
+        A non-finite command or end time, or ``t_end`` before ``t_now``.
+    """
+    if not (math.isfinite(t_end) and math.isfinite(velocity) and math.isfinite(acceleration)):
+        raise ValueError("advance() needs finite t_end, velocity and acceleration")
+    if t_end < t_now - eps:
+        raise ValueError(f"t_end = {t_end} s is before the model time {t_now} s")
+
+
 def slack_count(axial_force) -> int:
     """Number of slack elements: those whose axial force is ``<= 0`` [-].
 

@@ -68,7 +68,8 @@ import math
 import numpy as np
 
 from tss_dynamics import lumped_kernels as lk
-from tss_dynamics.interface import BodyState, Snapshot, SolverFailure, TetherModel, relative_angles
+from tss_dynamics.interface import (BodyState, Snapshot, SolverFailure, TetherModel,
+                                    check_advance, relative_angles, slack_count)
 from tss_dynamics.orbit import Orbit
 from tss_dynamics.tether import MIN_WINCH_LENGTH_M, initial_lengths
 
@@ -263,10 +264,7 @@ class LumpedModel(TetherModel):
             The step fell below ``lumped.min_step_s``, too many slack/taut transitions,
             the tether was fully retrieved or the master ran out of stored tether.
         """
-        if not (math.isfinite(t_end) and math.isfinite(velocity) and math.isfinite(acceleration)):
-            raise ValueError("advance() needs finite t_end, velocity and acceleration")
-        if t_end < self._t - _TIME_EPS:
-            raise ValueError(f"t_end = {t_end} s is before the model time {self._t} s")
+        check_advance(self._t, t_end, velocity, acceleration, _TIME_EPS)
         t0 = self._t
         tl = np.array([t0, float(velocity), float(acceleration), t0, self.lengths[0], self._paid])
         while t_end - self._t > _TIME_EPS:
@@ -354,7 +352,7 @@ class LumpedModel(TetherModel):
             node_positions=self.X.copy(), node_velocities=self.V.copy(),
             node_arc_length=np.concatenate([[0.0], np.cumsum(self.lengths)]),
             axial_force=n, tension_master=float(n[0]), tension_subsatellite=float(n[-1]),
-            slack_elements=int(np.count_nonzero(n == 0.0)),
+            slack_elements=slack_count(n),
             master=BodyState("master", self.X[0].copy(), self.V[0].copy(), att[0]),
             subsatellite=BodyState("subsatellite", self.X[-1].copy(), self.V[-1].copy(), att[1]),
             newton_iterations=self.newton_iterations,

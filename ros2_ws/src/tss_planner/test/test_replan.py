@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from tss_dynamics import runner
-from tss_dynamics.deployment import make_law
+from tss_dynamics.deployment import ProfileLaw
 from tss_dynamics.models import make_model
 from tss_dynamics.scenario import load_scenario
 from tss_planner.planner import plan, plan_request
@@ -87,7 +87,7 @@ def test_the_jacobi_bound_uses_the_start_state(make_problem):
 def running_mission():
     """The default scenario (improved plan) flown offline by the dumbbell for 1000 s."""
     sc = load_scenario("default", {"model": "dumbbell"})
-    law = make_law(sc)
+    law = ProfileLaw.from_plan(plan(sc))     # the plan law, as tss_bringup.planning makes it
     model = make_model(sc, initial_velocity=float(law.velocity(0.0)),
                        initial_acceleration=float(law.acceleration(0.0)))
     summary = runner.run(sc, model=model, law=law, end_time=1000.0)
