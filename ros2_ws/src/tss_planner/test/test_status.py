@@ -8,15 +8,22 @@ from tss_planner.planner import ACCEPTABLE, plan
 from tss_planner.profile import read_profile_csv, write_profile_csv
 
 
+#: IPOPT made to stop at its acceptable level whatever the platform's round-off: a
+#: desired tolerance it cannot reach, and an acceptable one (1e-6) it reaches at once.
+#: (Left to chance, the 8 x 12 optimal plan stops there with NumPy 2 and converges with
+#: Noble's NumPy 1.26.)
+ACCEPTABLE_OPTIONS = {"ipopt_options": {"ipopt.tol": 1e-16, "ipopt.acceptable_tol": 1e-6,
+                                        "ipopt.acceptable_iter": 3}}
+
+
 @pytest.fixture(scope="module")
 def acceptable(make_problem):
-    """The optimal objective on the 8 x 12 mesh without switch resolution: IPOPT stops at
-    its acceptable tolerances (the singular arcs chatter at 1e-9)."""
-    return make_problem("optimal").with_changes(mesh={"refinement": "error"})
+    """The improved objective on the default mesh, without switch resolution."""
+    return make_problem("improved").with_changes(mesh={"refinement": "error"})
 
 
 def test_an_acceptable_level_stop_is_reported(acceptable):
-    r = plan(acceptable)
+    r = plan(acceptable, transcription_options=ACCEPTABLE_OPTIONS)
     assert r.solver_status == ACCEPTABLE and r.solver_statuses == [ACCEPTABLE]
     assert r.success and r.converged
     assert ACCEPTABLE in r.message and "strict" in r.message
@@ -24,7 +31,7 @@ def test_an_acceptable_level_stop_is_reported(acceptable):
 
 
 def test_strict_makes_an_acceptable_level_stop_a_failure(acceptable):
-    r = plan(acceptable.with_changes(strict=True))
+    r = plan(acceptable.with_changes(strict=True), transcription_options=ACCEPTABLE_OPTIONS)
     assert not r.success and r.solver_status == ACCEPTABLE
     assert "strict" in r.message and r.final_state_error_m < r.problem.tolerance_m
 
