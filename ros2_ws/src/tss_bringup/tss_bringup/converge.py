@@ -125,7 +125,8 @@ def compare(results: dict, default: str, finest: str, tolerance: float = TOLERAN
         a, b = vals[default], vals[finest]
         finite = [v for v in vals.values() if v is not None and math.isfinite(v)]
         if a is None or b is None or not (math.isfinite(a) and math.isfinite(b)):
-            ok, rel = a == b or (a is not None and b is not None and math.isnan(a) and math.isnan(b)), math.nan
+            # undefined in either run (e.g. no slack episode): converged only if in both
+            ok, rel = _undefined(a) and _undefined(b), math.nan
         else:
             diff = abs(a - b)
             rel = diff / abs(b) if b != 0.0 else (0.0 if diff == 0.0 else math.inf)
@@ -133,6 +134,10 @@ def compare(results: dict, default: str, finest: str, tolerance: float = TOLERAN
         out[key] = {"default": a, "finest": b, "relative": rel, "converged": bool(ok),
                     "spread": [min(finite), max(finite)] if finite else None}
     return out
+
+
+def _undefined(x) -> bool:
+    return x is None or math.isnan(x)
 
 
 def _fmt(x) -> str:
@@ -227,7 +232,7 @@ def _factors(text: str) -> tuple:
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="tss converge", description=__doc__.split("\n\n")[0])
     p.add_argument("scenario", help="shipped scenario name or YAML file")
-    p.add_argument("--model", choices=None, help="tether model (default: the scenario's)")
+    p.add_argument("--model", help="tether model (default: the scenario's)")
     p.add_argument("--end-time", type=float, help="simulated duration of every run [s]")
     p.add_argument("--steps", type=_factors, default=STEP_FACTORS,
                    help="time-step factors (default 1,0.5,0.25)")

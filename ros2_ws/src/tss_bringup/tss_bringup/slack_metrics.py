@@ -42,11 +42,14 @@ def _arrays(t, *series):
     return t, out
 
 
+def _lasting(intervals, min_duration_s: float) -> list[list[float]]:
+    return [iv for iv in intervals if iv[1] - iv[0] >= min_duration_s]
+
+
 def slack_episodes(t, slack_elements, min_duration_s: float = MIN_EPISODE_S) -> list[list[float]]:
     """Slack intervals ``[start, end]`` [s] that last at least ``min_duration_s``."""
     t, _ = _arrays(t, slack_elements)
-    return [iv for iv in slack_intervals(t, slack_mask(slack_elements))
-            if iv[1] - iv[0] >= min_duration_s]
+    return _lasting(slack_intervals(t, slack_mask(slack_elements)), min_duration_s)
 
 
 def snap_metrics(t, deployed_length, distance, in_plane_angle, tension_master,
@@ -89,7 +92,7 @@ def snap_metrics(t, deployed_length, distance, in_plane_angle, tension_master,
     after = t >= t_stop
     window = after & (t <= t_stop + SHORTFALL_WINDOW_S)
     all_iv = slack_intervals(t, slack_mask(se))
-    episodes = [iv for iv in all_iv if iv[1] - iv[0] >= min_episode_s]
+    episodes = _lasting(all_iv, min_episode_s)
     later = [iv for iv in episodes if iv[1] > t_stop]
     tension = np.maximum(tm, ts)
     first_slack, first_peak = 0.0, math.nan
