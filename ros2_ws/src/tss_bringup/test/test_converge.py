@@ -82,3 +82,11 @@ def test_study_of_the_dumbbell_is_converged_and_writes_its_report(tmp_path):
     assert len(data["runs"]) == 4 and all(r["success"] for r in data["runs"])
     assert "| largest L - d" in (tmp_path / "convergence.md").read_text()
     assert math.isfinite(res["verdict"]["peak_tension_after_stop_n"]["finest"])
+
+
+def test_a_planned_scenario_is_flown_with_its_plan():
+    # deployment.kind: plan is solved by the planner before the run (tss_bringup.planning),
+    # which the dynamics core no longer does itself
+    rec, summary = converge.record_run("default", {"end_time_s": 50.0, "model": "dumbbell"}, None)
+    assert summary.success, summary.message
+    assert rec["deployed_length"][-1] > 10.0

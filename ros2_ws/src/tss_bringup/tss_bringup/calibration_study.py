@@ -73,20 +73,11 @@ def rebound_height(t_final: float, t_eq: float, length: float, ea: float) -> flo
 
 def _record(scenario, end_time: float) -> dict:
     """Tether-state arrays of one offline run without a bag (study runs)."""
-    from tss_dynamics.runner import run
+    from tss_bringup.simulate import record_states
 
-    keys = ("t", "deployed_length", "deployment_velocity", "distance", "in_plane_angle",
-            "tension_master", "tension_subsatellite", "slack_elements")
-    rec = {k: [] for k in keys}
-
-    def snap(sn):
-        for k in keys:
-            rec[k].append(getattr(sn, k))
-
-    summary = run(scenario, on_snapshot=snap, end_time=end_time)
+    out, summary = record_states(scenario, end_time)
     if summary.failure:
         raise RuntimeError(f"{scenario.name}: {summary.failure}")
-    out = {k: np.asarray(v, dtype=float) for k, v in rec.items()}
     out["slack_events"] = summary.slack_events
     return out
 

@@ -29,8 +29,8 @@ import numpy as np
 
 from tss_bringup import metrics
 from tss_bringup.report import new_figure, save_figure
+from tss_bringup.simulate import record_states
 from tss_bringup.slack_metrics import snap_metrics
-from tss_dynamics.runner import run
 from tss_dynamics.scenario import load_scenario
 from tss_dynamics.settings import SettingsError
 
@@ -89,25 +89,15 @@ def overrides(scenario, ref: Refinement, end_time: float | None) -> dict:
     return doc
 
 
-KEYS = ("t", "deployed_length", "deployment_velocity", "distance", "in_plane_angle",
-        "tension_master", "tension_subsatellite", "slack_elements")
-
-
 def record_run(source: str, doc: dict, model: str | None, log=None) -> tuple[dict, object]:
-    """One offline run without a bag: the tether-state arrays and the run summary."""
+    """One offline run of ``source`` with the overrides ``doc``: state arrays and summary."""
     scenario = load_scenario(source, {**doc, **({"model": model} if model else {})})
-    rec = {k: [] for k in KEYS}
-
-    def snap(s):
-        for k in KEYS:
-            rec[k].append(getattr(s, k))
 
     def progress(fraction, text):
         if log is not None:
             print(f"    {100 * fraction:5.1f} %  {text}", file=log, flush=True)
 
-    summary = run(scenario, on_snapshot=snap, progress=progress)
-    return {k: np.asarray(v, dtype=float) for k, v in rec.items()}, summary
+    return record_states(scenario, progress=progress)
 
 
 def stop_time(scenario, rec: dict) -> float:

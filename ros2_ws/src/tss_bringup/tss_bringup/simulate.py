@@ -16,14 +16,50 @@ import json
 import sys
 from pathlib import Path
 
+import numpy as np
+
 from rclpy.serialization import serialize_message
 
 from tss_bringup.bagio import BagWriter
-from tss_bringup.planning import resolve_deployment
+from tss_bringup.planning import make_law, resolve_deployment
 from tss_bringup.progress import Progress
 from tss_dynamics import convert
 from tss_dynamics.runner import run
 from tss_dynamics.scenario import SettingsError, load_scenario
+
+
+STATE_KEYS = ("t", "deployed_length", "deployment_velocity", "distance", "in_plane_angle",
+              "tension_master", "tension_subsatellite", "slack_elements")
+"""The tether-state fields :func:`record_states` keeps."""
+
+
+def record_states(scenario, end_time: float | None = None, progress=None):
+    """One offline run without a bag: its tether-state arrays and its run summary.
+
+    A ``plan`` deployment is solved first (:func:`tss_bringup.planning.make_law`).
+
+    Parameters
+    ----------
+    scenario : Scenario
+    end_time : float, optional
+        Final simulation time [s]; default ``scenario.end_time_s``.
+    progress : callable(fraction, text), optional
+        As for :func:`tss_dynamics.runner.run`.
+
+    Returns
+    -------
+    (dict of ndarray, RunSummary)
+        One array per :data:`STATE_KEYS` entry, sampled at ``scenario.output.rate_hz``.
+    """
+    rec = {k: [] for k in STATE_KEYS}
+
+    def snap(s):
+        for k in STATE_KEYS:
+            rec[k].append(getattr(s, k))
+
+    summary = run(scenario, on_snapshot=snap, progress=progress, end_time=end_time,
+                  law=make_law(scenario))
+    return {k: np.asarray(v, dtype=float) for k, v in rec.items()}, summary
 
 
 def default_bag_path(root: Path, scenario_name: str, model: str) -> Path:

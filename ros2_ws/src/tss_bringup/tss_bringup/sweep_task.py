@@ -28,9 +28,6 @@ from tss_bringup.sweep_spec import NULL_NOMINALS, apply_draws, get_path
 
 SERIES = ("t", "in_plane_angle", "deployed_length", "distance", "tension_master")
 """Time series a run returns for the percentile bands (TetherState fields, SI units)."""
-_FIELDS = ("t", "deployed_length", "deployment_velocity", "distance", "in_plane_angle",
-           "tension_master", "tension_subsatellite", "slack_elements")
-
 
 def flatten(d: dict, prefix: str = "") -> dict:
     """Scalar entries of a nested metrics dict by dotted name (lists are left out)."""
@@ -95,8 +92,7 @@ def _resample(rec: dict, end_time: float, n: int) -> dict:
 def _fly(scenario, bag: Path | None, workdir: Path, window_s: float) -> tuple:
     """Run the scenario: ``(summary dict, series dict, metrics dict or None)``."""
     from tss_bringup.planning import resolve_deployment
-    from tss_bringup.simulate import summary_dict
-    from tss_dynamics.runner import run
+    from tss_bringup.simulate import record_states, summary_dict
 
     if bag is not None:
         from tss_bringup.report import bag_metrics, load_bag
@@ -107,14 +103,7 @@ def _fly(scenario, bag: Path | None, workdir: Path, window_s: float) -> tuple:
         rec = dict(data.series, t=data.t)
         return summary, rec, (bag_metrics(data, window_s=window_s) if data.t.size >= 2 else None)
     scenario, plan_msg = resolve_deployment(scenario, workdir / "plan.csv")
-    rec = {k: [] for k in _FIELDS}
-
-    def snap(s):
-        for k in _FIELDS:
-            rec[k].append(getattr(s, k))
-
-    summary = run(scenario, on_snapshot=snap)
-    rec = {k: np.asarray(v, dtype=float) for k, v in rec.items()}
+    rec, summary = record_states(scenario)
     planned = metrics.plan_end(0.0, plan_msg.time) if plan_msg is not None and len(plan_msg.time) else None
     m = None
     if rec["t"].size >= 2:
