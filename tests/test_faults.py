@@ -68,6 +68,11 @@ def node_pids(where: Path) -> list[int]:
     return pids
 
 
+def node_logs(stats: Path, tail: int = 1500) -> dict:
+    """The end of each node's log, for an assertion message."""
+    return {f.name: f.read_text(errors="replace")[-tail:] for f in sorted(stats.glob("*.log"))}
+
+
 def alive(pid: int) -> bool:
     try:
         state = Path(f"/proc/{pid}/stat").read_text().split(")")[-1].split()[0]
@@ -92,16 +97,28 @@ def test_concurrent_missions_on_default_settings_are_isolated(tmp_path):
 
 
 def test_missions_forced_onto_one_domain_stop_with_an_error(tmp_path, ros_domain):
-    a = write_scenario(tmp_path / "a.yaml", SHORT)
+    """Two runs forced onto one domain: the one that finds the other's traffic stops with
+    an error, and neither reports success on a corrupted bag.  The first run is paced
+    (120 s at 4x real time: 30 s of flight however fast the machine) and the second starts
+    only once the first flies, so they overlap on any machine; which of the two sees the
+    other first is up to the graph."""
+    long_a = {**SHORT, "end_time_s": 120.0}
+    a = write_scenario(tmp_path / "a.yaml", long_a)
     b = write_scenario(tmp_path / "b.yaml", {**SHORT, "deployment": {"kind": "constant", "velocity_m_s": 0.2}})
     d = str(ros_domain)
-    # paced at 4x real time (5 s of flight each), so that the two runs overlap however
-    # fast the machine: as fast as possible, one could end before the other starts
     pa = start_mission(a, tmp_path / "bag_a", "--domain-id", d, "--real-time-factor", "4")
+    log_a = tmp_path / "bag_a.stats" / "dynamics.log"
+    assert wait_until(lambda: log_a.is_file() and "control periods" in log_a.read_text(), 90.0)
     pb = start_mission(b, tmp_path / "bag_b", "--domain-id", d, "--real-time-factor", "4")
-    (ca, oa, _), (cb, ob, _) = finish(pa), finish(pb)
-    assert ca != 0 and cb != 0, (oa, ob)
-    for out, bag in ((oa, tmp_path / "bag_a"), (ob, tmp_path / "bag_b")):
+    (ca, oa, ea), (cb, ob, eb) = finish(pa), finish(pb)
+    assert cb != 0, (ob, eb[-2000:])  # b started while a flew: it cannot miss a's publishers
+    for code, out, bag in ((ca, oa, tmp_path / "bag_a"), (cb, ob, tmp_path / "bag_b")):
+        if code == 0:  # a run that succeeded was not corrupted: its own law, to the end
+            assert out["failure"] == "" and out["final_length_m"] == pytest.approx(
+                10.0 + 0.72 * 120.0 - 0.5 * 0.72 / 250.0 * 120.0 ** 2, abs=1e-3)
+            cmds = [m.msg.velocity for m in read_messages(bag, ["/tss/winch/command"])]
+            assert not any(v == pytest.approx(0.2, abs=1e-12) for v in cmds)
+            continue
         assert "foreign traffic" in out["failure"] or "another mission run" in out["failure"], out["failure"]
         if (bag / "metadata.yaml").exists():  # a run stopped before its recorder started has no bag
             meta = custom_data(bag)
@@ -123,6 +140,7 @@ def test_no_node_outlives_its_runner_and_the_bag_is_closed(tmp_path, sig):
     proc.send_signal(sig)
     code, out, err = finish(proc, 60.0)
     assert wait_until(lambda: not any(alive(p) for p in pids), 10.0), [p for p in pids if alive(p)]
+    assert (bag / "metadata.yaml").is_file(), (out, err[-2000:], node_logs(stats))
     meta = custom_data(bag)  # metadata.yaml exists: the recorder closed the bag
     assert meta["outcome"] == "failed" and meta["failure"]
     assert check_bag(bag) == []

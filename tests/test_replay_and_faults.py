@@ -48,8 +48,7 @@ def test_replay_republishes_every_message(smoke_bag, tmp_path, module_domain):
         counts = replay(smoke_bag, rate=0.0, context=ctx, wait_for_subscribers=1)
     finally:
         ctx.try_shutdown()
-    time.sleep(0.5)
-    assert rec.stop() == 0, rec.log()
+    assert rec.stop() == 0, rec.log()  # the recorder takes what is queued for it before it closes
     recorded = {t: i.count for t, i in bag_topics(smoke_bag).items()}
     assert counts == recorded
     again = {t: i.count for t, i in bag_topics(out).items() if i.count}

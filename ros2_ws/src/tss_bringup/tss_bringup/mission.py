@@ -170,6 +170,36 @@ class Mission:
             return f"{what} (log {self.log_dir / (name + '.log')}): {reason}" if reason else what
         return ""
 
+    def exit_failure(self, codes: dict) -> str:
+        """Why the run failed, read from the exit codes of its stopped nodes: a node that
+        stopped the run for foreign traffic says so in its log, even when it went only
+        after the dynamics ended (before the count of recorded messages is judged)."""
+        from tss_dynamics.spin import FOREIGN_TRAFFIC_EXIT
+
+        for name in ("recorder", "winch", "planner", "dynamics"):
+            code = codes.get(name, 0)
+            if code == FOREIGN_TRAFFIC_EXIT:
+                reason = self.log_line(name, "stopping the run: ")
+                return f"foreign traffic: {reason}" if reason else f"foreign traffic: seen by the {name} node"
+        for name in ("recorder", "winch", "planner", "dynamics"):
+            code = codes.get(name, 0)
+            if code:
+                reason = self.log_reason(name)
+                what = f"{name} node {describe_exit(code)} when stopped"
+                return f"{what} (log {self.log_dir / (name + '.log')}): {reason}" if reason else what
+        return ""
+
+    def log_line(self, name: str, marker: str) -> str:
+        """The rest of the first line of the node's log that contains ``marker``."""
+        try:
+            text = (self.log_dir / f"{name}.log").read_text(errors="replace")
+        except OSError:
+            return ""
+        for line in text.splitlines():
+            if marker in line:
+                return line.split(marker, 1)[1].strip()
+        return ""
+
     def stop(self, name: str, timeout: float = 15.0) -> int:
         p = self.procs.get(name)
         if p is None:
@@ -378,6 +408,7 @@ def run_mission(scenario_name: str, bag: Path, *, objective: str = "", model: st
                 codes = m.stop_all()
                 if monitor is not None:
                     monitor.close()
+            failure = failure or m.exit_failure(codes)
             interrupted = caught[0] if caught else 0
     return _conclude(scenario, bag, stats, failure, codes, run_id, did, interrupted)
 

@@ -144,6 +144,10 @@ class RecorderNode(Node):
                             f"recording stopped after {n} messages")
             raise SystemExit(WRITE_FAILURE_EXIT) from None
 
+    def drain_count(self) -> int:
+        """Messages recorded so far (:func:`tss_dynamics.spin.spin_then_drain` drains until it stops changing)."""
+        return sum(self.writer.counts.values())
+
     def on_shutdown(self) -> None:
         """Close the bag (also after SIGINT/SIGTERM) and say how it ended."""
         if self.writer.closed:

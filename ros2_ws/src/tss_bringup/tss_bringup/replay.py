@@ -23,6 +23,8 @@ from pathlib import Path
 from tss_bringup.bagio import BagError, bag_topics, custom_data, iter_raw_messages, read_messages
 
 
+ACK_TIMEOUT_S = 30.0
+"""Wall time replay waits, per topic, for its reliable subscribers to acknowledge every message [s]."""
 
 
 def replay(bag, rate: float = 1.0, context=None, wait_for_subscribers: int = 0,
@@ -80,8 +82,11 @@ def replay(bag, rate: float = 1.0, context=None, wait_for_subscribers: int = 0,
             done += 1
             if progress:
                 progress(done / max(total, 1), f"{done}/{total} messages")
-        for p in pubs.values():
-            p.wait_for_all_acked(rclpy.duration.Duration(seconds=5.0))
+        unacked = [name for name, p in pubs.items()
+                   if not p.wait_for_all_acked(rclpy.duration.Duration(seconds=ACK_TIMEOUT_S))]
+        if unacked:
+            print(f"replay: subscribers did not acknowledge every message on {', '.join(unacked)} "
+                  f"within {ACK_TIMEOUT_S:.0f} s", file=sys.stderr)
     finally:
         node.destroy_node()
         if own:

@@ -6,7 +6,10 @@ wakes the executor even while it blocks in ``rcl_wait``; the node's ``on_shutdow
 the way out in every case.  A bad scenario or parameter is one line on stderr and exit
 code 2; a node that ends its run with ``SystemExit(code)`` exits with that code; a node
 that finds another run's traffic (:class:`~tss_dynamics.guard.ForeignTraffic`) says so
-and exits with code 3.
+and exits with code 3.  A node with a ``drain_count()`` method (the recorder) handles
+SIGINT and SIGTERM itself: it first takes every message still queued for it
+(:func:`spin_then_drain`), so that a recorder stopped after the last publisher went
+loses nothing.
 
 A node started by the mission runner (environment ``TSS_RUNNER_PID``) gets SIGTERM from
 the kernel when the runner dies (:func:`~tss_dynamics.guard.die_with_parent`), so no
@@ -16,16 +19,23 @@ node outlives its mission.
 from __future__ import annotations
 
 import os
+import signal
 import sys
+import time
 
 import rclpy
-from rclpy.executors import ExternalShutdownException
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.signals import SignalHandlerOptions
 
 from tss_dynamics.guard import ForeignTraffic, die_with_parent
 from tss_dynamics.settings import SettingsError
 
 FOREIGN_TRAFFIC_EXIT = 3
 """Exit code of a node that stopped its run because of another run's traffic."""
+DRAIN_QUIET_S = 0.3
+"""Wall time without a new message after which a stopping node's queues count as drained [s]."""
+DRAIN_LIMIT_S = 10.0
+"""Longest a stopping node drains its queues [s]."""
 DESTROY_TIMEOUT_S = 5.0
 """Wall time the teardown of a node may take before the process exits regardless [s]."""
 
@@ -35,12 +45,20 @@ def run_node(node_class, args=None, name: str | None = None) -> int:
     runner = os.environ.get("TSS_RUNNER_PID")
     if runner:
         die_with_parent(int(runner))
-    rclpy.init(args=args)
+    draining = hasattr(node_class, "drain_count")
+    stop: list[int] = []
+    if draining:  # the node's own handlers: a signal asks for a stop, the spin loop drains first
+        for sig in (signal.SIGINT, signal.SIGTERM):
+            signal.signal(sig, lambda signum, frame: stop.append(signum))
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO if draining else SignalHandlerOptions.ALL)
     node = None
     code = 0
     try:
         node = node_class()
-        rclpy.spin(node)
+        if draining:
+            spin_then_drain(node, stop)
+        else:
+            rclpy.spin(node)
     except SystemExit as exc:
         code = int(exc.code or 0)
     except ForeignTraffic as exc:
@@ -68,6 +86,24 @@ def run_node(node_class, args=None, name: str | None = None) -> int:
         if rclpy.ok():
             rclpy.shutdown()
     return code
+
+
+def spin_then_drain(node, stop: list, quiet_s: float = DRAIN_QUIET_S, limit_s: float = DRAIN_LIMIT_S) -> None:
+    """Spin ``node`` until a signal lands in ``stop``, then take what its subscriptions
+    still hold: until ``node.drain_count()`` (messages handled so far) has not changed
+    for ``quiet_s`` of wall time, or for at most ``limit_s``.  Messages a publisher saw
+    acknowledged are in the reader's queue, not yet handled; a plain shutdown drops them."""
+    executor = SingleThreadedExecutor(context=node.context)
+    executor.add_node(node)
+    while not stop and rclpy.ok(context=node.context):
+        executor.spin_once(timeout_sec=0.1)
+    end = time.monotonic() + limit_s
+    last, quiet_since = node.drain_count(), time.monotonic()
+    while time.monotonic() < end and time.monotonic() - quiet_since < quiet_s:
+        executor.spin_once(timeout_sec=0.05)
+        if node.drain_count() != last:
+            last, quiet_since = node.drain_count(), time.monotonic()
+    executor.remove_node(node)
 
 
 def _exit_if_stuck(code: int, after_s: float = DESTROY_TIMEOUT_S) -> None:
