@@ -32,6 +32,7 @@ setup(
             "live_view=tss_bringup.live_view:main",
             "sweep=tss_bringup.sweep:main",
             "converge=tss_bringup.converge:main",
+            "compare=tss_bringup.model_compare:main",
         ],
     },
 )

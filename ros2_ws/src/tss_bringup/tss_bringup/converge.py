@@ -107,10 +107,13 @@ def stop_time(scenario, rec: dict) -> float:
     return metrics.detect_deployment_end(rec["t"], rec["deployment_velocity"])
 
 
-def compare(results: dict, default: str, finest: str, tolerance: float = TOLERANCE) -> dict:
-    """Per metric: default, finest, relative deviation, pass flag and spread of all runs."""
+def compare(results: dict, default: str, finest: str, tolerance: float = TOLERANCE,
+            keys=tuple(LABELS)) -> dict:
+    """Per metric of ``keys``: the value of run ``default`` and of run ``finest`` (the
+    reference), the relative deviation, whether it is within ``tolerance`` (or the
+    metric's floor) and the spread over all runs."""
     out = {}
-    for key in LABELS:
+    for key in keys:
         vals = {lab: r["metrics"][key] for lab, r in results.items()}
         a, b = vals[default], vals[finest]
         finite = [v for v in vals.values() if v is not None and math.isfinite(v)]
