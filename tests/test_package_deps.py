@@ -112,3 +112,41 @@ def test_no_import_cycle_between_the_packages(with_tests):
         for pkg, deps in package_graph(tests=True).items():
             graph[pkg] |= deps
     assert find_cycle(graph) is None, f"import cycle: {' -> '.join(find_cycle(graph))}"
+
+
+def module_graph() -> dict[str, set[str]]:
+    """Project module -> the project modules it imports (every import statement)."""
+    files = {f"{pkg}.{f.stem}": f for pkg in PACKAGES if pkg != "tss_msgs"
+             for f in sorted((SRC / pkg / pkg).glob("*.py"))}
+    graph = {}
+    for name, f in files.items():
+        deps = set()
+        for node in ast.walk(ast.parse(f.read_text(), str(f))):
+            if isinstance(node, ast.Import):
+                deps.update(a.name for a in node.names if a.name in files)
+            elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
+                deps.update({node.module} & files.keys())
+                deps.update(f"{node.module}.{a.name}" for a in node.names if f"{node.module}.{a.name}" in files)
+        graph[name] = deps - {name}
+    return graph
+
+
+def test_no_import_cycle_between_the_modules():
+    """Within and across packages, deferred imports included: a module that needs a
+    module importing it is one piece split in two, or a helper in the wrong place."""
+    graph = module_graph()
+    assert "tss_bringup.sweep" in graph["tss_bringup.sweep_cli"]  # the graph sees real imports
+    cycle = find_cycle(graph)
+    assert cycle is None, f"import cycle: {' -> '.join(cycle)}"
+
+
+def test_nothing_imports_another_modules_private_names():
+    files = [f for pkg in PACKAGES if pkg != "tss_msgs" for f in sorted((SRC / pkg).rglob("*.py"))]
+    files += sorted((SRC.parents[1] / "tests").glob("*.py"))
+    private = []
+    for f in files:
+        for node in ast.walk(ast.parse(f.read_text(), str(f))):
+            if isinstance(node, ast.ImportFrom) and node.module and node.module.split(".")[0] in PACKAGES:
+                private += [f"{f.name}: {node.module}.{a.name}" for a in node.names
+                            if a.name.startswith("_") and not a.name.startswith("__")]
+    assert not private, private

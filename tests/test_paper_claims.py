@@ -42,9 +42,9 @@ import pytest
 from tss_bringup import metrics
 from tss_bringup.bagio import read_messages
 from tss_bringup.report import bag_metrics, load_bag, report
-from tss_bringup.calibration_study import rebound_height
-from tss_bringup.reproduce import NO_TENSION_N, attitude_angle_deg, libration_balance, slack_before
+from tss_bringup.reproduce import NO_TENSION_N, libration_balance
 from tss_bringup.simulate import simulate
+from tss_bringup.transients import attitude_angle_deg, rebound_height, slack_before
 from tss_dynamics.analytic import orbital_rate
 from tss_dynamics.scenario import load_scenario
 

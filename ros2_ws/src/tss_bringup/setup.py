@@ -30,7 +30,7 @@ setup(
         "console_scripts": [
             "recorder_node=tss_bringup.recorder_node:main",
             "live_view=tss_bringup.live_view:main",
-            "sweep=tss_bringup.sweep:main",
+            "sweep=tss_bringup.sweep_cli:main",
             "converge=tss_bringup.converge:main",
             "compare=tss_bringup.model_compare:main",
         ],

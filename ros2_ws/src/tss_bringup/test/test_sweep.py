@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from tss_bringup import sweep
+from tss_bringup import sweep, sweep_cli
 from tss_bringup.sweep_spec import SweepError, load_sweep
 
 SMOKE = """
@@ -121,7 +121,7 @@ def test_same_seed_same_table_other_seed_other_draws(tmp_path, client):
     assert {"bands.png", "distributions.png", "line-final_distance_m-vs-tether.damping_n_s.png"} <= names
     assert all(p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" for p in pngs)
     c = mc_sweep(tmp_path, "c", seed=12)
-    other = [t.params["subsatellite.mass_kg"] for t in sweep.expand(c)]
+    other = [t.params["subsatellite.mass_kg"] for t in sweep_cli.expand(c)]
     assert other != [r["subsatellite.mass_kg"] for r in ta]
 
 
@@ -153,7 +153,7 @@ def test_interrupted_sweep_keeps_its_rows_and_resumes(tmp_path, client):
                       + MC.format(seed=3, samples=4))
     out = tmp_path / "out"
     env = dict(os.environ, PYTHONUNBUFFERED="1")
-    proc = subprocess.Popen([sys.executable, "-m", "tss_bringup.sweep", str(spec_path), "--workers", "1",
+    proc = subprocess.Popen([sys.executable, "-m", "tss_bringup.sweep_cli", str(spec_path), "--workers", "1",
                              "--out", str(out), "--no-plots"], env=env, stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True,
                             # as from a terminal, even where this test runs with SIGINT ignored
@@ -220,7 +220,7 @@ def test_worker_killed_mid_run_loses_only_its_row(tmp_path, client):
 def test_bad_sweep_files_fail_in_one_sentence_before_any_work(tmp_path, capsys, extra, words):
     path = write(tmp_path, "bad", SMOKE.format(name="bad", end=60.0) + extra)
     out = tmp_path / "out"
-    assert sweep.main([str(path), "--out", str(out), "--workers", "1"]) == 2
+    assert sweep_cli.main([str(path), "--out", str(out), "--workers", "1"]) == 2
     err = capsys.readouterr().err.strip()
     assert words in err and len(err.splitlines()) == 1, err
     assert not out.exists()
@@ -232,7 +232,7 @@ def test_unreachable_scheduler_fails_before_any_work(tmp_path, capsys):
         port = s.getsockname()[1]
     path = write(tmp_path, "ok", SMOKE.format(name="ok", end=60.0))
     out = tmp_path / "out"
-    code = sweep.main([str(path), "--scheduler", f"tcp://127.0.0.1:{port}", "--connect-timeout", "2",
+    code = sweep_cli.main([str(path), "--scheduler", f"tcp://127.0.0.1:{port}", "--connect-timeout", "2",
                        "--out", str(out)])
     err = capsys.readouterr().err.strip()
     assert code == 2 and f"cannot reach the Dask scheduler at tcp://127.0.0.1:{port}" in err

@@ -16,7 +16,8 @@ from pathlib import Path
 import numpy as np
 
 from tss_bringup import metrics
-from tss_bringup.reproduce import SETTLE_FRACTION, SMALLER, _f, settle_time, shortfalls, slack_before
+from tss_bringup.text import fmt_quantity
+from tss_bringup.transients import SETTLE_FRACTION, SMALLER, rebound_height, settle_time, shortfalls, slack_before
 
 STUDY_TETHERS = ((1e11, 100.0), (1e11, 2000.0), (1e11, 10000.0), (3e10, 2000.0),
                  (1e10, 100.0), (1e10, 2000.0), (1e10, 10000.0))
@@ -36,39 +37,6 @@ STUDY_BANDS_DEG = (0.0, 0.5, 1.0, 2.0)
 """Final angle bands of the planner study [deg]."""
 STUDY_WEIGHTS = (0.01, 0.03, 0.1, 0.3)
 """Weights of (d^2 Lambda / d tau^2)^2 of the improved-objective study [-]."""
-
-
-def rebound_height(t_final: float, t_eq: float, length: float, ea: float) -> float:
-    """Free-flight height of the first bounce after the winch stops (spring-mass picture).
-
-    Before the stop the tether (stiffness ``k = EA / L``) carries the plan's braking
-    tension ``T_f``; the stop ends the braking in a step, so the undamped stretch
-    oscillates about ``T_eq / k`` with amplitude ``(T_f - T_eq) / k``.  If
-    ``T_f > 2 T_eq`` the tether goes slack with the speed ``v`` it has at zero stretch,
-    and the subsatellite, pulled outward by the net gravity-gradient acceleration
-    ``T_eq / m``, climbs back towards the master by ``h = v^2 m / (2 T_eq)``::
-
-        h = T_f (T_f - 2 T_eq) L / (2 EA T_eq)          (0 when T_f <= 2 T_eq)
-
-    Parameters
-    ----------
-    t_final : float
-        Plan tension at the end of the deployment ``T_f`` [N].
-    t_eq : float
-        Station-keeping tension ``3 m w^2 L`` (physics.md §2) [N], > 0.
-    length : float
-        Deployed length L [m].
-    ea : float
-        Axial stiffness EA [N], > 0.
-
-    Returns
-    -------
-    float
-        ``h`` [m]; an upper bound, since damping takes energy out of the swing.
-    """
-    if not (t_eq > 0.0 and ea > 0.0 and length > 0.0):
-        raise ValueError("the rebound height needs positive T_eq, EA and L")
-    return max(0.0, t_final * (t_final - 2.0 * t_eq) * length / (2.0 * ea * t_eq))
 
 
 def _record(scenario, end_time: float) -> dict:
@@ -180,7 +148,7 @@ def calibration_study(out: Path, log=sys.stderr) -> Path:
                 t_low = float(np.min(r["tension_master"][after & (r["t"] <= td + 100.0)]))
                 t_set = settle_time(r["t"], r["tension_master"], np.full_like(r["t"], t_eq), td)
                 lines.append(f"| {e_mod:.3g} | {c:g} | {ea:.4g} | {zeta:.4f} | {obj} | {t_f:.4f} | "
-                             f"{_f(rebound_height(t_f, t_eq, lf, ea), '', 3)} | {_f(short, '', 3)} | {n_iv} | "
+                             f"{fmt_quantity(rebound_height(t_f, t_eq, lf, ea), '', 3)} | {fmt_quantity(short, '', 3)} | {n_iv} | "
                              f"{r['slack_events']} | {t_low:.4f} | {t_set:.0f} |")
     lines += _startup_study(log)
     lines += _step_study(log)
@@ -249,7 +217,7 @@ def _step_study(log) -> list[str]:
             t0 = time.perf_counter()
             r, mt, _, _ = _flown(sc, base.end_time_s)
             first, late = shortfalls(r["t"], r["deployed_length"], r["distance"], mt["deployment_end_s"])
-            lines.append(f"| {h:g} | {_f(first, '', 3)} | {_f(late, '', 3)} | "
+            lines.append(f"| {h:g} | {fmt_quantity(first, '', 3)} | {fmt_quantity(late, '', 3)} | "
                          f"{mt['swing']['station_keeping_in_plane_amplitude_deg']:.2f} | "
                          f"{mt['slack']['station_keeping_slack_to_taut']} | {time.perf_counter() - t0:.0f} |")
     return lines
@@ -316,9 +284,9 @@ def _classical_points_study(log) -> list[str]:
             _, mti, _, _ = _flown(dataclasses.replace(sci, model="ancf"), STUDY_END_S)
             before_i = slack_before(mti, mti["deployment_end_s"])
             smaller = imp_amp < SMALLER * amp
-            rows.append((f"| {n} | {_f(msg.final_state_error, '', 3)} | {min(msg.tension):.3f} / "
+            rows.append((f"| {n} | {fmt_quantity(msg.final_state_error, '', 3)} | {min(msg.tension):.3f} / "
                             f"{max(msg.tension):.3f} | {before:.0f} | {mt['slack']['station_keeping_slack_to_taut']} | "
-                            f"{_f(first, '', 3)} | {_f(late, '', 3)} | {amp:.2f} | "
+                            f"{fmt_quantity(first, '', 3)} | {fmt_quantity(late, '', 3)} | {amp:.2f} | "
                             f"{mt_db['swing']['station_keeping_in_plane_amplitude_deg']:.2f} | "
                             f"{math.degrees(np.ptp(calm)) / 2.0:.2f} | {'yes' if smaller else 'no'} | "
                             f"{scores[n]:.2f} | {min(msgi.tension):.3f} / {before_i:.0f} |", smaller))

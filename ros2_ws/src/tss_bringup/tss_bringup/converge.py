@@ -31,6 +31,7 @@ from tss_bringup import metrics
 from tss_bringup.report import new_figure, save_figure
 from tss_bringup.simulate import record_states
 from tss_bringup.slack_metrics import snap_metrics
+from tss_bringup.text import fmt_quantity
 from tss_dynamics.scenario import load_scenario
 from tss_dynamics.settings import SettingsError
 
@@ -133,12 +134,6 @@ def _undefined(x) -> bool:
     return x is None or math.isnan(x)
 
 
-def _fmt(x) -> str:
-    if x is None or (isinstance(x, float) and not math.isfinite(x)):
-        return "–"
-    return f"{x:.4g}"
-
-
 def write_report(out: Path, source: str, model: str, runs: list, results: dict,
                  verdict: dict) -> Path:
     """``convergence.md``, ``convergence.json`` and ``convergence.png`` under ``out``."""
@@ -152,9 +147,9 @@ def write_report(out: Path, source: str, model: str, runs: list, results: dict,
              "|---|" + "---|" * (len(labels) + 3)]
     for key, lab in LABELS.items():
         v = verdict[key]
-        cells = [_fmt(results[x]["metrics"][key]) for x in labels]
+        cells = [fmt_quantity(results[x]["metrics"][key], sig=4) for x in labels]
         rel = "–" if not math.isfinite(v["relative"]) else f"{100 * v['relative']:.1f} %"
-        spread = "–" if v["spread"] is None else f"{_fmt(v['spread'][0])} … {_fmt(v['spread'][1])}"
+        spread = "–" if v["spread"] is None else f"{fmt_quantity(v['spread'][0], sig=4)} … {fmt_quantity(v['spread'][1], sig=4)}"
         lines.append(f"| {lab} | " + " | ".join(cells) + f" | {rel} | {'yes' if v['converged'] else 'no'} | {spread} |")
     lines += ["", "| run | wall [s] | status |", "|---|---|---|"]
     for x in labels:

@@ -34,6 +34,7 @@ from tss_bringup.progress import Progress
 from tss_bringup.report import load_bag, new_figure, save_figure
 from tss_bringup.simulate import simulate
 from tss_bringup.slack_metrics import snap_metrics
+from tss_bringup.text import fmt_quantity
 from tss_dynamics.scenario import load_scenario
 from tss_dynamics.settings import SettingsError
 
@@ -88,12 +89,6 @@ def compare_models(source: str, out: Path, models=MODELS, end_time: float | None
     return {"results": results, "verdict": verdict, "report": report}
 
 
-def _fmt(x) -> str:
-    if x is None or (isinstance(x, float) and not math.isfinite(x)):
-        return "–"
-    return f"{x:.4g}"
-
-
 def write_report(out: Path, source: str, models: list, results: dict, verdict: dict) -> Path:
     """``compare.md``, ``compare.json`` and ``compare.png`` under ``out``."""
     ref = models[-1]
@@ -105,7 +100,7 @@ def write_report(out: Path, source: str, models: list, results: dict, verdict: d
     for key in METRICS:
         v = verdict[key]
         rel = "–" if not math.isfinite(v["relative"]) else f"{100 * v['relative']:.1f} %"
-        cells = [_fmt(results[m]["metrics"][key]) for m in models]
+        cells = [fmt_quantity(results[m]["metrics"][key], sig=4) for m in models]
         lines.append(f"| {LABELS[key]} | " + " | ".join(cells) + f" | {rel} | {'yes' if v['converged'] else 'no'} |")
     lines += ["", "| model | winch stop [s] | wall [s] | status | bag |", "|---|---|---|---|---|"]
     for m in models:

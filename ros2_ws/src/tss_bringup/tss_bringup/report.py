@@ -38,8 +38,9 @@ from tss_bringup.bagio import BagError, read_messages
 
 TETHER, MASTER, SUB, PLAN = "/tss/tether/state", "/tss/master/state", "/tss/subsatellite/state", "/tss/plan"
 _STYLES = ("-", "--", ":", "-.")
-_COLORS = ("tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab:brown", "tab:pink",
-           "tab:gray", "tab:olive", "tab:cyan")
+COLORS = ("tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab:brown", "tab:pink",
+          "tab:gray", "tab:olive", "tab:cyan")
+"""Line colours of the report's figures, one per bag (also the sweep plots')."""
 
 
 # ----------------------------------------------------------------------------- reading
@@ -275,12 +276,12 @@ def new_figure(rows: int = 1, cols: int = 1, size=(9.0, 4.5), **kw):
 
 
 def _style(i: int) -> dict:
-    return {"color": _COLORS[i % len(_COLORS)], "linestyle": _STYLES[i % len(_STYLES)], "linewidth": 1.3}
+    return {"color": COLORS[i % len(COLORS)], "linestyle": _STYLES[i % len(_STYLES)], "linewidth": 1.3}
 
 
 def _mark_deployment_end(ax, bags) -> None:
     for i, b in enumerate(bags):
-        ax.axvline(b.metrics["deployment_end_s"], color=_COLORS[i % len(_COLORS)], linestyle=":",
+        ax.axvline(b.metrics["deployment_end_s"], color=COLORS[i % len(COLORS)], linestyle=":",
                    linewidth=0.8, alpha=0.7)
 
 
@@ -373,9 +374,9 @@ def fig_tension(bags, out: Path) -> str:
         axes[0, 0].plot(b.t, b.series["tension_master"], label=b.label, **_style(i))
         axes[1, 0].plot(b.t, b.series["tension_subsatellite"], label=b.label, **_style(i))
         axes[2, 0].step(b.t, b.series["slack_elements"], where="post", label=b.label,
-                        color=_COLORS[i % len(_COLORS)], linewidth=1.0)
+                        color=COLORS[i % len(COLORS)], linewidth=1.0)
         spans = [(a, max(c - a, 1e-9)) for a, c in b.metrics["slack"]["intervals"]]
-        axes[3, 0].broken_barh(spans, (i - 0.35, 0.7), color=_COLORS[i % len(_COLORS)])
+        axes[3, 0].broken_barh(spans, (i - 0.35, 0.7), color=COLORS[i % len(COLORS)])
     axes[0, 0].set(ylabel="tension, master end [N]", title="Tether tension (dotted: deployment end)")
     axes[1, 0].set(ylabel="tension, subsat. end [N]")
     axes[2, 0].set(ylabel="slack elements [-]")

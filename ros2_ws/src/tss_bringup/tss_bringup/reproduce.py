@@ -31,6 +31,9 @@ import numpy as np
 from tss_bringup import metrics
 from tss_bringup.progress import Progress
 from tss_bringup.report import bag_metrics, load_bag, report
+from tss_bringup.text import fmt_quantity
+from tss_bringup.transients import (SETTLE_FRACTION, SMALLER, attitude_angle_deg, first_exceedance,
+                                    settle_time, shortfalls, slack_before)
 
 SECTIONS = {
     "5.1.1": [("paper-5.1.1", "ancf"), ("paper-5.1.1", "analytic"),
@@ -54,16 +57,11 @@ ANGLE_FRACTION = 0.1
 """Sec. 5.1.1 angles are compared only where the reference distance is at least this
 fraction of its largest value [-]: near d = 0 the direction of the master→subsatellite
 vector is ill-conditioned (0.35 m of position error at 10 m is 2 deg)."""
-SMALLER = 0.99
-""""Smaller" means below this fraction of the other value [-] (a 1 % margin, so that
-equal values up to round-off do not count)."""
 LARGER = 1.1
 """"Enlarged" means above this multiple of the other value [-] (the paper's 1.83 deg
 against 1.16 deg is × 1.58)."""
 ABOUT = 0.15
 """A magnitude the paper gives as "about" / "approximately" is matched within ±15 %."""
-SETTLE_FRACTION = 0.10
-"""Settling: the ANCF-ALE tension stays within ±10 % of the dumbbell's."""
 
 
 @dataclass
@@ -134,68 +132,9 @@ def nanmax_abs(x, sel=None) -> float:
     return float(np.max(np.abs(x))) if x.size else math.nan
 
 
-def settle_time(t, x, reference, t_start: float, fraction: float = SETTLE_FRACTION,
-                horizon_s: float = 1000.0) -> float:
-    """Time after ``t_start`` until ``x`` stays within ``fraction`` of ``reference``.
-
-    The last sample in ``[t_start, t_start + horizon_s]`` with
-    ``|x - reference| > fraction * |reference|`` gives the settling time
-    ``t_last - t_start``; 0 when there is none [s] (to one sample interval).
-
-    Parameters
-    ----------
-    t : array_like, shape (n,)
-        Sample times [s].
-    x, reference : array_like, shape (n,)
-        The signal and its reference, e.g. ANCF-ALE and dumbbell tension [N].
-    t_start : float
-        Start of the transient [s].
-    fraction : float
-        Relative band [-], > 0.
-    horizon_s : float
-        Length of the searched window [s], > 0.
-    """
-    if not (fraction > 0.0 and horizon_s > 0.0):
-        raise ValueError("the settling band and horizon must be positive")
-    t, x, ref = (np.asarray(a, dtype=float) for a in (t, x, reference))
-    sel = (t >= t_start) & (t <= t_start + horizon_s) & np.isfinite(ref)
-    out = sel & (np.abs(x - ref) > fraction * np.abs(ref))
-    idx = np.flatnonzero(out)
-    return float(t[idx[-1]] - t_start) if idx.size else 0.0
-
-
-def first_exceedance(t, x, limit: float, t_from: float) -> float | None:
-    """First time ``t >= t_from`` with ``|x| > limit``; ``None`` if never [s]."""
-    t, x = np.asarray(t, dtype=float), np.asarray(x, dtype=float)
-    idx = np.flatnonzero((t >= t_from) & np.isfinite(x) & (np.abs(x) > limit))
-    return float(t[idx[0]]) if idx.size else None
-
-
-def attitude_angle_deg(quaternion) -> np.ndarray:
-    """Rotation angle of each attitude from the orbital frame, ``2 acos |q_w|`` [deg]."""
-    q = np.asarray(quaternion, dtype=float).reshape(-1, 4)
-    return np.degrees(2.0 * np.arccos(np.clip(np.abs(q[:, 3]), 0.0, 1.0)))
-
-
 def within(x, target, rel=ABOUT) -> bool:
     """``|x - target| <= rel * |target|`` (False for a missing value)."""
     return x is not None and math.isfinite(x) and abs(x - target) <= rel * abs(target)
-
-
-def _f(x, unit: str = "", sig: int = 3) -> str:
-    """A number for the table: ``sig`` significant figures, whole numbers from 10^sig up."""
-    if x is None or (isinstance(x, float) and not math.isfinite(x)):
-        return "–"
-    a = abs(x)
-    if a == 0:
-        s = "0"
-    elif a >= 10 ** sig:
-        s = f"{x:.0f}"
-    elif a >= 1e-3:
-        s = f"{x:.{sig}g}"
-    else:
-        s = f"{x:.2e}"
-    return f"{s} {unit}".strip()
 
 
 def _verdict(*checks: bool) -> str:
@@ -251,7 +190,7 @@ def claims_511(b: dict) -> list[Row]:
         dd, dth, dmax = _agreement(ancf, on_grid(ancf, cw, "distance"), on_grid(ancf, cw, "in_plane_angle"))
         rows.append(Row("5.1.1", "ANCF-ALE from L0 = 0 vs the analytic CW model (Figs. 3, 4)",
                         "good agreement of distance and in-plane angle",
-                        f"distance within {_f(dd, 'm')} of {_f(dmax, 'm')}, angle within {_f(dth, 'deg')}",
+                        f"distance within {fmt_quantity(dd, 'm')} of {fmt_quantity(dmax, 'm')}, angle within {fmt_quantity(dth, 'deg')}",
                         _verdict(dd <= AGREE_FRACTION * dmax, dth <= AGREE_ANGLE_DEG), crit,
                         {"max_distance_diff_m": dd, "max_angle_diff_deg": dth, "max_distance_m": dmax}))
     for name, paper in (("paper-5.1.1-dumbbell-L0-0.01", "deviates around t = 5685 s (singularity at L = 0)"),
@@ -265,9 +204,9 @@ def claims_511(b: dict) -> list[Row]:
         t_dev = first_exceedance(db.t, dev, 5.0, 0.0)
         t_min = float(db.t[int(np.argmin(np.where(db.t > 0.5 * db.t[-1], d_ref, np.inf)))])
         l0 = name.rsplit("-", 1)[-1]
-        ours = (f"vs CW from the same state: distance within {_f(dd, 'm')}, angle within {_f(dth, 'deg')}; "
-                f"angle first > 5 deg off at " + (f"t = {_f(t_dev, 's')}" if t_dev is not None else "no time") +
-                f" (closest approach {_f(t_min, 's')}, {_f(float(np.min(d_ref[db.t > 0.5 * db.t[-1]])), 'm')})")
+        ours = (f"vs CW from the same state: distance within {fmt_quantity(dd, 'm')}, angle within {fmt_quantity(dth, 'deg')}; "
+                f"angle first > 5 deg off at " + (f"t = {fmt_quantity(t_dev, 's')}" if t_dev is not None else "no time") +
+                f" (closest approach {fmt_quantity(t_min, 's')}, {fmt_quantity(float(np.min(d_ref[db.t > 0.5 * db.t[-1]])), 'm')})")
         if l0 == "0.01":
             ok = t_dev is not None and abs(t_dev - 5685.0) <= 0.05 * 5685.0
             rows.append(Row("5.1.1", "dumbbell from L0 = 0.01 m: in-plane angle (Fig. 4)", paper, ours, _verdict(ok),
@@ -293,45 +232,30 @@ def claims_512(b: dict) -> list[Row]:
     mean_a, mean_d = float(np.mean(ta[late])), float(np.nanmean(td[late]))
     min_late = float(np.min(ta[late]))
     rows = [Row("5.1.2", "in-plane angle, ANCF-ALE vs dumbbell (Fig. 7)", "good agreement",
-                f"max difference {_f(dth, 'deg')} on a {_f(amp, 'deg')} libration",
+                f"max difference {fmt_quantity(dth, 'deg')} on a {fmt_quantity(amp, 'deg')} libration",
                 _verdict(dth <= AGREE_ANGLE_DEG), f"≤ {AGREE_ANGLE_DEG:g} deg", {"max_diff_deg": dth}),
             Row("5.1.2", "ANCF-ALE tension: intense oscillation first, then a stretched periodic state (Fig. 8)",
                 "oscillates hard at first, then settles stretched",
-                f"peak {_f(peak_early, 'N')} in the first 100 s (dumbbell max {_f(db_max, 'N')}); "
-                f"after 500 s {_f(min_late, 'N')} – {_f(float(np.max(ta[late])), 'N')}",
+                f"peak {fmt_quantity(peak_early, 'N')} in the first 100 s (dumbbell max {fmt_quantity(db_max, 'N')}); "
+                f"after 500 s {fmt_quantity(min_late, 'N')} – {fmt_quantity(float(np.max(ta[late])), 'N')}",
                 _verdict(peak_early > 1.3 * db_max, min_late > 0.0),
                 "first-100 s peak > 1.3 × the dumbbell's largest tension; taut (> 0) after 500 s",
                 {"peak_first_100s_n": peak_early, "dumbbell_max_n": db_max, "min_after_500s_n": min_late}),
             Row("5.1.2", "dumbbell tension agrees on average (Fig. 8)", "basic agreement",
-                f"mean after 500 s: ANCF-ALE {_f(mean_a, 'N')}, dumbbell {_f(mean_d, 'N')}",
+                f"mean after 500 s: ANCF-ALE {fmt_quantity(mean_a, 'N')}, dumbbell {fmt_quantity(mean_d, 'N')}",
                 _verdict(abs(mean_a - mean_d) <= 0.05 * mean_d), "means within 5 %",
                 {"mean_ancf_n": mean_a, "mean_dumbbell_n": mean_d})]
     return rows
-
-
-def shortfalls(t, deployed_length, distance, t_d: float) -> tuple[float, float]:
-    """The rebound's largest shortfall ``L - d`` [m] at the start of station keeping,
-    ``[t_d, t_d + 1000 s]``, and by t = 8000 s, ``[7500 s, 8500 s]`` (the paper's 28 m and
-    15 m, Fig. 10); ``nan`` for a window without samples."""
-    t = np.asarray(t, dtype=float)
-    short = np.asarray(deployed_length, dtype=float) - np.asarray(distance, dtype=float)
-    windows = ((t >= t_d) & (t <= t_d + 1000.0), (t >= 7500.0) & (t <= 8500.0))
-    return tuple(float(np.max(short[sel])) if np.any(sel) else math.nan for sel in windows)
-
-
-def slack_before(m: dict, t_end: float) -> float:
-    """Slack time before ``t_end`` of a run's metrics (``m["slack"]["intervals"]``) [s]."""
-    return float(sum(min(b, t_end) - a for a, b in m["slack"]["intervals"] if a < t_end))
 
 
 def _deployment_rows(section: str, ancf, db, swing_paper: float) -> list[Row]:
     ma, md = ancf.metrics, db.metrics
     t_end = metrics.detect_deployment_end(ancf.t, ancf.series["deployment_velocity"])
     sw_a, sw_d = ma["swing"]["deployment_max_m"], md["swing"]["deployment_max_m"]
-    return [Row(section, "deployment ends (winch stopped)", "near t ≈ 3000 s", f"t = {_f(t_end, 's')}",
+    return [Row(section, "deployment ends (winch stopped)", "near t ≈ 3000 s", f"t = {fmt_quantity(t_end, 's')}",
                 _verdict(within(t_end, 3000.0, 0.05)), "within ±5 % of 3000 s", {"deployment_end_s": t_end}),
             Row(section, "maximal in-plane swing during the deployment", f"≈ {swing_paper:g} m",
-                f"ANCF-ALE {_f(sw_a, 'm')}, dumbbell {_f(sw_d, 'm')}",
+                f"ANCF-ALE {fmt_quantity(sw_a, 'm')}, dumbbell {fmt_quantity(sw_d, 'm')}",
                 _verdict(within(sw_a, swing_paper), within(sw_d, swing_paper)), f"within ±{ABOUT:.0%}",
                 {"ancf_m": sw_a, "dumbbell_m": sw_d})]
 
@@ -346,13 +270,13 @@ def claims_521(b: dict) -> list[Row]:
     rows = _deployment_rows("5.2.1", ancf, db, 180.0)
     dd = nanmax_abs(ancf.series["distance"] - on_grid(ancf, db, "distance"), ancf.t <= 2000.0)
     rows.append(Row("5.2.1", "relative distance, ANCF-ALE vs dumbbell, t ≤ 2000 s (Fig. 10)",
-                    "agree well", f"max difference {_f(dd, 'm')}", _verdict(dd <= AGREE_FRACTION * 600.0),
+                    "agree well", f"max difference {fmt_quantity(dd, 'm')}", _verdict(dd <= AGREE_FRACTION * 600.0),
                     f"≤ {AGREE_FRACTION:.0%} of 600 m", {"max_diff_m": dd}))
     dep_iv = [iv for iv in ma["slack"]["intervals"] if iv[0] < td]
     dep_slack = slack_before(ma, td)
     rows.append(Row("5.2.1", "ANCF-ALE tether slack during the deployment (Fig. 10)", "slack at t = 2000–2880 s",
-                    f"{len(dep_iv)} interval(s), {_f(dep_slack, 's')} in all" +
-                    (f", {_f(dep_iv[0][0], 's')} – {_f(dep_iv[-1][1], 's')}" if dep_iv else ""),
+                    f"{len(dep_iv)} interval(s), {fmt_quantity(dep_slack, 's')} in all" +
+                    (f", {fmt_quantity(dep_iv[0][0], 's')} – {fmt_quantity(dep_iv[-1][1], 's')}" if dep_iv else ""),
                     _verdict(dep_slack >= 100.0), "≥ 100 s of slack before the deployment end",
                     {"intervals": dep_iv, "total_s": dep_slack}))
     na, nd = _sk_slack_transitions(ma), _sk_slack_transitions(md)
@@ -360,16 +284,16 @@ def claims_521(b: dict) -> list[Row]:
     rows.append(Row("5.2.1", "rebound: the tether alternates slack ↔ taut in station keeping; the dumbbell never",
                     "repeated slack–taut switching (ANCF-ALE); none (dumbbell)",
                     f"ANCF-ALE {na} slack→taut transitions ({len(sk_iv)} intervals" +
-                    (f", last ends {_f(sk_iv[-1][1], 's')}" if sk_iv else "") + f"); dumbbell {nd}",
+                    (f", last ends {fmt_quantity(sk_iv[-1][1], 's')}" if sk_iv else "") + f"); dumbbell {nd}",
                     _verdict(na >= 2, nd == 0), "ANCF-ALE ≥ 2 slack→taut transitions after t_d, dumbbell 0",
                     {"ancf_transitions": na, "dumbbell_transitions": nd, "intervals": sk_iv}))
     s_first, s_late = shortfalls(ancf.t, ancf.series["deployed_length"], ancf.series["distance"], td)
     rows.append(Row("5.2.1", "rebound amplitude at the start of station keeping (Fig. 10)", "≈ 28 m",
-                    f"largest shortfall L − d in [t_d, t_d + 1000 s]: {_f(s_first, 'm')}",
+                    f"largest shortfall L − d in [t_d, t_d + 1000 s]: {fmt_quantity(s_first, 'm')}",
                     _verdict(within(s_first, 28.0, 0.5)), "within a factor 2 (±50 %) of 28 m",
                     {"max_shortfall_m": s_first}))
     rows.append(Row("5.2.1", "rebound amplitude by t ≈ 8000 s (damping)", "≈ 15 m",
-                    f"largest shortfall in 7500–8500 s: {_f(s_late, 'm')} (a lower bound: it grows at finer "
+                    f"largest shortfall in 7500–8500 s: {fmt_quantity(s_late, 'm')} (a lower bound: it grows at finer "
                     f"time steps, docs/calibration.md)",
                     _verdict(within(s_late, 15.0, 0.5)), "within a factor 2 (±50 %) of 15 m",
                     {"max_shortfall_m": s_late}))
@@ -377,12 +301,12 @@ def claims_521(b: dict) -> list[Row]:
     ad = md["swing"]["station_keeping_in_plane_amplitude_deg"]
     rows.append(Row("5.2.1", "station-keeping in-plane swing amplitude (Fig. 13)",
                     "1.83 deg ANCF-ALE, 1.16 deg dumbbell",
-                    f"ANCF-ALE {_f(aa, 'deg')}, dumbbell {_f(ad, 'deg')}",
+                    f"ANCF-ALE {fmt_quantity(aa, 'deg')}, dumbbell {fmt_quantity(ad, 'deg')}",
                     _verdict(within(aa, 1.83, 0.1), within(ad, 1.16, 0.1)), "each within ±10 %",
                     {"ancf_deg": aa, "dumbbell_deg": ad}))
     ratio = aa / ad if aa is not None and ad else math.nan
     rows.append(Row("5.2.1", "the rebound enlarges the ANCF-ALE station-keeping swing beyond the dumbbell's (Fig. 13)",
-                    "1.83 deg vs 1.16 deg (× 1.58)", f"{_f(aa, 'deg')} vs {_f(ad, 'deg')} (× {ratio:.2f})",
+                    "1.83 deg vs 1.16 deg (× 1.58)", f"{fmt_quantity(aa, 'deg')} vs {fmt_quantity(ad, 'deg')} (× {ratio:.2f})",
                     _verdict(ratio > LARGER), f"ANCF-ALE > {LARGER:g} × dumbbell", {"ratio": ratio}))
     rows.append(_libration_row(ancf, aa))
     ta, tdb = ma["tension_n"]["master"]["station_keeping"], md["tension_n"]["master"]["station_keeping"]
@@ -390,8 +314,8 @@ def claims_521(b: dict) -> list[Row]:
     db_range = float(np.ptp(db.series["tension_master"][after])) if np.any(after) else math.nan
     rows.append(Row("5.2.1", "station-keeping tension: ANCF-ALE oscillates from peak to zero; dumbbell nearly constant "
                     "(Fig. 14)", "peak → 0 (ANCF-ALE); basically unchanged (dumbbell)",
-                    f"ANCF-ALE {_f(ta['min'], 'N')} – {_f(ta['max'], 'N')}; dumbbell range after t_d + 10 s "
-                    f"{_f(db_range, 'N')}",
+                    f"ANCF-ALE {fmt_quantity(ta['min'], 'N')} – {fmt_quantity(ta['max'], 'N')}; dumbbell range after t_d + 10 s "
+                    f"{fmt_quantity(db_range, 'N')}",
                     _verdict(ta["min"] <= 0.0, ta["max"] > 2.0 * tdb["min"]),
                     "ANCF-ALE reaches 0 and peaks above twice the dumbbell's station-keeping tension",
                     {"ancf_min_n": ta["min"], "ancf_max_n": ta["max"], "dumbbell_range_n": db_range}))
@@ -453,9 +377,9 @@ def _libration_row(ancf, amplitude_deg: float) -> Row:
     return Row("5.2.1", "why the swing changes: the bounce acts on θ through the angular-momentum balance "
                "(the tether force is central, slack or taut; figure 5.2.1/libration_balance.png)",
                "the slack ↔ taut switching changes the in-plane angle's phase and amplitude (conclusion 2)",
-               f"balance driven by the ANCF-ALE distance d(t) follows its angle within {_f(err_d, 'deg', 3)}; "
-               f"driven by L(t) (same start, no bounce) off by {_f(err_l, 'deg', 3)}, amplitude "
-               f"{_f(amp_l, 'deg')} instead of {_f(amplitude_deg, 'deg')}",
+               f"balance driven by the ANCF-ALE distance d(t) follows its angle within {fmt_quantity(err_d, 'deg', 3)}; "
+               f"driven by L(t) (same start, no bounce) off by {fmt_quantity(err_l, 'deg', 3)}, amplitude "
+               f"{fmt_quantity(amp_l, 'deg')} instead of {fmt_quantity(amplitude_deg, 'deg')}",
                _verdict(err_d < 0.3, err_l > 1.0), "within 0.3 deg with d(t); > 1 deg off with L(t)",
                {"error_with_distance_deg": err_d, "error_with_length_deg": err_l, "amplitude_without_deg": amp_l})
 
@@ -482,12 +406,12 @@ def _cause_row(ancf, db, bounded, shortfall_classic: float) -> Row:
     return Row("5.2.1", "cause: the improper profile (paper: \"improper variation rate of the tether velocity\"); "
                "ours: the classical GPM bounds the tension at its LG points only",
                "rebound caused by the optimal profile; removed by a better profile",
-               f"flown dumbbell tension down to {_f(t_low, 'N')} between the points; where the dumbbell pushes "
+               f"flown dumbbell tension down to {fmt_quantity(t_low, 'N')} between the points; where the dumbbell pushes "
                f"(< −0.01 N) the ANCF-ALE tether carries no tension (least element force < 1 mN) at "
                f"{frac_free:.0%} of the samples, an element is slack (zero force) at {frac:.0%}. Same objective, "
                f"tension bounded "
                f"everywhere (`paper-5.2.1-optimal-bounded`): largest station-keeping shortfall "
-               f"{_f(short_b, 'm')} (classical: {_f(shortfall_classic, 'm')}), {nb} slack→taut transitions",
+               f"{fmt_quantity(short_b, 'm')} (classical: {fmt_quantity(shortfall_classic, 'm')}), {nb} slack→taut transitions",
                _verdict(t_low < 0.0, frac_free >= 0.9, short_b < 0.1),
                "dumbbell tension < 0 somewhere; ANCF-ALE without tension at ≥ 90 % of those samples; bounded "
                "plan: shortfall < 0.1 m",
@@ -513,7 +437,7 @@ def claims_522(b: dict, runs: dict) -> list[Row]:
     ev = runs.get(("paper-5.2.2-improved", "ancf"))
     ev = ev.slack_events if ev is not None else None
     rows.append(Row("5.2.2", "tension above zero throughout deployment and station keeping (Fig. 20)", "> 0 throughout",
-                    f"smallest end tension {_f(tmin, 'N')}; samples with a slack element {nslack}; "
+                    f"smallest end tension {fmt_quantity(tmin, 'N')}; samples with a slack element {nslack}; "
                     f"slack events at the 0.1 s control steps {ev if ev is not None else '–'}",
                     _verdict(tmin > 0.0, nslack == 0, ev in (0, None)),
                     "min tension > 0, no slack element at any output sample or control step",
@@ -525,7 +449,7 @@ def claims_522(b: dict, runs: dict) -> list[Row]:
     t_after = float(np.mean(db.series["tension_master"][after])) if np.any(after) else math.nan
     rows.append(Row("5.2.2", "dumbbell tension drop at the end of the deployment (Fig. 20)",
                     "0.168 N → 0.09 N near 3000 s",
-                    f"{_f(t_before, 'N')} → {_f(t_after, 'N')} at {_f(td, 's')}",
+                    f"{fmt_quantity(t_before, 'N')} → {fmt_quantity(t_after, 'N')} at {fmt_quantity(td, 's')}",
                     _verdict(within(t_before, 0.168), within(t_after, 0.09)), f"each within ±{ABOUT:.0%}",
                     {"before_n": t_before, "after_n": t_after}))
     ta, tref = ancf.series["tension_master"], on_grid(ancf, db, "tension_master")
@@ -533,8 +457,8 @@ def claims_522(b: dict, runs: dict) -> list[Row]:
     t_low = float(np.min(ta[win])) if np.any(win) else math.nan
     t_set = settle_time(ancf.t, ta, tref, td)
     rows.append(Row("5.2.2", "ANCF-ALE tension drops to 0.05 N, settles within ≈ 30 s (Fig. 20)", "0.05 N, ≈ 30 s",
-                    f"minimum {_f(t_low, 'N')} in [t_d, t_d + 100 s]; within ±{SETTLE_FRACTION:.0%} of the dumbbell "
-                    f"after {_f(t_set, 's')}",
+                    f"minimum {fmt_quantity(t_low, 'N')} in [t_d, t_d + 100 s]; within ±{SETTLE_FRACTION:.0%} of the dumbbell "
+                    f"after {fmt_quantity(t_set, 's')}",
                     _verdict(within(t_low, 0.05, 0.3), t_set <= 60.0),
                     "minimum within ±30 % of 0.05 N; settled within 60 s (1 Hz samples)",
                     {"min_n": t_low, "settle_s": t_set}))
@@ -543,8 +467,8 @@ def claims_522(b: dict, runs: dict) -> list[Row]:
         sw = {k: v.metrics["swing"]["station_keeping_in_plane_amplitude_deg"] for k, v in
               (("ia", ancf), ("id", db), ("oa", oa), ("od", od))}
         rows.append(Row("5.2.2", "station-keeping in-plane swing smaller than under the optimal profile (Fig. 19)",
-                        "smaller", f"ANCF-ALE {_f(sw['ia'], 'deg', 5)} vs {_f(sw['oa'], 'deg', 5)} (optimal); "
-                        f"dumbbell {_f(sw['id'], 'deg', 5)} vs {_f(sw['od'], 'deg', 5)}",
+                        "smaller", f"ANCF-ALE {fmt_quantity(sw['ia'], 'deg', 5)} vs {fmt_quantity(sw['oa'], 'deg', 5)} (optimal); "
+                        f"dumbbell {fmt_quantity(sw['id'], 'deg', 5)} vs {fmt_quantity(sw['od'], 'deg', 5)}",
                         _verdict(sw["ia"] < SMALLER * sw["oa"]),
                         f"ANCF-ALE improved < {SMALLER:g} × optimal (the paper's claim is on the flexible "
                         f"model; the dumbbells are shown for reference)", sw))
@@ -554,7 +478,7 @@ def claims_522(b: dict, runs: dict) -> list[Row]:
         dev_o = nanmax_abs(angle_difference_deg(oa.series["in_plane_angle"], on_grid(oa, od, "in_plane_angle")), sk_o)
         rows.append(Row("5.2.2", "ANCF-ALE vs dumbbell angle deviation smaller than under the optimal profile",
                         "apparently smaller than in Fig. 13",
-                        f"max |Δθ| in station keeping {_f(dev_i, 'deg', 3)} vs {_f(dev_o, 'deg', 3)} (optimal)",
+                        f"max |Δθ| in station keeping {fmt_quantity(dev_i, 'deg', 3)} vs {fmt_quantity(dev_o, 'deg', 3)} (optimal)",
                         _verdict(dev_i < SMALLER * dev_o), f"improved < {SMALLER:g} × optimal",
                         {"improved_deg": dev_i, "optimal_deg": dev_o}))
     return rows
@@ -582,11 +506,11 @@ def claims_53(b: dict, runs: dict) -> list[Row]:
     ratio = min(rate["optimal"][who] / rate["improved"][who] for who in ("master", "subsatellite"))
     return [Row("5.3", "attitude: tumbling under the optimal profile, small periodic motion under the improved "
                 "(Figs. 21–24)", "tumbling vs small periodic",
-                f"largest rotation from the orbital frame in station keeping: optimal {_f(big, 'deg')}, "
-                f"improved {_f(small, 'deg')}; peak body rate (master, subsatellite): optimal "
-                f"{_f(rate['optimal']['master'], 'rad/s')}, {_f(rate['optimal']['subsatellite'], 'rad/s')}; "
-                f"improved {_f(rate['improved']['master'], 'rad/s')}, "
-                f"{_f(rate['improved']['subsatellite'], 'rad/s')}",
+                f"largest rotation from the orbital frame in station keeping: optimal {fmt_quantity(big, 'deg')}, "
+                f"improved {fmt_quantity(small, 'deg')}; peak body rate (master, subsatellite): optimal "
+                f"{fmt_quantity(rate['optimal']['master'], 'rad/s')}, {fmt_quantity(rate['optimal']['subsatellite'], 'rad/s')}; "
+                f"improved {fmt_quantity(rate['improved']['master'], 'rad/s')}, "
+                f"{fmt_quantity(rate['improved']['subsatellite'], 'rad/s')}",
                 _verdict(big > 90.0, small < 0.3 * big, ratio > 10.0),
                 "optimal > 90 deg (tumbling); improved < 30 % of it; peak rates ≥ 10× the improved's",
                 {"rotation_deg": amp, "peak_rate_rad_s": rate})]
@@ -810,7 +734,7 @@ def main(argv=None) -> int:
                     help="run the parameter study of docs/calibration.md instead (calibration-study.md)")
     args = ap.parse_args(argv)
     if args.calibration_study:
-        from tss_bringup.calibration_study import calibration_study  # imports this module
+        from tss_bringup.calibration_study import calibration_study  # a long study, loaded when asked for
 
         print(f"study: {calibration_study(_rel(args.out))}")
         return 0

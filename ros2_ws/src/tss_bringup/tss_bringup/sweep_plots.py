@@ -22,7 +22,8 @@ from pathlib import Path
 
 import numpy as np
 
-from tss_bringup.report import _COLORS, new_figure, save_figure
+from tss_bringup.report import COLORS, new_figure, save_figure
+from tss_bringup.sweep_results import metrics_to_keep, point_label, wilson
 from tss_bringup.sweep_spec import BASE_AXIS
 
 BAND_SERIES = (("in_plane_angle", "in-plane angle θ [deg]", np.degrees),
@@ -50,7 +51,6 @@ def _ordered(values) -> list:
 
 
 def _groups(rows: list, spec) -> dict:
-    from tss_bringup.sweep import point_label
 
     g: dict = {}
     for r in rows:
@@ -86,7 +86,7 @@ def plot_line(rows: list, x: str, metric: str, out: Path, by: str | None = None,
             q = np.percentile(vals, [5, 50, 95])
             px.append(j if categorical else xv)
             lo.append(q[0]), med.append(q[1]), hi.append(q[2])
-        color = _COLORS[i % len(_COLORS)]
+        color = COLORS[i % len(COLORS)]
         ax.plot(px, med, "o" if scatter else "o-", color=color, label=f"{by} = {b}" if by else None)
         if not scatter and any(h > lw for h, lw in zip(hi, lo)):
             ax.fill_between(px, lo, hi, color=color, alpha=0.2, linewidth=0)
@@ -128,7 +128,6 @@ def plot_heatmap(rows: list, x: str, y: str, metric: str, out: Path) -> str:
 
 def plot_probability(rows: list, metric: str, spec, out: Path) -> str:
     """Fraction of runs with ``metric`` true per grid point, 95 % Wilson interval."""
-    from tss_bringup.sweep import wilson
 
     groups = _groups(_done(rows), spec)
     fig, ax = new_figure(size=(max(5.0, 1.6 * len(groups) + 2), 4.0))
@@ -140,7 +139,7 @@ def plot_probability(rows: list, metric: str, spec, out: Path) -> str:
         k, n = sum(vals), len(vals)
         lo, hi = wilson(k, n)
         p = k / n
-        ax.bar(i, p, color=_COLORS[i % len(_COLORS)], alpha=0.8)
+        ax.bar(i, p, color=COLORS[i % len(COLORS)], alpha=0.8)
         ax.errorbar(i, p, yerr=[[max(0.0, p - lo)], [max(0.0, hi - p)]], color="k", capsize=6)
         ax.text(i, min(hi + 0.03, 1.02), f"{k}/{n}", ha="center")
     ax.set_xticks(range(len(groups)), [lb.replace(", ", "\n") for lb in groups], fontsize=8)
@@ -167,7 +166,7 @@ def plot_distributions(rows: list, metrics: list, spec, out: Path) -> str | None
         bins = np.histogram_bin_edges(allv, bins=min(20, max(5, len(allv) // 3)))
         for i, (label, rs) in enumerate(groups.items()):
             v = [float(r[name]) for r in rs if _numeric(r.get(name))]
-            ax.hist(v, bins=bins, alpha=0.5, color=_COLORS[i % len(_COLORS)], label=label)
+            ax.hist(v, bins=bins, alpha=0.5, color=COLORS[i % len(COLORS)], label=label)
         ax.set_xlabel(name, fontsize=8)
         ax.set_ylabel("runs")
     for k in range(len(names), nrow * cols):
@@ -187,7 +186,7 @@ def plot_bands(rows: list, journal, spec, out: Path) -> str | None:
             continue
         drawn = True
         t = series[0]["t"]
-        color = _COLORS[i % len(_COLORS)]
+        color = COLORS[i % len(COLORS)]
         for ax, (name, ylabel, conv) in zip(axes[:, 0], BAND_SERIES):
             keys = [name] + (["distance"] if name == "deployed_length" else [])
             for k, key in enumerate(keys):
@@ -232,10 +231,9 @@ def _default_plots(spec, keep: list, rows: list) -> list:
 
 def make_plots(spec, rows: list, tasks: list, journal, out: Path) -> list[Path]:
     """Every figure of the sweep (its ``plots`` list, or the defaults); the paths written."""
-    from tss_bringup.sweep import _metrics_to_keep
 
     out.mkdir(parents=True, exist_ok=True)
-    keep = _metrics_to_keep(spec)
+    keep = metrics_to_keep(spec)
     names = []
     for p in spec.plots or _default_plots(spec, keep, rows):
         if p["kind"] == "line":

@@ -22,7 +22,7 @@ import pytest
 
 from tss_dynamics.ancf import AncfModel
 from tss_dynamics.deployment import make_law
-from tss_dynamics.element import _A1, _B1, _GBA, _GBB, _bending_rows
+from tss_dynamics.element import bending_measure
 from tss_dynamics.scenario import load_scenario
 
 T_OLD_FAILURE = 133.9
@@ -83,12 +83,7 @@ def test_slack_count_and_end_tensions_agree_with_the_axial_forces(ramp_run):
 
 
 def _bending(a, b):
-    v3 = np.zeros((12, 3))
-    m3 = np.zeros((7, 3, 3))
-    v3[_A1] = a
-    v3[_B1] = b
-    f = _bending_rows(v3, m3, True)
-    return f, v3[_GBA].copy(), v3[_GBB].copy()
+    return bending_measure(a, b)
 
 
 def test_bending_measure_is_regular_at_a_folded_slope_and_geometric_at_unit_stretch():

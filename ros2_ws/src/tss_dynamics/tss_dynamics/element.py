@@ -340,6 +340,30 @@ def _bending_rows(v3, m3, want_hess):
     return f
 
 
+def bending_measure(a, b) -> tuple[float, np.ndarray, np.ndarray]:
+    """The bending measure ``f = |a x b|^2`` of one point (physics.md §3) and its
+    gradients ``df/da``, ``df/db``, computed by the kernels' own :func:`_bending_rows`.
+
+    Parameters
+    ----------
+    a : array_like, shape (3,)
+        Slope ``r'`` [-].
+    b : array_like, shape (3,)
+        ``r''`` [1/m].
+
+    Returns
+    -------
+    (float, ndarray, ndarray)
+        ``f`` [1/m^2], ``df/da`` [1/m^2], ``df/db`` [1/m].
+    """
+    v3 = np.zeros((_GBB + 1, 3))
+    m3 = np.zeros((7, 3, 3))
+    v3[_A1] = np.asarray(a, dtype=float)
+    v3[_B1] = np.asarray(b, dtype=float)
+    f = _bending_rows(v3, m3, True)
+    return float(f), v3[_GBA].copy(), v3[_GBB].copy()
+
+
 @njit(cache=True, inline="always")
 def _elastic_scalar(ax, ay, az, adx, ady, adz, bx, by, bz, EA, cd, EJ, law, hw, axial, bend):
     """Visco-elastic stress resultants of one point in scalar form (the residual's hot path).

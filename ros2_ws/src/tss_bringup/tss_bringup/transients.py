@@ -1,0 +1,108 @@
+"""Transient measures of sampled runs (pure NumPy): settling, first exceedance,
+rebound shortfalls, slack time before an instant, attitude angle, and the
+spring-mass estimate of the first bounce.  Shared by the reproduction
+(:mod:`tss_bringup.reproduce`), the calibration study and the tests.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+SMALLER = 0.99
+""""Smaller" means below this fraction of the other value [-] (a 1 % margin, so that
+equal values up to round-off do not count)."""
+SETTLE_FRACTION = 0.10
+"""Settling: the ANCF-ALE tension stays within ±10 % of the dumbbell's."""
+
+
+def settle_time(t, x, reference, t_start: float, fraction: float = SETTLE_FRACTION,
+                horizon_s: float = 1000.0) -> float:
+    """Time after ``t_start`` until ``x`` stays within ``fraction`` of ``reference``.
+
+    The last sample in ``[t_start, t_start + horizon_s]`` with
+    ``|x - reference| > fraction * |reference|`` gives the settling time
+    ``t_last - t_start``; 0 when there is none [s] (to one sample interval).
+
+    Parameters
+    ----------
+    t : array_like, shape (n,)
+        Sample times [s].
+    x, reference : array_like, shape (n,)
+        The signal and its reference, e.g. ANCF-ALE and dumbbell tension [N].
+    t_start : float
+        Start of the transient [s].
+    fraction : float
+        Relative band [-], > 0.
+    horizon_s : float
+        Length of the searched window [s], > 0.
+    """
+    if not (fraction > 0.0 and horizon_s > 0.0):
+        raise ValueError("the settling band and horizon must be positive")
+    t, x, ref = (np.asarray(a, dtype=float) for a in (t, x, reference))
+    sel = (t >= t_start) & (t <= t_start + horizon_s) & np.isfinite(ref)
+    out = sel & (np.abs(x - ref) > fraction * np.abs(ref))
+    idx = np.flatnonzero(out)
+    return float(t[idx[-1]] - t_start) if idx.size else 0.0
+
+
+def first_exceedance(t, x, limit: float, t_from: float) -> float | None:
+    """First time ``t >= t_from`` with ``|x| > limit``; ``None`` if never [s]."""
+    t, x = np.asarray(t, dtype=float), np.asarray(x, dtype=float)
+    idx = np.flatnonzero((t >= t_from) & np.isfinite(x) & (np.abs(x) > limit))
+    return float(t[idx[0]]) if idx.size else None
+
+
+def attitude_angle_deg(quaternion) -> np.ndarray:
+    """Rotation angle of each attitude from the orbital frame, ``2 acos |q_w|`` [deg]."""
+    q = np.asarray(quaternion, dtype=float).reshape(-1, 4)
+    return np.degrees(2.0 * np.arccos(np.clip(np.abs(q[:, 3]), 0.0, 1.0)))
+
+
+def shortfalls(t, deployed_length, distance, t_d: float) -> tuple[float, float]:
+    """The rebound's largest shortfall ``L - d`` [m] at the start of station keeping,
+    ``[t_d, t_d + 1000 s]``, and by t = 8000 s, ``[7500 s, 8500 s]`` (the paper's 28 m and
+    15 m, Fig. 10); ``nan`` for a window without samples."""
+    t = np.asarray(t, dtype=float)
+    short = np.asarray(deployed_length, dtype=float) - np.asarray(distance, dtype=float)
+    windows = ((t >= t_d) & (t <= t_d + 1000.0), (t >= 7500.0) & (t <= 8500.0))
+    return tuple(float(np.max(short[sel])) if np.any(sel) else math.nan for sel in windows)
+
+
+def slack_before(m: dict, t_end: float) -> float:
+    """Slack time before ``t_end`` of a run's metrics (``m["slack"]["intervals"]``) [s]."""
+    return float(sum(min(b, t_end) - a for a, b in m["slack"]["intervals"] if a < t_end))
+
+
+def rebound_height(t_final: float, t_eq: float, length: float, ea: float) -> float:
+    """Free-flight height of the first bounce after the winch stops (spring-mass picture).
+
+    Before the stop the tether (stiffness ``k = EA / L``) carries the plan's braking
+    tension ``T_f``; the stop ends the braking in a step, so the undamped stretch
+    oscillates about ``T_eq / k`` with amplitude ``(T_f - T_eq) / k``.  If
+    ``T_f > 2 T_eq`` the tether goes slack with the speed ``v`` it has at zero stretch,
+    and the subsatellite, pulled outward by the net gravity-gradient acceleration
+    ``T_eq / m``, climbs back towards the master by ``h = v^2 m / (2 T_eq)``::
+
+        h = T_f (T_f - 2 T_eq) L / (2 EA T_eq)          (0 when T_f <= 2 T_eq)
+
+    Parameters
+    ----------
+    t_final : float
+        Plan tension at the end of the deployment ``T_f`` [N].
+    t_eq : float
+        Station-keeping tension ``3 m w^2 L`` (physics.md §2) [N], > 0.
+    length : float
+        Deployed length L [m].
+    ea : float
+        Axial stiffness EA [N], > 0.
+
+    Returns
+    -------
+    float
+        ``h`` [m]; an upper bound, since damping takes energy out of the swing.
+    """
+    if not (t_eq > 0.0 and ea > 0.0 and length > 0.0):
+        raise ValueError("the rebound height needs positive T_eq, EA and L")
+    return max(0.0, t_final * (t_final - 2.0 * t_eq) * length / (2.0 * ea * t_eq))
