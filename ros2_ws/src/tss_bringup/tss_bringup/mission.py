@@ -123,6 +123,12 @@ def dds_env() -> dict:
             "RMW_IMPLEMENTATION": os.environ.get("RMW_IMPLEMENTATION", "rmw_fastrtps_cpp")}
 
 
+NODE_STOP_S = 15.0
+"""Wall time a node may take to end after SIGINT before it is killed [s]."""
+RECORDER_STOP_S = 45.0
+"""The same for the recorder, which drains its queues (up to 20 s) and closes the bag [s]."""
+
+
 def describe_exit(code: int) -> str:
     return f"was killed by signal {-code}" if code < 0 else f"exited with code {code}"
 
@@ -216,7 +222,8 @@ class Mission:
     def stop_all(self) -> dict:
         codes = {}
         for name in ("winch", "planner", "dynamics", "recorder", "live"):
-            codes[name] = self.stop(name)
+            # the recorder first takes what is queued for it (tss_dynamics.spin.spin_then_drain)
+            codes[name] = self.stop(name, RECORDER_STOP_S if name == "recorder" else NODE_STOP_S)
         return codes
 
 

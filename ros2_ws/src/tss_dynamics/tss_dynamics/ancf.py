@@ -62,8 +62,8 @@ from tss_dynamics.interface import (BodyState, Snapshot, SolverFailure, TetherMo
 from tss_dynamics.orbit import Orbit
 from tss_dynamics.satellite import make_body
 from tss_dynamics.tether import (MIN_WINCH_LENGTH_M, Layout, chain_integrals, chain_workspace,
-                                 initial_lengths,
-                                 merge_winch_element, split_winch_element)
+                                 gauss_point_strains, initial_lengths, merge_winch_element,
+                                 split_winch_element, unstretch_slopes)
 
 _TIME_EPS = 1e-9
 
@@ -276,8 +276,10 @@ class AncfModel(TetherModel):
     def _remesh(self, status: int):
         vecs = (self.q, self.qd, self.qdd)
         if status == STATUS_INSERT:
+            seen = float(gauss_point_strains(self.layout, self.q, self.lengths, self._gx).max())
             lay, vecs, lengths = split_winch_element(self.layout, vecs, self.lengths,
                                                      self._ts.element_length_m, self._v, self._vd)
+            unstretch_slopes(lay, vecs[0], (0, 1), seen)
             self.insertions += 1
         else:
             lay, vecs, lengths = merge_winch_element(

@@ -34,7 +34,7 @@ FOREIGN_TRAFFIC_EXIT = 3
 """Exit code of a node that stopped its run because of another run's traffic."""
 DRAIN_QUIET_S = 0.3
 """Wall time without a new message after which a stopping node's queues count as drained [s]."""
-DRAIN_LIMIT_S = 10.0
+DRAIN_LIMIT_S = 20.0
 """Longest a stopping node drains its queues [s]."""
 DESTROY_TIMEOUT_S = 5.0
 """Wall time the teardown of a node may take before the process exits regardless [s]."""
@@ -90,19 +90,26 @@ def run_node(node_class, args=None, name: str | None = None) -> int:
 
 def spin_then_drain(node, stop: list, quiet_s: float = DRAIN_QUIET_S, limit_s: float = DRAIN_LIMIT_S) -> None:
     """Spin ``node`` until a signal lands in ``stop``, then take what its subscriptions
-    still hold: until ``node.drain_count()`` (messages handled so far) has not changed
-    for ``quiet_s`` of wall time, or for at most ``limit_s``.  Messages a publisher saw
-    acknowledged are in the reader's queue, not yet handled; a plain shutdown drops them."""
+    still hold, for at most ``limit_s``.  Messages a publisher saw acknowledged are in
+    the reader's queue, not yet handled; a plain shutdown drops them.
+
+    The drain cancels the node's timers and ends at the first wait of ``quiet_s`` that
+    finds nothing: a call that returned without a new message (``node.drain_count()``)
+    and after waiting the whole ``quiet_s``.  Both are needed on a starved CPU, where one
+    callback can take longer than ``quiet_s`` of wall time, and where the time source's
+    own ``/clock`` callback handles a message the count does not see."""
     executor = SingleThreadedExecutor(context=node.context)
     executor.add_node(node)
     while not stop and rclpy.ok(context=node.context):
         executor.spin_once(timeout_sec=0.1)
+    for timer in list(node.timers):
+        timer.cancel()
     end = time.monotonic() + limit_s
-    last, quiet_since = node.drain_count(), time.monotonic()
-    while time.monotonic() < end and time.monotonic() - quiet_since < quiet_s:
-        executor.spin_once(timeout_sec=0.05)
-        if node.drain_count() != last:
-            last, quiet_since = node.drain_count(), time.monotonic()
+    while time.monotonic() < end and rclpy.ok(context=node.context):
+        before, t0 = node.drain_count(), time.monotonic()
+        executor.spin_once(timeout_sec=quiet_s)
+        if node.drain_count() == before and time.monotonic() - t0 >= quiet_s:
+            break
     executor.remove_node(node)
 
 

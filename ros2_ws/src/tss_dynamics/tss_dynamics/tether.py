@@ -263,6 +263,59 @@ def split_winch_element(layout: Layout, vectors, lengths, element_length_m, v, v
     return new_layout, out, new_lengths
 
 
+def gauss_point_strains(layout: Layout, q, lengths, gx) -> np.ndarray:
+    """Axial strain ``|r'| - 1`` of the winch element at the element coordinates ``gx``."""
+    out = np.empty((3, NODE_DOF))
+    zero = np.zeros_like(q)
+    strains = np.empty(len(gx))
+    for k, xi in enumerate(gx):
+        interpolate_node(q, zero, zero, layout.node0, float(lengths[0]), 0.0, 0.0, float(xi), out)
+        strains[k] = np.linalg.norm(out[0, 3:6]) - 1.0
+    return strains
+
+
+def unstretch_slopes(layout: Layout, q, nodes, max_strain: float) -> int:
+    """Shorten the slope ``r'`` of each of ``nodes`` to at most ``1 + max_strain``.
+
+    Used when a node is inserted in the winch element, with ``max_strain`` the largest
+    strain at that element's Gauss points (or 0 if it was slack at all of them).  A long
+    element (up to ``insert_length_m``) can hold a stretched region between a node and
+    its first Gauss point that no quadrature point sees: with the tension-only law it
+    carries no force and no energy, so nothing resists it, and in a slack tether it
+    grows (+22 % at the winch exit of ``slack-ramp-from-rest`` before the first
+    insertion).  The split's shorter elements sample it, and the exact restriction of
+    the cubic turns it into a force the discrete tether never had: about 700 N in the
+    first step after the insertion, a spurious snap.  Capped at what the element's own
+    quadrature saw, the new elements carry what the element they replace carried.  In a
+    taut tether the strain varies smoothly, and the cap is met or changes a slope by the
+    strain gradient over a Gauss-point spacing (about 1e-8 on the default tether).
+
+    Parameters
+    ----------
+    layout : Layout
+    q : ndarray
+        System coordinates, changed in place.
+    nodes : iterable of int
+        Tether node indices (0: the winch exit).
+    max_strain : float
+        Largest allowed ``|r'| - 1`` [-]; a negative value counts as 0.
+
+    Returns
+    -------
+    int
+        Slopes shortened.
+    """
+    cap = 1.0 + max(0.0, float(max_strain))
+    changed = 0
+    for k in nodes:
+        b = layout.node0 + NODE_DOF * k + 3
+        norm = float(np.linalg.norm(q[b:b + 3]))
+        if norm > cap:
+            q[b:b + 3] *= cap / norm
+            changed += 1
+    return changed
+
+
 def merge_winch_element(layout: Layout, vectors, lengths, v=0.0, tp=None, ti=None, gx=None,
                         gw=None, conserve_momentum=True):
     """Merge the winch element with its neighbour by removing node 1.

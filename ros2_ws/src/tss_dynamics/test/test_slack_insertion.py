@@ -1,0 +1,77 @@
+"""A node inserted into a slack winch element does not create a force (issue 12).
+
+A long slack element can hold a stretch between a node and its first Gauss point that
+no quadrature point sees (it carries no force and no energy); the exact restriction of
+the cubic at a split would hand it to the shorter new elements as a spurious snap
+(about 700 N on ``slack-ramp-from-rest``; the lumped-mass model of the same run, whose
+segments have no hidden interior, carries nothing there).  The split caps the nodal
+slopes at the largest strain the old element's Gauss points saw
+(:func:`tss_dynamics.tether.unstretch_slopes`).
+"""
+
+import numpy as np
+import pytest
+
+from tss_dynamics.element import gauss_legendre_01
+from tss_dynamics.tether import Layout, gauss_point_strains, split_winch_element, unstretch_slopes
+
+GX, _ = gauss_legendre_01(5)
+
+
+def one_element(r0, d0, r1, d1):
+    lay = Layout(2)
+    q = np.zeros(lay.size)
+    b = lay.node0
+    q[b:b + 12] = np.concatenate([r0, d0, r1, d1])
+    return lay, q
+
+
+def test_a_hidden_stretch_at_the_exit_of_a_slack_element_is_not_handed_on():
+    # a 45 m element folded back to 14 m behind the exit, its exit slope 22 % long:
+    # slack at every Gauss point
+    lay, q = one_element(np.zeros(3), np.array([1.22, 0.0, 0.0]), np.array([-10.0, -10.0, 0.0]),
+                         np.array([-0.5, -0.5, 0.0]))
+    lengths = np.array([45.0])
+    seen = gauss_point_strains(lay, q, lengths, GX)
+    assert seen.max() <= 0.0
+    zeros = np.zeros_like(q)
+    new_lay, (nq, _, _), new_lengths = split_winch_element(lay, (q, zeros, zeros), lengths, 30.0, 0.0, 0.0)
+    assert gauss_point_strains(new_lay, nq, new_lengths, GX).max() > 0.05  # the exact split reveals it
+    assert unstretch_slopes(new_lay, nq, (0, 1), float(seen.max())) >= 1
+    assert gauss_point_strains(new_lay, nq, new_lengths, GX).max() <= 1e-12
+
+
+def test_a_uniformly_stretched_taut_element_is_split_exactly():
+    eps = 2e-4
+    lay, q = one_element(np.zeros(3), np.array([0.0, 0.0, 1.0 + eps]), np.array([0.0, 0.0, 45.0 * (1 + eps)]),
+                         np.array([0.0, 0.0, 1.0 + eps]))
+    lengths = np.array([45.0])
+    seen = gauss_point_strains(lay, q, lengths, GX)
+    assert seen == pytest.approx(eps, abs=1e-12)
+    zeros = np.zeros_like(q)
+    new_lay, (nq, _, _), new_lengths = split_winch_element(lay, (q, zeros, zeros), lengths, 30.0, 0.0, 0.0)
+    before = nq.copy()
+    assert unstretch_slopes(new_lay, nq, (0, 1), float(seen.max())) == 0
+    assert np.array_equal(nq, before)
+
+
+def test_no_spurious_snap_at_the_first_insertion_of_a_slack_deployment():
+    from tss_dynamics.deployment import make_law
+    from tss_dynamics.models import make_model
+    from tss_dynamics.scenario import load_scenario
+
+    sc = load_scenario("slack-ramp-from-rest", {"end_time_s": 330.0})
+    law = make_law(sc)
+    m = make_model(sc, "ancf", initial_velocity=law.velocity(0.0))
+    t, peak = 0.0, 0.0
+    while m.insertions == 0 and t < 330.0:
+        t = round(t + 0.1, 10)
+        m.advance(t, law.velocity(t - 0.1), (law.velocity(t) - law.velocity(t - 0.1)) / 0.1)
+    assert m.insertions == 1 and t == pytest.approx(325.0, abs=0.2)  # the 45 m winch element splits
+    s = m.snapshot()
+    assert s.deployed_length - s.distance > 30.0  # a heap: 45 m paid out, the ends 12 m apart
+    for _ in range(10):  # the second after the split
+        peak = max(peak, float(np.max(m.snapshot().axial_force)))
+        t = round(t + 0.1, 10)
+        m.advance(t, law.velocity(t - 0.1), 0.0)
+    assert peak < 1.0  # newtons; the exact split gave 688 N
