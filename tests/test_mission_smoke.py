@@ -7,9 +7,11 @@ from __future__ import annotations
 
 import json
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
+import yaml
 
 from tss_bringup.bagio import bag_topics, read_messages, read_messages_mcap
 from tss_bringup.mission import run_mission
@@ -92,12 +94,60 @@ def test_winch_commands_equal_the_flown_profile(smoke):
         assert lo - 1e-9 <= c.velocity <= hi + 1e-9, t
 
 
-def test_offline_simulation_gives_the_same_tether_state(smoke, tmp_path):
-    _, out, msgs = smoke
+@pytest.fixture(scope="module")
+def offline(smoke, tmp_path_factory):
+    """The same scenario simulated offline (no DDS) into a bag."""
     scenario = load_scenario("smoke")
-    model = out["nodes"]["recorder"] and scenario.model
-    offline = tmp_path / "offline"
-    simulate(scenario, offline, model)
+    path = tmp_path_factory.mktemp("offline") / "offline"
+    simulate(scenario, path, scenario.model)
+    return path
+
+
+def channels(bag) -> dict:
+    """``topic -> (schema name, schema text, channel metadata)`` of a bag's MCAP file."""
+    from mcap.reader import make_reader
+
+    with open(next(bag.glob("*.mcap")), "rb") as f:
+        s = make_reader(f).get_summary()
+    return {c.topic: (s.schemas[c.schema_id].name, s.schemas[c.schema_id].data.decode(), c.metadata)
+            for c in s.channels.values()}
+
+
+def test_bag_records_the_offered_qos_and_type_hashes_of_the_publishers(smoke, offline):
+    """What rosbag2 records: each topic with the QoS its publishers offered and the type
+    hash they announced, as discovery reports them; metadata.yaml says the same; the
+    offline simulator's bag follows the same conventions for every topic it writes."""
+    from ament_index_python.packages import get_package_share_directory
+    from tss_bringup.bagio import typestore
+
+    bag, _, _ = smoke
+    on = channels(bag)
+    meta = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    listed = {e["topic_metadata"]["name"]: e["topic_metadata"] for e in meta["topics_with_message_count"]}
+    assert set(ALL_TOPICS) <= set(on) == set(listed)
+    for topic in ALL_TOPICS:
+        name, text, md = on[topic]
+        qos = yaml.safe_load(md["offered_qos_profiles"])
+        assert len(qos) == 1, (topic, qos)  # one publisher each
+        # discovery announces neither history nor depth; the nodes publish reliably
+        assert (qos[0]["history"], qos[0]["depth"], qos[0]["reliability"]) == ("unknown", 0, "reliable"), topic
+        assert qos[0]["durability"] == ("transient_local" if topic == "/tss/plan" else "volatile"), topic
+        assert md["topic_type_hash"] == typestore().hash_rihs01(name), topic
+        assert listed[topic]["offered_qos_profiles"] == qos and listed[topic]["type_description_hash"] == \
+            md["topic_type_hash"], topic
+        pkg, kind, typ = name.split("/")  # the schema opens with the installed .msg, verbatim
+        installed = Path(get_package_share_directory(pkg)) / kind / f"{typ}.msg"
+        assert text.split("\n" + "=" * 80 + "\n")[0] == installed.read_text(), topic
+    off = channels(offline)
+    assert set(off) <= set(on)
+    for topic, (name, text, md) in off.items():
+        assert (name, text) == on[topic][:2], topic
+        assert yaml.safe_load(md["offered_qos_profiles"]) == yaml.safe_load(on[topic][2]["offered_qos_profiles"]), topic
+        assert md["topic_type_hash"] == on[topic][2]["topic_type_hash"], topic
+
+
+def test_offline_simulation_gives_the_same_tether_state(smoke, offline):
+    _, out, msgs = smoke
     off = [m.msg for m in read_messages(offline, ["/tss/tether/state"])]
     on = [m.msg for m in msgs["/tss/tether/state"]]
     assert len(off) == len(on)

@@ -35,6 +35,7 @@
   <!-- ./tss sweep also needs dask[distributed] and pyarrow, which have no rosdep key:
        pip install them on a stock install (README, "Sweeps"). -->
 
+  <test_depend>ament_index_python</test_depend>
   <test_depend>builtin_interfaces</test_depend>
   <test_depend>python3-pytest</test_depend>
 

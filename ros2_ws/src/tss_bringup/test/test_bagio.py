@@ -168,3 +168,119 @@ def test_writer_refuses_existing_bag_and_undeclared_topic(bag, tmp_path):
 def test_missing_bag_is_reported(tmp_path):
     with pytest.raises(BagError, match="no bag"):
         list(read_messages_mcap(tmp_path / "absent"))
+
+
+# -- rosbag2 conventions --------------------------------------------------------------
+
+def nested_types(msgtype: str, store) -> set[str]:
+    """Every message type ``msgtype`` contains, at any depth, as rosbags' own parser of
+    the definitions finds them (independent of the schema writer)."""
+    out: set[str] = set()
+
+    def walk(t):
+        for _, (kind, args) in store.fielddefs[t][1]:
+            if kind.name in ("ARRAY", "SEQUENCE"):
+                kind, args = args[0]
+            if kind.name == "NAME" and args not in out:
+                out.add(args)
+                walk(args)
+
+    walk(msgtype)
+    return out
+
+
+def installed_msg(msgtype: str) -> str:
+    from ament_index_python.packages import get_package_share_directory
+
+    pkg, kind, name = msgtype.split("/")
+    with open(f"{get_package_share_directory(pkg)}/{kind}/{name}.msg") as f:
+        return f.read()
+
+
+def check_rosbag2_schema(name: str, text: str, store) -> None:
+    """The schema is the installed .msg text verbatim, then each contained type once,
+    after rosbag2's separator naming it pkg/msg/Type, with its installed text."""
+    sep = "\n" + "=" * 80 + "\nMSG: "
+    first, *rest = text.split(sep)
+    assert first == installed_msg(name)
+    deps = {}
+    for section in rest:
+        dep, body = section.split("\n", 1)
+        assert dep.count("/") == 2 and "/msg/" in dep, dep
+        assert dep not in deps, f"{dep} twice in the schema of {name}"
+        deps[dep] = body
+        assert body == installed_msg(dep), dep
+    assert set(deps) == nested_types(name, store)
+
+
+def test_schemas_channels_and_metadata_follow_rosbag2(bag):
+    import yaml
+    from mcap.reader import make_reader
+    from tss_bringup.bagio import typestore
+
+    store = typestore()
+    with open(next(bag.glob("*.mcap")), "rb") as f:
+        reader = make_reader(f)
+        summary = reader.get_summary()
+        records = {m.name: m.metadata for m in reader.iter_metadata()}
+    assert records["rosbag2"]["ROS_DISTRO"] == "jazzy"
+    schemas = {s.id: s for s in summary.schemas.values()}
+    meta = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    listed = {e["topic_metadata"]["name"]: e["topic_metadata"] for e in meta["topics_with_message_count"]}
+    assert len(summary.channels) == len(listed) == 5
+    for ch in summary.channels.values():
+        sc = schemas[ch.schema_id]
+        assert sc.encoding == "ros2msg" and ch.message_encoding == "cdr"
+        check_rosbag2_schema(sc.name, sc.data.decode(), store)
+        # RIHS01 as rosbags computes it from the definitions: the hash rclpy reports
+        assert ch.metadata["topic_type_hash"] == store.hash_rihs01(sc.name)
+        assert listed[ch.topic]["type_description_hash"] == ch.metadata["topic_type_hash"]
+        qos = yaml.safe_load(ch.metadata["offered_qos_profiles"])
+        assert qos == listed[ch.topic]["offered_qos_profiles"] and len(qos) == 1
+        assert qos[0]["reliability"] == "reliable"
+        assert qos[0]["durability"] == ("transient_local" if ch.topic == "/tss/plan" else "volatile")
+    # a schema with nested packages: TetherState -> std_msgs Header -> builtin_interfaces Time
+    assert {"std_msgs/msg/Header", "builtin_interfaces/msg/Time", "geometry_msgs/msg/Point"} <= \
+        nested_types("tss_msgs/msg/TetherState", store)
+
+
+def test_recovered_bag_keeps_schemas_qos_and_hashes(bag, tmp_path):
+    from mcap.reader import make_reader
+
+    recover_bag(bag, tmp_path / "again")
+
+    def channels(path):
+        with open(next(path.glob("*.mcap")), "rb") as f:
+            s = make_reader(f).get_summary()
+        return {c.topic: (s.schemas[c.schema_id].data, c.metadata) for c in s.channels.values()}
+
+    assert channels(tmp_path / "again") == channels(bag)
+
+
+def test_bag_info_prints_the_ros2_bag_info_layout(tmp_path, capsys):
+    import time
+
+    from tss_bringup.bag import main
+
+    start = 1_700_000_000_250_000_000  # [ns]
+    with BagWriter(tmp_path / "b") as w:
+        w.add_topic("/clock", "rosgraph_msgs/msg/Clock")
+        w.add_topic("/tss/plan", "tss_msgs/msg/DeploymentProfile", latched=True)
+        for k in range(11):
+            w.write("/clock", start + k * 300_000_000, serialize(Clock()))
+    assert main(["info", str(tmp_path / "b")]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    values = {ln[:19].strip(): ln[19:] for ln in lines if ln[:1].strip()}
+    size = (tmp_path / "b" / "b_0.mcap").stat().st_size
+    assert values["Files:"] == "b_0.mcap"
+    assert values["Bag size:"] == f"{size / 1024:.1f} KiB"
+    assert (values["Storage id:"], values["ROS Distro:"]) == ("mcap", "jazzy")
+    assert values["Duration:"] == "3.000s"
+    local = time.localtime(1_700_000_000)
+    assert values["Start:"] == time.strftime("%b %e %Y %H:%M:%S", local) + ".250 (1700000000.250)"
+    assert values["End:"].endswith("(1700000003.250)")
+    assert values["Messages:"] == "11"
+    i = lines.index(next(ln for ln in lines if ln.startswith("Topic information: ")))
+    assert lines[i][19:] == "Topic: /clock | Type: rosgraph_msgs/msg/Clock | Count: 11 | Serialization Format: cdr"
+    assert lines[i + 1] == " " * 19 + ("Topic: /tss/plan | Type: tss_msgs/msg/DeploymentProfile | Count: 0 | "
+                                       "Serialization Format: cdr")

@@ -2,10 +2,11 @@
 
 A bag is a directory holding ``metadata.yaml`` (rosbag2 metadata version 9, as
 Jazzy's rosbag2 writes it) and one ``<name>_0.mcap`` file: chunks compressed with
-zstd and CRC-checked, one ``ros2msg`` schema per message type carrying the full
-definition text, message encoding ``cdr``, channel metadata ``offered_qos_profiles``
-in the v9 YAML form, and the ``rosbag2`` metadata record, so ``ros2 bag play``,
-Foxglove and PlotJuggler open it without the package installed.
+zstd and CRC-checked, one ``ros2msg`` schema per message type carrying the installed
+``.msg`` texts as rosbag2 concatenates them (:mod:`tss_bringup.msgdefs`), message
+encoding ``cdr``, channel metadata ``offered_qos_profiles`` (v9 YAML form) and
+``topic_type_hash`` (RIHS01), and the ``rosbag2`` metadata record (``ROS_DISTRO``), so
+``ros2 bag play``, Foxglove and PlotJuggler open it without the package installed.
 
 Writing takes serialized (CDR) messages: the recorder forwards what it received raw,
 the offline simulator serializes with rclpy.  Chunks are flushed to disk as soon as
@@ -20,7 +21,6 @@ sentence saying what is wrong.
 
 from __future__ import annotations
 
-import os
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
@@ -29,8 +29,10 @@ from typing import Any, Iterable, Iterator
 import yaml
 from mcap.writer import CompressionType, IndexType, Writer
 from rosbags.interfaces import Qos, QosDurability, QosHistory, QosLiveliness, QosReliability, QosTime
-from rosbags.rosbag2.metadata import dump_qos_v9
+from rosbags.rosbag2.metadata import dump_qos_v9, parse_qos
 from rosbags.typesys import Stores, get_types_from_msg, get_typestore
+
+from tss_bringup.msgdefs import DefinitionNotFound, message_definition, share_dirs, type_hash
 
 MSG_PACKAGES = ("tss_msgs",)
 """Project message packages registered into the typestore from their ``.msg`` files."""
@@ -47,19 +49,20 @@ EARLY_METADATA = "tss_custom_data"
 (scenario, model, run id) as known at the start."""
 
 
-def qos_profile(latched: bool = False, depth: int = 1000) -> Qos:
-    """The QoS a topic is recorded with: reliable, and transient-local when latched.
+def qos_profile(latched: bool = False) -> Qos:
+    """The QoS a node of the mission offers on a topic, in the form discovery reports it
+    (and rosbag2 records it): reliable, transient-local when latched, history ``unknown``
+    with depth 0 (a publisher's history is not announced), every duration infinite.
+    Used where no publisher can be asked (the offline simulator).
 
     Parameters
     ----------
     latched : bool
         ``True`` for topics published once and held (``/tss/plan``).
-    depth : int
-        History depth (keep-last).
     """
     return Qos(
-        history=QosHistory.KEEP_LAST,
-        depth=depth,
+        history=QosHistory.UNKNOWN,
+        depth=0,
         reliability=QosReliability.RELIABLE,
         durability=QosDurability.TRANSIENT_LOCAL if latched else QosDurability.VOLATILE,
         deadline=_INFINITE,
@@ -70,22 +73,25 @@ def qos_profile(latched: bool = False, depth: int = 1000) -> Qos:
     )
 
 
-def _msg_dirs(package: str) -> list[Path]:
-    dirs = []
-    for prefix in os.environ.get("AMENT_PREFIX_PATH", "").split(os.pathsep):
-        if prefix:
-            dirs.append(Path(prefix) / "share" / package / "msg")
-    here = Path(__file__).resolve()
-    for parent in here.parents:
-        cand = parent / "src" / package / "msg"
-        if cand.is_dir():
-            dirs.append(cand)
-            break
-        cand = parent / package / "msg"
-        if cand.is_dir():
-            dirs.append(cand)
-            break
-    return dirs
+def _qos_time(duration) -> QosTime:
+    ns = int(duration.nanoseconds)
+    return QosTime(sec=ns // 1_000_000_000, nsec=ns % 1_000_000_000)
+
+
+def qos_from_profile(profile) -> Qos:
+    """An rclpy ``QoSProfile`` (as ``get_publishers_info_by_topic`` reports a publisher's)
+    in the bag's form; the policy enums share their values with rosbags'."""
+    return Qos(
+        history=QosHistory(int(profile.history)),
+        depth=int(profile.depth),
+        reliability=QosReliability(int(profile.reliability)),
+        durability=QosDurability(int(profile.durability)),
+        deadline=_qos_time(profile.deadline),
+        lifespan=_qos_time(profile.lifespan),
+        liveliness=QosLiveliness(int(profile.liveliness)),
+        liveliness_lease_duration=_qos_time(profile.liveliness_lease_duration),
+        avoid_ros_namespace_conventions=bool(profile.avoid_ros_namespace_conventions),
+    )
 
 
 @lru_cache(maxsize=1)
@@ -94,7 +100,7 @@ def typestore():
     store = get_typestore(Stores.ROS2_JAZZY)
     types: dict = {}
     for package in MSG_PACKAGES:
-        for d in _msg_dirs(package):
+        for d in (share / "msg" for share in share_dirs(package)):
             if d.is_dir():
                 for f in sorted(d.glob("*.msg")):
                     types.update(get_types_from_msg(f.read_text(), f"{package}/msg/{f.stem}"))
@@ -105,11 +111,24 @@ def typestore():
     return store
 
 
+def _qos_yaml(qos: list[Qos]) -> str:
+    return yaml.safe_dump(dump_qos_v9(qos), default_flow_style=False, sort_keys=False) if qos else "[]\n"
+
+
+def _installed_hash(msgtype: str) -> str:
+    """The RIHS01 hash of the installed type (its rosidl ``.json``), else as rosbags
+    computes it from the definition (the same hash)."""
+    try:
+        return type_hash(msgtype)
+    except DefinitionNotFound:
+        return typestore().hash_rihs01(msgtype)
+
+
 @dataclass
 class _Topic:
     channel_id: int
     msgtype: str
-    qos: Qos
+    qos: list[Qos]
     rihs01: str
     count: int = 0
 
@@ -153,8 +172,11 @@ class BagWriter:
     def __exit__(self, *exc):
         self.close()
 
-    def add_topic(self, topic: str, msgtype: str, *, latched: bool = False, depth: int = 1000) -> None:
-        """Declare a topic before writing to it.
+    def add_topic(self, topic: str, msgtype: str, *, latched: bool = False, qos: list[Qos] | None = None,
+                  type_hash: str = "", definition: str = "") -> None:
+        """Declare a topic before writing to it, as rosbag2 does: a ``ros2msg`` schema with
+        the installed definition text, channel metadata ``offered_qos_profiles`` and
+        ``topic_type_hash``.
 
         Parameters
         ----------
@@ -163,7 +185,14 @@ class BagWriter:
         msgtype : str
             ``pkg/msg/Type``.
         latched : bool
-            Record the QoS as transient-local (replayed as latched).
+            Without ``qos``: record the QoS the mission's nodes offer, transient-local
+            when latched (:func:`qos_profile`).
+        qos : list of Qos, optional
+            The QoS the topic's publishers offered (one per publisher; may be empty).
+        type_hash : str, optional
+            RIHS01 hash the publishers reported; default the installed type's.
+        definition : str, optional
+            Schema text; default the installed ``.msg`` files (:mod:`tss_bringup.msgdefs`).
         """
         if topic in self._topics:
             return
@@ -171,15 +200,18 @@ class BagWriter:
         if msgtype not in store.fielddefs:
             raise BagError(f"unknown message type {msgtype!r} for topic {topic}")
         if msgtype not in self._schemas:
-            msgdef, _ = store.generate_msgdef(msgtype, ros_version=2)
+            try:
+                definition = definition or message_definition(msgtype)
+            except DefinitionNotFound as exc:
+                raise BagError(f"topic {topic}: {exc}") from None
             self._schemas[msgtype] = self._writer.register_schema(
-                name=msgtype, encoding="ros2msg", data=msgdef.encode())
-        qos = qos_profile(latched=latched, depth=depth)
-        qos_yaml = yaml.safe_dump(dump_qos_v9([qos]), default_flow_style=False, sort_keys=False)
+                name=msgtype, encoding="ros2msg", data=definition.encode())
+        qos = [qos_profile(latched=latched)] if qos is None else list(qos)
+        rihs01 = type_hash or _installed_hash(msgtype)
         cid = self._writer.register_channel(
             topic=topic, message_encoding="cdr", schema_id=self._schemas[msgtype],
-            metadata={"offered_qos_profiles": qos_yaml})
-        self._topics[topic] = _Topic(cid, msgtype, qos, store.hash_rihs01(msgtype))
+            metadata={"offered_qos_profiles": _qos_yaml(qos), "topic_type_hash": rihs01})
+        self._topics[topic] = _Topic(cid, msgtype, qos, rihs01)
 
     def write(self, topic: str, log_time_ns: int, data: bytes, publish_time_ns: int | None = None) -> None:
         """Append one serialized (CDR) message.
@@ -232,7 +264,7 @@ class BagWriter:
             "message_count": total,
             "topics_with_message_count": [
                 {"topic_metadata": {"name": name, "type": t.msgtype, "serialization_format": "cdr",
-                                    "offered_qos_profiles": dump_qos_v9([t.qos]),
+                                    "offered_qos_profiles": dump_qos_v9(t.qos),
                                     "type_description_hash": t.rihs01},
                  "message_count": t.count}
                 for name, t in self._topics.items()],
@@ -254,7 +286,8 @@ class BagWriter:
         self.closed = True
         meta = yaml.safe_dump(self.metadata(), default_flow_style=False, sort_keys=False)
         try:
-            self._writer.add_metadata("rosbag2", {"serialized_metadata": meta})
+            # ROS_DISTRO as rosbag2's MCAP plugin writes it; the whole metadata for recovery
+            self._writer.add_metadata("rosbag2", {"ROS_DISTRO": "jazzy", "serialized_metadata": meta})
             self._writer.finish()
         except OSError as exc:
             self._file.close()
@@ -489,8 +522,9 @@ def recover_bag(path, out=None) -> dict[str, int]:
     for ch in channels.values():
         sc = scan.schemas[ch.schema_id]
         qos = yaml.safe_load(ch.metadata.get("offered_qos_profiles", "") or "[]") or []
-        latched = any(q.get("durability") == "transient_local" for q in qos)
-        writer.add_topic(ch.topic, sc.name, latched=latched)
+        # the original's schema text, offered QoS and type hash, unchanged
+        writer.add_topic(ch.topic, sc.name, qos=parse_qos(qos), type_hash=ch.metadata.get("topic_type_hash", ""),
+                         definition=sc.data.decode(errors="replace"))
     for m in sorted((m for m in scan.messages if m.channel_id in channels), key=lambda m: m.log_time):
         writer.write(channels[m.channel_id].topic, m.log_time, m.data, m.publish_time)
     writer.close()

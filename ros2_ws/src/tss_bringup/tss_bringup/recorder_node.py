@@ -2,7 +2,10 @@
 
 Subscriptions are raw (serialized CDR bytes go straight into the bag, nothing is
 deserialized), reliable, with deep queues; topics that appear later are picked up by a
-periodic graph scan.  The bag is closed on SIGINT / SIGTERM or when the node is shut
+periodic graph scan.  A topic enters the bag as rosbag2 records it: with the QoS its
+publishers offered and the type hash they reported (``get_publishers_info_by_topic``),
+so its first messages wait in memory until a publisher is in the graph (a topic never
+published goes in at close with no offered QoS).  The bag is closed on SIGINT / SIGTERM or when the node is shut
 down; a recorder killed with SIGKILL leaves a file readable up to its last complete
 chunk (``./tss bag recover``).
 
@@ -43,11 +46,12 @@ from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 import importlib
 
-from tss_bringup.bagio import BagError, BagWriter
+from tss_bringup.bagio import BagError, BagWriter, qos_from_profile
 
 from tss_dynamics.convert import LATCHED_TOPICS as LATCHED
 from tss_dynamics.convert import TOPICS
 from tss_dynamics.guard import guard_node
+from tss_dynamics.params import declare
 from tss_dynamics.spin import run_node
 
 WRITE_FAILURE_EXIT = 4
@@ -84,15 +88,17 @@ class RecorderNode(Node):
 
     def __init__(self):
         super().__init__("recorder", parameter_overrides=[Parameter("use_sim_time", value=True)])
-        self.declare_parameter("bag", "bags/recording")
-        self.declare_parameter("topics_prefix", "/tss/")
-        self.declare_parameter("scan_period_s", 0.2)
-        self.declare_parameter("chunk_size", 256 * 1024)
-        self.declare_parameter("stats_file", "")
-        self.declare_parameter("scenario", "")
-        self.declare_parameter("model", "")
-        self.declare_parameter("scenario_file", "")
-        self.declare_parameter("run_id", "")
+        declare(self, "bag", "bags/recording", "bag directory to create (must not exist or be empty)")
+        declare(self, "topics_prefix", "/tss/", "record the topics starting with this, and /clock")
+        declare(self, "scan_period_s", 0.2, "wall time between scans of the graph for new topics", unit="s",
+                low=0.001)
+        declare(self, "chunk_size", 256 * 1024, "MCAP chunk size, the most a SIGKILL can lose", unit="bytes",
+                low=1)
+        declare(self, "stats_file", "", "JSON file of the messages recorded per topic, written at close")
+        declare(self, "scenario", "", "scenario name, written into the bag's custom_data")
+        declare(self, "model", "", "dynamics model, written into the bag's custom_data")
+        declare(self, "scenario_file", "", "scenario YAML path, written into the bag's custom_data")
+        declare(self, "run_id", "", "mission run id, written into the bag's custom_data")
         p = self.get_parameter
         self.prefix = p("topics_prefix").value
         self.parent = os.getppid()
@@ -102,6 +108,8 @@ class RecorderNode(Node):
                                              "model": p("model").value, "scenario_file": p("scenario_file").value,
                                              "run_id": p("run_id").value})
         self.subs = {}
+        self.types: dict[str, str] = {}
+        self.pending: dict[str, list] = {}  # topic -> (log time, data) waiting for its publishers
         self.guard = None
         try:  # a signal during start-up invalidates the context: the bag is closed all the same
             self.guard = guard_node(self, list(TOPICS))
@@ -123,21 +131,50 @@ class RecorderNode(Node):
                 self.record(topic, types[0])
                 if self.guard is not None:
                     self.guard.topics.append(topic)
+        for topic in list(self.pending):
+            self.declare(topic)
 
     def record(self, topic: str, msgtype: str) -> None:
-        """Declare ``topic`` in the bag and subscribe to it raw."""
+        """Subscribe to ``topic`` raw; it enters the bag once its publishers are known."""
         cls = import_message_type(msgtype)
-        self.writer.add_topic(topic, msgtype, latched=topic in LATCHED)
+        self.types[topic] = msgtype
+        self.pending[topic] = []
         self.subs[topic] = self.create_subscription(
             cls, topic, lambda data, topic=topic: self.on_message(topic, data), qos_for(topic), raw=True)
+
+    def declare(self, topic: str, final: bool = False) -> bool:
+        """Put ``topic`` into the bag with the QoS its publishers offered and the type
+        hash they reported (as rosbag2 records them), and write what waited for that.
+        Before any publisher is in the graph it waits, unless ``final`` (at close: the
+        topic goes in with no offered QoS)."""
+        if topic not in self.pending:
+            return True
+        try:
+            infos = self.get_publishers_info_by_topic(topic)
+        except Exception:  # at close after a signal the graph may be gone
+            if not final:
+                raise
+            infos = []
+        if not infos and not final:
+            return False
+        hashes = [str(i.topic_type_hash) for i in infos if str(i.topic_type_hash).startswith("RIHS")]
+        self.writer.add_topic(topic, self.types[topic], qos=[qos_from_profile(i.qos_profile) for i in infos],
+                              type_hash=hashes[0] if hashes else "")
+        for t, data in self.pending.pop(topic):
+            self.writer.write(topic, t, data)
+        return True
 
     def on_message(self, topic: str, data: bytes) -> None:
         if self.guard is not None:
             self.guard.check_topic(topic)
         if self.failure:
             return
+        t = self.get_clock().now().nanoseconds
         try:
-            self.writer.write(topic, self.get_clock().now().nanoseconds, data)
+            if self.declare(topic):
+                self.writer.write(topic, t, data)
+            else:
+                self.pending[topic].append((t, data))
         except OSError as exc:
             n = sum(self.writer.counts.values())
             self.failure = (f"the recorder cannot write {self.writer.mcap_path} ({exc.strerror or exc}); "
@@ -158,6 +195,8 @@ class RecorderNode(Node):
             self.writer.custom_data.update({"outcome": "failed", "failure": self.failure})
         closed = "bag closed"
         try:
+            for topic in list(self.pending):
+                self.declare(topic, final=True)
             self.writer.close()
         except (BagError, OSError) as exc:
             self.failure = self.failure or str(exc)
