@@ -1,38 +1,64 @@
-"""Stock-install launch of a mission: planner, dynamics, winch controller and recorder.
+"""Stock-install launch of a mission: recorder, planner, dynamics and winch controller.
 
     ros2 launch tss_bringup mission.launch.py scenario:=smoke bag:=bags/smoke
+    ros2 launch tss_bringup mission.launch.py scenario:=paper-5.2.2-improved model:=dumbbell objective:=optimal
 
-The pip environment has no ros2 launch; ``./tss mission`` starts the same nodes with
-the same parameters (tss_bringup.mission.mission_params).
+The nodes and every parameter come from the function ``./tss mission`` uses
+(:func:`tss_bringup.mission.mission_setup`), evaluated over the scenario when the
+launch runs (an ``OpaqueFunction``): the same checks before anything starts, the same
+winch source (the planner for ``deployment.kind: plan``, else the scenario's own law),
+model, timeouts, run namespace ``/tss_run_<id>`` and bag ``custom_data``.
+
+When the dynamics reaches the scenario's end time, the winch controller, the planner
+and the recorder get SIGINT; the launch shuts down once the recorder has exited, i.e.
+after it closed its bag (a recorder that dies ends the launch too).
 """
 
+import signal
+import uuid
+
 from launch import LaunchDescription
-from launch.actions import DeclareLaunchArgument, EmitEvent, RegisterEventHandler
+from launch.actions import DeclareLaunchArgument, EmitEvent, OpaqueFunction, RegisterEventHandler
 from launch.event_handlers import OnProcessExit
-from launch.events import Shutdown
+from launch.events import Shutdown, matches_action
+from launch.events.process import SignalProcess
 from launch.substitutions import LaunchConfiguration
 from launch_ros.actions import Node
 
+ARGUMENTS = {
+    "scenario": ("default", "shipped scenario name or YAML file"),
+    "bag": ("bags/mission", "new bag directory"),
+    "objective": ("", "planner objective: optimal or improved (default: the scenario's)"),
+    "model": ("", "dynamics model: ancf or dumbbell (default: the scenario's)"),
+}
+
+
+def mission_nodes(context):
+    """The mission's nodes, from the launch arguments (``OpaqueFunction`` body)."""
+    from tss_bringup.mission import EXECUTABLES, START_ORDER, mission_setup
+    from tss_dynamics.guard import run_namespace
+
+    args = {name: LaunchConfiguration(name).perform(context) for name in ARGUMENTS}
+    run_id = uuid.uuid4().hex[:12]
+    _, _, stats, params = mission_setup(args["scenario"], args["bag"], objective=args["objective"],
+                                        model=args["model"], run_id=run_id)
+    stats.mkdir(parents=True, exist_ok=True)
+    nodes = {name: Node(package=EXECUTABLES[name][0], executable=EXECUTABLES[name][1],
+                        namespace=run_namespace(run_id), parameters=[params[name]], output="screen")
+             for name in START_ORDER}
+    stop = [EmitEvent(event=SignalProcess(signal_number=signal.SIGINT,
+                                          process_matcher=matches_action(nodes[name])))
+            for name in ("winch", "planner", "recorder")]
+    return [*nodes.values(),
+            # the end of the dynamics (its end time, or a failure) stops the others ...
+            RegisterEventHandler(OnProcessExit(target_action=nodes["dynamics"], on_exit=stop)),
+            # ... and the launch ends when the recorder has closed its bag
+            RegisterEventHandler(OnProcessExit(target_action=nodes["recorder"],
+                                               on_exit=[EmitEvent(event=Shutdown(reason="bag closed"))]))]
+
 
 def generate_launch_description():
-    scenario = LaunchConfiguration("scenario")
-    bag = LaunchConfiguration("bag")
-    objective = LaunchConfiguration("objective")
-    dynamics = Node(package="tss_dynamics", executable="dynamics_node", name="dynamics",
-                    parameters=[{"scenario": scenario, "lockstep": True, "min_subscribers": 1}])
-    return LaunchDescription([
-        DeclareLaunchArgument("scenario", default_value="default"),
-        DeclareLaunchArgument("bag", default_value="bags/mission"),
-        DeclareLaunchArgument("objective", default_value=""),
-        Node(package="tss_bringup", executable="recorder_node", name="recorder",
-             parameters=[{"bag": bag}]),
-        Node(package="tss_planner", executable="planner_node", name="planner",
-             parameters=[{"scenario": scenario}]),
-        dynamics,
-        Node(package="tss_dynamics", executable="winch_controller_node", name="winch_controller",
-             parameters=[{"scenario": scenario, "source": "planner", "objective": objective,
-                          "min_subscribers": 2}]),
-        # the mission ends when the dynamics reaches the scenario's end time
-        RegisterEventHandler(OnProcessExit(target_action=dynamics,
-                                           on_exit=[EmitEvent(event=Shutdown(reason="end of mission"))])),
-    ])
+    return LaunchDescription(
+        [DeclareLaunchArgument(name, default_value=default, description=doc)
+         for name, (default, doc) in ARGUMENTS.items()]
+        + [OpaqueFunction(function=mission_nodes)])

@@ -110,6 +110,45 @@ def mission_params(scenario: str, bag: Path, stats: Path, objective: str = "", m
     }
 
 
+EXECUTABLES = {
+    "planner": ("tss_planner", "planner_node"),
+    "dynamics": ("tss_dynamics", "dynamics_node"),
+    "winch": ("tss_dynamics", "winch_controller_node"),
+    "recorder": ("tss_bringup", "recorder_node"),
+    "live": ("tss_bringup", "live_view"),
+}
+"""The installed ``(package, executable)`` of each of :data:`NODES` (``ros2 run`` names)."""
+START_ORDER = ("recorder", "planner", "dynamics", "winch")
+"""The order the nodes of a mission start in (the recorder first, to miss nothing)."""
+
+
+def mission_setup(scenario_name: str, bag, *, objective: str = "", model: str = "", timeout_s: float = 30.0,
+                  plan_timeout_s: float = 600.0, real_time_factor: float = 0.0, run_id: str = ""):
+    """Everything a mission's nodes are started with, checked before any starts: the one
+    definition ``./tss mission`` and ``launch/mission.launch.py`` both use.
+
+    Returns
+    -------
+    tuple
+        ``(scenario, bag, stats, params)``: the loaded scenario, the absolute bag path,
+        the statistics directory beside it (not yet created) and the parameters of each
+        node (:func:`mission_params`, the recorder's ``scenario_file`` added).
+
+    Raises
+    ------
+    SettingsError, MissionError
+        A bad scenario, or a bag path in use (:func:`tss_bringup.outcome.preflight`).
+    """
+    bag = Path(bag).absolute()
+    stats = bag.parent / f"{bag.name}.stats"
+    scenario = preflight(scenario_name, bag, stats, model)
+    source = "planner" if scenario.deployment.kind == "plan" else "scenario"
+    params = mission_params(scenario_name, bag, stats, objective, model or scenario.model, real_time_factor,
+                            timeout_s, source, plan_timeout_s, run_id)
+    params["recorder"]["scenario_file"] = scenario.source
+    return scenario, bag, stats, params
+
+
 def dds_env() -> dict:
     """Environment that keeps DDS on loopback: the Fast DDS profile
     ``tools/fastdds_loopback.xml`` (every socket on 127.0.0.1, no multicast), which
@@ -377,24 +416,20 @@ def run_mission(scenario_name: str, bag: Path, *, objective: str = "", model: st
     SettingsError, MissionError
         Before any node starts: a bad scenario, or a bag path in use.
     """
-    bag = Path(bag).absolute()
-    stats = bag.parent / f"{bag.name}.stats"
-    scenario = preflight(scenario_name, bag, stats, model)
-    stats.mkdir(parents=True, exist_ok=True)
     run_id = uuid.uuid4().hex[:12]
+    scenario, bag, stats, params = mission_setup(
+        scenario_name, bag, objective=objective, model=model, timeout_s=timeout_s,
+        plan_timeout_s=plan_timeout_s, real_time_factor=real_time_factor, run_id=run_id)
+    stats.mkdir(parents=True, exist_ok=True)
     from tss_dynamics.guard import run_namespace
 
     namespace = run_namespace(run_id)
-    source = "planner" if scenario.deployment.kind == "plan" else "scenario"
-    model = model or scenario.model
+    source = params["winch"]["source"]
     failure, codes = "", {}
     with _domain(domain_id) as did:
         env = dict(os.environ, ROS_DOMAIN_ID=str(did), TSS_RUNNER_PID=str(os.getpid()))
         env.update(dds_env())
         env.pop("_ROS_WHEELS_BOOTSTRAP_COMPLETE", None)
-        params = mission_params(scenario_name, bag, stats, objective, model, real_time_factor, timeout_s,
-                                source, plan_timeout_s, run_id)
-        params["recorder"]["scenario_file"] = scenario.source
         if live is not None:
             params["live"] = live
         m = Mission(params, env, stats, namespace)
