@@ -23,8 +23,8 @@ KEYS = {
     "pytest": "python3-pytest", "websockets": "python3-websockets", "tqdm": "python3-tqdm",
     "setuptools": "python3-setuptools",
 }
-ROS_PACKAGES = {"rclpy", "launch", "launch_ros", "ament_index_python", "builtin_interfaces",
-                "std_msgs", "geometry_msgs", "visualization_msgs", "rosgraph_msgs", "tf2_msgs",
+ROS_PACKAGES = {"rclpy", "rcl_interfaces", "launch", "launch_ros", "ament_index_python",
+                "builtin_interfaces", "std_msgs", "geometry_msgs", "visualization_msgs", "rosgraph_msgs", "tf2_msgs",
                 "domain_coordinator", "tss_msgs", "tss_dynamics", "tss_planner", "tss_bringup"}
 #: Imported by name at run time (importlib), not by an import statement.
 DYNAMIC = {"tss_bringup": {"geometry_msgs", "visualization_msgs"}}

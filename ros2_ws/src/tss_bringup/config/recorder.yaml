@@ -7,4 +7,6 @@ recorder:
     chunk_size: 262144       # MCAP chunk size [bytes]: the most a SIGKILL can lose
     scenario: ""             # written into the bag's custom_data (replay/report read it)
     model: ""                # idem
+    scenario_file: ""        # idem (the scenario YAML's path)
+    run_id: ""               # idem (the mission runner's run id)
     stats_file: ""           # JSON with the messages recorded per topic, written at close

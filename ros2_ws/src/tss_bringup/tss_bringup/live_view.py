@@ -182,16 +182,19 @@ def _node_class():
 
         def __init__(self):
             super().__init__("live_view")
-            self.declare_parameter("host", "127.0.0.1")
-            self.declare_parameter("port", 8765)
-            self.declare_parameter("scene_rate_hz", 30.0)
-            p = self.get_parameter
-            self.stream = FoxgloveStream(p("host").value, int(p("port").value), float(p("scene_rate_hz").value))
+            from tss_dynamics.params import declare
+
+            host = declare(self, "host", "127.0.0.1", "address the Foxglove WebSocket server listens on")
+            port = declare(self, "port", 8765, "TCP port of the Foxglove WebSocket server; 0 = any free port",
+                           low=0, high=65535)
+            rate = declare(self, "scene_rate_hz", 30.0, "most 3-D scene updates sent per wall second",
+                           unit="Hz", low=0.0)
+            self.stream = FoxgloveStream(host, int(port), float(rate))
             qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
             self.create_subscription(TetherState, "/tss/tether/state", self.stream.on_tether, qos)
             for topic in ("/tss/master/state", "/tss/subsatellite/state"):
                 self.create_subscription(SatelliteState, topic, self.stream.on_body, qos)
-            self.get_logger().info(f"Foxglove live view on ws://{p('host').value}:{self.stream.port}")
+            self.get_logger().info(f"Foxglove live view on ws://{host}:{self.stream.port}")
 
         def on_shutdown(self) -> None:
             self.stream.close()

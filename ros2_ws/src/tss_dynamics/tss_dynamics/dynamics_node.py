@@ -55,6 +55,7 @@ from tss_dynamics.interface import SolverFailure
 from tss_dynamics.models import make_model
 from tss_dynamics.scenario import load_scenario
 from tss_dynamics.deployment import WinchLimiter
+from tss_dynamics.params import declare
 from tss_dynamics.guard import guard_node
 from tss_dynamics.spin import run_node
 
@@ -67,17 +68,23 @@ class DynamicsNode(Node):
 
     def __init__(self, qos: QoSProfile = STATE_QOS, **node_kwargs):
         super().__init__("dynamics", **node_kwargs)
-        self.declare_parameter("scenario", "default")
-        self.declare_parameter("model", "")
-        self.declare_parameter("publish_rate_hz", 0.0)
-        self.declare_parameter("real_time_factor", 0.0)
-        self.declare_parameter("lockstep", True)
-        self.declare_parameter("command_timeout_s", 10.0)
-        self.declare_parameter("first_command_timeout_s", 60.0)
-        self.declare_parameter("end_time_s", 0.0)
-        self.declare_parameter("exit_at_end", True)
-        self.declare_parameter("stats_file", "")
-        self.declare_parameter("min_subscribers", 0)
+        declare(self, "scenario", "default", "shipped scenario name or scenario YAML path")
+        declare(self, "model", "", "ancf | dumbbell | analytic | lumped; empty = the scenario's")
+        declare(self, "publish_rate_hz", 0.0, "state publication rate in simulation time; 0 = the "
+                "scenario's output.rate_hz", unit="Hz", low=0.0)
+        declare(self, "real_time_factor", 0.0, "simulated seconds per wall second; 0 = as fast as possible",
+                low=0.0)
+        declare(self, "lockstep", True, "wait each control period for the winch command stamped for it")
+        declare(self, "command_timeout_s", 10.0, "wall time a lockstep period (and the wait for "
+                "min_subscribers) may wait before the run ends", unit="s", low=0.0)
+        declare(self, "first_command_timeout_s", 60.0, "wall time to wait for the first command; "
+                "0 = as long as it takes", unit="s", low=0.0)
+        declare(self, "end_time_s", 0.0, "simulation end time; 0 = the scenario's end_time_s", unit="s",
+                low=0.0)
+        declare(self, "exit_at_end", True, "shut the node down at the end time, else keep serving")
+        declare(self, "stats_file", "", "JSON file of the messages published per topic, written at exit")
+        declare(self, "min_subscribers", 0, "start once every state publisher has this many subscribers",
+                low=0)
 
         p = self.get_parameter
         self.scenario = load_scenario(p("scenario").value)

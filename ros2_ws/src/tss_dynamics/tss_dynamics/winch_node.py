@@ -41,6 +41,7 @@ from tss_dynamics.deployment import DeploymentError, ProfileLaw, WinchController
 from tss_dynamics.guard import guard_node
 from tss_dynamics.scenario import load_scenario
 from tss_dynamics.spin import run_node
+from tss_dynamics.params import declare
 
 COMMAND_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=5000,
                          reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
@@ -53,27 +54,40 @@ class WinchNode(Node):
 
     def __init__(self, **node_kwargs):
         super().__init__("winch_controller", **node_kwargs)
-        self.declare_parameter("scenario", "default")
-        self.scenario = load_scenario(self.get_parameter("scenario").value)
+        self.scenario = load_scenario(declare(self, "scenario", "default",
+                                              "shipped scenario name or scenario YAML path"))
         w = self.scenario.winch
-        self.declare_parameter("source", "planner")
-        self.declare_parameter("objective", "")
-        self.declare_parameter("profile_file", "")
-        self.declare_parameter("service_name", "/tss/plan_deployment")
-        self.declare_parameter("service_timeout_s", 60.0)
-        self.declare_parameter("plan_timeout_s", 600.0)
-        self.declare_parameter("control_period_s", w.control_period_s)
-        self.declare_parameter("velocity_min_m_s", w.velocity_min_m_s)
-        self.declare_parameter("velocity_max_m_s", w.velocity_max_m_s)
-        self.declare_parameter("acceleration_max_m_s2", w.acceleration_max_m_s2)
+        declare(self, "source", "planner", "where the profile comes from: planner (the service) | "
+                "profile (a CSV) | scenario (its deployment)")
+        declare(self, "objective", "", "planner objective: optimal | improved; empty = the scenario's")
+        declare(self, "profile_file", "", "deployment profile CSV; empty = the scenario's profile_file")
+        declare(self, "service_name", "/tss/plan_deployment", "planner service to ask for the plan")
+        declare(self, "service_timeout_s", 60.0, "wall time to wait for the planner service; 0 = no limit",
+                unit="s", low=0.0)
+        declare(self, "plan_timeout_s", 600.0, "wall time the planner may take to solve; 0 = no limit",
+                unit="s", low=0.0)
+        declare(self, "control_period_s", w.control_period_s, "winch control period; default the "
+                "scenario's", unit="s", low=0.0)
+        declare(self, "velocity_min_m_s", w.velocity_min_m_s, "lowest pay-out velocity (negative "
+                "retrieves); default the scenario's", unit="m/s")
+        declare(self, "velocity_max_m_s", w.velocity_max_m_s, "highest pay-out velocity; default the "
+                "scenario's", unit="m/s")
+        declare(self, "acceleration_max_m_s2", w.acceleration_max_m_s2, "largest pay-out acceleration "
+                "magnitude; default the scenario's", unit="m/s^2", low=0.0)
         pl = self.scenario.planner
-        self.declare_parameter("initial_length_m", self.scenario.initial.length_m)
-        self.declare_parameter("final_length_m", pl.final_length_m)
-        self.declare_parameter("duration_s", pl.duration_s)
-        self.declare_parameter("tension_min_n", pl.tension_min_n)
-        self.declare_parameter("tension_max_n", pl.tension_max_n)
-        self.declare_parameter("min_subscribers", 0)
-        self.declare_parameter("stats_file", "")
+        declare(self, "initial_length_m", self.scenario.initial.length_m, "deployed length at the start "
+                "of the plan; default the scenario's", unit="m", low=0.0)
+        declare(self, "final_length_m", pl.final_length_m, "deployed length the plan ends at; default the "
+                "scenario's", unit="m", low=0.0)
+        declare(self, "duration_s", pl.duration_s, "duration of the plan; default the scenario's", unit="s",
+                low=0.0)
+        declare(self, "tension_min_n", pl.tension_min_n, "lowest tension the plan may ask; default the "
+                "scenario's", unit="N")
+        declare(self, "tension_max_n", pl.tension_max_n, "highest tension the plan may ask; default the "
+                "scenario's", unit="N")
+        declare(self, "min_subscribers", 0, "start once the command publisher has this many subscribers",
+                low=0)
+        declare(self, "stats_file", "", "JSON file of the messages published per topic, written at exit")
         p = self.get_parameter
         self.winch = dataclasses.replace(
             w, control_period_s=p("control_period_s").value, velocity_min_m_s=p("velocity_min_m_s").value,

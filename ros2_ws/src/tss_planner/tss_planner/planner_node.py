@@ -23,6 +23,7 @@ from tss_msgs.srv import PlanDeployment
 from tss_dynamics import convert
 from tss_dynamics.scenario import load_scenario
 from tss_planner.planner import plan_request
+from tss_dynamics.params import declare
 from tss_dynamics.spin import run_node
 
 
@@ -31,10 +32,9 @@ class PlannerNode(Node):
 
     def __init__(self, **node_kwargs):
         super().__init__("planner", **node_kwargs)
-        self.declare_parameter("scenario", "default")
-        self.declare_parameter("service_name", "/tss/plan_deployment")
-        self.scenario = load_scenario(self.get_parameter("scenario").value)
-        name = self.get_parameter("service_name").value
+        self.scenario = load_scenario(declare(self, "scenario", "default",
+                                              "shipped scenario name or scenario YAML path"))
+        name = declare(self, "service_name", "/tss/plan_deployment", "name of the plan_deployment service")
         self.srv = self.create_service(PlanDeployment, name, self.on_request)
         self.served = 0
         self.get_logger().info(f"serving {name} for scenario '{self.scenario.name}' "
