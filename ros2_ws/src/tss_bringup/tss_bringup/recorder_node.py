@@ -182,8 +182,9 @@ class RecorderNode(Node):
             raise SystemExit(WRITE_FAILURE_EXIT) from None
 
     def drain_count(self) -> int:
-        """Messages recorded so far (:func:`tss_dynamics.spin.spin_then_drain` drains until it stops changing)."""
-        return sum(self.writer.counts.values())
+        """Messages taken so far, written or waiting for their topic's publishers
+        (:func:`tss_dynamics.spin.spin_then_drain` drains until it stops changing)."""
+        return sum(self.writer.counts.values()) + sum(len(q) for q in self.pending.values())
 
     def on_shutdown(self) -> None:
         """Close the bag (also after SIGINT/SIGTERM) and say how it ended."""
