@@ -95,6 +95,15 @@ winch:                       # winch controller: one command per control period,
   velocity_max_m_s: 10.0     # largest pay-out velocity [m/s]
   velocity_min_m_s: -10.0    # smallest (most negative = fastest retrieval) velocity [m/s]
   acceleration_max_m_s2: 1.0 # largest |feed-forward acceleration| [m/s^2]
+  mode: open_loop            # open_loop: stream the planned velocity | feedback: planned acceleration + time-varying LQR correction from the measured (L, L', theta, theta') (docs/closed-loop.md)
+  feedback:                  # mode feedback: Bryson weights 1/tolerance^2 of the LQR on the dumbbell linearised along the plan
+    rate_hz: 1.0             # state sampling / correction update rate, <= 1 / control_period_s [Hz]
+    length_tolerance_m: 1.0  # length error weighted as 1 [m]
+    angle_tolerance_rad: 0.017453292519943295  # angle error weighted as 1 [rad] (1 deg)
+    rate_tolerance_rad_s: 0.001   # angle-rate error weighted as 1 [rad/s]
+    velocity_tolerance_m_s: 0.05  # velocity error weighted as 1 [m/s]
+    acceleration_tolerance_m_s2: 0.001  # the control: acceleration correction weighted as 1 [m/s^2] (~0.04 N of tension at 40 kg)
+    state_timeout_s: 5.0     # no state for longer than this: fall back to the open-loop plan (logged, recorded) [s]
 
 integrator:                  # HHT-alpha for the index-3 DAE of the ANCF-ALE model (physics.md §4)
   step_s: 0.05               # nominal time step [s]
@@ -116,3 +125,23 @@ lumped:                      # the lumped-mass model (model: lumped): beads ever
 
 output:
   rate_hz: 1.0               # rate of the state snapshots / topics [Hz of simulation time]
+
+dispersion:                  # how the flown system differs from this nominal one (tss_dynamics/dispersion.py); the planner and the feedback design use the nominal values, the dynamics flies the dispersed ones; both sets go into the bag's custom_data (dispersion)
+  subsatellite_mass_scale: 1.0        # flown subsatellite mass = this x subsatellite.mass_kg [-]
+  tether_stiffness_scale: 1.0         # flown EA = this x nominal EA (Young's modulus scaled) [-]
+  tether_damping_scale: 1.0           # flown damping c = this x tether.damping_n_s [-]
+  ejection_velocity_error_m_s: 0.0    # added to the nominal initial separation rate (the ejection velocity) [m/s]
+  ejection_direction_rad: 0.0         # tilt of the ejection velocity from the tether line in the orbital plane, positive ahead: L'(0) = v_e cos, theta'(0) += v_e sin / L0 [rad], |.| <= pi/2
+  initial_angle_error_rad: 0.0        # added to initial.in_plane_angle_rad [rad]
+  initial_rate_error_rad_s: 0.0       # added to initial.in_plane_rate_rad_s [rad/s]
+  disturbance:                        # force on the subsatellite, orbital frame, sum of the terms (dumbbell model only; the others refuse it)
+    constant_force_n: [0.0, 0.0, 0.0] # constant force [N]
+    periodic_force_n: [0.0, 0.0, 0.0] # amplitude A of A cos(w t + phase), w the orbit rate [N]
+    periodic_phase_rad: 0.0           # phase at t = 0 [rad]
+    drag: false                       # add drag -1/2 rho C_D A V^2 along -x: exponential atmosphere of Vallado (2013) Table 8-4 at orbit.altitude_m, V the circular orbit speed (500 km: rho = 6.97e-13 kg/m^3, ~6e-6 N)
+    drag_coefficient: 2.2             # C_D [-]
+    drag_area_m2: 0.144               # area facing the flow [m^2] (0.36 x 0.40 m face)
+  winch:                              # the winch runs at v = velocity_scale v_cmd(t - delay_s) + velocity_bias_m_s
+    velocity_bias_m_s: 0.0            # [m/s]
+    velocity_scale: 1.0               # [-]
+    delay_s: 0.0                      # [s]

@@ -23,6 +23,10 @@ theta'^2`` and so on) and projecting the right-hand side on ``e_r``, ``e_theta``
     phi''   = -2 (L'/L) phi' - sin(phi) cos(phi) [ W^2 + 3 w^2 cos^2(theta) ]
 
 With ``phi = phi' = 0`` these are exactly the planar equations of physics.md §2.
+A disturbance force ``F`` on the subsatellite (``scenario.dispersion.disturbance``,
+:func:`tss_dynamics.dispersion.disturbance_force`) adds ``F / m2`` to ``r''``: ``F.e_r / m2``
+to ``L''`` (tension mode; in the length mode it raises the tension by ``m F.e_r / m2``),
+``F.e_theta / (m2 L cos(phi))`` to ``theta''`` and ``F.e_phi / (m2 L)`` to ``phi''``.
 Station keeping (``L' = 0``, ``theta = phi = 0``) needs ``T = 3 m w^2 L``; small
 in-plane librations have the rate ``sqrt(3) w``, small out-of-plane ones ``2 w``.  The
 ``uniform`` field (ground rigs) is the same system with ``w = 0`` (a uniform gravity
@@ -78,6 +82,7 @@ from one advance to the next.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numba
@@ -87,6 +92,7 @@ from scipy.integrate import DOP853 as _DOP853
 from tss_dynamics.analytic import (check_point_masses, field_parameters, free_state,
                                    initial_centre_of_mass, initial_separation_rate,
                                    point_mass_snapshot, relative_from_angles)
+from tss_dynamics.dispersion import disturbance_force
 from tss_dynamics.interface import Snapshot, SolverFailure, TetherModel
 
 _STAGES = 12
@@ -98,6 +104,8 @@ _E5 = np.ascontiguousarray(_DOP853.E5, dtype=np.float64)
 
 # layout of the parameter vector handed to the compiled right-hand side
 _P_MODE, _P_W, _P_M1, _P_M2, _P_LAMBDA, _P_ACC, _P_T0, _P_TRATE, _P_TSTART = range(9)
+_P_FC, _P_FP, _P_PHASE = 9, 12, 15     # disturbance: constant force (3), periodic amplitude (3), phase
+_N_PAR = 16
 _MODE_LENGTH, _MODE_TENSION = 0.0, 1.0
 
 # status codes of _integrate
@@ -130,12 +138,30 @@ def _radial_term(y, w):
 
 
 @numba.njit(cache=True)
+def _disturbance(t, y, p):
+    """Components ``(F.e_r, F.e_theta, F.e_phi) / m2`` of the disturbance force on the
+    subsatellite, ``F = F_c + F_p cos(w t + phase)`` (orbital frame) [m/s^2]."""
+    c = math.cos(p[_P_W] * t + p[_P_PHASE])
+    fx = p[_P_FC] + p[_P_FP] * c
+    fy = p[_P_FC + 1] + p[_P_FP + 1] * c
+    fz = p[_P_FC + 2] + p[_P_FP + 2] * c
+    sth, cth = math.sin(y[2]), math.cos(y[2])
+    sph, cph = math.sin(y[4]), math.cos(y[4])
+    m2 = p[_P_M2]
+    f_r = (fx * cph * sth + fy * sph + fz * cph * cth) / m2
+    f_t = (fx * cth - fz * sth) / m2
+    f_p = (-fx * sph * sth + fy * cph - fz * sph * cth) / m2
+    return f_r, f_t, f_p
+
+
+@numba.njit(cache=True)
 def _tension(t, y, p):
     """Tether tension [N]: the input law, or the radial equation for a prescribed L''."""
     if p[_P_MODE] == _MODE_TENSION:
         return p[_P_T0] + p[_P_TRATE] * (t - p[_P_TSTART])
     ms, _ = _effective_mass(y[0], p[_P_M1], p[_P_M2], p[_P_LAMBDA])
-    return ms * (_radial_term(y, p[_P_W]) - p[_P_ACC])
+    f_r, _, _ = _disturbance(t, y, p)
+    return ms * (_radial_term(y, p[_P_W]) + f_r - p[_P_ACC])
 
 
 @numba.njit(cache=True)
@@ -147,18 +173,20 @@ def _rhs(t, y, p, out):
     sph, cph = math.sin(y[4]), math.cos(y[4])
     big_w = y[3] - w
     ms, dms = _effective_mass(length, p[_P_M1], p[_P_M2], p[_P_LAMBDA])
+    f_r, f_t, f_p = _disturbance(t, y, p)
     if p[_P_MODE] == _MODE_TENSION:
         tension = p[_P_T0] + p[_P_TRATE] * (t - p[_P_TSTART])
-        acc = _radial_term(y, w) - tension / ms
+        acc = _radial_term(y, w) + f_r - tension / ms
     else:
         acc = p[_P_ACC]
     k = 2.0 * rate / length + dms * rate / ms
     out[0] = rate
     out[1] = acc
     out[2] = y[3]
-    out[3] = -k * big_w + 2.0 * (sph / cph) * y[5] * big_w - 3.0 * w * w * sth * cth
+    out[3] = (-k * big_w + 2.0 * (sph / cph) * y[5] * big_w - 3.0 * w * w * sth * cth
+              + f_t / (length * cph))
     out[4] = y[5]
-    out[5] = -k * y[5] - sph * cph * (big_w * big_w + 3.0 * w * w * cth * cth)
+    out[5] = -k * y[5] - sph * cph * (big_w * big_w + 3.0 * w * w * cth * cth) + f_p / length
 
 
 @numba.njit(cache=True)
@@ -344,7 +372,7 @@ class DumbbellModel(TetherModel):
         if tension is not None and not math.isfinite(float(tension)):
             raise ValueError(f"tension must be finite, got {tension!r}")
         self._mode = "length" if tension is None else "tension"
-        self._p = np.zeros(9)
+        self._p = np.zeros(_N_PAR)
         self._p[_P_MODE] = _MODE_LENGTH if tension is None else _MODE_TENSION
         self._p[_P_W] = w
         self._p[_P_M1] = scenario.master.mass_kg
@@ -352,6 +380,13 @@ class DumbbellModel(TetherModel):
         self._p[_P_LAMBDA] = lam
         self._p[_P_ACC] = float(initial_acceleration)
         self._p[_P_T0] = 0.0 if tension is None else float(tension)
+        dist = scenario.dispersion.disturbance
+        if dist.active:
+            self._p[_P_FC:_P_FC + 3] = disturbance_force(
+                dataclasses.replace(dist, periodic_force_n=[0.0, 0.0, 0.0]),
+                scenario.orbit.altitude_m, 0.0)
+            self._p[_P_FP:_P_FP + 3] = dist.periodic_force_n
+            self._p[_P_PHASE] = dist.periodic_phase_rad
         self._t = 0.0
         self._h = 0.0
         self._winch_length = float(ini.length_m)

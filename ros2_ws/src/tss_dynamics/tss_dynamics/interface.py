@@ -166,6 +166,23 @@ def relative_angles(rel: np.ndarray) -> tuple[float, float]:
     return math.atan2(rel[0], rel[2]), math.asin(max(-1.0, min(1.0, rel[1] / d)))
 
 
+def in_plane_angle_rate(snapshot: "Snapshot") -> float:
+    """Rate of the in-plane angle ``theta = atan2(x, z)`` of the master→subsatellite
+    vector, ``theta' = (z x' - x z') / (x^2 + z^2)`` [rad/s] (0 when x = z = 0).
+
+    Parameters
+    ----------
+    snapshot : Snapshot
+        Uses the two bodies' positions [m] and velocities [m/s] (orbital frame).
+    """
+    rel = snapshot.subsatellite.position - snapshot.master.position
+    vel = snapshot.subsatellite.velocity - snapshot.master.velocity
+    den = float(rel[0] ** 2 + rel[2] ** 2)
+    if den == 0.0:
+        return 0.0
+    return float((rel[2] * vel[0] - rel[0] * vel[2]) / den)
+
+
 class TetherModel(abc.ABC):
     """A model of the tethered system that can be advanced under a winch command."""
 

@@ -11,6 +11,7 @@ from __future__ import annotations
 import importlib
 import inspect
 
+from tss_dynamics.dispersion import WinchActuator, flown_scenario
 from tss_dynamics.interface import TetherModel
 
 MODELS = {
@@ -20,6 +21,8 @@ MODELS = {
     "lumped": ("tss_dynamics.lumped", "LumpedModel"),
 }
 """Model name -> (module, class)."""
+DISTURBANCE_MODELS = ("dumbbell",)
+"""Models that apply ``dispersion.disturbance`` (a force on the subsatellite)."""
 
 
 def model_class(name: str) -> type:
@@ -55,9 +58,25 @@ def make_model(scenario, name: str | None = None, **options) -> TetherModel:
     Returns
     -------
     TetherModel
+        Built from :func:`~tss_dynamics.dispersion.flown_scenario` (the dispersed
+        system), inside a :class:`~tss_dynamics.dispersion.WinchActuator` when the
+        scenario has a winch velocity error or delay.
+
+    Raises
+    ------
+    ValueError
+        An unknown model, or a disturbance force for a model that cannot apply one.
     """
-    cls = model_class(name or scenario.model)
+    name = name or scenario.model
+    cls = model_class(name)
     params = inspect.signature(cls).parameters
     if not any(p.kind is inspect.Parameter.VAR_KEYWORD for p in params.values()):
         options = {k: v for k, v in options.items() if k in params}
-    return cls(scenario, **options)
+    disp = scenario.dispersion
+    if disp.disturbance.active and name not in DISTURBANCE_MODELS:
+        raise ValueError(f"model {name!r} does not take a disturbance force on the subsatellite "
+                         f"(dispersion.disturbance); use one of {sorted(DISTURBANCE_MODELS)}")
+    model = cls(flown_scenario(scenario, options.get("initial_velocity")), **options)
+    if disp.winch.active:
+        model = WinchActuator(model, disp.winch, options.get("initial_velocity") or 0.0)
+    return model

@@ -22,7 +22,8 @@ import math
 import time
 from dataclasses import dataclass, field
 
-from tss_dynamics.deployment import WinchController, make_law
+from tss_dynamics.deployment import make_law
+from tss_dynamics.feedback import make_controller
 from tss_dynamics.interface import SolverFailure
 from tss_dynamics.models import make_model
 
@@ -89,6 +90,8 @@ class RunSummary:
     rejected_commands: int = 0
     wall_time_s: float = 0.0
     rejections: list = field(default_factory=list)
+    controller_events: list = field(default_factory=list)
+    """``(t, mode, reason)`` of the feedback controller's switches (``winch.mode: feedback``)."""
     """The refused :class:`~tss_dynamics.deployment.WinchCommand` objects (first 100)."""
 
     @property
@@ -140,6 +143,9 @@ def run(scenario, model=None, on_snapshot=None, on_command=None, progress=None, 
     law : DeploymentLaw, optional
         Default :func:`~tss_dynamics.deployment.make_law` (which refuses
         ``deployment.kind: plan``: pass :func:`tss_bringup.planning.make_law`'s law).
+        The controller is :func:`~tss_dynamics.feedback.make_controller`'s: with
+        ``winch.mode: feedback`` it sees every emitted snapshot (the state the graph's
+        winch node receives on ``/tss/tether/state``).
 
     Returns
     -------
@@ -153,7 +159,8 @@ def run(scenario, model=None, on_snapshot=None, on_command=None, progress=None, 
     wall0 = time.perf_counter()
     t_final = float(scenario.end_time_s if end_time is None else end_time)
     law = make_law(scenario) if law is None else law
-    controller = WinchController(law, scenario.winch)
+    controller = make_controller(law, scenario)
+    observe = getattr(controller, "observe_snapshot", None)
     if model is None:
         model = make_model(scenario, initial_velocity=float(law.velocity(0.0)),
                            initial_acceleration=float(law.acceleration(0.0)))
@@ -183,6 +190,8 @@ def run(scenario, model=None, on_snapshot=None, on_command=None, progress=None, 
         if emit:
             state["last_emit"] = snap.t
             summary.snapshots += 1
+            if observe is not None:
+                observe(snap)
             if on_snapshot is not None:
                 on_snapshot(snap)
 
@@ -228,6 +237,7 @@ def run(scenario, model=None, on_snapshot=None, on_command=None, progress=None, 
         summary.success = False
         summary.message = str(exc)
         LOG.error("run of %s ended at t = %.6g s: %s", scenario.name, model.t, exc)
+    summary.controller_events = list(getattr(controller, "events", []))
     summary.wall_time_s = time.perf_counter() - wall0
     report((summary.final_time - t_start) / (t_final - t_start),
            ("done" if summary.success else "failed") + f" at t = {summary.final_time:.1f} s",

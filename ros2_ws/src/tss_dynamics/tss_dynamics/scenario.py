@@ -22,6 +22,7 @@ from typing import List, Optional
 
 import yaml
 
+from tss_dynamics.dispersion import DispersionSettings
 from tss_dynamics.settings import SettingsError, as_dict, build, deep_merge
 
 
@@ -248,6 +249,28 @@ class PlannerSettings:
 
 
 @dataclass
+class FeedbackSettings:
+    """Time-varying LQR tracking of the plan (``winch.mode: feedback``, docs/closed-loop.md).
+
+    Bryson's rule: the state weights are ``1 / tolerance^2`` of the length [m], velocity
+    [m/s], angle [rad] and angle rate [rad/s] errors, the control weight
+    ``1 / tolerance^2`` of the acceleration correction [m/s^2]."""
+
+    rate_hz: float = field(default=1.0, metadata={"gt": 0.0})
+    """How often the state is sampled and the correction updated [Hz of simulation time];
+    at most the control rate ``1 / control_period_s``."""
+    length_tolerance_m: float = field(default=1.0, metadata={"gt": 0.0})
+    angle_tolerance_rad: float = field(default=math.radians(1.0), metadata={"gt": 0.0})
+    rate_tolerance_rad_s: float = field(default=1.0e-3, metadata={"gt": 0.0})
+    velocity_tolerance_m_s: float = field(default=0.05, metadata={"gt": 0.0})
+    acceleration_tolerance_m_s2: float = field(default=1.0e-3, metadata={"gt": 0.0})
+    """Weight of the acceleration correction, the control (1 mm/s^2: ~0.04 N of tension
+    on the default 40 kg reduced mass) [m/s^2]."""
+    state_timeout_s: float = field(default=5.0, metadata={"gt": 0.0})
+    """No state for longer than this [s of simulation time]: fall back to the open-loop plan."""
+
+
+@dataclass
 class WinchSettings:
     """Winch controller: command stream and actuator limits."""
 
@@ -255,8 +278,15 @@ class WinchSettings:
     velocity_max_m_s: float = field(default=10.0, metadata={"min": 0.0})
     velocity_min_m_s: float = -10.0
     acceleration_max_m_s2: float = field(default=1.0, metadata={"min": 0.0})
+    mode: str = field(default="open_loop", metadata={"choices": ("open_loop", "feedback")})
+    """``open_loop``: stream the planned velocity; ``feedback``: the plan's velocity plus a
+    time-varying LQR correction from the measured state (:mod:`tss_dynamics.feedback`)."""
+    feedback: FeedbackSettings = field(default_factory=FeedbackSettings)
 
     def validate(self):
+        if self.feedback.rate_hz * self.control_period_s > 1.0 + 1e-9:
+            raise ValueError(f"feedback.rate_hz = {self.feedback.rate_hz:g} Hz exceeds the control "
+                             f"rate 1 / control_period_s = {1.0 / self.control_period_s:g} Hz")
         if self.velocity_min_m_s > self.velocity_max_m_s:
             raise ValueError(f"velocity_min_m_s = {self.velocity_min_m_s:g} exceeds "
                              f"velocity_max_m_s = {self.velocity_max_m_s:g}")
@@ -343,6 +373,8 @@ class Scenario:
     integrator: IntegratorSettings = field(default_factory=IntegratorSettings)
     lumped: LumpedSettings = field(default_factory=LumpedSettings)
     output: OutputSettings = field(default_factory=OutputSettings)
+    dispersion: DispersionSettings = field(default_factory=DispersionSettings)
+    """How the flown system differs from this nominal one (:mod:`tss_dynamics.dispersion`)."""
     source: str = ""
     """File the scenario was read from (set by the loader)."""
 

@@ -1,0 +1,63 @@
+"""Feedback winch control (tss_dynamics.feedback): design checks, refusals, fallback
+(the retrieval under dispersions: tss_bringup/test/test_retrieval.py).
+
+References: the algebraic Riccati solution (a long station-keeping "plan" must give the
+time-varying Riccati solution equal to it far from the end) and the continuity of the
+commanded velocity through a fallback.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+from tss_dynamics import feedback, runner
+from tss_dynamics.deployment import ConstantLaw, ProfileLaw
+from tss_dynamics.scenario import load_scenario
+from tss_dynamics.settings import SettingsError
+
+
+def station_keeping_law(length=600.0, duration=20000.0):
+    t = np.linspace(0.0, duration, 201)
+    z = np.zeros_like(t)
+    cols = {"t": t, "length": np.full_like(t, length), "velocity": z, "theta": z, "theta_dot": z}
+    return ProfileLaw(t, z, z, columns=cols)
+
+
+def test_time_varying_riccati_tends_to_the_algebraic_solution():
+    """On a constant plan the backward Riccati solution converges to P_inf: the gains at
+    the start of a 20 000 s station keeping equal K_inf to 1e-6 (relative), and the
+    end-state loop is stable."""
+    sc = load_scenario("smoke", {"winch": {"mode": "feedback"}})
+    d = feedback.design(station_keeping_law(), sc)
+    assert np.all(d.final_poles.real < 0.0)
+    np.testing.assert_allclose(d.gains[0], d.final_gain, rtol=1e-6)
+
+
+def test_settings_that_cannot_work_are_refused():
+    with pytest.raises(SettingsError, match="exceeds the control rate"):
+        load_scenario("smoke", {"winch": {"mode": "feedback", "control_period_s": 0.5,
+                                          "feedback": {"rate_hz": 4.0}}})
+    with pytest.raises(SettingsError, match="acceleration_tolerance_m_s2"):
+        load_scenario("smoke", {"winch": {"feedback": {"acceleration_tolerance_m_s2": -1.0}}})
+    sc = load_scenario("smoke", {"winch": {"mode": "feedback"}})
+    with pytest.raises(feedback.FeedbackDesignError, match="has no 't' column"):
+        feedback.make_controller(ConstantLaw(0.1), sc)
+
+
+def test_lost_state_falls_back_to_the_open_loop_plan_without_a_jump():
+    """No state for longer than state_timeout_s: the switch is recorded, the correction
+    dropped, and the commanded velocity stays continuous (no abrupt stop)."""
+    sc = load_scenario("smoke", {"winch": {"mode": "feedback",
+                                           "feedback": {"state_timeout_s": 2.0}}})
+    ctl = feedback.FeedbackController(station_keeping_law(), sc)
+    ctl.observe(0.0, 601.0, 0.0, 0.0, 0.0)          # 1 m long: a correction
+    assert ctl.correction != 0.0
+    cmds = [ctl.command(k) for k in range(60)]
+    modes = [e[1] for e in ctl.events]
+    assert modes == ["open_loop"] and ctl.events[0][0] == pytest.approx(2.1)
+    for a, b in zip(cmds, cmds[1:]):
+        assert b.velocity == pytest.approx(a.end_velocity, abs=1e-12)
+    assert all(c.accepted for c in cmds)
+    ctl.observe(6.0, 600.0, 0.0, 0.0, 0.0)
+    assert [e[1] for e in ctl.events] == ["open_loop", "feedback"]

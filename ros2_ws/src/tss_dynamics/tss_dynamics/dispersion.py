@@ -1,0 +1,297 @@
+"""Dispersions: how the flown system differs from the nominal one the plan was made on.
+
+A scenario describes the *nominal* system (what the planner and the controller design
+assume).  Its ``dispersion`` section states the errors of the system that actually
+flies; :func:`flown_scenario` applies them, and :func:`tss_dynamics.models.make_model`
+builds every model (offline runner and dynamics node alike) from the flown scenario,
+wrapped in a :class:`WinchActuator` when the winch has a velocity error or a delay.
+
+Flown values (nominal value ``x``, dispersion settings of :class:`DispersionSettings`):
+
+* subsatellite mass ``m2 = subsatellite_mass_scale * m2_nominal`` [kg];
+* tether ``EA`` and Kelvin-Voigt ``c`` scaled by ``tether_stiffness_scale`` and
+  ``tether_damping_scale`` (E is scaled; the section, hence the tether mass, is not);
+* ejection: the initial separation rate ``v_e = v_e,nominal + ejection_velocity_error_m_s``
+  leaves along a direction tilted by ``ejection_direction_rad`` from the tether line in
+  the orbital plane (positive ahead, as theta), so that ``L'(0) = v_e cos(delta)`` and
+  ``theta'(0) += v_e sin(delta) / L0``;
+* initial angle and rate: ``theta0 += initial_angle_error_rad``,
+  ``theta0' += initial_rate_error_rad_s``;
+* a disturbance force on the subsatellite (:func:`disturbance_force`);
+* the winch: it runs at ``v(t) = velocity_scale * v_cmd(t - delay_s) + velocity_bias_m_s``
+  (:class:`WinchActuator`).
+
+Drag model (``disturbance.drag: true``): ``F = -1/2 rho(h) C_D A V^2 x_hat`` on the
+subsatellite with ``V = w (R_E + h)`` the circular orbit speed (atmosphere at rest in
+the inertial frame; Earth rotation neglected) and the exponential atmosphere
+``rho(h) = rho0 exp(-(h - h0) / H)`` of Vallado, *Fundamentals of Astrodynamics and
+Applications*, 4th ed. (2013), Table 8-4 (CIRA-72 based), band by band
+(:data:`EXPONENTIAL_ATMOSPHERE`).  The master's own drag is taken as absorbed by the
+reference orbit (station keeping of the master), so only the subsatellite's force acts
+on the relative motion.
+"""
+
+from __future__ import annotations
+
+import bisect
+import copy
+import math
+from dataclasses import dataclass, field
+from typing import List
+
+import numpy as np
+
+from tss_dynamics.interface import TetherModel
+from tss_dynamics.orbit import R_EARTH, orbital_rate
+
+EXPONENTIAL_ATMOSPHERE = (
+    # base altitude [m], density at the base [kg/m^3], scale height [m]
+    (400e3, 3.725e-12, 58515.0),
+    (450e3, 1.585e-12, 60828.0),
+    (500e3, 6.967e-13, 63822.0),
+    (600e3, 1.454e-13, 71835.0),
+    (700e3, 3.614e-14, 88667.0),
+    (800e3, 1.170e-14, 124640.0),
+    (900e3, 5.245e-15, 181050.0),
+    (1000e3, 3.019e-15, 268000.0),
+)
+"""Vallado (2013) Table 8-4, 400-1100 km: ``(h0, rho0, H)`` of each band."""
+
+
+def atmospheric_density(altitude_m: float) -> float:
+    """Exponential-atmosphere density ``rho0 exp(-(h - h0)/H)`` [kg/m^3].
+
+    Parameters
+    ----------
+    altitude_m : float
+        Altitude above the mean Earth radius [m], 400 km to 1100 km (Vallado's bands).
+
+    Raises
+    ------
+    ValueError
+        Outside 400-1100 km, where the table has no band here.
+    """
+    h = float(altitude_m)
+    if not 400e3 <= h <= 1100e3:
+        raise ValueError(f"the drag model's exponential atmosphere covers 400-1100 km; the "
+                         f"orbit altitude {h / 1e3:g} km is outside it")
+    i = bisect.bisect_right([b[0] for b in EXPONENTIAL_ATMOSPHERE], h) - 1
+    h0, rho0, scale = EXPONENTIAL_ATMOSPHERE[i]
+    return rho0 * math.exp(-(h - h0) / scale)
+
+
+@dataclass
+class DisturbanceSettings:
+    """Disturbance force on the subsatellite, orbital frame, the sum of three terms."""
+
+    constant_force_n: List[float] = field(default_factory=lambda: [0.0, 0.0, 0.0],
+                                          metadata={"length": 3})
+    """Constant force [N] (x flight direction, y, z nadir)."""
+    periodic_force_n: List[float] = field(default_factory=lambda: [0.0, 0.0, 0.0],
+                                          metadata={"length": 3})
+    """Amplitude ``A`` of the orbit-periodic force ``A cos(w t + phase)`` [N]."""
+    periodic_phase_rad: float = 0.0
+    """Phase of the periodic force at t = 0 [rad]."""
+    drag: bool = False
+    """Add aerodynamic drag at the orbit altitude (module docstring)."""
+    drag_coefficient: float = field(default=2.2, metadata={"min": 0.0})
+    """C_D [-] (2.2: the usual value for a compact satellite in free-molecular flow)."""
+    drag_area_m2: float = field(default=0.144, metadata={"min": 0.0})
+    """Cross-section facing the flow [m^2] (0.36 x 0.40 m face of the default subsatellite)."""
+
+    @property
+    def active(self) -> bool:
+        return bool(self.drag or any(self.constant_force_n) or any(self.periodic_force_n))
+
+
+@dataclass
+class WinchErrorSettings:
+    """Winch actuator error: ``v = velocity_scale v_cmd(t - delay_s) + velocity_bias_m_s``."""
+
+    velocity_bias_m_s: float = 0.0
+    """Velocity bias [m/s]."""
+    velocity_scale: float = field(default=1.0, metadata={"min": 0.0})
+    """Velocity scale factor [-]."""
+    delay_s: float = field(default=0.0, metadata={"min": 0.0})
+    """Delay between a command and the winch's response [s]."""
+
+    @property
+    def active(self) -> bool:
+        return self.velocity_bias_m_s != 0.0 or self.velocity_scale != 1.0 or self.delay_s > 0.0
+
+
+@dataclass
+class DispersionSettings:
+    """Errors of the flown system against the nominal one (module docstring)."""
+
+    subsatellite_mass_scale: float = field(default=1.0, metadata={"gt": 0.0})
+    tether_stiffness_scale: float = field(default=1.0, metadata={"gt": 0.0})
+    tether_damping_scale: float = field(default=1.0, metadata={"min": 0.0})
+    ejection_velocity_error_m_s: float = 0.0
+    ejection_direction_rad: float = field(default=0.0, metadata={"min": -math.pi / 2,
+                                                                  "max": math.pi / 2})
+    initial_angle_error_rad: float = 0.0
+    initial_rate_error_rad_s: float = 0.0
+    disturbance: DisturbanceSettings = field(default_factory=DisturbanceSettings)
+    winch: WinchErrorSettings = field(default_factory=WinchErrorSettings)
+
+    @property
+    def ejection_active(self) -> bool:
+        return self.ejection_velocity_error_m_s != 0.0 or self.ejection_direction_rad != 0.0
+
+
+def disturbance_force(settings: DisturbanceSettings, altitude_m: float, t: float) -> np.ndarray:
+    """Force on the subsatellite at time ``t`` in the orbital frame [N].
+
+    Parameters
+    ----------
+    settings : DisturbanceSettings
+    altitude_m : float
+        Altitude of the reference orbit [m] (drag and the orbit rate).
+    t : float
+        Time [s].
+    """
+    w = orbital_rate(altitude_m)
+    f = np.asarray(settings.constant_force_n, dtype=float) + np.asarray(
+        settings.periodic_force_n, dtype=float) * math.cos(w * t + settings.periodic_phase_rad)
+    if settings.drag:
+        f = f + np.array([-drag_force(settings, altitude_m), 0.0, 0.0])
+    return f
+
+
+def drag_force(settings: DisturbanceSettings, altitude_m: float) -> float:
+    """Drag magnitude ``1/2 rho C_D A V^2`` with ``V = w (R_E + h)`` [N]."""
+    speed = orbital_rate(altitude_m) * (R_EARTH + altitude_m)
+    return (0.5 * atmospheric_density(altitude_m) * settings.drag_coefficient
+            * settings.drag_area_m2 * speed * speed)
+
+
+def flown_scenario(scenario, initial_velocity=None):
+    """The scenario the dynamics flies: ``scenario`` with its dispersions applied.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The nominal scenario (unchanged).
+    initial_velocity : float, optional
+        Winch velocity at t = 0 [m/s], the nominal ejection velocity when
+        ``initial.separation_rate_m_s`` is null.
+
+    Returns
+    -------
+    Scenario
+        A copy; the same object when nothing is dispersed.
+    """
+    d = scenario.dispersion
+    nominal = DispersionSettings()
+    same = (d.subsatellite_mass_scale, d.tether_stiffness_scale, d.tether_damping_scale,
+            d.initial_angle_error_rad, d.initial_rate_error_rad_s) == (
+        nominal.subsatellite_mass_scale, nominal.tether_stiffness_scale,
+        nominal.tether_damping_scale, 0.0, 0.0)
+    if same and not d.ejection_active:
+        return scenario
+    from tss_dynamics.analytic import initial_separation_rate
+
+    out = copy.deepcopy(scenario)
+    out.subsatellite.mass_kg *= d.subsatellite_mass_scale
+    out.tether.youngs_modulus_pa *= d.tether_stiffness_scale
+    out.tether.damping_n_s *= d.tether_damping_scale
+    ini = out.initial
+    ini.in_plane_angle_rad += d.initial_angle_error_rad
+    ini.in_plane_rate_rad_s += d.initial_rate_error_rad_s
+    if d.ejection_active:
+        v_e = initial_separation_rate(scenario, initial_velocity) + d.ejection_velocity_error_m_s
+        ini.separation_rate_m_s = v_e * math.cos(d.ejection_direction_rad)
+        if ini.length_m > 0.0:
+            ini.in_plane_rate_rad_s += v_e * math.sin(d.ejection_direction_rad) / ini.length_m
+    return out
+
+
+def summary(scenario, initial_velocity=None) -> dict:
+    """Nominal and flown values of every dispersed quantity, for a bag's metadata.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The nominal scenario.
+    initial_velocity : float, optional
+        As :func:`flown_scenario` [m/s].
+    """
+    d = scenario.dispersion
+
+    def values(sc, force):
+        return {"subsatellite_mass_kg": sc.subsatellite.mass_kg,
+                "tether_ea_n": sc.tether.youngs_modulus_pa * math.pi * sc.tether.diameter_m ** 2 / 4,
+                "tether_damping_n_s": sc.tether.damping_n_s,
+                "in_plane_angle_rad": sc.initial.in_plane_angle_rad,
+                "in_plane_rate_rad_s": sc.initial.in_plane_rate_rad_s,
+                "separation_rate_m_s": sc.initial.separation_rate_m_s,
+                "disturbance_force_n_at_t0": force,
+                "winch_velocity_bias_m_s": 0.0, "winch_velocity_scale": 1.0, "winch_delay_s": 0.0}
+
+    flown = values(flown_scenario(scenario, initial_velocity),
+                   disturbance_force(d.disturbance, scenario.orbit.altitude_m, 0.0).tolist())
+    flown.update({"winch_velocity_bias_m_s": d.winch.velocity_bias_m_s,
+                  "winch_velocity_scale": d.winch.velocity_scale,
+                  "winch_delay_s": d.winch.delay_s})
+    return {"nominal": values(scenario, [0.0, 0.0, 0.0]), "flown": flown}
+
+
+class WinchActuator(TetherModel):
+    """A model driven through an imperfect winch: ``v = s v_cmd(t - d) + b``.
+
+    :meth:`advance` records each command ``(t0, v, a)`` (velocity ``v + a (t - t0)``
+    from ``t0``) and advances the wrapped model piece by piece, split where the delayed
+    time ``t - d`` crosses a command's start, so that the wrapped model sees the exact
+    piecewise linear velocity.  Before the first command (``t - d < 0``) the winch runs
+    at the initial velocity.  Every other attribute is the wrapped model's.
+
+    Parameters
+    ----------
+    model : TetherModel
+    errors : WinchErrorSettings
+    initial_velocity : float
+        Commanded velocity before the first command [m/s].
+    """
+
+    def __init__(self, model: TetherModel, errors: WinchErrorSettings, initial_velocity: float = 0.0):
+        self.inner = model
+        self.name = model.name
+        self.errors = errors
+        self._starts: list = []
+        self._commands: list = []
+        self._v0 = float(initial_velocity)
+
+    def __getattr__(self, item):
+        return getattr(self.inner, item)
+
+    @property
+    def t(self) -> float:
+        return self.inner.t
+
+    def _commanded(self, tau: float) -> tuple[float, float]:
+        """Commanded velocity and acceleration at time ``tau`` [m/s, m/s^2]."""
+        i = bisect.bisect_right(self._starts, tau + 1e-12) - 1
+        if i < 0:
+            return self._v0, 0.0
+        t0, v, a = self._commands[i]
+        return v + a * (tau - t0), a
+
+    def advance(self, t_end: float, velocity: float, acceleration: float = 0.0) -> None:
+        t_now = self.inner.t
+        if self._starts and t_now <= self._starts[-1] + 1e-12:
+            self._starts.pop()
+            self._commands.pop()
+        self._starts.append(t_now)
+        self._commands.append((t_now, float(velocity), float(acceleration)))
+        e = self.errors
+        lo = bisect.bisect_right(self._starts, t_now - e.delay_s + 1e-12)
+        hi = bisect.bisect_left(self._starts, t_end - e.delay_s - 1e-12)
+        cuts = [s + e.delay_s for s in self._starts[lo:hi]] + [float(t_end)]
+        for cut in cuts:
+            v, a = self._commanded(self.inner.t - e.delay_s)
+            self.inner.advance(cut, e.velocity_scale * v + e.velocity_bias_m_s,
+                               e.velocity_scale * a)
+
+    def snapshot(self):
+        return self.inner.snapshot()

@@ -1,0 +1,288 @@
+"""Feedback winch control: a time-varying LQR tracking the plan (docs/closed-loop.md).
+
+Model (planar dumbbell in length mode, physics.md §2): the winch sets the pay-out
+acceleration ``u = L''`` (the command's feed-forward acceleration; the velocity is its
+integral, so it stays continuous), and with ``x = (L, L', theta, theta')``
+
+    L''     = u
+    theta'' = -2 (L' / L) (theta' - w) - 3 w^2 sin(theta) cos(theta)
+
+Linearised along the plan ``(L*, v*, theta*, theta*', u*)(t)``: ``dx' = A(t) dx + B du``
+with ``W* = theta*' - w``,
+
+    A = [[0, 1, 0, 0], [0, 0, 0, 0], [0, 0, 0, 1],
+         [2 v* W* / L*^2, -2 W* / L*, -3 w^2 cos(2 theta*), -2 v* / L*]]
+    B = [0, 1, 0, 0]^T.
+
+The Coriolis term ``-2 (L' / L) W`` is the handle: paying out while the tether trails
+pumps theta down, reeling in pumps it up (retrieval's instability).  Weighting ``u``
+weights the tension change (``dT = -m du`` on the rigid tether), so the correction
+does not jerk the tether.  The gains
+are those of the finite-horizon LQR (Anderson & Moore, *Optimal Control: Linear
+Quadratic Methods*, 1990, ch. 3) with ``J = int(dx^T Q dx + du^T R du) dt``: the
+Riccati ODE
+
+    -P' = A^T P + P A - P B R^-1 B^T P + Q
+
+solved backwards from the plan's end with :func:`scipy.integrate.solve_ivp`, from
+``P(tf) = P_inf``, the algebraic Riccati solution of the end state (station keeping,
+:func:`scipy.linalg.solve_continuous_are`); after the plan the constant gain of
+``P_inf`` holds the end state.  ``Q = diag(1/dL^2, 1/dv^2, 1/dtheta^2, 1/dtheta'^2)`` and
+``R = 1/du^2`` (Bryson's rule, ``winch.feedback``).  The command is
+
+    u = u*(t) - K(t) (x - x*(t)),     K = R^-1 B^T P,
+
+sampled at ``winch.feedback.rate_hz`` and fed through the winch limits with a
+continuous velocity (:class:`FeedbackController`).  The design refuses a Riccati
+solve that fails or leaves P not positive semi-definite, and an end-state loop
+``A - B K`` that is not asymptotically stable.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from tss_dynamics.deployment import WinchController
+from tss_dynamics.interface import in_plane_angle_rate
+from tss_dynamics.orbit import orbital_rate
+
+LOG = logging.getLogger(__name__)
+
+
+class FeedbackDesignError(ValueError):
+    """The feedback cannot be designed (no planned state, Riccati failure, unstable loop)."""
+
+
+_COLUMN_NAMES = {"t": ("t", "t_s"), "length": ("length", "length_m"),
+                 "velocity": ("velocity", "velocity_m_s"), "theta": ("theta", "theta_rad"),
+                 "theta_dot": ("theta_dot", "theta_dot_rad_s")}
+
+
+def plan_columns(law) -> dict:
+    """The planned ``t, length, velocity, theta, theta_dot`` of a profile law [SI].
+
+    Raises
+    ------
+    FeedbackDesignError
+        When the law carries no planned state (a constant or table law).
+    """
+    cols = getattr(law, "columns", None) or {}
+    out = {}
+    for key, names in _COLUMN_NAMES.items():
+        found = [cols[n] for n in names if n in cols]
+        if not found:
+            raise FeedbackDesignError(
+                f"winch.mode feedback tracks a planned state, but the deployment law has no "
+                f"{key!r} column: use deployment.kind plan or profile")
+        out[key] = np.asarray(found[0], dtype=float)
+    if out["t"].size < 2 or np.any(np.diff(out["t"]) <= 0.0):
+        raise FeedbackDesignError("the plan needs at least two samples with increasing times")
+    return out
+
+
+_B = np.array([0.0, 1.0, 0.0, 0.0])
+
+
+def linearisation(w, length, velocity, theta, theta_dot):
+    """``A`` (4 x 4) and ``B`` (4,) of the module docstring at one planned state.
+
+    Parameters
+    ----------
+    w : float
+        Orbit rate [rad/s].
+    length, velocity, theta, theta_dot : float
+        Planned L [m], L' [m/s], theta [rad], theta' [rad/s].
+    """
+    big_w = theta_dot - w
+    a = np.array([[0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 1.0],
+                  [2.0 * velocity * big_w / length ** 2, -2.0 * big_w / length,
+                   -3.0 * w * w * math.cos(2.0 * theta), -2.0 * velocity / length]])
+    return a, _B
+
+
+@dataclass
+class Design:
+    """Gains of the time-varying LQR.
+
+    Attributes
+    ----------
+    times : ndarray
+        Plan sample times [s].
+    reference : ndarray, shape (n, 4)
+        Planned ``(L, L', theta, theta')`` [m, m/s, rad, rad/s]; after the plan
+        ``(Lf, 0, 0, 0)``.
+    gains : ndarray, shape (n, 4)
+        ``K(t)`` [1/s^2, 1/s, m/s^2 per rad, m/s per rad].
+    final_gain : ndarray, shape (4,)
+        ``K_inf`` of the end state.
+    final_poles : ndarray
+        Eigenvalues of the end-state loop ``A - B K_inf`` [1/s].
+    """
+
+    times: np.ndarray
+    reference: np.ndarray
+    gains: np.ndarray
+    final_gain: np.ndarray
+    final_poles: np.ndarray
+
+    def at(self, t: float):
+        """``(x*, K)`` at time ``t``: interpolated in the plan, the end state after it."""
+        if t >= self.times[-1]:
+            return np.array([self.reference[-1, 0], 0.0, 0.0, 0.0]), self.final_gain
+        t = max(t, float(self.times[0]))
+        x = np.array([np.interp(t, self.times, self.reference[:, i]) for i in range(4)])
+        k = np.array([np.interp(t, self.times, self.gains[:, i]) for i in range(4)])
+        return x, k
+
+
+def design(law, scenario) -> Design:
+    """Design the gains from the plan of ``law`` (module docstring).
+
+    Parameters
+    ----------
+    law : ProfileLaw
+        The planned deployment (columns ``length``, ``theta``, ``theta_dot``).
+    scenario : Scenario
+        The nominal scenario: orbit rate and ``winch.feedback`` weights.
+
+    Raises
+    ------
+    FeedbackDesignError
+        No planned state, a failed or indefinite Riccati solution, an unstable end loop.
+    """
+    from scipy.integrate import solve_ivp
+    from scipy.linalg import solve_continuous_are
+
+    fb = scenario.winch.feedback
+    w = orbital_rate(scenario.orbit.altitude_m) if scenario.orbit.field != "uniform" else 0.0
+    cols = plan_columns(law)
+    q = np.diag([fb.length_tolerance_m ** -2, fb.velocity_tolerance_m_s ** -2,
+                 fb.angle_tolerance_rad ** -2, fb.rate_tolerance_rad_s ** -2])
+    r_inv = fb.acceleration_tolerance_m_s2 ** 2
+    t = cols["t"]
+    a_f, b_f = linearisation(w, cols["length"][-1], 0.0, 0.0, 0.0)
+    try:
+        p_f = solve_continuous_are(a_f, b_f[:, None], q, np.array([[1.0 / r_inv]]))
+    except (np.linalg.LinAlgError, ValueError) as exc:
+        raise FeedbackDesignError(f"the end-state Riccati equation has no solution: {exc}") from None
+    k_f = r_inv * b_f @ p_f
+    poles = np.linalg.eigvals(a_f - np.outer(b_f, k_f))
+    if not np.all(poles.real < 0.0):
+        raise FeedbackDesignError(f"the end-state closed loop is not stable (poles {poles})")
+
+    def rhs(tau, p_flat):
+        a, b = linearisation(w, *(np.interp(tau, t, cols[k]) for k in
+                                  ("length", "velocity", "theta", "theta_dot")))
+        p = p_flat.reshape(4, 4)
+        pb = p @ b
+        return -(a.T @ p + p @ a - r_inv * np.outer(pb, pb) + q).ravel()
+
+    sol = solve_ivp(rhs, (t[-1], t[0]), p_f.ravel(), method="LSODA", t_eval=t[::-1],
+                    rtol=1e-8, atol=1e-10 * float(np.max(np.abs(p_f))))
+    if not sol.success or not np.all(np.isfinite(sol.y)):
+        raise FeedbackDesignError(f"the Riccati ODE did not converge: {sol.message}")
+    ps = sol.y.T[::-1].reshape(-1, 4, 4)
+    ps = 0.5 * (ps + ps.transpose(0, 2, 1))
+    low = np.linalg.eigvalsh(ps).min(axis=1)
+    if np.any(low < -1e-8 * np.abs(ps).max(axis=(1, 2))):
+        raise FeedbackDesignError("the Riccati solution lost positive semi-definiteness")
+    gains = r_inv * np.einsum("i,nij->nj", _B, ps)
+    ref = np.column_stack([cols["length"], cols["velocity"], cols["theta"], cols["theta_dot"]])
+    return Design(t, ref, gains, k_f, poles)
+
+
+class FeedbackController(WinchController):
+    """:class:`WinchController` that adds the LQR correction to the planned velocity.
+
+    :meth:`observe` hands it the measured state; every ``1 / rate_hz`` of simulation
+    time the correction ``-K (x - x*)`` is recomputed from the latest state and held.
+    Period k's command starts at the velocity the command reached (continuous) with the
+    plan's secant acceleration plus the correction, clipped to the winch's acceleration
+    and velocity limits, so the limiter accepts it.  Without a state for
+    ``state_timeout_s`` the correction is dropped (open-loop plan, reached at the
+    acceleration limit, never an abrupt stop), logged and kept in :attr:`events`.
+
+    Parameters
+    ----------
+    law : ProfileLaw
+    scenario : Scenario
+        The nominal scenario (``winch`` and ``winch.feedback``).
+    gains : Design, optional
+        Default :func:`design` of ``law``.
+    """
+
+    def __init__(self, law, scenario, gains: Design | None = None):
+        super().__init__(law, scenario.winch)
+        self.settings = scenario.winch.feedback
+        self.winch = scenario.winch
+        self.design = design(law, scenario) if gains is None else gains
+        self.sample_period = 1.0 / self.settings.rate_hz
+        self.correction = 0.0
+        """Acceleration correction ``-K (x - x*)`` held now [m/s^2]."""
+        self.mode = "feedback"
+        self.events: list = []
+        """``(t, mode, reason)`` of every switch between feedback and open loop."""
+        self._last_state_t = 0.0
+        self._next_sample = -math.inf
+
+    def observe(self, t: float, length: float, velocity: float, theta: float,
+                theta_dot: float) -> None:
+        """Take a measured state at time ``t`` [s, m, m/s, rad, rad/s]; used when a sample
+        is due."""
+        self._last_state_t = float(t)
+        if self.mode != "feedback":
+            self._switch(t, "feedback", "state input restored")
+        if t + 1e-9 < self._next_sample:
+            return
+        self._next_sample = t + self.sample_period
+        x_ref, k = self.design.at(t)
+        dx = np.array([length, velocity, theta, theta_dot]) - x_ref
+        self.correction = float(-k @ dx)
+
+    def observe_snapshot(self, snap) -> None:
+        """:meth:`observe` of a model snapshot (deployed length, winch velocity, in-plane
+        angle and its rate)."""
+        self.observe(snap.t, snap.deployed_length, snap.deployment_velocity, snap.in_plane_angle,
+                     in_plane_angle_rate(snap))
+
+    def _switch(self, t, mode, reason):
+        self.mode = mode
+        self.events.append((float(t), mode, reason))
+        (LOG.warning if mode == "open_loop" else LOG.info)(
+            "winch at t = %.6g s: %s (%s)", t, mode, reason)
+
+    def requested(self, k: int) -> tuple[float, float]:
+        t0, t1 = k * self.period, (k + 1) * self.period
+        if self.mode == "feedback" and t0 - self._last_state_t > self.settings.state_timeout_s:
+            self._switch(t0, "open_loop", f"no state for {t0 - self._last_state_t:.3g} s "
+                         f"> state_timeout_s = {self.settings.state_timeout_s:g} s")
+            self.correction = 0.0
+        last = self.limiter.last
+        v0 = float(self.law.velocity(0.0)) if last is None else last.end_velocity
+        w = self.winch
+        v0 = min(max(v0, w.velocity_min_m_s), w.velocity_max_m_s)
+        a = (float(self.law.velocity(t1)) - float(self.law.velocity(t0))) / self.period
+        a = min(max(a + self.correction, -w.acceleration_max_m_s2), w.acceleration_max_m_s2)
+        v1 = min(max(v0 + a * self.period, w.velocity_min_m_s), w.velocity_max_m_s)
+        return v0, (v1 - v0) / self.period
+
+
+def make_controller(law, scenario) -> WinchController:
+    """The winch controller of ``scenario.winch.mode`` for ``law``.
+
+    Raises
+    ------
+    FeedbackDesignError
+        When the feedback cannot be designed.
+    """
+    if scenario.winch.mode == "feedback":
+        return FeedbackController(law, scenario)
+    return WinchController(law, scenario.winch)
+
+
+__all__ = ["Design", "FeedbackController", "FeedbackDesignError", "design",
+           "linearisation", "make_controller", "plan_columns"]
