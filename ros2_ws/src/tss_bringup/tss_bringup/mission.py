@@ -397,8 +397,25 @@ def _conclude(scenario, bag, stats, failure, codes, run_id, did, interrupted) ->
     out.update({"exit_codes": codes, "run_id": run_id, "domain_id": did, "interrupted": interrupted})
     if (bag / "metadata.yaml").is_file():
         update_custom_data(bag, {"outcome": "failed" if out["failure"] else "success",
-                                 "failure": out["failure"], "run_id": run_id})
+                                 "failure": out["failure"], "run_id": run_id,
+                                 **_dispersion_data(scenario, bag)})
     return out
+
+
+def _dispersion_data(scenario, bag) -> dict:
+    """The bag's ``dispersion`` / ``winch_mode`` entries, the ejection relative to the
+    first winch command (the plan's initial velocity)."""
+    from tss_bringup.bagio import BagError, read_messages
+    from tss_dynamics.dispersion import custom_data
+
+    v0 = None
+    try:
+        for m in read_messages(bag, ["/tss/winch/command"]):
+            v0 = float(m.msg.velocity)
+            break
+    except BagError:
+        pass
+    return custom_data(scenario, v0)
 
 
 def main(argv=None) -> int:

@@ -23,7 +23,7 @@ from rclpy.serialization import serialize_message
 from tss_bringup.bagio import BagWriter
 from tss_bringup.planning import make_law, resolve_deployment
 from tss_bringup.progress import Progress
-from tss_dynamics import convert
+from tss_dynamics import convert, dispersion
 from tss_dynamics.runner import run
 from tss_dynamics.scenario import SettingsError, load_scenario
 
@@ -84,8 +84,10 @@ def simulate(scenario, bag_path: Path, model_name: str | None = None, end_time: 
     model_name = model_name or scenario.model
     scenario, plan_msg = resolve_deployment(scenario, bag_path.parent / f"{bag_path.name}-plan.csv")
     scenario = dataclasses.replace(scenario, model=model_name)
+    law = make_law(scenario)
     writer = BagWriter(bag_path, custom_data={"scenario": scenario.name, "model": model_name,
-                                              "producer": "tss simulate"})
+                                              "producer": "tss simulate",
+                                              **dispersion.custom_data(scenario, law.velocity(0.0))})
     try:
         for topic, msgtype in convert.TOPICS.items():
             if topic == "/tss/plan" and plan_msg is None:
@@ -107,7 +109,10 @@ def simulate(scenario, bag_path: Path, model_name: str | None = None, end_time: 
                 writer.write(topic, ns, serialize_message(msg))
 
         summary = run(scenario, on_snapshot=on_snapshot, on_command=on_command,
-                      progress=progress, end_time=end_time)
+                      progress=progress, end_time=end_time, law=law)
+        if summary.controller_events:
+            writer.custom_data.update(dispersion.custom_data(scenario, law.velocity(0.0),
+                                                             summary.controller_events))
     finally:
         writer.close()
     out = summary_dict(summary)
@@ -117,7 +122,8 @@ def simulate(scenario, bag_path: Path, model_name: str | None = None, end_time: 
 
 
 def summary_dict(summary) -> dict:
-    out = {k: v for k, v in dataclasses.asdict(summary).items() if k != "rejections"}
+    out = {k: v for k, v in dataclasses.asdict(summary).items()
+           if k not in ("rejections", "controller_events")}
     out["failure"] = summary.failure
     return out
 

@@ -19,5 +19,8 @@ winch_controller:
     velocity_min_m_s: -10.0         # most negative (retrieving) pay-out velocity [m/s]
     velocity_max_m_s: 10.0          # largest pay-out velocity [m/s]
     acceleration_max_m_s2: 1.0      # largest |feed-forward acceleration| [m/s^2]
+    mode: open_loop                 # open_loop | feedback (the scenario's winch.mode; docs/closed-loop.md)
+    feedback_rate_hz: 1.0           # feedback: state sampling rate, <= 1 / control_period_s [Hz]
+    state_wait_s: 2.0               # feedback: longest wall-time wait for an output instant's state before its command goes out [s]
     min_subscribers: 0              # send only when the command topic has this many subscribers
     stats_file: ""                  # JSON with the messages published, written at exit

@@ -61,3 +61,35 @@ def test_lost_state_falls_back_to_the_open_loop_plan_without_a_jump():
     assert all(c.accepted for c in cmds)
     ctl.observe(6.0, 600.0, 0.0, 0.0, 0.0)
     assert [e[1] for e in ctl.events] == ["open_loop", "feedback"]
+
+
+def test_measured_angle_rate_is_the_dumbbell_state_rate():
+    """in_plane_angle_rate of a snapshot (from the body positions and velocities) equals
+    the dumbbell's own theta' state to 1e-12 rad/s, mid-libration and while paying out."""
+    from tss_dynamics.interface import in_plane_angle_rate
+    from tss_dynamics.models import make_model
+
+    sc = load_scenario("smoke", {"model": "dumbbell", "initial": {
+        "length_m": 200.0, "in_plane_angle_rad": 0.1, "in_plane_rate_rad_s": 2e-4}})
+    model = make_model(sc, initial_velocity=0.3)
+    model.advance(100.0, 0.3, 0.0)
+    assert in_plane_angle_rate(model.snapshot()) == pytest.approx(model.state["theta_rate"],
+                                                                  abs=1e-12)
+
+
+def test_tension_bound_of_the_correction_against_the_dumbbell_model():
+    """At the upper acceleration bound for t_min the dumbbell model's own tension is
+    t_min (1e-9 N), mid-libration at 50 m; at station keeping the bound is 3 w^2 L - t_min/m."""
+    from tss_dynamics.models import make_model
+    from tss_dynamics.orbit import orbital_rate
+
+    sc = load_scenario("smoke", {"model": "dumbbell", "initial": {
+        "length_m": 50.0, "in_plane_angle_rad": 0.2, "in_plane_rate_rad_s": -3e-4}})
+    m1, m2 = sc.master.mass_kg, sc.subsatellite.mass_kg
+    m, w = m1 * m2 / (m1 + m2), orbital_rate(sc.orbit.altitude_m)
+    lo, hi = feedback.tension_acceleration_bounds(m, w, 50.0, 0.2, -3e-4, 1e-3, 0.4)
+    for a, tension in ((hi, 1e-3), (lo, 0.4)):
+        model = make_model(sc, initial_velocity=0.0, initial_acceleration=a)
+        assert model.tension == pytest.approx(tension, abs=1e-9)
+    lo, hi = feedback.tension_acceleration_bounds(m, w, 600.0, 0.0, 0.0, 0.0, 0.4)
+    assert hi == pytest.approx(3 * w * w * 600.0, rel=1e-12)

@@ -24,7 +24,7 @@ from std_msgs.msg import ColorRGBA, Header
 from tss_msgs.msg import SatelliteState, TetherState, WinchCommand
 from visualization_msgs.msg import Marker, MarkerArray
 
-from tss_dynamics.interface import BodyState, Snapshot
+from tss_dynamics.interface import BodyState, Snapshot, in_plane_angle_rate
 
 FRAME = "orbital"
 VIEW_FRAME = "orbital_zup"
@@ -83,6 +83,7 @@ def tether_state(s: Snapshot) -> TetherState:
     m.deployment_velocity = float(s.deployment_velocity)
     m.distance = float(s.distance)
     m.in_plane_angle = float(s.in_plane_angle)
+    m.in_plane_angle_rate = in_plane_angle_rate(s)
     m.out_of_plane_angle = float(s.out_of_plane_angle)
     m.node_positions = [_point(p) for p in s.node_positions]
     m.node_velocities = [_vec(v) for v in s.node_velocities]

@@ -237,6 +237,34 @@ def summary(scenario, initial_velocity=None) -> dict:
     return {"nominal": values(scenario, [0.0, 0.0, 0.0]), "flown": flown}
 
 
+def custom_data(scenario, initial_velocity=None, events=()) -> dict:
+    """A bag's ``custom_data`` entries (strings) for a run of ``scenario``.
+
+    ``dispersion``: the JSON of :func:`summary` (nominal and flown values);
+    ``winch_mode``: ``open_loop`` or ``feedback``; ``controller_events``: the JSON list of
+    the feedback controller's ``(t, mode, reason)`` switches.
+
+    Parameters
+    ----------
+    scenario : Scenario
+    initial_velocity : float, optional
+        Winch velocity at t = 0 [m/s]; without it a planned run's ejection is recorded
+        relative to 0 m/s, which the JSON says (``ejection_reference``).
+    events : sequence, optional
+        The controller's switches.
+    """
+    import json
+
+    note = "the winch velocity at t = 0"
+    try:
+        out = summary(scenario, initial_velocity)
+    except ValueError:
+        out, note = summary(scenario, 0.0), "0 m/s (the planned initial velocity was unknown)"
+    out["ejection_reference"] = note
+    return {"dispersion": json.dumps(out, sort_keys=True), "winch_mode": scenario.winch.mode,
+            "controller_events": json.dumps([list(e) for e in events])}
+
+
 class WinchActuator(TetherModel):
     """A model driven through an imperfect winch: ``v = s v_cmd(t - d) + b``.
 

@@ -33,7 +33,10 @@ solved backwards from the plan's end with :func:`scipy.integrate.solve_ivp`, fro
     u = u*(t) - K(t) (x - x*(t)),     K = R^-1 B^T P,
 
 sampled at ``winch.feedback.rate_hz`` and fed through the winch limits with a
-continuous velocity (:class:`FeedbackController`).  The design refuses a Riccati
+continuous velocity (:class:`FeedbackController`); the acceleration is also kept where
+the nominal dumbbell's tension at the sampled state stays within the plan's tension
+bounds (:func:`tension_acceleration_bounds`), so the correction never slackens the
+tether on the model it was designed on.  The design refuses a Riccati
 solve that fails or leaves P not positive semi-definite, and an end-state loop
 ``A - B K`` that is not asymptotically stable.
 """
@@ -228,6 +231,11 @@ class FeedbackController(WinchController):
         """``(t, mode, reason)`` of every switch between feedback and open loop."""
         self._last_state_t = 0.0
         self._next_sample = -math.inf
+        self._state = None
+        self._w = orbital_rate(scenario.orbit.altitude_m) if scenario.orbit.field != "uniform" else 0.0
+        m1, m2 = scenario.master.mass_kg, scenario.subsatellite.mass_kg
+        self._mass = m1 * m2 / (m1 + m2)
+        self._tension = (scenario.planner.tension_min_n, scenario.planner.tension_max_n)
 
     def observe(self, t: float, length: float, velocity: float, theta: float,
                 theta_dot: float) -> None:
@@ -239,6 +247,7 @@ class FeedbackController(WinchController):
         if t + 1e-9 < self._next_sample:
             return
         self._next_sample = t + self.sample_period
+        self._state = (float(length), float(theta), float(theta_dot))
         x_ref, k = self.design.at(t)
         dx = np.array([length, velocity, theta, theta_dot]) - x_ref
         self.correction = float(-k @ dx)
@@ -255,6 +264,15 @@ class FeedbackController(WinchController):
         (LOG.warning if mode == "open_loop" else LOG.info)(
             "winch at t = %.6g s: %s (%s)", t, mode, reason)
 
+    def _within_tension(self, a: float) -> float:
+        """``a`` clipped so that the nominal dumbbell's tension at the last sampled state
+        stays within the plan's bounds (``planner.tension_min_n`` .. ``tension_max_n``):
+        on a short tether the slack margin is a few 1e-5 m/s^2, below any winch limit."""
+        if self.mode != "feedback" or self._state is None:
+            return a
+        lo, hi = tension_acceleration_bounds(self._mass, self._w, *self._state, *self._tension)
+        return min(max(a, lo), hi) if lo <= hi else a
+
     def requested(self, k: int) -> tuple[float, float]:
         t0, t1 = k * self.period, (k + 1) * self.period
         if self.mode == "feedback" and t0 - self._last_state_t > self.settings.state_timeout_s:
@@ -266,9 +284,30 @@ class FeedbackController(WinchController):
         w = self.winch
         v0 = min(max(v0, w.velocity_min_m_s), w.velocity_max_m_s)
         a = (float(self.law.velocity(t1)) - float(self.law.velocity(t0))) / self.period
-        a = min(max(a + self.correction, -w.acceleration_max_m_s2), w.acceleration_max_m_s2)
+        a = self._within_tension(a + self.correction)
+        a = min(max(a, -w.acceleration_max_m_s2), w.acceleration_max_m_s2)
         v1 = min(max(v0 + a * self.period, w.velocity_min_m_s), w.velocity_max_m_s)
         return v0, (v1 - v0) / self.period
+
+
+def tension_acceleration_bounds(mass, w, length, theta, theta_dot, t_min, t_max):
+    """Pay-out accelerations that keep the dumbbell tension
+    ``T = m (L [(theta' - w)^2 - w^2 + 3 w^2 cos^2 theta] - L'')`` (physics.md §2) in
+    ``[t_min, t_max]``: ``(lower, upper)`` [m/s^2].
+
+    Parameters
+    ----------
+    mass : float
+        Reduced mass [kg].
+    w : float
+        Orbit rate [rad/s].
+    length, theta, theta_dot : float
+        [m], [rad], [rad/s].
+    t_min, t_max : float
+        Tension bounds [N].
+    """
+    radial = length * ((theta_dot - w) ** 2 - w * w + 3.0 * w * w * math.cos(theta) ** 2)
+    return radial - t_max / mass, radial - t_min / mass
 
 
 def make_controller(law, scenario) -> WinchController:
@@ -285,4 +324,4 @@ def make_controller(law, scenario) -> WinchController:
 
 
 __all__ = ["Design", "FeedbackController", "FeedbackDesignError", "design",
-           "linearisation", "make_controller", "plan_columns"]
+           "linearisation", "make_controller", "plan_columns", "tension_acceleration_bounds"]

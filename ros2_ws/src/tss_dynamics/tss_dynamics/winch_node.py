@@ -19,8 +19,15 @@ service to appear; 0 = no limit), plan_timeout_s (for the answer, from the start
 wait; 0 = no limit);
 the plan request initial_length_m, final_length_m, duration_s, tension_min_n,
 tension_max_n (defaults: the scenario's ``initial`` and ``planner`` sections);
-control_period_s, velocity_min_m_s, velocity_max_m_s, acceleration_max_m_s2
-(defaults: the scenario's ``winch`` section); min_subscribers, stats_file.
+control_period_s, velocity_min_m_s, velocity_max_m_s, acceleration_max_m_s2, mode
+(``open_loop`` | ``feedback``), feedback_rate_hz (defaults: the scenario's ``winch``
+section); state_wait_s (feedback: the longest wall-time wait for the state of an output
+instant before its command goes out), min_subscribers, stats_file.
+
+Feedback (``mode: feedback``): the node subscribes to ``/tss/tether/state`` and hands
+each state to :class:`tss_dynamics.feedback.FeedbackController`, which holds the law;
+a command at an output instant waits for that instant's state, as the offline runner
+orders them.
 """
 
 from __future__ import annotations
@@ -33,11 +40,12 @@ from rclpy.duration import Duration
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
-from tss_msgs.msg import DeploymentProfile, WinchCommand
+from tss_msgs.msg import DeploymentProfile, TetherState, WinchCommand
 from tss_msgs.srv import PlanDeployment
 
 from tss_dynamics import convert
 from tss_dynamics.deployment import DeploymentError, ProfileLaw, WinchController, make_law
+from tss_dynamics.feedback import FeedbackDesignError, make_controller
 from tss_dynamics.guard import guard_node
 from tss_dynamics.scenario import load_scenario
 from tss_dynamics.spin import run_node
@@ -66,6 +74,9 @@ class WinchNode(Node):
         self.declare_parameter("velocity_min_m_s", w.velocity_min_m_s)
         self.declare_parameter("velocity_max_m_s", w.velocity_max_m_s)
         self.declare_parameter("acceleration_max_m_s2", w.acceleration_max_m_s2)
+        self.declare_parameter("mode", w.mode)
+        self.declare_parameter("feedback_rate_hz", w.feedback.rate_hz)
+        self.declare_parameter("state_wait_s", 2.0)
         pl = self.scenario.planner
         self.declare_parameter("initial_length_m", self.scenario.initial.length_m)
         self.declare_parameter("final_length_m", pl.final_length_m)
@@ -77,11 +88,18 @@ class WinchNode(Node):
         p = self.get_parameter
         self.winch = dataclasses.replace(
             w, control_period_s=p("control_period_s").value, velocity_min_m_s=p("velocity_min_m_s").value,
-            velocity_max_m_s=p("velocity_max_m_s").value, acceleration_max_m_s2=p("acceleration_max_m_s2").value)
+            velocity_max_m_s=p("velocity_max_m_s").value, acceleration_max_m_s2=p("acceleration_max_m_s2").value,
+            mode=p("mode").value,
+            feedback=dataclasses.replace(w.feedback, rate_hz=p("feedback_rate_hz").value))
+        self._check_winch()
 
         self.cmd_pub = self.create_publisher(WinchCommand, "/tss/winch/command", COMMAND_QOS)
         self.plan_pub = self.create_publisher(DeploymentProfile, "/tss/plan", LATCHED_QOS)
         self.create_subscription(Clock, "/clock", self.on_clock, COMMAND_QOS)
+        self.state_t = -1.0
+        self.state_wait_since = None
+        if self.winch.mode == "feedback":
+            self.create_subscription(TetherState, "/tss/tether/state", self.on_state, COMMAND_QOS)
         self.controller: WinchController | None = None
         self.sent: dict[int, object] = {}
         self.pending_k: int | None = None
@@ -161,8 +179,11 @@ class WinchNode(Node):
             self._fail(f"the planner refused: {res.message if res else 'no answer'}")
             return
         prof = res.profile
+        cols = {"t": list(prof.time), "length": list(prof.length), "velocity": list(prof.velocity),
+                "theta": list(prof.in_plane_angle), "theta_dot": list(prof.in_plane_rate)}
         law = ProfileLaw(list(prof.time), list(prof.velocity), list(prof.acceleration),
-                         metadata={"objective": prof.objective}, source="planner service")
+                         metadata={"objective": prof.objective}, source="planner service",
+                         columns={k: v for k, v in cols.items() if len(v) == len(prof.time)})
         self.get_logger().info(f"plan received: cost {res.cost:.6g}, final-state error "
                                f"{res.final_state_error:.3g} m, solved in {res.solve_time:.2f} s")
         self._use(law, prof)
@@ -184,7 +205,10 @@ class WinchNode(Node):
                                        [], [], [], float("nan"), float("nan"))
 
     def _use(self, law, profile_msg) -> None:
-        self.controller = WinchController(law, self.winch)
+        try:
+            self.controller = make_controller(law, dataclasses.replace(self.scenario, winch=self.winch))
+        except FeedbackDesignError as exc:
+            self._fail(f"winch.mode feedback: {exc}")
         if profile_msg is not None:
             self.plan_pub.publish(profile_msg)
             self.plans_published += 1
@@ -203,9 +227,37 @@ class WinchNode(Node):
             return
         self._send(k)
 
+    def on_state(self, msg: TetherState) -> None:
+        """Feedback: hand the measured state to the controller (the law is in
+        :mod:`tss_dynamics.feedback`); a command waiting for this state goes out."""
+        t = msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec
+        self.state_t = t
+        if self.controller is not None and hasattr(self.controller, "observe"):
+            self.controller.observe(t, msg.deployed_length, msg.deployment_velocity,
+                                    msg.in_plane_angle, msg.in_plane_angle_rate)
+        if self.pending_k is not None and self.controller is not None:
+            self._send(self.pending_k)
+
+    def _awaits_state(self, k: int) -> bool:
+        """Feedback: period k starts at an output instant whose state has not arrived yet
+        (the offline runner's order: that state first, then the command).  Waits at most
+        ``state_wait_s`` of wall time, then sends without it (the controller falls back to
+        the plan after its state timeout)."""
+        if not hasattr(self.controller, "observe"):
+            return False
+        t0 = k * self.winch.control_period_s
+        out_dt = 1.0 / self.scenario.output.rate_hz
+        if abs(t0 / out_dt - round(t0 / out_dt)) > 1e-6 or self.state_t >= t0 - 1e-9:
+            self.state_wait_since = None
+            return False
+        now = time.monotonic()
+        self.state_wait_since = self.state_wait_since or now
+        return now - self.state_wait_since < self.get_parameter("state_wait_s").value
+
     def _send(self, k: int) -> None:
         need = int(self.get_parameter("min_subscribers").value)
-        if self.cmd_pub.get_subscription_count() < need:
+        if self.cmd_pub.get_subscription_count() < need or (
+                k not in self.sent and self._awaits_state(k)):
             self.pending_k = k
             return
         self.pending_k = None
@@ -225,6 +277,13 @@ class WinchNode(Node):
         self.cmd_pub.publish(convert.winch_command(cmd.t, cmd.velocity, cmd.acceleration))
         self.published += 1
 
+    def _check_winch(self) -> None:
+        if self.winch.feedback.rate_hz * self.winch.control_period_s > 1.0 + 1e-9:
+            self._fail(f"feedback_rate_hz = {self.winch.feedback.rate_hz:g} Hz exceeds the control "
+                       f"rate {1.0 / self.winch.control_period_s:g} Hz")
+        if self.winch.mode not in ("open_loop", "feedback"):
+            self._fail(f"mode {self.winch.mode!r}: use open_loop or feedback")
+
     def _fail(self, why: str) -> None:
         self.failure = why
         self.get_logger().error(why)
@@ -238,6 +297,8 @@ class WinchNode(Node):
                 json.dump({"node": "winch", "published": {"/tss/winch/command": self.published,
                                                           "/tss/plan": self.plans_published},
                            "refused": self.refused, "first_refusal": self.first_refusal,
+                           "mode": self.winch.mode,
+                           "controller_events": list(getattr(self.controller, "events", [])),
                            "failure": self.failure}, f)
         if self.context.ok():
             self.cmd_pub.wait_for_all_acked(Duration(seconds=2.0))

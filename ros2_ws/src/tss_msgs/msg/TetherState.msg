@@ -20,6 +20,9 @@ float64 distance
 # Angle of the master->subsatellite vector from the local vertical (z) in the orbital
 # plane, positive ahead in the flight direction: atan2(x, z) [rad].
 float64 in_plane_angle
+# Rate of in_plane_angle relative to the orbital frame: d/dt atan2(x, z) =
+# (z x' - x z') / (x^2 + z^2) of the master->subsatellite position and velocity [rad/s].
+float64 in_plane_angle_rate
 # Angle of the master->subsatellite vector out of the orbital plane: asin(y / |r|) [rad].
 float64 out_of_plane_angle
 
