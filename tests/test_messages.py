@@ -7,7 +7,8 @@ from tss_msgs.srv import PlanDeployment
 def test_messages_have_the_documented_fields():
     expected = {
         TetherState: ["header", "model", "deployed_length", "deployment_velocity", "distance",
-                      "in_plane_angle", "out_of_plane_angle", "node_positions", "node_velocities",
+                      "in_plane_angle", "in_plane_angle_rate", "out_of_plane_angle", "node_positions",
+                      "node_velocities",
                       "node_arc_length", "axial_force", "tension_master", "tension_subsatellite",
                       "slack_elements"],
         SatelliteState: ["header", "name", "pose", "twist"],

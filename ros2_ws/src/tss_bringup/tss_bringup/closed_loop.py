@@ -4,7 +4,7 @@ For each bag that carries a plan on ``/tss/plan``: the final length error agains
 plan's end length, the final in-plane angle, the slack time and the largest rebound
 shortfall (:func:`tss_bringup.metrics.compute_metrics`, through the report's
 :func:`~tss_bringup.report.bag_metrics`), the peak tension, and the largest angle
-error from the plan during it; the winch mode and dispersions come from the bag's
+error from the plan during it (wrapped to ±180°); the winch mode and dispersions come from the bag's
 ``custom_data``.  The figure overlays the planned and flown ``theta(t)``, ``L(t)`` and
 ``T(t)`` (the tension at the winch).
 
@@ -56,7 +56,8 @@ def row(path) -> dict:
             "winch_mode": meta.get("winch_mode", "open_loop"),
             "final_length_error_m": float(s["deployed_length"][-1] - plan["length"][-1]),
             "final_angle_deg": math.degrees(float(s["in_plane_angle"][-1])),
-            "max_angle_error_deg": math.degrees(float(np.max(np.abs(s["in_plane_angle"][inside] - ref)))),
+            "max_angle_error_deg": math.degrees(float(np.max(np.abs(
+                np.angle(np.exp(1j * (s["in_plane_angle"][inside] - ref))))))),
             "slack_time_s": met["slack"]["total_duration_s"],
             "max_shortfall_m": met["rebound"]["max_shortfall_m"],
             "peak_tension_n": tension,
@@ -88,7 +89,7 @@ def figure(paths, out: Path, tension_limit: float | None = None) -> str:
         bag, plan = load_bag(path), read_plan(path)
         meta = _custom_data(Path(path))
         label = f"{bag.scenario}: {meta.get('winch_mode', 'open_loop')}"
-        st = _style(i + 1)
+        st = {**_style(i + 1), "linestyle": "-"}
         axes[0].plot(bag.t, np.degrees(bag.series["in_plane_angle"]), label=label, **st)
         axes[1].plot(bag.t, bag.series["deployed_length"], **st)
         axes[2].plot(bag.t, bag.series["tension_master"], **st)

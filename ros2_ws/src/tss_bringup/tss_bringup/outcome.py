@@ -6,7 +6,9 @@ the winch uses), and the bag goes to a new place (never into an existing file or
 non-empty directory).  After: the run succeeded only if every node ended cleanly, no
 winch command was refused by the winch or rejected by the dynamics, the dynamics
 reached the end time, the bag holds every message published, and the tether reached
-the length the profile plans for the end time.
+the length the profile plans for the end time (not checked for a winch with a velocity
+error or delay, ``dispersion.winch``, nor for ``winch.mode: feedback``, whose end state
+is judged by what the run is for: docs/closed-loop.md).
 """
 
 from __future__ import annotations
@@ -104,6 +106,8 @@ def judge(scenario, summary: dict, node_failure: str) -> str:
             return f"the bag holds {got} of the {n} messages published on {topic}"
     planned = summary.get("planned_final_length_m")
     final = summary["final_length_m"]
+    if scenario.dispersion.winch.active or scenario.winch.mode == "feedback":
+        planned = None   # a dispersed winch or a correcting one is not expected to end on the plan
     if planned is not None and math.isfinite(planned):
         tol = LENGTH_TOLERANCE_M + LENGTH_TOLERANCE_REL * abs(planned)
         if abs(final - planned) > tol:
