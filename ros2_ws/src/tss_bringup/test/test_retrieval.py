@@ -55,3 +55,36 @@ def test_retrieval_under_dispersions_feedback_holds_the_plan_where_open_loop_mis
     assert fb_max < 4.5
     # the 1 % fast winch alone pays in 1 % x 500 m = 5 m too much
     assert abs(ol_len - 5.0) < 0.1 and ol_end > 5.0
+
+
+def test_bags_of_both_modes_carry_plan_mode_and_dispersions(tmp_path):
+    """./tss simulate's bags of the short retrieval (2 deg angle error, +20 % mass): the
+    closed-loop table read back from them has the feedback within 1 m / 0.5 deg of the
+    planned end, without slack, and the open loop more than 1.5 deg off and slack for more
+    than 100 s; custom_data names
+    the mode and both mass values (nominal 43.5 kg, flown 52.2 kg).  The plan keeps
+    T >= 1 mN: a plan that rides T = 0 leaves a controller no margin against slack."""
+    from tss_bringup import closed_loop
+    from tss_bringup.simulate import simulate
+
+    rows = {}
+    for mode in ("open_loop", "feedback"):
+        sc = load_scenario("default", {
+            "model": "dumbbell", "end_time_s": 3200.0, "initial": {"length_m": 600.0},
+            "planner": {"final_length_m": 100.0, "duration_s": 3000.0, "tension_min_n": 0.001},
+            "winch": {"mode": mode, "control_period_s": 0.5},
+            "dispersion": {"initial_angle_error_rad": math.radians(2.0),
+                           "subsatellite_mass_scale": 1.2}})
+        out = simulate(sc, tmp_path / mode)
+        assert out["success"], out
+        rows[mode] = closed_loop.row(tmp_path / mode)
+    fb, ol = rows["feedback"], rows["open_loop"]
+    assert fb["winch_mode"] == "feedback" and ol["winch_mode"] == "open_loop"
+    assert fb["dispersion"]["nominal"]["subsatellite_mass_kg"] == 43.5
+    assert abs(fb["dispersion"]["flown"]["subsatellite_mass_kg"] - 52.2) < 1e-9
+    assert abs(fb["final_length_error_m"]) < 1.0 and abs(fb["final_angle_deg"]) < 0.5
+    assert abs(ol["final_angle_deg"]) > 1.5 and ol["slack_time_s"] > 100.0
+    assert fb["slack_time_s"] == 0.0
+    print({k: (ol[k], fb[k]) for k in ("final_length_error_m", "final_angle_deg", "slack_time_s")})
+    text = closed_loop.table([ol, fb])
+    assert text.count("\n") == 4 and "| feedback |" in text

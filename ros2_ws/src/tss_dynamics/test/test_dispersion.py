@@ -154,3 +154,15 @@ def test_summary_carries_both_sets():
     assert out["nominal"]["subsatellite_mass_kg"] == pytest.approx(sc.subsatellite.mass_kg)
     assert out["flown"]["subsatellite_mass_kg"] == pytest.approx(0.8 * sc.subsatellite.mass_kg)
     assert out["flown"]["winch_delay_s"] == 0.5 and out["nominal"]["winch_delay_s"] == 0.0
+
+
+def test_stiffness_and_damping_dispersions_reach_the_flexible_models():
+    """The lumped model flies EA = 0.5 x pi d^2/4 E and c = 1.5 x c_nominal; the nominal
+    scenario (what the planner sees) keeps its values."""
+    sc = load_scenario("smoke", {"model": "lumped", "dispersion": {
+        "tether_stiffness_scale": 0.5, "tether_damping_scale": 1.5}})
+    model = make_model(sc, initial_velocity=0.72)
+    ea = sc.tether.youngs_modulus_pa * math.pi * sc.tether.diameter_m ** 2 / 4.0
+    assert model.EA == pytest.approx(0.5 * ea, rel=1e-12)
+    assert model.scenario.tether.damping_n_s == pytest.approx(1.5 * sc.tether.damping_n_s)
+    assert sc.tether.youngs_modulus_pa == 3.0e10
