@@ -41,3 +41,4 @@ def test_feedback_mission_holds_the_plan_through_a_fast_winch(tmp_path, ros_doma
     assert disp["flown"]["winch_velocity_scale"] == pytest.approx(1.02)
     assert disp["nominal"]["in_plane_angle_rad"] == 0.0
     assert disp["flown"]["in_plane_angle_rad"] == pytest.approx(0.03)
+    assert json.loads(meta["controller_events"]) == []   # the state never went missing

@@ -398,13 +398,14 @@ def _conclude(scenario, bag, stats, failure, codes, run_id, did, interrupted) ->
     if (bag / "metadata.yaml").is_file():
         update_custom_data(bag, {"outcome": "failed" if out["failure"] else "success",
                                  "failure": out["failure"], "run_id": run_id,
-                                 **_dispersion_data(scenario, bag)})
+                                 **_dispersion_data(scenario, bag, out)})
     return out
 
 
-def _dispersion_data(scenario, bag) -> dict:
-    """The bag's ``dispersion`` / ``winch_mode`` entries, the ejection relative to the
-    first winch command (the plan's initial velocity)."""
+def _dispersion_data(scenario, bag, out) -> dict:
+    """The bag's ``dispersion`` / ``winch_mode`` / ``controller_events`` entries (the
+    ejection relative to the first winch command, the plan's initial velocity; the
+    events from the winch node's statistics)."""
     from tss_bringup.bagio import BagError, read_messages
     from tss_dynamics.dispersion import custom_data
 
@@ -415,7 +416,8 @@ def _dispersion_data(scenario, bag) -> dict:
             break
     except BagError:
         pass
-    return custom_data(scenario, v0)
+    events = out.get("nodes", {}).get("winch", {}).get("controller_events", [])
+    return custom_data(scenario, v0, events)
 
 
 def main(argv=None) -> int:
