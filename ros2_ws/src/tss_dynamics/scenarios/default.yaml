@@ -103,7 +103,7 @@ winch:                       # winch controller: one command per control period,
     rate_tolerance_rad_s: 0.001   # angle-rate error weighted as 1 [rad/s]
     velocity_tolerance_m_s: 0.05  # velocity error weighted as 1 [m/s]
     acceleration_tolerance_m_s2: 0.001  # the control: acceleration correction weighted as 1 [m/s^2] (~0.04 N of tension at 40 kg)
-    state_timeout_s: 5.0     # no state for longer than this: fall back to the open-loop plan (logged, recorded) [s]
+    state_timeout_s: 5.0     # no state for longer than this: fall back to the open-loop plan (logged, recorded); must exceed 1 / output.rate_hz [s]
 
 integrator:                  # HHT-alpha for the index-3 DAE of the ANCF-ALE model (physics.md §4)
   step_s: 0.05               # nominal time step [s]

@@ -38,6 +38,10 @@ def test_settings_that_cannot_work_are_refused():
     with pytest.raises(SettingsError, match="exceeds the control rate"):
         load_scenario("smoke", {"winch": {"mode": "feedback", "control_period_s": 0.5,
                                           "feedback": {"rate_hz": 4.0}}})
+    # open loop ignores the feedback rate (a 5 s control period is fine there)
+    load_scenario("smoke", {"winch": {"control_period_s": 5.0}})
+    with pytest.raises(SettingsError, match="state_timeout_s = 0.4 s must exceed"):
+        load_scenario("smoke", {"winch": {"mode": "feedback", "feedback": {"state_timeout_s": 0.4}}})
     with pytest.raises(SettingsError, match="acceleration_tolerance_m_s2"):
         load_scenario("smoke", {"winch": {"feedback": {"acceleration_tolerance_m_s2": -1.0}}})
     sc = load_scenario("smoke", {"winch": {"mode": "feedback"}})

@@ -284,7 +284,7 @@ class WinchSettings:
     feedback: FeedbackSettings = field(default_factory=FeedbackSettings)
 
     def validate(self):
-        if self.feedback.rate_hz * self.control_period_s > 1.0 + 1e-9:
+        if self.mode == "feedback" and self.feedback.rate_hz * self.control_period_s > 1.0 + 1e-9:
             raise ValueError(f"feedback.rate_hz = {self.feedback.rate_hz:g} Hz exceeds the control "
                              f"rate 1 / control_period_s = {1.0 / self.control_period_s:g} Hz")
         if self.velocity_min_m_s > self.velocity_max_m_s:
@@ -377,6 +377,14 @@ class Scenario:
     """How the flown system differs from this nominal one (:mod:`tss_dynamics.dispersion`)."""
     source: str = ""
     """File the scenario was read from (set by the loader)."""
+
+    def validate(self):
+        fb = self.winch.feedback
+        if self.winch.mode == "feedback" and fb.state_timeout_s <= 1.0 / self.output.rate_hz:
+            raise ValueError(f"winch.feedback.state_timeout_s = {fb.state_timeout_s:g} s must exceed "
+                             f"the state's output interval 1 / output.rate_hz = "
+                             f"{1.0 / self.output.rate_hz:g} s, or the feedback falls back "
+                             f"between every two states")
 
     def to_dict(self) -> dict:
         return as_dict(self)

@@ -278,7 +278,8 @@ class WinchNode(Node):
         self.published += 1
 
     def _check_winch(self) -> None:
-        if self.winch.feedback.rate_hz * self.winch.control_period_s > 1.0 + 1e-9:
+        if (self.winch.mode == "feedback"
+                and self.winch.feedback.rate_hz * self.winch.control_period_s > 1.0 + 1e-9):
             self._fail(f"feedback_rate_hz = {self.winch.feedback.rate_hz:g} Hz exceeds the control "
                        f"rate {1.0 / self.winch.control_period_s:g} Hz")
         if self.winch.mode not in ("open_loop", "feedback"):
