@@ -11,7 +11,7 @@ def test_messages_have_the_documented_fields():
                       "node_arc_length", "axial_force", "tension_master", "tension_subsatellite",
                       "slack_elements"],
         SatelliteState: ["header", "name", "pose", "twist"],
-        WinchCommand: ["header", "velocity", "acceleration"],
+        WinchCommand: ["header", "velocity", "acceleration", "control_period", "velocities", "accelerations"],
         DeploymentProfile: ["header", "objective", "time", "length", "velocity", "acceleration",
                             "tension", "in_plane_angle", "in_plane_rate", "cost", "final_state_error"],
         PlanDeployment.Request: ["initial_length", "final_length", "duration", "tension_min",

@@ -88,4 +88,17 @@ if [[ $FORCE == 1 || "$(cat "$STAMPS/colcon" 2>/dev/null)" != "$build_hash" || !
   ) || { log "colcon build failed (log: ros2_ws/log/tss-build.log)"; exit 1; }
   echo "$build_hash" > "$STAMPS/colcon"
 fi
+
+# ---- 4. Numba kernels compiled into the cache ------------------------------------
+# Keyed by the kernel sources (tss_dynamics/jit.py source_hash): after an edit of a
+# kernel, or on a fresh clone, the compilation happens here with progress lines
+# instead of silently in the first mission.  The same cache directory as ./tss uses.
+(
+  set +u
+  unset _ROS_WHEELS_BOOTSTRAP_COMPLETE
+  # shellcheck disable=SC1091
+  source "$WS/install/setup.bash"
+  export NUMBA_CACHE_DIR="$ROOT/.cache/numba" TSS_NUMBA_QUIET=1
+  "$VENV/bin/python" -m tss_dynamics.warm --if-needed
+) || { log "compiling the Numba kernels failed"; exit 1; }
 log "ready"

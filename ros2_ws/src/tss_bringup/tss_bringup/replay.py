@@ -121,7 +121,9 @@ def resimulate(bag, domain_id: int | None = None, timeout_s: float = 60.0, progr
         st = m.msg.header.stamp
         t = round(st.sec + 1e-9 * st.nanosec, 9)
         if m.topic == "/tss/winch/command":
-            commands[t] = (m.msg.velocity, m.msg.acceleration)
+            c = m.msg   # a single command or a horizon (bags before horizons have no arrays)
+            commands[t] = convert.winch_command(t, c.velocity, c.acceleration, getattr(c, "control_period", 0.0),
+                                                getattr(c, "velocities", ()), getattr(c, "accelerations", ()))
         else:
             recorded[t] = m.msg
     env = dict(os.environ)
@@ -146,7 +148,7 @@ def resimulate(bag, domain_id: int | None = None, timeout_s: float = 60.0, progr
     def on_clock(msg):
         t = round(msg.clock.sec + 1e-9 * msg.clock.nanosec, 9)
         if t in commands:
-            pub.publish(convert.winch_command(t, *commands[t]))
+            pub.publish(commands[t])
 
     node.create_subscription(Clock, "/clock", on_clock, qos)
     from tss_bringup.recorder_node import import_message_type

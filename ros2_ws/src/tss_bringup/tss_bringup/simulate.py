@@ -3,9 +3,12 @@
 The bag holds the same topics and types as a mission on the ROS graph:
 ``/clock``, ``/tss/tether/state``, ``/tss/tether/nodes``, ``/tss/tether/markers``,
 ``/tss/master/state``, ``/tss/subsatellite/state``, ``/tss/winch/command`` and, when
-the deployment comes from a plan, ``/tss/plan`` (latched).  Messages are built by
-:mod:`tss_dynamics.convert` and serialized by rclpy, exactly as the dynamics node
-publishes them; log time = simulation time.
+the deployment comes from a plan, ``/tss/plan`` (latched).  The state messages are
+encoded from the snapshot arrays by :mod:`tss_dynamics.cdr`, the bytes the dynamics
+node publishes; the winch commands go one message per horizon of
+``winch.horizon_periods`` control periods and ``/clock`` at every horizon start and
+state instant (:mod:`tss_dynamics.horizon`), as on the ROS graph; log time =
+simulation time.
 """
 
 from __future__ import annotations
@@ -23,7 +26,7 @@ from rclpy.serialization import serialize_message
 from tss_bringup.bagio import BagWriter
 from tss_bringup.planning import make_law, resolve_deployment
 from tss_bringup.progress import Progress
-from tss_dynamics import convert
+from tss_dynamics import cdr, convert
 from tss_dynamics.runner import run
 from tss_dynamics.scenario import SettingsError, load_scenario
 
@@ -95,18 +98,26 @@ def simulate(scenario, bag_path: Path, model_name: str | None = None, end_time: 
             writer.write("/tss/plan", 0, serialize_message(plan_msg))
         writer.write(convert.VIEW_FRAME_TOPIC, 0, serialize_message(convert.view_frame_transform()))
 
-        def on_command(t, velocity, acceleration):
-            ns = convert.time_ns(t)
-            writer.write("/clock", ns, serialize_message(convert.clock(t)))
-            writer.write("/tss/winch/command", ns,
-                         serialize_message(convert.winch_command(t, velocity, acceleration)))
+        sizes, period = convert.SATELLITE_MARKER_SIZE_M, scenario.winch.control_period_s
+        last_clock = [-1]
+
+        def write_clock(ns):
+            if ns != last_clock[0]:
+                writer.write("/clock", ns, cdr.clock_ns(ns))
+                last_clock[0] = ns
+
+        def on_horizon(cmds):
+            ns = convert.time_ns(cmds[0].t)
+            write_clock(ns)
+            writer.write("/tss/winch/command", ns, cdr.horizon_command(cmds, period))
 
         def on_snapshot(snap):
             ns = convert.time_ns(snap.t)
-            for topic, msg in convert.snapshot_messages(snap):
-                writer.write(topic, ns, serialize_message(msg))
+            for topic, data in cdr.snapshot_messages(snap, sizes):
+                writer.write(topic, ns, data)
+            write_clock(ns)
 
-        summary = run(scenario, on_snapshot=on_snapshot, on_command=on_command,
+        summary = run(scenario, on_snapshot=on_snapshot, on_horizon=on_horizon,
                       progress=progress, end_time=end_time)
     finally:
         writer.close()

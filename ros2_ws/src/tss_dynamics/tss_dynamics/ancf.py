@@ -57,7 +57,7 @@ from tss_dynamics.integrator import (SNAP_FLOOR_FRACTION, DOF_COORDINATE, DOF_MU
                                      STATUS_MERGE, STATUS_RETRIEVED, ST_ITERS, ST_JACOBIANS, ST_PHI, ST_PIVOTED, ST_REJECTED,
                                      ST_STEPS, HHTAlpha, assemble_system,
                                      consistent_accelerations, hht_steps)
-from tss_dynamics.interface import (BodyState, Snapshot, SolverFailure, TetherModel,
+from tss_dynamics.interface import (BodyState, Probe, Snapshot, SolverFailure, TetherModel,
                                     check_advance, relative_angles, slack_count)
 from tss_dynamics.orbit import Orbit
 from tss_dynamics.satellite import make_body
@@ -393,6 +393,17 @@ class AncfModel(TetherModel):
             newton_iterations=self.newton_iterations,
             constraint_residual=float(np.abs(phi[self._dyn == DOF_MULTIPLIER]).max()),
         )
+
+    def probe(self) -> Probe:
+        """:meth:`snapshot`'s tension, slack count, length and distance only (no nodes,
+        no bodies, no messages), from the Gauss-point forces the integrator evaluated at
+        the accepted state (``_ngp_state``, the same evaluation :meth:`snapshot` repeats)."""
+        lay = self.layout
+        axial = self._ngp_state.mean(axis=1)
+        rel = self.q[lay.sub:lay.sub + 3] - self.q[lay.master:lay.master + 3]
+        tension = max(float(axial[0]), float(axial[-1]), float(axial.max()))
+        return Probe(self._t, self.deployed_length, float(np.linalg.norm(rel)), tension,
+                     slack_count(axial))
 
     def _body_state(self, body, off, position) -> BodyState:
         block = self.q[off:off + body.n_block]

@@ -14,8 +14,6 @@ and on a stock install also on ``/tf_static`` (:func:`view_frame_tf`, for RViz).
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 from builtin_interfaces.msg import Duration, Time
 from geometry_msgs.msg import Point, Pose, PoseArray, Quaternion, Transform, TransformStamped, Vector3
@@ -107,33 +105,17 @@ def satellite_state(t: float, b: BodyState) -> SatelliteState:
     return m
 
 
-def _tangent_quaternion(d: np.ndarray) -> Quaternion:
-    """Quaternion turning the x axis onto the direction ``d`` (shortest arc)."""
-    n = float(np.linalg.norm(d))
-    if n == 0.0:
-        return Quaternion(w=1.0)
-    u = d / n
-    c = u[0]  # cos of the angle between x and u
-    if c < -1.0 + 1e-12:
-        return Quaternion(x=0.0, y=0.0, z=1.0, w=0.0)
-    axis = np.array([0.0, -u[2], u[1]])  # x × u
-    w = math.sqrt(0.5 * (1.0 + c))
-    s = 0.5 / w
-    return Quaternion(x=float(axis[0] * s), y=float(axis[1] * s), z=float(axis[2] * s), w=w)
-
-
 def node_poses(s: Snapshot) -> PoseArray:
-    """Tether nodes as poses; each orientation turns x onto the local tangent."""
+    """Tether nodes as poses; each orientation turns x onto the local tangent
+    (:func:`tss_dynamics.cdr.tangent_quaternions`)."""
+    from tss_dynamics.cdr import tangent_quaternions
+
     m = PoseArray()
     m.header = header(s.t)
     p = np.asarray(s.node_positions, dtype=float)
-    n = len(p)
-    for i in range(n):
-        if n < 2:
-            d = np.array([0.0, 0.0, 1.0])
-        else:
-            d = p[min(i + 1, n - 1)] - p[max(i - 1, 0)]
-        m.poses.append(Pose(position=_point(p[i]), orientation=_tangent_quaternion(d)))
+    for pos, q in zip(p, tangent_quaternions(p)):
+        m.poses.append(Pose(position=_point(pos), orientation=Quaternion(
+            x=float(q[0]), y=float(q[1]), z=float(q[2]), w=float(q[3]))))
     return m
 
 
@@ -185,11 +167,17 @@ def view_frame_tf(t: float = 0.0):
     return TFMessage(transforms=[view_frame_transform(t)])
 
 
-def winch_command(t: float, velocity: float, acceleration: float) -> WinchCommand:
+def winch_command(t: float, velocity: float, acceleration: float, period: float = 0.0,
+                  velocities=(), accelerations=()) -> WinchCommand:
+    """A single command (no ``velocities``) or a horizon of ``len(velocities)`` control
+    periods of ``period`` [s] starting at ``t`` [s] (``tss_msgs/msg/WinchCommand.msg``)."""
     m = WinchCommand()
     m.header = header(t)
     m.velocity = float(velocity)
     m.acceleration = float(acceleration)
+    m.control_period = float(period)
+    m.velocities = [float(v) for v in velocities]
+    m.accelerations = [float(a) for a in accelerations]
     return m
 
 

@@ -11,8 +11,10 @@ publish_rate_hz : float
 real_time_factor : float
     Simulated seconds per wall second; 0 = as fast as possible.
 lockstep : bool
-    Wait at the start of every control period for the winch command stamped for it
-    (deterministic runs faster than real time).
+    Integrate a control period only with the winch command stamped for it
+    (deterministic runs faster than real time).  Commands come one per period or a
+    horizon of ``winch.horizon_periods`` per message (``tss_msgs/msg/WinchCommand.msg``);
+    the node integrates as long as it holds commands and waits only when they run out.
 command_timeout_s : float
     Wall time a lockstep period may wait for its command before the run ends (after the
     first command), and the wait for ``min_subscribers`` at the start.
@@ -30,6 +32,10 @@ min_subscribers : int
     Start only when every state publisher has this many subscribers (e.g. the
     recorder), so that nothing is published before it can be recorded.
 
+``/clock`` is published at every horizon start, every state publication and the end
+(:func:`tss_dynamics.horizon.clock_due`), and repeated every 0.5 s of wall time while
+waiting for a command.
+
 Publishes ``/clock``, ``/tss/tether/state``, ``/tss/tether/nodes``,
 ``/tss/tether/markers``, ``/tss/master/state``, ``/tss/subsatellite/state``;
 subscribes ``/tss/winch/command``.  Topic names can be remapped with ``--ros-args -r``.
@@ -38,7 +44,6 @@ subscribes ``/tss/winch/command``.  Topic names can be remapped with ``--ros-arg
 from __future__ import annotations
 
 import json
-import math
 import time
 from collections import Counter
 
@@ -50,7 +55,7 @@ from geometry_msgs.msg import PoseArray, TransformStamped
 from tss_msgs.msg import SatelliteState, TetherState, WinchCommand
 from visualization_msgs.msg import MarkerArray
 
-from tss_dynamics import convert
+from tss_dynamics import cdr, convert, horizon
 from tss_dynamics.interface import SolverFailure
 from tss_dynamics.models import make_model
 from tss_dynamics.scenario import load_scenario
@@ -58,6 +63,8 @@ from tss_dynamics.deployment import WinchLimiter
 from tss_dynamics.guard import guard_node
 from tss_dynamics.spin import run_node
 
+TICK_BUDGET_S = 0.02
+"""Wall time one timer callback may spend integrating before the executor runs again [s]."""
 STATE_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=5000,
                        reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
 
@@ -91,7 +98,8 @@ class DynamicsNode(Node):
         self.timeout = float(p("command_timeout_s").value)
         self.first_timeout = float(p("first_command_timeout_s").value)
         self.end_time = p("end_time_s").value or self.scenario.end_time_s
-        self.n_periods = int(math.ceil(self.end_time / self.period - 1e-9))
+        self.n_periods = horizon.period_count(self.end_time, self.period)
+        self.horizon = int(self.scenario.winch.horizon_periods)
         self.limiter = WinchLimiter(self.scenario.winch)
 
         self.pub = {
@@ -124,47 +132,57 @@ class DynamicsNode(Node):
 
     # -- callbacks -----------------------------------------------------------------
     def on_command(self, msg: WinchCommand) -> None:
-        """Store the command for the period its stamp falls in, after the limit check:
-        a non-finite or over-limit command is rejected, logged, and the winch holds the
-        velocity it had reached for that period (the run goes on)."""
+        """Store a single command or each period of a horizon (``WinchCommand.msg``)."""
         if self.guard is not None:
             self.guard.check_topic("/tss/winch/command")
         t = msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec
-        k = int(round(t / self.period))
-        if k < self.k:
-            return  # a repeat of a period already integrated
-        cmd = self.limiter.submit(k * self.period, msg.velocity, msg.acceleration, self.period)
+        try:
+            periods = horizon.unpack(int(round(t / self.period)), msg.velocity, msg.acceleration,
+                                     msg.velocities, msg.accelerations)
+        except ValueError as exc:
+            self.get_logger().error(f"winch command at t = {t:.3f} s ignored: {exc}")
+            return
+        for k, velocity, acceleration in periods:
+            self._store_command(k, velocity, acceleration)
+
+    def _store_command(self, k: int, velocity: float, acceleration: float) -> None:
+        """Store the command of period k after the limit check: a non-finite or
+        over-limit command is rejected, logged, and the winch holds the velocity it had
+        reached for that period (the run goes on).  Repeats are ignored."""
+        if k < self.k or k in self.commands:
+            return  # a repeat of a period already integrated or stored
+        cmd = self.limiter.submit(k * self.period, velocity, acceleration, self.period)
         if not cmd.accepted:
             self.rejected += 1
-            self.get_logger().error(f"winch command at t = {t:.3f} s rejected ({cmd.reason}); "
+            self.get_logger().error(f"winch command at t = {k * self.period:.3f} s rejected ({cmd.reason}); "
                                     f"holding {cmd.velocity:.6g} m/s")
         self.commands[k] = (cmd.velocity, cmd.acceleration)
 
     def on_tick(self) -> None:
-        """Advance one control period when its command (lockstep) and the wall clock allow."""
+        """Advance control periods while their commands (lockstep) and the wall clock allow,
+        for at most :data:`TICK_BUDGET_S` of wall time, then let the executor deliver."""
         if self.finished:
             return
         now = time.monotonic()
         if not self.started:
             self._start(now)
             return
+        deadline = now + TICK_BUDGET_S
+        while not self.finished and self._step_one(now) and time.monotonic() < deadline:
+            pass
+
+    def _step_one(self, now: float) -> bool:
+        """Integrate period k if its command is here (lockstep); False when it must wait."""
         if self.k >= self.n_periods:
             self._finish("end time reached")
-            return
-        if self.rtf > 0.0 and now < self.wall_start + self.k * self.period / self.rtf:
-            return
+            return False
+        if self.rtf > 0.0 and time.monotonic() < self.wall_start + self.k * self.period / self.rtf:
+            return False
         if self.k in self.commands:  # lockstep: the command stamped for this period
             self.current = self.commands.pop(self.k)
         elif self.lockstep or self.model is None and not self.commands:
-            limit = self.first_timeout if self.model is None else self.timeout
-            if self.waiting_since is None:
-                self.waiting_since = now
-            elif limit > 0.0 and now - self.waiting_since > limit:
-                self._finish(self._timeout_reason(limit), error=True)
-            elif now - self.last_clock_wall > 0.5:   # late joiners: repeat the clock
-                self._publish("/clock", convert.clock(self.k * self.period))
-                self.last_clock_wall = now
-            return
+            self._wait_for_command(now)
+            return False
         self.waiting_since = None
         if self.model is None:
             self._build_model(self.current[0])
@@ -173,12 +191,23 @@ class DynamicsNode(Node):
             self.model.advance(t_end, *self.current)
         except SolverFailure as exc:
             self._finish(f"solver failure at t = {self.model.t:.3f} s: {exc}", error=True)
-            return
+            return False
         self.k += 1
         if self.k % self.publish_every == 0 or self.k >= self.n_periods:
             self._publish_state()
-        self._publish("/clock", convert.clock(self.k * self.period))
-        self.last_clock_wall = now
+        if horizon.clock_due(self.k, self.horizon, self.publish_every, self.n_periods):
+            self._publish_clock(self.k * self.period)
+        return True
+
+    def _wait_for_command(self, now: float) -> None:
+        """No command for period k yet: time out, or repeat the clock for late joiners."""
+        limit = self.first_timeout if self.model is None else self.timeout
+        if self.waiting_since is None:
+            self.waiting_since = now
+        elif limit > 0.0 and now - self.waiting_since > limit:
+            self._finish(self._timeout_reason(limit), error=True)
+        elif now - self.last_clock_wall > 0.5:   # late joiners: repeat the clock
+            self._publish_clock(self.k * self.period)
 
     # -- helpers -------------------------------------------------------------------
     def _timeout_reason(self, limit: float) -> str:
@@ -201,8 +230,7 @@ class DynamicsNode(Node):
         self.started = True
         self.waiting_since = None
         self.wall_start = now
-        self._publish("/clock", convert.clock(0.0))
-        self.last_clock_wall = now
+        self._publish_clock(0.0)
 
     def _build_model(self, initial_velocity: float) -> None:
         """The model, started with the pay-out velocity of the first command (as offline)."""
@@ -228,9 +256,14 @@ class DynamicsNode(Node):
         self.pub[topic].publish(msg)
         self.counts[topic] += 1
 
+    def _publish_clock(self, t: float) -> None:
+        self._publish("/clock", cdr.clock(t))
+        self.last_clock_wall = time.monotonic()
+
     def _publish_state(self) -> None:
-        for topic, msg in convert.snapshot_messages(self.model.snapshot()):
-            self._publish(topic, msg)
+        """The state messages, encoded from the snapshot arrays (:mod:`tss_dynamics.cdr`)."""
+        for topic, data in cdr.snapshot_messages(self.model.snapshot(), convert.SATELLITE_MARKER_SIZE_M):
+            self._publish(topic, data)
 
     def _finish(self, why: str, error: bool = False) -> None:
         self.finished = True

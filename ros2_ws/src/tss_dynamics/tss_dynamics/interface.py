@@ -106,6 +106,39 @@ class Snapshot:
     constraint_residual: float = 0.0
 
 
+@dataclass(frozen=True)
+class Probe:
+    """The few figures of a state the runner samples at every control period.
+
+    Attributes
+    ----------
+    t : float
+        Simulation time [s].
+    deployed_length : float
+        Unstretched length paid out [m].
+    distance : float
+        Distance between the satellites' centres of mass [m].
+    tension : float
+        Largest of the end tensions and the element axial forces [N] (``-inf`` with no
+        elements).
+    slack_elements : int
+        As :attr:`Snapshot.slack_elements`.
+    """
+
+    t: float
+    deployed_length: float
+    distance: float
+    tension: float
+    slack_elements: int
+
+
+def probe_of(s: Snapshot) -> Probe:
+    """The :class:`Probe` of a snapshot (the one definition of its ``tension``)."""
+    tension = max(float(s.tension_master), float(s.tension_subsatellite),
+                  float(s.axial_force.max()) if s.axial_force.size else -math.inf)
+    return Probe(s.t, s.deployed_length, s.distance, tension, s.slack_elements)
+
+
 def check_advance(t_now: float, t_end: float, velocity: float, acceleration: float,
                   eps: float = 1e-12) -> None:
     """Refuse an :meth:`TetherModel.advance` call that cannot be integrated.
@@ -188,3 +221,8 @@ class TetherModel(abc.ABC):
     @abc.abstractmethod
     def snapshot(self) -> Snapshot:
         """The current state."""
+
+    def probe(self) -> Probe:
+        """The current state's :class:`Probe`, equal to ``probe_of(self.snapshot())``;
+        models override it with a cheaper evaluation of the same arithmetic."""
+        return probe_of(self.snapshot())

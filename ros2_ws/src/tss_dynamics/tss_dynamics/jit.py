@@ -42,6 +42,30 @@ def cache_dir() -> str:
 
 
 _CACHE_DIR = cache_dir()
+_STAMP = "warm.done"
+"""File written in the cache directory once :mod:`tss_dynamics.warm` has filled it."""
+
+
+def is_cached() -> bool:
+    """Whether :mod:`tss_dynamics.warm` has compiled this source version's kernels."""
+    return (Path(_CACHE_DIR) / _STAMP).is_file()
+
+
+def mark_cached() -> None:
+    Path(_CACHE_DIR).mkdir(parents=True, exist_ok=True)
+    (Path(_CACHE_DIR) / _STAMP).write_text(source_hash() + "\n")
+
+
+def _announce() -> None:
+    """One line on stderr when this process will compile kernels (no warm cache yet)."""
+    import sys
+
+    if not is_cached() and not os.environ.get("TSS_NUMBA_QUIET"):
+        print(f"[numba] no compiled kernels for this source version in {_CACHE_DIR}: compiling on "
+              f"first use (about a minute; `./tss setup` does it ahead)", file=sys.stderr, flush=True)
+
+
+_announce()
 
 
 def njit(*args, **kwargs):

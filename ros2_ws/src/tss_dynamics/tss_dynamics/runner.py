@@ -10,7 +10,9 @@ period's advance there (same command, velocity continued), which never happens w
 output interval is a multiple of ``P`` (the shipped scenarios).
 
 The run's figures (peak tension, slack events) are sampled at every control-period
-boundary, not only at the output rate.  A
+boundary, not only at the output rate, from the model's cheap
+:meth:`~tss_dynamics.interface.TetherModel.probe`; full snapshots are taken only at the
+output times.  A
 :class:`~tss_dynamics.interface.SolverFailure` ends the run cleanly: the summary
 carries the message and everything up to the last good state has been emitted.
 """
@@ -23,7 +25,8 @@ import time
 from dataclasses import dataclass, field
 
 from tss_dynamics.deployment import WinchController, make_law
-from tss_dynamics.interface import SolverFailure
+from tss_dynamics.horizon import horizon_index, horizon_periods_of, period_count
+from tss_dynamics.interface import SolverFailure, probe_of
 from tss_dynamics.models import make_model
 
 LOG = logging.getLogger(__name__)
@@ -116,8 +119,27 @@ class _Throttle:
             self.callback(fraction, text)
 
 
+def _horizon_commands(controller, k: int, periods: int, t_final: float, summary, on_reject) -> dict:
+    """The commands of periods ``k ..`` to the end of k's horizon (``periods`` per horizon,
+    :mod:`tss_dynamics.horizon`) or of the run, computed in order as the winch node
+    streams them; refusals are counted and reported here."""
+    n_periods = period_count(t_final, controller.period)
+    end = horizon_periods_of(horizon_index(k, periods), periods, n_periods).stop
+    out = {}
+    for kk in range(k, max(end, k + 1)):
+        cmd = controller.command(kk, end_time=t_final)
+        if not cmd.accepted:
+            summary.rejected_commands += 1
+            if len(summary.rejections) < 100:
+                summary.rejections.append(cmd)
+            if on_reject is not None:
+                on_reject(cmd)
+        out[kk] = cmd
+    return out
+
+
 def run(scenario, model=None, on_snapshot=None, on_command=None, progress=None, end_time=None,
-        on_reject=None, law=None) -> RunSummary:
+        on_reject=None, law=None, on_horizon=None) -> RunSummary:
     """Simulate ``scenario`` from the model's current time to ``end_time``.
 
     Parameters
@@ -137,6 +159,10 @@ def run(scenario, model=None, on_snapshot=None, on_command=None, progress=None, 
         Final simulation time [s]; default ``scenario.end_time_s``.
     on_reject : callable(WinchCommand), optional
         Called for every command the limiter refuses (also logged as a warning).
+    on_horizon : callable(list of WinchCommand), optional
+        Called with the commands of each horizon (``winch.horizon_periods`` periods,
+        :mod:`tss_dynamics.horizon`) before the first of them is applied, as the winch
+        node streams them.
     law : DeploymentLaw, optional
         Default :func:`~tss_dynamics.deployment.make_law` (which refuses
         ``deployment.kind: plan``: pass :func:`tss_bringup.planning.make_law`'s law).
@@ -169,25 +195,28 @@ def run(scenario, model=None, on_snapshot=None, on_command=None, progress=None, 
     report = _Throttle(progress, PROGRESS_INTERVAL_S)
     state = {"slack": None, "last_emit": -math.inf}
 
-    def sample(snap, emit):
-        tension = max(float(snap.tension_master), float(snap.tension_subsatellite),
-                      float(snap.axial_force.max()) if snap.axial_force.size else -math.inf)
-        if tension > summary.peak_tension:
-            summary.peak_tension, summary.peak_tension_time = tension, snap.t
-        slack = snap.slack_elements > 0
+    def sample(probe):
+        if probe.tension > summary.peak_tension:
+            summary.peak_tension, summary.peak_tension_time = probe.tension, probe.t
+        slack = probe.slack_elements > 0
         if state["slack"] is False and slack:
             summary.slack_events += 1
         state["slack"] = slack
-        summary.final_time = snap.t
-        summary.final_length, summary.final_distance = snap.deployed_length, snap.distance
-        if emit:
-            state["last_emit"] = snap.t
-            summary.snapshots += 1
-            if on_snapshot is not None:
-                on_snapshot(snap)
+        summary.final_time = probe.t
+        summary.final_length, summary.final_distance = probe.deployed_length, probe.distance
 
+    def emit():
+        snap = model.snapshot()
+        sample(probe_of(snap))
+        state["last_emit"] = snap.t
+        summary.snapshots += 1
+        if on_snapshot is not None:
+            on_snapshot(snap)
+
+    horizon = int(scenario.winch.horizon_periods)
+    ahead = {}
     j = int(math.floor(t_start / out_dt + _TIME_TOL)) + 1  # next output index after t_start
-    sample(model.snapshot(), True)
+    emit()
     k = controller.period_index(t_start)
     try:
         while model.t < t_final - tol:
@@ -196,13 +225,11 @@ def run(scenario, model=None, on_snapshot=None, on_command=None, progress=None, 
             if t1 - t0 <= tol:
                 k += 1
                 continue
-            cmd = controller.command(k, end_time=t_final)
-            if not cmd.accepted:
-                summary.rejected_commands += 1
-                if len(summary.rejections) < 100:
-                    summary.rejections.append(cmd)
-                if on_reject is not None:
-                    on_reject(cmd)
+            if k not in ahead:
+                ahead = _horizon_commands(controller, k, horizon, t_final, summary, on_reject)
+                if on_horizon is not None:
+                    on_horizon(list(ahead.values()))
+            cmd = ahead.pop(k)
             if on_command is not None:
                 on_command(cmd.t, cmd.velocity, cmd.acceleration)
             while True:
@@ -210,7 +237,7 @@ def run(scenario, model=None, on_snapshot=None, on_command=None, progress=None, 
                 if t_out < t1 - tol:
                     if t_out > model.t + tol:
                         model.advance(t_out, cmd.velocity_at(model.t), cmd.acceleration)
-                        sample(model.snapshot(), True)
+                        emit()
                     j += 1
                     continue
                 break
@@ -220,7 +247,10 @@ def run(scenario, model=None, on_snapshot=None, on_command=None, progress=None, 
             if on_output:
                 j += 1
             is_last = t1 >= t_final - tol
-            sample(model.snapshot(), on_output or is_last)
+            if on_output or is_last:
+                emit()
+            else:
+                sample(model.probe())
             report((model.t - t_start) / (t_final - t_start),
                    f"t = {model.t:.1f} / {t_final:.1f} s, L = {summary.final_length:.3f} m")
             k += 1

@@ -255,6 +255,8 @@ class WinchSettings:
     velocity_max_m_s: float = field(default=10.0, metadata={"min": 0.0})
     velocity_min_m_s: float = -10.0
     acceleration_max_m_s2: float = field(default=1.0, metadata={"min": 0.0})
+    horizon_periods: int = field(default=10, metadata={"min": 1})
+    """Control periods per winch command message (tss_msgs/WinchCommand.msg)."""
 
     def validate(self):
         if self.velocity_min_m_s > self.velocity_max_m_s:

@@ -1,13 +1,15 @@
-"""winch_controller_node: streams the deployment profile to the winch, one command per period.
+"""winch_controller_node: streams the deployment profile to the winch, a horizon of periods per message.
 
 At start it obtains the deployment law: from the planner service (``source: planner``,
 objective and constraints from the scenario's ``planner`` section, the objective
 overridable by a parameter), from a profile CSV (``source: profile``) or from the
 scenario's own ``deployment`` section (``source: scenario``).  A profile is published
-latched on ``/tss/plan``.  Then, whenever ``/clock`` enters control period k, it sends
-the command of period k on ``/tss/winch/command`` (stamped ``k * period``), so the
-stream runs at a fixed rate in simulation time and a lockstep dynamics node is
-deterministic.  A constant or table law is published on ``/tss/plan`` too, sampled at
+latched on ``/tss/plan``.  Then it streams the commands on ``/tss/winch/command`` one
+horizon per message (``horizon_periods`` control periods stamped at the first one,
+``tss_msgs/msg/WinchCommand.msg``), up to ``lead_horizons`` horizons ahead of the
+control period ``/clock`` is in, so a lockstep dynamics node is deterministic and waits
+only when its horizon runs out (a feedback controller would send a horizon of its
+feedback period with no lead).  A constant or table law is published on ``/tss/plan`` too, sampled at
 1 Hz (objective ``constant`` / ``table``, tension and angles empty), so the bag always
 holds the profile that was flown.  Commands outside the velocity/acceleration limits or not finite are
 refused and logged, never sent; the hold command goes out instead.
@@ -20,7 +22,9 @@ wait; 0 = no limit);
 the plan request initial_length_m, final_length_m, duration_s, tension_min_n,
 tension_max_n (defaults: the scenario's ``initial`` and ``planner`` sections);
 control_period_s, velocity_min_m_s, velocity_max_m_s, acceleration_max_m_s2
-(defaults: the scenario's ``winch`` section); min_subscribers, stats_file.
+(defaults: the scenario's ``winch`` section); horizon_periods (default the scenario's
+``winch.horizon_periods``), lead_horizons, end_time_s (0 = the scenario's; no command
+beyond it); min_subscribers, stats_file.
 """
 
 from __future__ import annotations
@@ -36,7 +40,7 @@ from rosgraph_msgs.msg import Clock
 from tss_msgs.msg import DeploymentProfile, WinchCommand
 from tss_msgs.srv import PlanDeployment
 
-from tss_dynamics import convert
+from tss_dynamics import cdr, convert, horizon
 from tss_dynamics.deployment import DeploymentError, ProfileLaw, WinchController, make_law
 from tss_dynamics.guard import guard_node
 from tss_dynamics.scenario import load_scenario
@@ -74,6 +78,9 @@ class WinchNode(Node):
         self.declare_parameter("tension_max_n", pl.tension_max_n)
         self.declare_parameter("min_subscribers", 0)
         self.declare_parameter("stats_file", "")
+        self.declare_parameter("horizon_periods", 0)
+        self.declare_parameter("lead_horizons", 10)
+        self.declare_parameter("end_time_s", 0.0)
         p = self.get_parameter
         self.winch = dataclasses.replace(
             w, control_period_s=p("control_period_s").value, velocity_min_m_s=p("velocity_min_m_s").value,
@@ -83,7 +90,13 @@ class WinchNode(Node):
         self.plan_pub = self.create_publisher(DeploymentProfile, "/tss/plan", LATCHED_QOS)
         self.create_subscription(Clock, "/clock", self.on_clock, COMMAND_QOS)
         self.controller: WinchController | None = None
-        self.sent: dict[int, object] = {}
+        self.sent: dict[int, list] = {}   # horizons sent that the clock has not left
+        self.next_horizon = 0
+        self.last_clock_k = -1
+        self.horizon = int(p("horizon_periods").value or w.horizon_periods)
+        self.lead = int(p("lead_horizons").value)
+        end = p("end_time_s").value or self.scenario.end_time_s
+        self.n_periods = horizon.period_count(end, self.winch.control_period_s)
         self.pending_k: int | None = None
         self.published = 0
         self.refused = 0
@@ -194,23 +207,37 @@ class WinchNode(Node):
 
     # -- streaming -------------------------------------------------------------------
     def on_clock(self, msg: Clock) -> None:
-        """Send the command of the control period the clock has entered."""
+        """Stream the horizons up to ``lead_horizons`` ahead of the clock's period."""
         t = msg.clock.sec + 1e-9 * msg.clock.nanosec
-        period = self.winch.control_period_s
-        k = int(t / period + 1e-9)
+        k = int(t / self.winch.control_period_s + 1e-9)
         if self.controller is None:
             self.pending_k = k
             return
         self._send(k)
 
     def _send(self, k: int) -> None:
+        """Send every horizon not yet sent up to the lead; a clock repeated while the
+        dynamics waits (it lost nothing but may have joined late) re-sends k's horizon."""
         need = int(self.get_parameter("min_subscribers").value)
         if self.cmd_pub.get_subscription_count() < need:
             self.pending_k = k
             return
         self.pending_k = None
-        cmd = self.sent.get(k)
-        if cmd is None:
+        m = horizon.horizon_index(k, self.horizon)
+        if k == self.last_clock_k and m in self.sent:
+            self._publish_horizon(m, self.sent[m])
+        self.last_clock_k = k
+        last = min(m + self.lead, horizon.horizon_index(self.n_periods - 1, self.horizon))
+        while self.next_horizon <= last:
+            self.sent = {h: c for h, c in self.sent.items() if h >= m}
+            self.sent[self.next_horizon] = self._horizon_commands(self.next_horizon)
+            self._publish_horizon(self.next_horizon, self.sent[self.next_horizon])
+            self.next_horizon += 1
+
+    def _horizon_commands(self, m: int) -> list:
+        """The applied commands of horizon m, in period order; refusals logged (hold sent)."""
+        cmds = []
+        for k in horizon.horizon_periods_of(m, self.horizon, self.n_periods):
             cmd = self.controller.command(k)
             if not cmd.accepted:
                 self.refused += 1
@@ -221,8 +248,11 @@ class WinchNode(Node):
             unsafe = self.controller.limiter.check(cmd.velocity, cmd.acceleration, cmd.duration)
             if unsafe:  # the hold itself would break a limit: never sent
                 self._fail(f"internal error: the command for t = {cmd.t:.3f} s breaks a limit ({unsafe})")
-            self.sent = {k: cmd}  # keep only the latest (repeat requests for it)
-        self.cmd_pub.publish(convert.winch_command(cmd.t, cmd.velocity, cmd.acceleration))
+            cmds.append(cmd)
+        return cmds
+
+    def _publish_horizon(self, m: int, cmds: list) -> None:
+        self.cmd_pub.publish(cdr.horizon_command(cmds, self.winch.control_period_s))
         self.published += 1
 
     def _fail(self, why: str) -> None:

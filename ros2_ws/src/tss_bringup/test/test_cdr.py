@@ -1,0 +1,75 @@
+"""The array CDR writer (tss_dynamics.cdr) encodes the messages of tss_dynamics.convert:
+rclpy reads its bytes back as messages equal, field for field, to what it reads back from
+its own serialisation of the message objects (float32 colours are rounded alike), and
+they are never longer (rclpy's buffers carry uninitialised padding and trailing bytes
+of its size estimate, so bytes are not compared one for one); on model snapshots
+and on edge cases (a tangent along -x, a zero tangent, one node, a slack tether)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from rclpy.serialization import deserialize_message, serialize_message
+
+from tss_msgs.msg import WinchCommand
+
+from tss_dynamics import cdr, convert
+from tss_dynamics.interface import BodyState, Snapshot
+from tss_dynamics.models import make_model
+from tss_dynamics.scenario import load_scenario
+
+
+def synthetic(points: np.ndarray, t: float = 12.3456789, slack: int = 0) -> Snapshot:
+    n = len(points)
+    rng = np.random.default_rng(n)
+    q = rng.normal(size=4)
+    return Snapshot(
+        t=t, model="ancf", deployed_length=101.5, deployment_velocity=-0.25, distance=99.0,
+        in_plane_angle=0.1, out_of_plane_angle=-1e-3, node_positions=points,
+        node_velocities=rng.normal(size=(n, 3)), node_arc_length=np.linspace(0.0, 100.0, n),
+        axial_force=rng.normal(size=max(n - 1, 0)), tension_master=0.5, tension_subsatellite=-0.1,
+        slack_elements=slack,
+        master=BodyState("master", rng.normal(size=3), rng.normal(size=3), q / np.linalg.norm(q),
+                         rng.normal(size=3)),
+        subsatellite=BodyState("subsatellite", rng.normal(size=3), rng.normal(size=3)))
+
+
+def assert_same(snap: Snapshot) -> None:
+    fast = cdr.snapshot_messages(snap, convert.SATELLITE_MARKER_SIZE_M)
+    slow = convert.snapshot_messages(snap)
+    assert [t for t, _ in fast] == [t for t, _ in slow]
+    for (topic, data), (_, msg) in zip(fast, slow):
+        ref = serialize_message(msg)
+        assert deserialize_message(data, type(msg)) == deserialize_message(ref, type(msg)), topic
+        assert len(data) <= len(ref), topic
+    clock = convert.clock(snap.t)
+    assert deserialize_message(cdr.clock(snap.t), type(clock)) == clock
+
+
+@pytest.mark.parametrize("model", ["ancf", "dumbbell"])
+def test_model_snapshots_serialize_alike(model):
+    sc = load_scenario("smoke")
+    m = make_model(sc, model, initial_velocity=0.72)
+    m.advance(20.0, 0.72, -0.72 / 250.0)
+    assert_same(m.snapshot())
+
+
+def test_edge_cases_serialize_alike():
+    line = np.array([[0.0, 0.0, 0.0], [-1.0, 0.0, 0.0], [-2.0, 1e-20, 0.0], [-2.0, 1e-20, 0.0]])
+    assert_same(synthetic(line, slack=2))                 # tangent along -x, a zero tangent
+    assert_same(synthetic(np.array([[1.0, 2.0, 3.0]])))   # a single node
+    assert_same(synthetic(np.zeros((0, 3))))             # no node: empty sequences of both kinds
+    assert_same(synthetic(np.random.default_rng(3).normal(size=(41, 3)), t=0.0))
+
+
+def test_winch_commands_serialize_alike():
+    for args in ((0.1, 0.5, -0.02), (2.0, 0.25, 0.0, 0.1, [0.25, 0.24, float("nan")], [0.0, -0.1, 0.2])):
+        ref = serialize_message(convert.winch_command(*args))
+        data = cdr.winch_command(*args)
+        assert len(data) <= len(ref)
+        a = deserialize_message(data, WinchCommand)
+        b = deserialize_message(ref, WinchCommand)
+        assert (a.header, a.velocity, a.acceleration, a.control_period) == \
+            (b.header, b.velocity, b.acceleration, b.control_period)
+        np.testing.assert_array_equal(a.velocities, b.velocities)   # NaN-aware equality
+        np.testing.assert_array_equal(a.accelerations, b.accelerations)

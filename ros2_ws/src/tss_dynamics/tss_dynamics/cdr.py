@@ -1,0 +1,272 @@
+"""Snapshot -> CDR bytes straight from the arrays: the state messages without message objects.
+
+The bytes decode to the messages of :mod:`tss_dynamics.convert`, field for field, as
+those of ``rclpy.serialization.serialize_message`` do (test_cdr.py); they are the
+encoding itself, without the uninitialised alignment and trailing bytes rclpy's buffers
+carry, written here without
+building one Python object per node: a sequence of ``geometry_msgs/Point`` is one
+``float64`` block of the ``(n, 3)`` array.  Used where the per-message Python work is the
+cost (``./tss simulate`` and the dynamics node publish these bytes; rclpy publishes
+serialized messages as they are).
+
+Encoding: plain little-endian CDR (XCDR1) as Fast DDS writes it, a 4-byte
+encapsulation header ``00 01 00 00`` and every primitive aligned to its size counted
+from the end of that header; strings are a ``uint32`` length (NUL included), the bytes
+and a NUL; sequences a ``uint32`` count and the elements.  No ROS import: this is bytes
+and NumPy only.
+"""
+
+from __future__ import annotations
+
+import math
+import struct
+
+import numpy as np
+
+HEAD = b"\x00\x01\x00\x00"
+FRAME = b"orbital"
+_MARKER_ADD, _LINE_STRIP, _CUBE = 0, 4, 1
+
+
+class Writer:
+    """Append CDR fields to a buffer; offsets count from after the encapsulation header."""
+
+    __slots__ = ("parts", "n")
+
+    def __init__(self):
+        self.parts = [HEAD]
+        self.n = 0
+
+    def _pad(self, size: int) -> None:
+        r = self.n % size
+        if r:
+            self.parts.append(b"\x00" * (size - r))
+            self.n += size - r
+
+    def raw(self, fmt: str, size: int, align: int, *values) -> None:
+        self._pad(align)
+        self.parts.append(struct.pack("<" + fmt, *values))
+        self.n += size
+
+    def u32(self, v: int) -> None:
+        self.raw("I", 4, 4, v)
+
+    def i32(self, v: int) -> None:
+        self.raw("i", 4, 4, v)
+
+    def f64s(self, *v) -> None:
+        self.raw(f"{len(v)}d", 8 * len(v), 8, *v)
+
+    def f32s(self, *v) -> None:
+        self.raw(f"{len(v)}f", 4 * len(v), 4, *v)
+
+    def boolean(self, v: bool) -> None:
+        self.parts.append(b"\x01" if v else b"\x00")
+        self.n += 1
+
+    def string(self, s: bytes) -> None:
+        self.u32(len(s) + 1)
+        self.parts.append(s + b"\x00")
+        self.n += len(s) + 1
+
+    def f64_block(self, a: np.ndarray, count: int) -> None:
+        """A sequence of ``count`` elements made of float64 only (``a`` holds them all:
+        ``float64[]``, ``Point[]``, ...); the data aligned to 8 bytes, no padding when empty."""
+        self.u32(count)
+        if count:
+            self._pad(8)
+            data = np.ascontiguousarray(a, dtype="<f8").tobytes()
+            self.parts.append(data)
+            self.n += len(data)
+
+    def time(self, ns: int) -> None:
+        self.raw("iI", 8, 4, ns // 1_000_000_000, ns % 1_000_000_000)
+
+    def header(self, ns: int, frame: bytes = FRAME) -> None:
+        self.time(ns)
+        self.string(frame)
+
+    def bytes(self) -> bytes:
+        return b"".join(self.parts)
+
+
+def time_ns(t: float) -> int:
+    """Simulation time [s] -> non-negative integer nanoseconds, as :func:`convert.to_time`."""
+    return int(round(max(0.0, t) * 1e9))
+
+
+def clock(t: float) -> bytes:
+    """``rosgraph_msgs/Clock`` at simulation time ``t`` [s]."""
+    return clock_ns(time_ns(t))
+
+
+def clock_ns(ns: int) -> bytes:
+    """``rosgraph_msgs/Clock`` at ``ns`` nanoseconds of simulation time."""
+    return HEAD + struct.pack("<iI", ns // 1_000_000_000, ns % 1_000_000_000)
+
+
+def winch_command(t: float, velocity: float, acceleration: float, period: float = 0.0,
+                  velocities=(), accelerations=()) -> bytes:
+    """``tss_msgs/WinchCommand``: a single command, or a horizon of ``len(velocities)``
+    control periods of ``period`` [s] (``tss_msgs/msg/WinchCommand.msg``)."""
+    w = Writer()
+    w.header(time_ns(t))
+    w.f64s(float(velocity), float(acceleration), float(period))
+    w.f64_block(np.asarray(velocities, dtype=float), len(velocities))
+    w.f64_block(np.asarray(accelerations, dtype=float), len(accelerations))
+    return w.bytes()
+
+
+def horizon_command(cmds, period: float) -> bytes:
+    """The ``WinchCommand`` horizon of consecutive applied commands (objects with ``t``,
+    ``velocity``, ``acceleration``; :class:`tss_dynamics.deployment.WinchCommand`)."""
+    v = [c.velocity for c in cmds]
+    a = [c.acceleration for c in cmds]
+    return winch_command(cmds[0].t, v[0], a[0], period, v, a)
+
+
+def tether_state(s) -> bytes:
+    """``tss_msgs/TetherState`` of a :class:`~tss_dynamics.interface.Snapshot`."""
+    w = Writer()
+    w.header(time_ns(s.t))
+    w.string(s.model.encode())
+    w.f64s(float(s.deployed_length), float(s.deployment_velocity), float(s.distance),
+           float(s.in_plane_angle), float(s.out_of_plane_angle))
+    n = len(s.node_positions)
+    w.f64_block(s.node_positions, n)
+    w.f64_block(s.node_velocities, len(s.node_velocities))
+    w.f64_block(s.node_arc_length, len(s.node_arc_length))
+    w.f64_block(s.axial_force, len(s.axial_force))
+    w.f64s(float(s.tension_master), float(s.tension_subsatellite))
+    w.u32(int(s.slack_elements))
+    return w.bytes()
+
+
+def tangent_quaternions(p: np.ndarray) -> np.ndarray:
+    """Quaternions ``[x, y, z, w]`` turning the x axis onto each node's tangent, shape (n, 4).
+
+    The tangent of node i is ``p[i+1] - p[i-1]`` (one-sided at the ends; +z for a single
+    node); the rotation is the shortest arc ``(x × u) / (2 w), w = sqrt((1 + u_x) / 2)``
+    with ``u`` the unit tangent, 180 deg about z for a tangent along -x and the identity
+    for a zero tangent.
+
+    Parameters
+    ----------
+    p : ndarray, shape (n, 3)
+        Node positions [m].
+    """
+    p = np.asarray(p, dtype=float)
+    n = len(p)
+    q = np.zeros((n, 4))
+    q[:, 3] = 1.0
+    if n == 0:
+        return q
+    if n < 2:
+        d = np.array([[0.0, 0.0, 1.0]])
+    else:
+        i = np.arange(n)
+        d = p[np.minimum(i + 1, n - 1)] - p[np.maximum(i - 1, 0)]
+    norm = np.sqrt(np.einsum("ij,ij->i", d, d))
+    ok = norm > 0.0
+    u = d[ok] / norm[ok, None]
+    c = u[:, 0]
+    back = c < -1.0 + 1e-12
+    w = np.sqrt(0.5 * (1.0 + np.where(back, 0.0, c)))
+    half = 0.5 / w
+    qo = np.column_stack([np.zeros_like(c), -u[:, 2] * half, u[:, 1] * half, w])
+    qo[back] = (0.0, 0.0, 1.0, 0.0)
+    q[ok] = qo
+    return q
+
+
+def node_poses(s) -> bytes:
+    """``geometry_msgs/PoseArray`` of the tether nodes (orientation along the tangent)."""
+    p = np.asarray(s.node_positions, dtype=float)
+    w = Writer()
+    w.header(time_ns(s.t))
+    block = np.hstack([p, tangent_quaternions(p)]) if len(p) else np.zeros((0, 7))
+    w.f64_block(block, len(p))
+    return w.bytes()
+
+
+def _pose(w: Writer, position, q) -> None:
+    w.f64s(float(position[0]), float(position[1]), float(position[2]),
+           float(q[0]), float(q[1]), float(q[2]), float(q[3]))
+
+
+def _marker_tail(w: Writer, points: np.ndarray | None) -> None:
+    """``Marker`` fields after ``color``: lifetime 0, not frame-locked, the points, nothing else."""
+    w.raw("iI", 8, 4, 0, 0)               # lifetime
+    w.boolean(False)                      # frame_locked
+    w.f64_block(points if points is not None else np.zeros((0, 3)), 0 if points is None else len(points))
+    key = w.n % 8                         # the rest is constant but for its alignment
+    rest = _EMPTY_TAILS.get(key)
+    if rest is None:
+        t = Writer()
+        t.parts, t.n = [], key
+        t.u32(0)                          # colors
+        t.string(b"")                     # texture_resource
+        t.header(0, b"")                  # texture: CompressedImage header
+        t.string(b"")                     # texture.format
+        t.u32(0)                          # texture.data
+        t.u32(0)                          # uv_coordinates
+        t.string(b"")                     # text
+        t.string(b"")                     # mesh_resource
+        t.string(b"")                     # mesh_file.filename
+        t.u32(0)                          # mesh_file.data
+        t.boolean(False)                  # mesh_use_embedded_materials
+        rest = _EMPTY_TAILS[key] = (b"".join(t.parts), t.n - key)
+    w.parts.append(rest[0])
+    w.n += rest[1]
+
+
+_EMPTY_TAILS: dict = {}
+"""Encoded empty tail of a ``Marker`` by the alignment (offset mod 8) it starts at."""
+
+
+def markers(s, sizes: dict) -> bytes:
+    """``visualization_msgs/MarkerArray``: the tether line strip and one cube per satellite
+    (``sizes``: cube edge per body name [m]), as :func:`tss_dynamics.convert.markers`."""
+    ns = time_ns(s.t)
+    w = Writer()
+    w.u32(3)
+    slack = s.slack_elements > 0
+    w.header(ns)
+    w.string(b"tss")
+    w.raw("iii", 12, 4, 0, _LINE_STRIP, _MARKER_ADD)
+    _pose(w, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0))
+    w.f64s(0.5, 0.0, 0.0)
+    w.f32s(1.0, 0.3 if slack else 0.8, 0.1, 1.0)
+    _marker_tail(w, np.asarray(s.node_positions, dtype=float))
+    for i, b in enumerate((s.master, s.subsatellite), start=1):
+        size = float(sizes[b.name])
+        w.header(ns)
+        w.string(b"tss")
+        w.raw("iii", 12, 4, i, _CUBE, _MARKER_ADD)
+        _pose(w, b.position, b.orientation_xyzw)
+        w.f64s(size, size, size)
+        w.f32s(0.6, 0.7, 1.0, 1.0)
+        _marker_tail(w, None)
+    return w.bytes()
+
+
+def satellite_state(t: float, b) -> bytes:
+    """``tss_msgs/SatelliteState`` of one :class:`~tss_dynamics.interface.BodyState`."""
+    w = Writer()
+    w.header(time_ns(t))
+    w.string(b.name.encode())
+    _pose(w, b.position, b.orientation_xyzw)
+    v, om = b.velocity, b.angular_velocity
+    w.f64s(float(v[0]), float(v[1]), float(v[2]), float(om[0]), float(om[1]), float(om[2]))
+    return w.bytes()
+
+
+def snapshot_messages(s, sizes: dict) -> list[tuple[str, bytes]]:
+    """(topic, CDR bytes) for one snapshot, in the order of :func:`convert.snapshot_messages`."""
+    return [
+        ("/tss/tether/state", tether_state(s)),
+        ("/tss/tether/nodes", node_poses(s)),
+        ("/tss/tether/markers", markers(s, sizes)),
+        ("/tss/master/state", satellite_state(s.t, s.master)),
+        ("/tss/subsatellite/state", satellite_state(s.t, s.subsatellite)),
+    ]

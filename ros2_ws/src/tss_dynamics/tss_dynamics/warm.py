@@ -1,0 +1,52 @@
+"""``python -m tss_dynamics.warm``: compile the Numba kernels into the cache, with progress.
+
+Run by ``./tss setup`` (tools/setup.sh) once per kernel-source version
+(:func:`tss_dynamics.jit.source_hash`), so that no later command spends its first
+minute compiling in silence.  Each model path a mission can take is stepped a few
+control periods (ANCF-ALE with point-mass and with rigid end bodies, the lumped
+model), which makes Numba compile and cache every kernel those paths call.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+
+from tss_dynamics.jit import cache_dir, is_cached, mark_cached
+from tss_dynamics.models import make_model
+from tss_dynamics.scenario import load_scenario
+
+PATHS = (
+    ("ancf, point-mass bodies", "ancf", {}),
+    ("ancf, rigid bodies", "ancf", {"master": {"rigid": True}, "subsatellite": {"rigid": True}}),
+    ("lumped", "lumped", {}),
+)
+"""(label, model, scenario overrides of ``smoke``) of the paths compiled."""
+
+
+def warm(stream=sys.stderr) -> float:
+    """Compile (or load) every path of :data:`PATHS`; return the wall time [s]."""
+    t_all = time.perf_counter()
+    for label, model, overrides in PATHS:
+        t0 = time.perf_counter()
+        print(f"[numba] compiling the {label} kernels into {cache_dir()} ...", file=stream, flush=True)
+        sc = load_scenario("smoke", overrides or None)
+        m = make_model(sc, model, initial_velocity=0.72)
+        for k in range(1, 4):
+            m.advance(k * sc.winch.control_period_s, 0.72, -0.72 / 250.0)
+        m.snapshot()
+        print(f"[numba]   {label}: {time.perf_counter() - t0:.1f} s", file=stream, flush=True)
+    mark_cached()
+    return time.perf_counter() - t_all
+
+
+def main(argv=None) -> int:
+    args = sys.argv[1:] if argv is None else argv
+    if "--if-needed" in args and is_cached():
+        return 0
+    print(f"[numba] kernels compiled and cached in {warm():.1f} s", file=sys.stderr)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
