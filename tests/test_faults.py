@@ -29,6 +29,19 @@ SHORT_FINAL_M = 10.0 + 0.72 * 20.0 - 0.5 * 0.72 / 250.0 * 20.0 ** 2
 """smoke's table v = 0.72 (1 - t / 250) m/s integrated over 20 s from 10 m."""
 
 
+def period_commands(bag: Path) -> list:
+    """``(k, velocity, acceleration)`` of every control period the bag's winch commands
+    cover (a horizon message carries several, tss_msgs/msg/WinchCommand.msg)."""
+    from tss_dynamics.horizon import unpack
+
+    out = []
+    for m in read_messages(bag, ["/tss/winch/command"]):
+        c, st = m.msg, m.msg.header.stamp
+        out += unpack(round((st.sec + 1e-9 * st.nanosec) / 0.1), c.velocity, c.acceleration,
+                      c.velocities, c.accelerations)
+    return out
+
+
 def write_scenario(path: Path, doc: dict) -> Path:
     path.write_text(yaml.safe_dump(doc))
     return path
@@ -86,7 +99,7 @@ def test_concurrent_missions_on_default_settings_are_isolated(tmp_path):
     assert ca == 0 and cb == 0, (oa.get("failure"), ea[-2000:], ob.get("failure"), eb[-2000:])
     assert oa["final_length_m"] == pytest.approx(SHORT_FINAL_M, abs=1e-3)
     assert ob["final_length_m"] == pytest.approx(10.0 + 0.2 * 20.0, abs=1e-3)
-    cmds_b = [m.msg.velocity for m in read_messages(tmp_path / "bag_b", ["/tss/winch/command"])]
+    cmds_b = [v for _, v, _ in period_commands(tmp_path / "bag_b")]
     assert len(cmds_b) >= 200 and all(v == pytest.approx(0.2, abs=1e-12) for v in cmds_b)
     assert oa["domain_id"] != ob["domain_id"]
 
@@ -228,9 +241,9 @@ def test_refused_commands_fail_the_run_and_no_command_breaks_a_limit(tmp_path):
     assert "exceeds winch.velocity_max_m_s = 10 m/s" in proc.stdout
     meta = custom_data(bag)
     assert meta["outcome"] == "failed" and "refused" in meta["failure"]
-    cmds = [m.msg for m in read_messages(bag, ["/tss/winch/command"])]
+    cmds = period_commands(bag)
     assert len(cmds) >= 50
-    assert all(-10.0 <= c.velocity <= 10.0 and abs(c.acceleration) <= 1.0 for c in cmds)
+    assert all(-10.0 <= v <= 10.0 and abs(a) <= 1.0 for _, v, a in cmds)
 
 
 def test_a_tether_short_of_its_planned_length_is_a_failure():

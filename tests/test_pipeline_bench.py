@@ -11,7 +11,8 @@ import pytest
 
 from tss_bringup.pipeline_bench import pipeline, table
 
-KEYS = {"core_s", "simulate_s", "mission_s", "simulate_ratio", "mission_ratio", "elements", "sim_seconds"}
+KEYS = {"core_s", "simulate_s", "mission_s", "simulate_ratio", "mission_ratio", "elements", "sim_seconds",
+        "core_cpu_s", "simulate_cpu_s", "mission_cpu_s", "simulate_cpu_ratio", "mission_cpu_ratio"}
 
 
 def test_pipeline_walls_and_ratios(module_domain):
@@ -23,6 +24,8 @@ def test_pipeline_walls_and_ratios(module_domain):
         assert res[k] > 0.0
     assert res["simulate_ratio"] == pytest.approx(res["simulate_s"] / res["core_s"], rel=1e-12)
     assert res["mission_ratio"] == pytest.approx(res["mission_s"] / res["core_s"], rel=1e-12)
+    assert res["mission_cpu_ratio"] == pytest.approx(res["mission_cpu_s"] / res["core_cpu_s"], rel=1e-12)
+    assert res["mission_cpu_s"] > 0.0  # the node processes are counted
     text = table(res)
     assert "simulate" in text and f"{res['mission_ratio']:.2f}" in text
 

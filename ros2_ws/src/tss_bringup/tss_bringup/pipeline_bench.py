@@ -15,13 +15,16 @@ One scenario is flown three ways in one run, and the walls are compared:
 A ``plan`` deployment is solved once beforehand (``plan_s``, not in any wall) and the
 three fly that same profile (``deployment.kind: profile``), so the planner's time is
 not mixed into the comparison.  The ratios are ``simulate_s / core_s`` and
-``mission_s / core_s``.
+``mission_s / core_s``; the CPU seconds (this process and, for the mission, its node
+processes, all cores together) and their ratios come beside them, the steadier figure on
+a shared machine.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import resource
 import sys
 import tempfile
 import time
@@ -36,6 +39,12 @@ from tss_dynamics.scenario import SettingsError, load_scenario
 
 WARMUP_PERIODS = 20
 """Control periods of the warm-up run that compiles (or loads) the kernels."""
+
+
+def _cpu() -> float:
+    """CPU seconds of this process and of its finished children (the mission's nodes)."""
+    me, kids = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
+    return me.ru_utime + me.ru_stime + kids.ru_utime + kids.ru_stime
 
 
 def fly_core(scenario, end_time: float | None = None) -> dict:
@@ -62,11 +71,12 @@ def fly_core(scenario, end_time: float | None = None) -> dict:
                           initial_acceleration=float(law.acceleration(0.0)))
 
     drive(fresh(), min(end, WARMUP_PERIODS * scenario.winch.control_period_s))
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), _cpu()
     model = drive(fresh(), end)
-    wall = time.perf_counter() - t0
+    wall, cpu = time.perf_counter() - t0, _cpu() - c0
     snap = model.snapshot()
-    return {"core_s": wall, "elements": int(len(snap.axial_force)), "sim_seconds": float(model.t)}
+    return {"core_s": wall, "core_cpu_s": cpu, "elements": int(len(snap.axial_force)),
+            "sim_seconds": float(model.t)}
 
 
 def flown_scenario_file(name: str, workdir: Path, end_time: float | None = None) -> tuple[Path, float]:
@@ -108,17 +118,19 @@ def pipeline(name: str = "default", end_time: float | None = None, domain_id: in
         scenario = load_scenario(str(path))
         out = {"scenario": name, "plan_s": plan_s}
         out.update(fly_core(scenario))
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), _cpu()
         sim = simulate(scenario, work / "simulate")
-        out["simulate_s"] = time.perf_counter() - t0
-        t0 = time.perf_counter()
+        out["simulate_s"], out["simulate_cpu_s"] = time.perf_counter() - t0, _cpu() - c0
+        t0, c0 = time.perf_counter(), _cpu()
         mis = run_mission(str(path), work / "mission", domain_id=domain_id, show_progress=False)
-        out["mission_s"] = time.perf_counter() - t0
+        out["mission_s"], out["mission_cpu_s"] = time.perf_counter() - t0, _cpu() - c0
     finally:
         if tmp is not None:
             tmp.cleanup()
     out["simulate_ratio"] = out["simulate_s"] / out["core_s"]
     out["mission_ratio"] = out["mission_s"] / out["core_s"]
+    out["simulate_cpu_ratio"] = out["simulate_cpu_s"] / out["core_cpu_s"]
+    out["mission_cpu_ratio"] = out["mission_cpu_s"] / out["core_cpu_s"]
     failures = [f"simulate: {sim['failure']}" if sim.get("failure") else "",
                 f"mission: {mis['failure']}" if mis.get("failure") else ""]
     out["failure"] = "; ".join(f for f in failures if f)
@@ -127,12 +139,13 @@ def pipeline(name: str = "default", end_time: float | None = None, domain_id: in
 
 def table(res: dict) -> str:
     """The three walls and their ratios to the core, one row each."""
-    rows = [("core", res["core_s"], 1.0), ("simulate", res["simulate_s"], res["simulate_ratio"]),
-            ("mission", res["mission_s"], res["mission_ratio"])]
+    rows = [("core", res["core_s"], 1.0, res["core_cpu_s"], 1.0),
+            ("simulate", res["simulate_s"], res["simulate_ratio"], res["simulate_cpu_s"], res["simulate_cpu_ratio"]),
+            ("mission", res["mission_s"], res["mission_ratio"], res["mission_cpu_s"], res["mission_cpu_ratio"])]
     head = (f"pipeline benchmark: scenario {res['scenario']}, {res['sim_seconds']:.0f} s simulated, "
             f"{res['elements']} elements at the end (plan solved beforehand in {res['plan_s']:.1f} s)")
-    lines = [head, f"  {'path':10s} {'wall [s]':>10s} {'x core':>8s}"]
-    lines += [f"  {n:10s} {w:10.2f} {r:8.2f}" for n, w, r in rows]
+    lines = [head, f"  {'path':10s} {'wall [s]':>10s} {'x core':>8s} {'CPU [s]':>10s} {'x core':>8s}"]
+    lines += [f"  {n:10s} {w:10.2f} {r:8.2f} {c:10.2f} {rc:8.2f}" for n, w, r, c, rc in rows]
     if res.get("failure"):
         lines.append(f"  FAILED: {res['failure']}")
     return "\n".join(lines)

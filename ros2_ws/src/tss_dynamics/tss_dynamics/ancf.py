@@ -57,8 +57,9 @@ from tss_dynamics.integrator import (SNAP_FLOOR_FRACTION, DOF_COORDINATE, DOF_MU
                                      STATUS_MERGE, STATUS_RETRIEVED, ST_ITERS, ST_JACOBIANS, ST_PHI, ST_PIVOTED, ST_REJECTED,
                                      ST_STEPS, HHTAlpha, assemble_system,
                                      consistent_accelerations, hht_steps)
+from tss_dynamics.jit import njit
 from tss_dynamics.interface import (BodyState, Probe, Snapshot, SolverFailure, TetherModel,
-                                    check_advance, relative_angles, slack_count)
+                                    check_advance, relative_angles)
 from tss_dynamics.orbit import Orbit
 from tss_dynamics.satellite import make_body
 from tss_dynamics.tether import (MIN_WINCH_LENGTH_M, Layout, chain_integrals, chain_workspace,
@@ -76,6 +77,38 @@ def _initial_velocity(scenario) -> float:
         from tss_dynamics.deployment import make_law  # cheap for these kinds
         return float(make_law(scenario).velocity(0.0))
     return 0.0
+
+
+@njit(cache=True)
+def element_forces(ngp, axial):
+    """Element axial forces, the mean of each element's Gauss-point forces, into ``axial``
+    [N]; returns the largest of them [N] and the number ``<= 0`` (slack, as
+    :func:`~tss_dynamics.interface.slack_count`)."""
+    n_el, n_gp = ngp.shape
+    peak = -np.inf
+    slack = 0
+    for k in range(n_el):
+        acc = 0.0
+        for j in range(n_gp):
+            acc += ngp[k, j]
+        axial[k] = acc / n_gp
+        if axial[k] > peak:
+            peak = axial[k]
+        if axial[k] <= 0.0:
+            slack += 1
+    return peak, slack
+
+
+def _element_forces(ngp: np.ndarray) -> tuple[np.ndarray, float, int]:
+    """(axial forces [N], their maximum [N], slack elements) of Gauss-point forces ``ngp``."""
+    axial = np.empty(ngp.shape[0])
+    peak, slack = element_forces(ngp, axial)
+    return axial, peak, slack
+
+
+def _norm3(v: np.ndarray) -> float:
+    """Euclidean norm of a 3-vector [same unit as v]."""
+    return math.sqrt(float(v @ v))
 
 
 class AncfModel(TetherModel):
@@ -374,7 +407,7 @@ class AncfModel(TetherModel):
         fout, phi, ngp = self._evaluate()
         # element forces: the mean over the Gauss points, whose strains oscillate within
         # an element that pulls as a whole; the end tensions are the end elements'
-        axial = ngp.mean(axis=1)
+        axial, _, slack = _element_forces(ngp)
         rm = self.q[lay.master:lay.master + 3].copy()
         rs = self.q[lay.sub:lay.sub + 3].copy()
         rel = rs - rm
@@ -382,12 +415,12 @@ class AncfModel(TetherModel):
         arc = np.concatenate([[0.0], np.cumsum(self.lengths)])
         return Snapshot(
             t=self._t, model=self.name, deployed_length=self.deployed_length,
-            deployment_velocity=self._v, distance=float(np.linalg.norm(rel)),
+            deployment_velocity=self._v, distance=_norm3(rel),
             in_plane_angle=theta, out_of_plane_angle=phi_ang,
             node_positions=nodes[:, :3].copy(), node_velocities=nodes_d[:, :3].copy(),
             node_arc_length=arc, axial_force=axial,
             tension_master=float(axial[0]), tension_subsatellite=float(axial[-1]),
-            slack_elements=slack_count(axial),
+            slack_elements=slack,
             master=self._body_state(self.master, lay.master, rm),
             subsatellite=self._body_state(self.subsatellite, lay.sub, rs),
             newton_iterations=self.newton_iterations,
@@ -399,11 +432,9 @@ class AncfModel(TetherModel):
         no bodies, no messages), from the Gauss-point forces the integrator evaluated at
         the accepted state (``_ngp_state``, the same evaluation :meth:`snapshot` repeats)."""
         lay = self.layout
-        axial = self._ngp_state.mean(axis=1)
+        _, peak, slack = _element_forces(self._ngp_state)
         rel = self.q[lay.sub:lay.sub + 3] - self.q[lay.master:lay.master + 3]
-        tension = max(float(axial[0]), float(axial[-1]), float(axial.max()))
-        return Probe(self._t, self.deployed_length, float(np.linalg.norm(rel)), tension,
-                     slack_count(axial))
+        return Probe(self._t, self.deployed_length, _norm3(rel), float(peak), int(slack))
 
     def _body_state(self, body, off, position) -> BodyState:
         block = self.q[off:off + body.n_block]

@@ -13,7 +13,7 @@ Encoding: plain little-endian CDR (XCDR1) as Fast DDS writes it, a 4-byte
 encapsulation header ``00 01 00 00`` and every primitive aligned to its size counted
 from the end of that header; strings are a ``uint32`` length (NUL included), the bytes
 and a NUL; sequences a ``uint32`` count and the elements.  No ROS import: this is bytes
-and NumPy only.
+and NumPy (and one Numba loop) only.
 """
 
 from __future__ import annotations
@@ -22,6 +22,8 @@ import math
 import struct
 
 import numpy as np
+
+from tss_dynamics.jit import njit
 
 HEAD = b"\x00\x01\x00\x00"
 FRAME = b"orbital"
@@ -155,28 +157,32 @@ def tangent_quaternions(p: np.ndarray) -> np.ndarray:
     p : ndarray, shape (n, 3)
         Node positions [m].
     """
-    p = np.asarray(p, dtype=float)
-    n = len(p)
-    q = np.zeros((n, 4))
-    q[:, 3] = 1.0
-    if n == 0:
-        return q
-    if n < 2:
-        d = np.array([[0.0, 0.0, 1.0]])
-    else:
-        i = np.arange(n)
-        d = p[np.minimum(i + 1, n - 1)] - p[np.maximum(i - 1, 0)]
-    norm = np.sqrt(np.einsum("ij,ij->i", d, d))
-    ok = norm > 0.0
-    u = d[ok] / norm[ok, None]
-    c = u[:, 0]
-    back = c < -1.0 + 1e-12
-    w = np.sqrt(0.5 * (1.0 + np.where(back, 0.0, c)))
-    half = 0.5 / w
-    qo = np.column_stack([np.zeros_like(c), -u[:, 2] * half, u[:, 1] * half, w])
-    qo[back] = (0.0, 0.0, 1.0, 0.0)
-    q[ok] = qo
+    p = np.ascontiguousarray(p, dtype=float)
+    q = np.empty((len(p), 4))
+    _tangent_quaternions(p, q)
     return q
+
+
+@njit(cache=True)
+def _tangent_quaternions(p, q):
+    n = p.shape[0]
+    for i in range(n):
+        if n < 2:
+            d0, d1, d2 = 0.0, 0.0, 1.0
+        else:
+            a, b = min(i + 1, n - 1), max(i - 1, 0)
+            d0, d1, d2 = p[a, 0] - p[b, 0], p[a, 1] - p[b, 1], p[a, 2] - p[b, 2]
+        norm = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
+        q[i, 0], q[i, 1], q[i, 2], q[i, 3] = 0.0, 0.0, 0.0, 1.0
+        if norm == 0.0:
+            continue
+        c = d0 / norm
+        if c < -1.0 + 1e-12:
+            q[i, 2], q[i, 3] = 1.0, 0.0
+            continue
+        w = math.sqrt(0.5 * (1.0 + c))
+        half = 0.5 / w
+        q[i, 1], q[i, 2], q[i, 3] = -(d2 / norm) * half, (d1 / norm) * half, w
 
 
 def node_poses(s) -> bytes:

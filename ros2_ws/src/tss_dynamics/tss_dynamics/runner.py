@@ -110,6 +110,10 @@ class _Throttle:
         self.callback, self.interval = callback, interval
         self.last = _clock()
 
+    def due(self) -> bool:
+        """Whether a report now would be shown (so its text is worth formatting)."""
+        return self.callback is not None and _clock() - self.last >= self.interval
+
     def __call__(self, fraction, text, force=False):
         if self.callback is None:
             return
@@ -251,8 +255,9 @@ def run(scenario, model=None, on_snapshot=None, on_command=None, progress=None, 
                 emit()
             else:
                 sample(model.probe())
-            report((model.t - t_start) / (t_final - t_start),
-                   f"t = {model.t:.1f} / {t_final:.1f} s, L = {summary.final_length:.3f} m")
+            if report.due():
+                report((model.t - t_start) / (t_final - t_start),
+                       f"t = {model.t:.1f} / {t_final:.1f} s, L = {summary.final_length:.3f} m")
             k += 1
     except SolverFailure as exc:
         summary.success = False
