@@ -93,12 +93,19 @@ fi
 # Keyed by the kernel sources (tss_dynamics/jit.py source_hash): after an edit of a
 # kernel, or on a fresh clone, the compilation happens here with progress lines
 # instead of silently in the first mission.  The same cache directory as ./tss uses.
-(
-  set +u
-  unset _ROS_WHEELS_BOOTSTRAP_COMPLETE
-  # shellcheck disable=SC1091
-  source "$WS/install/setup.bash"
-  export NUMBA_CACHE_DIR="$ROOT/.cache/numba" TSS_NUMBA_QUIET=1
-  "$VENV/bin/python" -m tss_dynamics.warm --if-needed
-) || { log "compiling the Numba kernels failed"; exit 1; }
+# A stamp of the package sources (a superset of the kernels) skips the Python start-up
+# when nothing changed; warm --if-needed then checks the exact key.
+warm_stamp="$ROOT/.cache/numba/.warm-$(hash_files "$WS"/src/tss_dynamics/tss_dynamics/*.py "$STAMPS/pip")"
+if [[ $FORCE == 1 || ! -f "$warm_stamp" ]]; then
+  (
+    set +u
+    unset _ROS_WHEELS_BOOTSTRAP_COMPLETE
+    # shellcheck disable=SC1091
+    source "$WS/install/setup.bash"
+    export NUMBA_CACHE_DIR="$ROOT/.cache/numba" TSS_NUMBA_QUIET=1
+    "$VENV/bin/python" -m tss_dynamics.warm --if-needed
+  ) || { log "compiling the Numba kernels failed"; exit 1; }
+  rm -f "$ROOT"/.cache/numba/.warm-*
+  touch "$warm_stamp"
+fi
 log "ready"

@@ -105,7 +105,10 @@ def pipeline(name: str = "default", end_time: float | None = None, domain_id: in
     dict
         ``scenario``, ``core_s``, ``simulate_s``, ``mission_s`` [s], ``simulate_ratio``,
         ``mission_ratio`` [-], ``elements`` (at the end), ``sim_seconds`` [s],
-        ``plan_s`` [s], ``failure`` ('' when all three reached the end).
+        ``plan_s`` [s], the CPU seconds ``*_cpu_s`` and ratios ``*_cpu_ratio``,
+        ``mission_stepping_s`` (the dynamics node's wall from its first to its last
+        period) and ``mission_dynamics_cpu_s`` [s], ``failure`` ('' when all three
+        reached the end).
     """
     from tss_bringup.mission import run_mission
     from tss_bringup.simulate import simulate
@@ -131,6 +134,10 @@ def pipeline(name: str = "default", end_time: float | None = None, domain_id: in
     out["mission_ratio"] = out["mission_s"] / out["core_s"]
     out["simulate_cpu_ratio"] = out["simulate_cpu_s"] / out["core_cpu_s"]
     out["mission_cpu_ratio"] = out["mission_cpu_s"] / out["core_cpu_s"]
+    dyn = mis.get("nodes", {}).get("dynamics", {})
+    out["mission_dynamics_cpu_s"] = float(dyn.get("cpu_s", float("nan")))
+    out["mission_stepping_s"] = float(dyn.get("stepping_wall_s", float("nan")))
+    out["mission_command_waits"] = int(dyn.get("waits", -1))
     failures = [f"simulate: {sim['failure']}" if sim.get("failure") else "",
                 f"mission: {mis['failure']}" if mis.get("failure") else ""]
     out["failure"] = "; ".join(f for f in failures if f)
@@ -146,6 +153,10 @@ def table(res: dict) -> str:
             f"{res['elements']} elements at the end (plan solved beforehand in {res['plan_s']:.1f} s)")
     lines = [head, f"  {'path':10s} {'wall [s]':>10s} {'x core':>8s} {'CPU [s]':>10s} {'x core':>8s}"]
     lines += [f"  {n:10s} {w:10.2f} {r:8.2f} {c:10.2f} {rc:8.2f}" for n, w, r, c, rc in rows]
+    lines.append(f"  mission: the dynamics node stepped for {res['mission_stepping_s']:.2f} s wall "
+                 f"({res['mission_stepping_s'] / res['core_s']:.2f} x core) using {res['mission_dynamics_cpu_s']:.2f} s "
+                 f"CPU in all, waiting {res['mission_command_waits']} times for a command; the rest of the wall is "
+                 f"start-up, the end and the bag summary")
     if res.get("failure"):
         lines.append(f"  FAILED: {res['failure']}")
     return "\n".join(lines)

@@ -116,6 +116,7 @@ class DynamicsNode(Node):
         self.counts: Counter = Counter()
         self._publish_view_frame()
         self.rejected = 0
+        self.waits = 0                   # times the stepping stopped for want of a command
         self.commands: dict[int, tuple[float, float]] = {}
         self.current = (0.0, 0.0)
         self.k = 0                       # next control period to integrate
@@ -144,6 +145,8 @@ class DynamicsNode(Node):
             return
         for k, velocity, acceleration in periods:
             self._store_command(k, velocity, acceleration)
+        if self.waiting_since is not None and self.k in self.commands:
+            self.on_tick()   # it was waiting for this: step now, not at the next timer tick
 
     def _store_command(self, k: int, velocity: float, acceleration: float) -> None:
         """Store the command of period k after the limit check: a non-finite or
@@ -204,6 +207,7 @@ class DynamicsNode(Node):
         limit = self.first_timeout if self.model is None else self.timeout
         if self.waiting_since is None:
             self.waiting_since = now
+            self.waits += 1
         elif limit > 0.0 and now - self.waiting_since > limit:
             self._finish(self._timeout_reason(limit), error=True)
         elif now - self.last_clock_wall > 0.5:   # late joiners: repeat the clock
@@ -287,7 +291,12 @@ class DynamicsNode(Node):
             failure = self.failure or ("" if self.finished else f"stopped at t = {t:.3f} s before the end")
             with open(stats, "w") as f:
                 json.dump({"node": "dynamics", "published": dict(self.counts), "failure": failure,
-                           "rejected_commands": self.rejected, "t_end": t}, f)
+                           "rejected_commands": self.rejected, "t_end": t, "cpu_s": time.process_time(), "waits": self.waits,
+                           "stepping_wall_s": self._stepping_wall()}, f)
+
+    def _stepping_wall(self) -> float:
+        """Wall seconds from the model's start to now (0 before it) [s]."""
+        return time.monotonic() - self.wall_start if self.model is not None else 0.0
 
     def on_shutdown(self) -> None:
         """Statistics also when stopped by a signal or by foreign traffic."""

@@ -48,6 +48,10 @@ from tss_dynamics.spin import run_node
 
 COMMAND_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=5000,
                          reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
+CLOCK_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
+                       reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
+"""Only the latest /clock matters to the stream: a backlog of older ones would make the
+winch send one horizon per clock it works through and fall behind the dynamics."""
 LATCHED_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
                          reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
@@ -79,7 +83,7 @@ class WinchNode(Node):
         self.declare_parameter("min_subscribers", 0)
         self.declare_parameter("stats_file", "")
         self.declare_parameter("horizon_periods", 0)
-        self.declare_parameter("lead_horizons", 10)
+        self.declare_parameter("lead_horizons", 50)
         self.declare_parameter("end_time_s", 0.0)
         p = self.get_parameter
         self.winch = dataclasses.replace(
@@ -88,10 +92,11 @@ class WinchNode(Node):
 
         self.cmd_pub = self.create_publisher(WinchCommand, "/tss/winch/command", COMMAND_QOS)
         self.plan_pub = self.create_publisher(DeploymentProfile, "/tss/plan", LATCHED_QOS)
-        self.create_subscription(Clock, "/clock", self.on_clock, COMMAND_QOS)
+        self.create_subscription(Clock, "/clock", self.on_clock, CLOCK_QOS)
         self.controller: WinchController | None = None
-        self.sent: dict[int, list] = {}   # horizons sent that the clock has not left
         self.next_horizon = 0
+        self.subscribed = False
+        self.recent: dict[int, list] = {}  # horizons sent that the clock has not left
         self.last_clock_k = -1
         self.horizon = int(p("horizon_periods").value or w.horizon_periods)
         self.lead = int(p("lead_horizons").value)
@@ -218,21 +223,25 @@ class WinchNode(Node):
     def _send(self, k: int) -> None:
         """Send every horizon not yet sent up to the lead; a clock repeated while the
         dynamics waits (it lost nothing but may have joined late) re-sends k's horizon."""
-        need = int(self.get_parameter("min_subscribers").value)
-        if self.cmd_pub.get_subscription_count() < need:
-            self.pending_k = k
-            return
+        if not self.subscribed:
+            need = int(self.get_parameter("min_subscribers").value)
+            if self.cmd_pub.get_subscription_count() < need:
+                self.pending_k = k
+                return
+            self.subscribed = True   # matched once: the stream starts and never waits again
         self.pending_k = None
         m = horizon.horizon_index(k, self.horizon)
-        if k == self.last_clock_k and m in self.sent:
-            self._publish_horizon(m, self.sent[m])
+        if k == self.last_clock_k and m in self.recent:
+            self._publish_horizon(m, self.recent[m])
         self.last_clock_k = k
         last = min(m + self.lead, horizon.horizon_index(self.n_periods - 1, self.horizon))
         while self.next_horizon <= last:
-            self.sent = {h: c for h, c in self.sent.items() if h >= m}
-            self.sent[self.next_horizon] = self._horizon_commands(self.next_horizon)
-            self._publish_horizon(self.next_horizon, self.sent[self.next_horizon])
+            cmds = self._horizon_commands(self.next_horizon)
+            self._publish_horizon(self.next_horizon, cmds)
+            self.recent[self.next_horizon] = cmds
             self.next_horizon += 1
+        for h in [h for h in self.recent if h < m]:
+            del self.recent[h]
 
     def _horizon_commands(self, m: int) -> list:
         """The applied commands of horizon m, in period order; refusals logged (hold sent)."""
