@@ -6,7 +6,7 @@ The bag holds the same topics and types as a mission on the ROS graph:
 the deployment comes from a plan, ``/tss/plan`` (latched).  The state messages are
 encoded from the snapshot arrays by :mod:`tss_dynamics.cdr`, the bytes the dynamics
 node publishes; the winch commands go one message per horizon of
-``winch.horizon_periods`` control periods and ``/clock`` at every horizon start and
+``winch.horizon_s`` of control periods and ``/clock`` at every horizon start and
 state instant (:mod:`tss_dynamics.horizon`), as on the ROS graph; log time =
 simulation time.
 """

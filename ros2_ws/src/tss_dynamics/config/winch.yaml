@@ -19,7 +19,7 @@ winch_controller:
     velocity_min_m_s: -10.0         # most negative (retrieving) pay-out velocity [m/s]
     velocity_max_m_s: 10.0          # largest pay-out velocity [m/s]
     acceleration_max_m_s2: 1.0      # largest |feed-forward acceleration| [m/s^2]
-    horizon_periods: 0              # control periods per command message; 0 = the scenario's winch.horizon_periods
+    horizon_s: 0.0                  # time one command message covers [s]; 0 = the scenario's winch.horizon_s
     lead_horizons: 50               # horizons streamed ahead of the /clock period (0: only the current one)
     end_time_s: 0.0                 # last commanded time [s]; 0 = the scenario's end_time_s
     min_subscribers: 0              # send only when the command topic has this many subscribers

@@ -95,7 +95,7 @@ winch:                       # winch controller: one command per control period,
   velocity_max_m_s: 10.0     # largest pay-out velocity [m/s]
   velocity_min_m_s: -10.0    # smallest (most negative = fastest retrieval) velocity [m/s]
   acceleration_max_m_s2: 1.0 # largest |feed-forward acceleration| [m/s^2]
-  horizon_periods: 10        # control periods per command message (a horizon, tss_msgs/WinchCommand.msg): 10 = one message per second
+  horizon_s: 1.0             # time one command message covers (a horizon, tss_msgs/WinchCommand.msg), rounded to whole periods, at least one [s]
 
 integrator:                  # HHT-alpha for the index-3 DAE of the ANCF-ALE model (physics.md §4)
   step_s: 0.05               # nominal time step [s]

@@ -27,13 +27,15 @@ def test_horizon_periods_and_clock_instants():
     assert list(horizon.horizon_periods_of(2, 10, 1000)) == list(range(20, 30))
     assert list(horizon.horizon_periods_of(99, 10, 995)) == list(range(990, 995))  # the short last one
     assert horizon.period_count(300.0, 0.1) == 3000 and horizon.period_count(20.25, 0.1) == 203
+    assert horizon.periods_per_horizon(1.0, 0.1) == 10 and horizon.periods_per_horizon(1.0, 1.0) == 1
+    assert horizon.periods_per_horizon(0.01, 0.1) == 1   # at least one period
     due = [k for k in range(0, 31) if horizon.clock_due(k, 10, 5, 27)]
     assert due == [0, 5, 10, 15, 20, 25, 27, 28, 29, 30]
 
 
 @pytest.mark.parametrize("periods", [1, 7, 10])
 def test_runner_horizons_carry_the_per_period_commands(periods):
-    sc = load_scenario("smoke", {"model": "dumbbell", "winch": {"horizon_periods": periods}})
+    sc = load_scenario("smoke", {"model": "dumbbell", "winch": {"horizon_s": 0.1 * periods}})
     horizons, commands = [], []
     summary = runner.run(sc, on_horizon=horizons.append, end_time=20.25,
                          on_command=lambda t, v, a: commands.append((t, v, a)))

@@ -13,7 +13,7 @@ real_time_factor : float
 lockstep : bool
     Integrate a control period only with the winch command stamped for it
     (deterministic runs faster than real time).  Commands come one per period or a
-    horizon of ``winch.horizon_periods`` per message (``tss_msgs/msg/WinchCommand.msg``);
+    horizon of ``winch.horizon_s`` per message (``tss_msgs/msg/WinchCommand.msg``);
     the node integrates as long as it holds commands and waits only when they run out.
 command_timeout_s : float
     Wall time a lockstep period may wait for its command before the run ends (after the
@@ -99,7 +99,7 @@ class DynamicsNode(Node):
         self.first_timeout = float(p("first_command_timeout_s").value)
         self.end_time = p("end_time_s").value or self.scenario.end_time_s
         self.n_periods = horizon.period_count(self.end_time, self.period)
-        self.horizon = int(self.scenario.winch.horizon_periods)
+        self.horizon = horizon.periods_per_horizon(self.scenario.winch.horizon_s, self.period)
         self.limiter = WinchLimiter(self.scenario.winch)
 
         self.pub = {

@@ -1,8 +1,9 @@
 """The winch-command horizon protocol: which periods a command message covers, and when
 ``/clock`` is published (see ``tss_msgs/msg/WinchCommand.msg``).
 
-A horizon is ``periods`` consecutive control periods ``[m H, (m + 1) H)`` (``H`` =
-``winch.horizon_periods``) sent in one message; the winch controller streams them ahead
+A horizon is ``H`` consecutive control periods ``[m H, (m + 1) H)`` sent in one
+message, ``H`` = :func:`periods_per_horizon` of ``winch.horizon_s`` (1 s of commands by
+default: ten periods of 0.1 s, or one of 1 s); the winch controller streams them ahead
 of the clock and the dynamics node integrates until its commands run out.  These pure
 functions are shared by the winch and dynamics nodes and the offline simulator, so that
 the graph and ``./tss simulate`` write the same messages.  No ROS import.
@@ -11,6 +12,19 @@ the graph and ``./tss simulate`` write the same messages.  No ROS import.
 from __future__ import annotations
 
 import math
+
+
+def periods_per_horizon(horizon_s: float, period: float) -> int:
+    """Control periods per horizon: ``horizon_s / period`` rounded, at least one [-].
+
+    Parameters
+    ----------
+    horizon_s : float
+        Simulation time one command message covers [s] (``winch.horizon_s``).
+    period : float
+        Control period [s].
+    """
+    return max(1, int(round(horizon_s / period)))
 
 
 def horizon_index(k: int, periods: int) -> int:

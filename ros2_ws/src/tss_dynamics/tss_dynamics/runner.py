@@ -25,7 +25,7 @@ import time
 from dataclasses import dataclass, field
 
 from tss_dynamics.deployment import WinchController, make_law
-from tss_dynamics.horizon import horizon_index, horizon_periods_of, period_count
+from tss_dynamics.horizon import horizon_index, horizon_periods_of, period_count, periods_per_horizon
 from tss_dynamics.interface import SolverFailure, probe_of
 from tss_dynamics.models import make_model
 
@@ -164,7 +164,7 @@ def run(scenario, model=None, on_snapshot=None, on_command=None, progress=None, 
     on_reject : callable(WinchCommand), optional
         Called for every command the limiter refuses (also logged as a warning).
     on_horizon : callable(list of WinchCommand), optional
-        Called with the commands of each horizon (``winch.horizon_periods`` periods,
+        Called with the commands of each horizon (``winch.horizon_s`` of periods,
         :mod:`tss_dynamics.horizon`) before the first of them is applied, as the winch
         node streams them.
     law : DeploymentLaw, optional
@@ -217,7 +217,7 @@ def run(scenario, model=None, on_snapshot=None, on_command=None, progress=None, 
         if on_snapshot is not None:
             on_snapshot(snap)
 
-    horizon = int(scenario.winch.horizon_periods)
+    horizon = periods_per_horizon(scenario.winch.horizon_s, period)
     ahead = {}
     j = int(math.floor(t_start / out_dt + _TIME_TOL)) + 1  # next output index after t_start
     emit()

@@ -255,8 +255,9 @@ class WinchSettings:
     velocity_max_m_s: float = field(default=10.0, metadata={"min": 0.0})
     velocity_min_m_s: float = -10.0
     acceleration_max_m_s2: float = field(default=1.0, metadata={"min": 0.0})
-    horizon_periods: int = field(default=10, metadata={"min": 1})
-    """Control periods per winch command message (tss_msgs/WinchCommand.msg)."""
+    horizon_s: float = field(default=1.0, metadata={"gt": 0.0})
+    """Simulation time one winch command message covers, rounded to whole control
+    periods, at least one (tss_msgs/WinchCommand.msg, tss_dynamics/horizon.py) [s]."""
 
     def validate(self):
         if self.velocity_min_m_s > self.velocity_max_m_s:

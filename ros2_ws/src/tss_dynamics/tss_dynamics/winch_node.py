@@ -5,7 +5,7 @@ objective and constraints from the scenario's ``planner`` section, the objective
 overridable by a parameter), from a profile CSV (``source: profile``) or from the
 scenario's own ``deployment`` section (``source: scenario``).  A profile is published
 latched on ``/tss/plan``.  Then it streams the commands on ``/tss/winch/command`` one
-horizon per message (``horizon_periods`` control periods stamped at the first one,
+horizon per message (``horizon_s`` of control periods stamped at the first one,
 ``tss_msgs/msg/WinchCommand.msg``), up to ``lead_horizons`` horizons ahead of the
 control period ``/clock`` is in, so a lockstep dynamics node is deterministic and waits
 only when its horizon runs out (a feedback controller would send a horizon of its
@@ -22,8 +22,8 @@ wait; 0 = no limit);
 the plan request initial_length_m, final_length_m, duration_s, tension_min_n,
 tension_max_n (defaults: the scenario's ``initial`` and ``planner`` sections);
 control_period_s, velocity_min_m_s, velocity_max_m_s, acceleration_max_m_s2
-(defaults: the scenario's ``winch`` section); horizon_periods (default the scenario's
-``winch.horizon_periods``), lead_horizons, end_time_s (0 = the scenario's; no command
+(defaults: the scenario's ``winch`` section); horizon_s (default the scenario's
+``winch.horizon_s``), lead_horizons, end_time_s (0 = the scenario's; no command
 beyond it); min_subscribers, stats_file.
 """
 
@@ -82,7 +82,7 @@ class WinchNode(Node):
         self.declare_parameter("tension_max_n", pl.tension_max_n)
         self.declare_parameter("min_subscribers", 0)
         self.declare_parameter("stats_file", "")
-        self.declare_parameter("horizon_periods", 0)
+        self.declare_parameter("horizon_s", 0.0)
         self.declare_parameter("lead_horizons", 50)
         self.declare_parameter("end_time_s", 0.0)
         p = self.get_parameter
@@ -98,7 +98,8 @@ class WinchNode(Node):
         self.subscribed = False
         self.recent: dict[int, list] = {}  # horizons sent that the clock has not left
         self.last_clock_k = -1
-        self.horizon = int(p("horizon_periods").value or w.horizon_periods)
+        self.horizon = horizon.periods_per_horizon(p("horizon_s").value or w.horizon_s,
+                                                   self.winch.control_period_s)
         self.lead = int(p("lead_horizons").value)
         end = p("end_time_s").value or self.scenario.end_time_s
         self.n_periods = horizon.period_count(end, self.winch.control_period_s)

@@ -10,7 +10,7 @@
 #   [stamp + i * control_period, stamp + (i + 1) * control_period) with
 #   velocities[i] + accelerations[i] * (t - start of period i); velocity and acceleration
 #   repeat velocities[0] and accelerations[0] for readers of single commands.
-# The winch controller streams horizons of winch.horizon_periods periods up to
+# The winch controller streams horizons of winch.horizon_s (whole periods) up to
 # lead_horizons ahead of the /clock it has seen (config/winch.yaml); the dynamics node
 # integrates as long as it holds commands and waits only when its horizon runs out.
 # Each period's command is still checked alone by the dynamics node's limiter: a
