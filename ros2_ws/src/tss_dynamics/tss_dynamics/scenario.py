@@ -282,6 +282,9 @@ class WinchSettings:
     """``open_loop``: stream the planned velocity; ``feedback``: the plan's velocity plus a
     time-varying LQR correction from the measured state (:mod:`tss_dynamics.feedback`)."""
     feedback: FeedbackSettings = field(default_factory=FeedbackSettings)
+    horizon_s: float = field(default=1.0, metadata={"gt": 0.0})
+    """Simulation time one winch command message covers, rounded to whole control
+    periods, at least one (tss_msgs/WinchCommand.msg, tss_dynamics/horizon.py) [s]."""
 
     def validate(self):
         if self.mode == "feedback" and self.feedback.rate_hz * self.control_period_s > 1.0 + 1e-9:

@@ -1,13 +1,15 @@
-"""winch_controller_node: streams the deployment profile to the winch, one command per period.
+"""winch_controller_node: streams the deployment profile to the winch, a horizon of periods per message.
 
 At start it obtains the deployment law: from the planner service (``source: planner``,
 objective and constraints from the scenario's ``planner`` section, the objective
 overridable by a parameter), from a profile CSV (``source: profile``) or from the
 scenario's own ``deployment`` section (``source: scenario``).  A profile is published
-latched on ``/tss/plan``.  Then, whenever ``/clock`` enters control period k, it sends
-the command of period k on ``/tss/winch/command`` (stamped ``k * period``), so the
-stream runs at a fixed rate in simulation time and a lockstep dynamics node is
-deterministic.  A constant or table law is published on ``/tss/plan`` too, sampled at
+latched on ``/tss/plan``.  Then it streams the commands on ``/tss/winch/command`` one
+horizon per message (``horizon_s`` of control periods stamped at the first one,
+``tss_msgs/msg/WinchCommand.msg``), up to ``lead_horizons`` horizons ahead of the
+control period ``/clock`` is in, so a lockstep dynamics node is deterministic and waits
+only when its horizon runs out (a feedback controller would send a horizon of its
+feedback period with no lead).  A constant or table law is published on ``/tss/plan`` too, sampled at
 1 Hz (objective ``constant`` / ``table``, tension and angles empty), so the bag always
 holds the profile that was flown.  Commands outside the velocity/acceleration limits or not finite are
 refused and logged, never sent; the hold command goes out instead.
@@ -22,12 +24,15 @@ tension_max_n (defaults: the scenario's ``initial`` and ``planner`` sections);
 control_period_s, velocity_min_m_s, velocity_max_m_s, acceleration_max_m_s2, mode
 (``open_loop`` | ``feedback``), feedback_rate_hz (defaults: the scenario's ``winch``
 section); state_wait_s (feedback: the longest wall-time wait for the state of an output
-instant before its command goes out), min_subscribers, stats_file.
+instant before its command goes out); horizon_s (default the scenario's
+``winch.horizon_s``), lead_horizons, end_time_s (0 = the scenario's; no command
+beyond it); min_subscribers, stats_file.
 
 Feedback (``mode: feedback``): the node subscribes to ``/tss/tether/state`` and hands
-each state to :class:`tss_dynamics.feedback.FeedbackController`, which holds the law;
-a command at an output instant waits for that instant's state, as the offline runner
-orders them.
+each state to :class:`tss_dynamics.feedback.FeedbackController`, which holds the law.
+A horizon is then at most one feedback period long and streamed with no lead, and a
+horizon that starts at an output instant waits for that instant's state, as the
+offline runner orders them.
 """
 
 from __future__ import annotations
@@ -43,7 +48,7 @@ from rosgraph_msgs.msg import Clock
 from tss_msgs.msg import DeploymentProfile, TetherState, WinchCommand
 from tss_msgs.srv import PlanDeployment
 
-from tss_dynamics import convert
+from tss_dynamics import cdr, convert, horizon
 from tss_dynamics.deployment import DeploymentError, ProfileLaw, WinchController, make_law
 from tss_dynamics.feedback import FeedbackDesignError, make_controller
 from tss_dynamics.guard import guard_node
@@ -53,6 +58,10 @@ from tss_dynamics.params import declare
 
 COMMAND_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=5000,
                          reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
+CLOCK_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
+                       reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
+"""Only the latest /clock matters to the stream: a backlog of older ones would make the
+winch send one horizon per clock it works through and fall behind the dynamics."""
 LATCHED_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
                          reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
@@ -102,6 +111,12 @@ class WinchNode(Node):
         declare(self, "min_subscribers", 0, "start once the command publisher has this many subscribers",
                 low=0)
         declare(self, "stats_file", "", "JSON file of the messages published per topic, written at exit")
+        declare(self, "horizon_s", 0.0, "simulation time one command message covers; 0 = the scenario's "
+                "winch.horizon_s (feedback: at most one feedback period)", unit="s", low=0.0)
+        declare(self, "lead_horizons", 50, "horizons streamed ahead of the /clock period (open loop; "
+                "feedback streams none ahead)", low=0)
+        declare(self, "end_time_s", 0.0, "last commanded time; 0 = the scenario's end_time_s", unit="s",
+                low=0.0)
         p = self.get_parameter
         self.winch = dataclasses.replace(
             w, control_period_s=p("control_period_s").value, velocity_min_m_s=p("velocity_min_m_s").value,
@@ -112,13 +127,22 @@ class WinchNode(Node):
 
         self.cmd_pub = self.create_publisher(WinchCommand, "/tss/winch/command", COMMAND_QOS)
         self.plan_pub = self.create_publisher(DeploymentProfile, "/tss/plan", LATCHED_QOS)
-        self.create_subscription(Clock, "/clock", self.on_clock, COMMAND_QOS)
+        self.create_subscription(Clock, "/clock", self.on_clock, CLOCK_QOS)
         self.state_t = -1.0
         self.state_wait_since = None
         if self.winch.mode == "feedback":
             self.create_subscription(TetherState, "/tss/tether/state", self.on_state, COMMAND_QOS)
         self.controller: WinchController | None = None
-        self.sent: dict[int, object] = {}
+        self.next_horizon = 0
+        self.subscribed = False
+        self.recent: dict[int, list] = {}  # horizons sent that the clock has not left
+        self.last_clock_k = -1
+        feedback = self.winch.mode == "feedback"
+        self.horizon = horizon.periods_per_horizon(p("horizon_s").value or horizon.command_horizon_s(self.winch),
+                                                   self.winch.control_period_s)
+        self.lead = 0 if feedback else int(p("lead_horizons").value)  # feedback: from the latest state
+        end = p("end_time_s").value or self.scenario.end_time_s
+        self.n_periods = horizon.period_count(end, self.winch.control_period_s)
         self.pending_k: int | None = None
         self.published = 0
         self.refused = 0
@@ -235,10 +259,9 @@ class WinchNode(Node):
 
     # -- streaming -------------------------------------------------------------------
     def on_clock(self, msg: Clock) -> None:
-        """Send the command of the control period the clock has entered."""
+        """Stream the horizons up to ``lead_horizons`` ahead of the clock's period."""
         t = msg.clock.sec + 1e-9 * msg.clock.nanosec
-        period = self.winch.control_period_s
-        k = int(t / period + 1e-9)
+        k = int(t / self.winch.control_period_s + 1e-9)
         if self.controller is None:
             self.pending_k = k
             return
@@ -272,14 +295,37 @@ class WinchNode(Node):
         return now - self.state_wait_since < self.get_parameter("state_wait_s").value
 
     def _send(self, k: int) -> None:
-        need = int(self.get_parameter("min_subscribers").value)
-        if self.cmd_pub.get_subscription_count() < need or (
-                k not in self.sent and self._awaits_state(k)):
+        """Send every horizon not yet sent up to the lead; a clock repeated while the
+        dynamics waits (it lost nothing but may have joined late) re-sends k's horizon.
+        Feedback: a horizon that starts at an output instant waits for its state."""
+        if not self.subscribed:
+            need = int(self.get_parameter("min_subscribers").value)
+            if self.cmd_pub.get_subscription_count() < need:
+                self.pending_k = k
+                return
+            self.subscribed = True   # matched once: the stream starts and never waits again
+        if self.next_horizon <= horizon.horizon_index(k, self.horizon) and \
+                self._awaits_state(self.next_horizon * self.horizon):
             self.pending_k = k
             return
         self.pending_k = None
-        cmd = self.sent.get(k)
-        if cmd is None:
+        m = horizon.horizon_index(k, self.horizon)
+        if k == self.last_clock_k and m in self.recent:
+            self._publish_horizon(m, self.recent[m])
+        self.last_clock_k = k
+        last = min(m + self.lead, horizon.horizon_index(self.n_periods - 1, self.horizon))
+        while self.next_horizon <= last:
+            cmds = self._horizon_commands(self.next_horizon)
+            self._publish_horizon(self.next_horizon, cmds)
+            self.recent[self.next_horizon] = cmds
+            self.next_horizon += 1
+        for h in [h for h in self.recent if h < m]:
+            del self.recent[h]
+
+    def _horizon_commands(self, m: int) -> list:
+        """The applied commands of horizon m, in period order; refusals logged (hold sent)."""
+        cmds = []
+        for k in horizon.horizon_periods_of(m, self.horizon, self.n_periods):
             cmd = self.controller.command(k)
             if not cmd.accepted:
                 self.refused += 1
@@ -290,8 +336,11 @@ class WinchNode(Node):
             unsafe = self.controller.limiter.check(cmd.velocity, cmd.acceleration, cmd.duration)
             if unsafe:  # the hold itself would break a limit: never sent
                 self._fail(f"internal error: the command for t = {cmd.t:.3f} s breaks a limit ({unsafe})")
-            self.sent = {k: cmd}  # keep only the latest (repeat requests for it)
-        self.cmd_pub.publish(convert.winch_command(cmd.t, cmd.velocity, cmd.acceleration))
+            cmds.append(cmd)
+        return cmds
+
+    def _publish_horizon(self, m: int, cmds: list) -> None:
+        self.cmd_pub.publish(cdr.horizon_command(cmds, self.winch.control_period_s))
         self.published += 1
 
     def _check_winch(self) -> None:
