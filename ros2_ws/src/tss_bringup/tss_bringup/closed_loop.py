@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from tss_bringup.bagio import BagError, read_messages
-from tss_bringup.report import _custom_data, _style, bag_metrics, load_bag, save_figure
+from tss_bringup.report import bag_custom_data, bag_metrics, line_style, load_bag, save_figure
 
 
 def read_plan(path) -> dict | None:
@@ -50,7 +50,7 @@ def row(path) -> dict:
     s = bag.series
     inside = bag.t <= plan["time"][-1]
     ref = np.interp(bag.t[inside], plan["time"], plan["theta"])
-    meta = _custom_data(Path(path))
+    meta = bag_custom_data(Path(path))
     tension = met["tension_n"]["master"]["overall"]["max"]
     return {"bag": str(path), "scenario": bag.scenario, "model": bag.model,
             "winch_mode": meta.get("winch_mode", "open_loop"),
@@ -87,9 +87,9 @@ def figure(paths, out: Path, tension_limit: float | None = None) -> str:
     planned = False
     for i, path in enumerate(paths):
         bag, plan = load_bag(path), read_plan(path)
-        meta = _custom_data(Path(path))
+        meta = bag_custom_data(Path(path))
         label = f"{bag.scenario}: {meta.get('winch_mode', 'open_loop')}"
-        st = {**_style(i + 1), "linestyle": "-"}
+        st = {**line_style(i + 1), "linestyle": "-"}
         axes[0].plot(bag.t, np.degrees(bag.series["in_plane_angle"]), label=label, **st)
         axes[1].plot(bag.t, bag.series["deployed_length"], **st)
         axes[2].plot(bag.t, bag.series["tension_master"], **st)

@@ -155,7 +155,8 @@ def _body(rows: list) -> Body:
     return Body(ns, pos, quat, ang)
 
 
-def _custom_data(path: Path) -> dict:
+def bag_custom_data(path: Path) -> dict:
+    """A bag's ``custom_data`` (``metadata.yaml``), or ``{}`` when it has none or none can be read."""
     try:
         info = yaml.safe_load((path / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
         return dict(info.get("custom_data") or {})
@@ -204,7 +205,7 @@ def load_bag(path) -> BagData:
     ns = np.array([r[0] for r in tether], dtype=np.int64)
     series = {f: np.array([r[1 + k] for r in tether], dtype=float) for k, f in enumerate(_FIELDS)}
     series["least_axial_force"] = np.array([r[-2] for r in tether], dtype=float)
-    meta = _custom_data(path)
+    meta = bag_custom_data(path)
     return BagData(path=path, model=str(meta.get("model") or model_seen or "unknown"),
                    scenario=str(meta.get("scenario") or ""), ns=ns, series=series,
                    nodes=[r[-1] for r in tether], master=_body(bodies[MASTER]),
@@ -275,7 +276,8 @@ def new_figure(rows: int = 1, cols: int = 1, size=(9.0, 4.5), **kw):
     return fig, axes
 
 
-def _style(i: int) -> dict:
+def line_style(i: int) -> dict:
+    """Colour, dash pattern and width of the ``i``-th bag's lines in the report's figures."""
     return {"color": COLORS[i % len(COLORS)], "linestyle": _STYLES[i % len(_STYLES)], "linewidth": 1.3}
 
 
@@ -309,7 +311,7 @@ def fig_distance(bags, out: Path) -> str:
     fig, ax = new_figure()
     ax = ax[0, 0]
     for i, b in enumerate(bags):
-        ax.plot(b.t, b.series["distance"], label=b.label, **_style(i))
+        ax.plot(b.t, b.series["distance"], label=b.label, **line_style(i))
     b0 = bags[0]
     ax.plot(b0.t, b0.series["deployed_length"], color="0.4", linewidth=0.8, linestyle=(0, (1, 2)),
             label=f"deployed length ({b0.label})")
@@ -339,9 +341,9 @@ def fig_angles(bags, out: Path) -> str:
     oop = any(np.any(np.abs(b.series["out_of_plane_angle"]) > 1e-9) for b in bags)
     fig, axes = new_figure(2 if oop else 1, 1, size=(9.0, 6.5 if oop else 4.5), sharex=True)
     for i, b in enumerate(bags):
-        axes[0, 0].plot(b.t, np.degrees(b.series["in_plane_angle"]), label=b.label, **_style(i))
+        axes[0, 0].plot(b.t, np.degrees(b.series["in_plane_angle"]), label=b.label, **line_style(i))
         if oop:
-            axes[1, 0].plot(b.t, np.degrees(b.series["out_of_plane_angle"]), label=b.label, **_style(i))
+            axes[1, 0].plot(b.t, np.degrees(b.series["out_of_plane_angle"]), label=b.label, **line_style(i))
     axes[0, 0].set(ylabel="in-plane angle θ [deg]",
                    title="In-plane angle from the local vertical (positive ahead; dotted: deployment end)")
     if oop:
@@ -371,8 +373,8 @@ def fig_tension(bags, out: Path) -> str:
     """
     fig, axes = new_figure(4, 1, size=(9.0, 9.0), sharex=True, height_ratios=(3, 3, 1.3, 0.25 + 0.35 * len(bags)))
     for i, b in enumerate(bags):
-        axes[0, 0].plot(b.t, b.series["tension_master"], label=b.label, **_style(i))
-        axes[1, 0].plot(b.t, b.series["tension_subsatellite"], label=b.label, **_style(i))
+        axes[0, 0].plot(b.t, b.series["tension_master"], label=b.label, **line_style(i))
+        axes[1, 0].plot(b.t, b.series["tension_subsatellite"], label=b.label, **line_style(i))
         axes[2, 0].step(b.t, b.series["slack_elements"], where="post", label=b.label,
                         color=COLORS[i % len(COLORS)], linewidth=1.0)
         spans = [(a, max(c - a, 1e-9)) for a, c in b.metrics["slack"]["intervals"]]
@@ -419,7 +421,7 @@ def fig_path(bags, out: Path) -> str:
         ns, rel = _relative(b)
         if ns.size == 0:
             continue
-        st = _style(i)
+        st = line_style(i)
         ax.plot(rel[:, 0], rel[:, 2], label=b.label, **st)
         k = int(np.argmin(np.abs(ns / 1e9 - b.metrics["deployment_end_s"])))
         ax.plot(rel[0, 0], rel[0, 2], "o", color=st["color"], markersize=5)
@@ -521,8 +523,8 @@ def fig_deployment(bags, out: Path) -> str:
     fig, axes = new_figure(2, 1, size=(9.0, 6.5), sharex=True)
     plans = {}
     for i, b in enumerate(bags):
-        axes[0, 0].plot(b.t, b.series["deployed_length"], label=b.label, **_style(i))
-        axes[1, 0].plot(b.t, b.series["deployment_velocity"], label=b.label, **_style(i))
+        axes[0, 0].plot(b.t, b.series["deployed_length"], label=b.label, **line_style(i))
+        axes[1, 0].plot(b.t, b.series["deployment_velocity"], label=b.label, **line_style(i))
         if b.plan is not None:
             plans.setdefault((b.plan["objective"], b.plan["time"].size, float(b.plan["length"][-1])), b.plan)
     for k, p in enumerate(plans.values()):
