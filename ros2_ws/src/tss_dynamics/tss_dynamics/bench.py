@@ -96,7 +96,9 @@ def case_setup(name: str, profile: str | None = None, sim_seconds: float | None 
     return sc, law, duration
 
 
-def _drive(model, law, duration: float, period: float) -> None:
+def drive(model, law, duration: float, period: float) -> None:
+    """Advance ``model`` to ``duration`` [s] one control period [s] at a time, with the
+    velocity of ``law(t)`` [m/s] and the acceleration between period ends [m/s^2]."""
     k = 0
     while model.t < duration - 1e-9:
         t0 = k * period
@@ -129,7 +131,7 @@ def run_case(name: str, profile: str | None = None, sim_seconds: float | None = 
     tw = time.perf_counter()
     warm = make_model(sc, model, initial_velocity=float(law(0.0)))
     try:
-        _drive(warm, law, min(duration, 20.0 * period), period)
+        drive(warm, law, min(duration, 20.0 * period), period)
     except SolverFailure:
         pass                 # the timed run below reports it
     warmup = time.perf_counter() - tw
@@ -137,7 +139,7 @@ def run_case(name: str, profile: str | None = None, sim_seconds: float | None = 
     message = ""
     t0, c0 = time.perf_counter(), time.process_time()
     try:
-        _drive(mod, law, duration, period)
+        drive(mod, law, duration, period)
     except SolverFailure as exc:
         message = str(exc)
     wall, cpu = time.perf_counter() - t0, time.process_time() - c0

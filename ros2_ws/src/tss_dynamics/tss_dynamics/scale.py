@@ -16,7 +16,7 @@ import json
 import sys
 import time
 
-from tss_dynamics.bench import _drive
+from tss_dynamics.bench import drive
 from tss_dynamics.models import make_model
 from tss_dynamics.scenario import load_scenario
 
@@ -40,10 +40,10 @@ def scale_case(length_m: float, sim_seconds: float = SIM_SECONDS) -> dict:
                                         "tether": {"element_length_m": ELEMENT_LENGTH_M},
                                         "initial": {"length_m": float(length_m)}})
     period = sc.winch.control_period_s
-    _drive(make_model(sc, "ancf"), lambda t: 0.0, 2.0 * period, period)   # compile / warm up
+    drive(make_model(sc, "ancf"), lambda t: 0.0, 2.0 * period, period)   # compile / warm up
     model = make_model(sc, "ancf")
     t0 = time.perf_counter()
-    _drive(model, lambda t: 0.0, sim_seconds, period)
+    drive(model, lambda t: 0.0, sim_seconds, period)
     wall = time.perf_counter() - t0
     return {"length_m": float(length_m), "elements": model.layout.n_elements, "dof": model.dof,
             "steps": model.steps, "wall_s": wall, "wall_per_step_s": wall / model.steps,
