@@ -13,9 +13,7 @@ import sys
 import time
 from pathlib import Path
 
-import yaml
-
-from tss_bringup.bagio import BagError, check_bag, recover_bag
+from tss_bringup.bagio import BagError, check_bag, read_metadata, recover_bag
 
 INDENT = " " * 19
 """Where ``ros2 bag info`` starts its values (after ``Topic information: ``)."""
@@ -41,12 +39,7 @@ def time_point(ns: int) -> str:
 def format_info(path) -> str:
     """The ``ros2 bag info`` text of a closed bag (from its ``metadata.yaml``)."""
     path = Path(path)
-    try:
-        info = yaml.safe_load((path / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
-    except FileNotFoundError:
-        raise BagError(f"{path} has no metadata.yaml (run `./tss bag recover {path}`)") from None
-    except Exception as exc:
-        raise BagError(f"{path}/metadata.yaml is not rosbag2 metadata: {exc}") from None
+    info = read_metadata(path)
     files = info.get("relative_file_paths") or []
     size = sum((path / f).stat().st_size for f in files if (path / f).is_file())
     start = int(info["starting_time"]["nanoseconds_since_epoch"])

@@ -421,15 +421,26 @@ def iter_raw_messages(path) -> Iterator[tuple[str, int, bytes]]:
         raise _explain(f, exc) from None
 
 
-def bag_topics(path) -> dict[str, TopicInfo]:
-    """Topics of a closed bag with type, message count and whether latched (metadata.yaml)."""
+def read_metadata(path) -> dict:
+    """The ``rosbag2_bagfile_information`` of a closed bag's ``metadata.yaml``.
+
+    Raises
+    ------
+    BagError
+        No ``metadata.yaml`` (the bag was not closed), or not rosbag2 metadata.
+    """
     path = Path(path)
     try:
-        info = yaml.safe_load((path / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+        return yaml.safe_load((path / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
     except FileNotFoundError:
         raise BagError(f"{path} has no metadata.yaml (run `./tss bag recover {path}`)") from None
     except Exception as exc:
         raise BagError(f"{path}/metadata.yaml is not rosbag2 metadata: {exc}") from None
+
+
+def bag_topics(path) -> dict[str, TopicInfo]:
+    """Topics of a closed bag with type, message count and whether latched (metadata.yaml)."""
+    info = read_metadata(path)
     out = {}
     for entry in info["topics_with_message_count"]:
         tm = entry["topic_metadata"]
