@@ -193,12 +193,20 @@ class Mission:
 
     def log_reason(self, name: str, lines: int = 3) -> str:
         """The node's last error lines (what it said before it went), for the terminal."""
-        try:
-            text = (self.log_dir / f"{name}.log").read_text(errors="replace").splitlines()
-        except OSError:
-            return ""
+        text = self._log_lines(name)
         errors = [ln.strip() for ln in text if "ERROR" in ln or "error" in ln.lower() or "Error" in ln]
         return " | ".join((errors or text)[-lines:])
+
+    def _log_lines(self, name: str) -> list[str]:
+        try:
+            return (self.log_dir / f"{name}.log").read_text(errors="replace").splitlines()
+        except OSError:
+            return []
+
+    def _with_log(self, name: str, what: str) -> str:
+        """``what``, with the node's log path and its last error lines when it said any."""
+        reason = self.log_reason(name)
+        return f"{what} (log {self.log_dir / (name + '.log')}): {reason}" if reason else what
 
     def node_failure(self, plan_received: bool) -> str:
         """Why the run cannot go on: a node that exited before the dynamics ended it."""
@@ -211,8 +219,7 @@ class Mission:
             if name == "planner":
                 what += (" after delivering the plan" if plan_received
                          else " while the winch waited for its plan (mid-solve)")
-            reason = self.log_reason(name)
-            return f"{what} (log {self.log_dir / (name + '.log')}): {reason}" if reason else what
+            return self._with_log(name, what)
         return ""
 
     def exit_failure(self, codes: dict) -> str:
@@ -229,18 +236,12 @@ class Mission:
         for name in ("recorder", "winch", "planner", "dynamics"):
             code = codes.get(name, 0)
             if code:
-                reason = self.log_reason(name)
-                what = f"{name} node {describe_exit(code)} when stopped"
-                return f"{what} (log {self.log_dir / (name + '.log')}): {reason}" if reason else what
+                return self._with_log(name, f"{name} node {describe_exit(code)} when stopped")
         return ""
 
     def log_line(self, name: str, marker: str) -> str:
         """The rest of the first line of the node's log that contains ``marker``."""
-        try:
-            text = (self.log_dir / f"{name}.log").read_text(errors="replace")
-        except OSError:
-            return ""
-        for line in text.splitlines():
+        for line in self._log_lines(name):
             if marker in line:
                 return line.split(marker, 1)[1].strip()
         return ""

@@ -94,9 +94,9 @@ class RunSummary:
     rejected_commands: int = 0
     wall_time_s: float = 0.0
     rejections: list = field(default_factory=list)
+    """The refused :class:`~tss_dynamics.deployment.WinchCommand` objects (first 100)."""
     controller_events: list = field(default_factory=list)
     """``(t, mode, reason)`` of the feedback controller's switches (``winch.mode: feedback``)."""
-    """The refused :class:`~tss_dynamics.deployment.WinchCommand` objects (first 100)."""
 
     @property
     def wall_time(self) -> float:
