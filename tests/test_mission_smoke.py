@@ -167,3 +167,22 @@ def test_bag_opens_with_the_mcap_reader_too(smoke):
     for m in read_messages_mcap(bag):
         counts[m.topic] = counts.get(m.topic, 0) + 1
     assert counts == {t: len(v) for t, v in msgs.items()}
+
+
+def test_lumped_model_flies_the_mission_with_the_same_topics_and_arithmetic(tmp_path, module_domain):
+    """``--model lumped`` flies the graph like the other models (issue 12: the same
+    topics and bags): every topic is there and the graph's tether state equals the
+    offline run of the same model, sample by sample."""
+    bag = tmp_path / "lumped"
+    out = run_mission("smoke", bag, model="lumped", domain_id=module_domain, show_progress=False)
+    assert not out["failure"], out
+    assert set(ALL_TOPICS) <= set(bag_topics(bag))
+    on = [m.msg for m in read_messages(bag, ["/tss/tether/state"])]
+    offline = tmp_path / "offline"
+    simulate(load_scenario("smoke"), offline, "lumped")
+    off = [m.msg for m in read_messages(offline, ["/tss/tether/state"])]
+    assert len(on) == len(off) > 10
+    for a, b in zip(on, off):
+        assert stamp(a) == stamp(b)
+        assert a.distance == pytest.approx(b.distance, rel=1e-12, abs=1e-12)
+        assert a.tension_master == pytest.approx(b.tension_master, rel=1e-9, abs=1e-12)

@@ -39,6 +39,7 @@ from pathlib import Path
 import yaml
 
 from tss_bringup.outcome import MissionError, judge, planned_final_length, preflight
+from tss_dynamics.models import MISSION_MODELS
 
 NODES = {
     "planner": "tss_planner.planner_node",
@@ -502,7 +503,7 @@ def main(argv=None) -> int:
     ap.add_argument("--bag", type=Path, help="new bag directory (default bags/mission-<scenario>-<time>)")
     ap.add_argument("--objective", default="", choices=("", "optimal", "improved"),
                     help="planner objective (default: the scenario's)")
-    ap.add_argument("--model", default="", choices=("", "ancf", "dumbbell", "lumped"), help="default: the scenario's")
+    ap.add_argument("--model", default="", choices=("",) + MISSION_MODELS, help="default: the scenario's")
     ap.add_argument("--domain-id", type=int, help="ROS_DOMAIN_ID for all nodes (default: a free one)")
     ap.add_argument("--timeout", type=float, default=30.0,
                     help="wall seconds a wait may take once the run flies (a lockstep command, the "

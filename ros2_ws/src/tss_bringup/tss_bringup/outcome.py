@@ -48,11 +48,12 @@ def preflight(scenario_name: str, bag: Path, stats: Path, model: str = ""):
         A deployment that cannot be flown, or a bag path already in use.
     """
     from tss_dynamics.deployment import DeploymentError, make_law
+    from tss_dynamics.models import MISSION_MODELS
     from tss_dynamics.scenario import load_scenario
 
     scenario = load_scenario(scenario_name)
-    if model and model not in ("ancf", "dumbbell"):
-        raise MissionError(f"model {model!r} cannot fly a mission: use ancf or dumbbell")
+    if model and model not in MISSION_MODELS:
+        raise MissionError(f"model {model!r} cannot fly a mission: use one of {', '.join(MISSION_MODELS)}")
     if scenario.deployment.kind != "plan":
         try:
             make_law(scenario)

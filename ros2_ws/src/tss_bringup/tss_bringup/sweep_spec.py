@@ -27,6 +27,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+from tss_dynamics.models import MODELS
 from tss_dynamics.scenario import Scenario, load_scenario
 from tss_dynamics.settings import SettingsError, build, deep_merge
 
@@ -363,8 +364,8 @@ def load_sweep(path) -> SweepSpec:
     if not isinstance(base, str) or not base:
         raise _err(src, "base must name a scenario (a shipped name or a YAML file)")
     model = d.get("model")
-    if model is not None and model not in ("ancf", "dumbbell", "analytic"):
-        raise _err(src, f"model must be ancf, dumbbell or analytic, got {model!r}")
+    if model is not None and model not in MODELS:
+        raise _err(src, f"model must be one of {', '.join(MODELS)}, got {model!r}")
     return SweepSpec(name=str(d.get("name") or src.stem), description=str(d.get("description", "")),
                      source=src.resolve(), base=base, model=model, fixed=dict(fixed),
                      axes=axes, parameters=params, seed=seed,

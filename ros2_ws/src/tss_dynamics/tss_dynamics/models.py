@@ -21,6 +21,8 @@ MODELS = {
     "lumped": ("tss_dynamics.lumped", "LumpedModel"),
 }
 """Model name -> (module, class)."""
+MISSION_MODELS = ("ancf", "dumbbell", "lumped")
+"""Models that follow a winch command, so can fly a mission (``analytic`` is tension-free)."""
 DISTURBANCE_MODELS = ("dumbbell",)
 """Models that apply ``dispersion.disturbance`` (a force on the subsatellite)."""
 
