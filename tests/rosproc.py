@@ -31,10 +31,14 @@ class NodeProcess:
     """A node run as ``python -m module --ros-args ...`` (or an executable path) on its
     own domain, with its output in a log file."""
 
-    def __init__(self, module: str, params: dict, domain: int, log: Path):
+    def __init__(self, module: str, params: dict, domain: int, log: Path, params_files=()):
+        """``params_files`` are read before ``params``, which override them."""
         from tss_bringup.mission import node_command
 
         cmd = node_command(module, params)
+        at = cmd.index("--ros-args") + 1
+        for f in reversed(params_files):
+            cmd[at:at] = ["--params-file", str(f)]
         self.log_path = log
         self.proc = subprocess.Popen(cmd, env=node_env(domain), stdout=open(log, "w"),
                                      stderr=subprocess.STDOUT, start_new_session=True)

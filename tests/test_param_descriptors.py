@@ -6,6 +6,7 @@ documented with its default in the node's config YAML."""
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import pytest
@@ -32,6 +33,15 @@ def nodes(tmp_path):
          {"bag": str(tmp_path / "bag")}),
         ("tss_bringup.live_view", "live_view", "tss_bringup/config/live_view.yaml", {"port": 0}),
     ]
+
+
+def documented_parameters(path: Path, name: str) -> tuple[dict, set]:
+    """The parameters a config YAML sets for node ``name``, and those it documents as
+    comments (``# key: value``: taken from the scenario unless set)."""
+    text = path.read_text()
+    active = yaml.safe_load(text)[name]["ros__parameters"]
+    derived = set(re.findall(r"^ {4}# ([a-z_0-9]+): ", text, flags=re.M))
+    return active, derived
 
 
 def call(node, ctx, srv_type, name, request, proc, timeout=120.0):
@@ -63,8 +73,9 @@ def test_every_node_parameter_is_described(tmp_path, ros_domain, ros_context):
             listed = call(me, ros_context, ListParameters, f"/{name}/list_parameters",
                           ListParameters.Request(), proc).result.names
             own = sorted(set(listed) - RCLPY_OWN)
-            documented = yaml.safe_load((SRC / config).read_text())[name]["ros__parameters"]
-            assert own == sorted(documented), f"{name}: declared {own}, documented {sorted(documented)}"
+            active, derived = documented_parameters(SRC / config, name)
+            documented = sorted(set(active) | derived)
+            assert own == documented, f"{name}: declared {own}, documented {documented}"
             described = call(me, ros_context, DescribeParameters, f"/{name}/describe_parameters",
                              DescribeParameters.Request(names=own), proc).descriptors
             values = call(me, ros_context, GetParameters, f"/{name}/get_parameters",
@@ -96,3 +107,32 @@ def test_a_value_out_of_range_is_one_sentence_and_exit_2(tmp_path, ros_domain):
     assert proc.proc.wait(120) == 2, proc.log()
     assert "parameter command_timeout_s must lie in [0.0, inf]" in proc.log()
     assert "Traceback" not in proc.log()
+
+
+def test_the_shipped_winch_config_keeps_the_scenario_values(tmp_path, ros_domain, ros_context):
+    """A copy of config/winch.yaml passed to a node flying another scenario takes that
+    scenario's winch limits and plan request (issue 15: the file used to pin the default
+    scenario's values over the one named)."""
+    import rclpy
+    from rcl_interfaces.srv import GetParameters
+
+    scenario = tmp_path / "other.yaml"
+    scenario.write_text("base: smoke\ninitial: {length_m: 12.5}\n"
+                        "planner: {final_length_m: 80.0, duration_s: 200.0, tension_max_n: 0.3}\n"
+                        "winch: {control_period_s: 0.2, velocity_max_m_s: 3.0, velocity_min_m_s: -2.0,\n"
+                        "        acceleration_max_m_s2: 0.5}\n")
+    config = SRC / "tss_dynamics/config/winch.yaml"
+    expected = {"initial_length_m": 12.5, "final_length_m": 80.0, "duration_s": 200.0,
+                "tension_max_n": 0.3, "control_period_s": 0.2, "velocity_max_m_s": 3.0,
+                "velocity_min_m_s": -2.0, "acceleration_max_m_s2": 0.5}
+    proc = NodeProcess("tss_dynamics.winch_node",
+                       {"scenario": str(scenario), "service_name": "/nobody/serves/this",
+                        "service_timeout_s": 0.0}, ros_domain, tmp_path / "winch.log", [config])
+    me = rclpy.create_node("asker", context=ros_context)
+    try:
+        values = call(me, ros_context, GetParameters, "/winch_controller/get_parameters",
+                      GetParameters.Request(names=list(expected)), proc).values
+        assert {k: v.double_value for k, v in zip(expected, values)} == pytest.approx(expected)
+    finally:
+        me.destroy_node()
+        proc.stop()
