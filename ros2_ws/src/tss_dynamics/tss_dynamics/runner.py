@@ -146,6 +146,60 @@ def _horizon_commands(controller, k: int, periods: int, t_final: float, summary,
     return out
 
 
+class _Outputs:
+    """The run's output instants (every ``out_dt`` of simulation time, on the output
+    grid) and the summary figures sampled at each, and at each period's end."""
+
+    def __init__(self, model, summary, out_dt: float, tol: float, observe, on_snapshot):
+        self.model, self.summary, self.out_dt, self.tol = model, summary, out_dt, tol
+        self.observe, self.on_snapshot = observe, on_snapshot
+        self.slack = None
+        self.j = int(math.floor(model.t / out_dt + _TIME_TOL)) + 1  # next output index
+
+    def sample(self, probe) -> None:
+        """Peak tension, slack onsets and the final state from one probe."""
+        s = self.summary
+        if probe.tension > s.peak_tension:
+            s.peak_tension, s.peak_tension_time = probe.tension, probe.t
+        slack = probe.slack_elements > 0
+        if self.slack is False and slack:
+            s.slack_events += 1
+        self.slack = slack
+        s.final_time = probe.t
+        s.final_length, s.final_distance = probe.deployed_length, probe.distance
+
+    def emit(self) -> None:
+        """A snapshot at the model's time: sampled, shown to a feedback controller (the
+        state the graph's winch node gets on /tss/tether/state), then handed on."""
+        snap = self.model.snapshot()
+        self.sample(probe_of(snap))
+        self.summary.snapshots += 1
+        if self.observe is not None:
+            self.observe(snap)
+        if self.on_snapshot is not None:
+            self.on_snapshot(snap)
+
+    def fly_period(self, cmd, t1: float, is_last: bool) -> None:
+        """Advance the model to ``t1`` under ``cmd``, stopping at each output instant
+        inside the period; the period's end is emitted when it is an output instant or
+        the run's end, and otherwise only sampled."""
+        model, tol = self.model, self.tol
+        while self.j * self.out_dt < t1 - tol:
+            t_out = self.j * self.out_dt
+            if t_out > model.t + tol:
+                model.advance(t_out, cmd.velocity_at(model.t), cmd.acceleration)
+                self.emit()
+            self.j += 1
+        model.advance(t1, cmd.velocity_at(model.t), cmd.acceleration)
+        on_output = abs(self.j * self.out_dt - t1) <= tol
+        if on_output:
+            self.j += 1
+        if on_output or is_last:
+            self.emit()
+        else:
+            self.sample(model.probe())
+
+
 def run(scenario, model=None, on_snapshot=None, on_command=None, progress=None, end_time=None,
         on_reject=None, law=None, on_horizon=None) -> RunSummary:
     """Simulate ``scenario`` from the model's current time to ``end_time``.
@@ -191,7 +245,6 @@ def run(scenario, model=None, on_snapshot=None, on_command=None, progress=None, 
     t_final = float(scenario.end_time_s if end_time is None else end_time)
     law = make_law(scenario) if law is None else law
     controller = make_controller(law, scenario)
-    observe = getattr(controller, "observe_snapshot", None)
     if model is None:
         model = make_model(scenario, initial_velocity=float(law.velocity(0.0)),
                            initial_acceleration=float(law.acceleration(0.0)))
@@ -201,36 +254,14 @@ def run(scenario, model=None, on_snapshot=None, on_command=None, progress=None, 
                          f"{t_start} s")
     period = controller.period
     tol = _TIME_TOL * period
-    out_dt = 1.0 / scenario.output.rate_hz
     summary = RunSummary(scenario=scenario.name, model=model.name, start_time=t_start,
                          end_time=t_final)
     report = _Throttle(progress, PROGRESS_INTERVAL_S)
-    state = {"slack": None, "last_emit": -math.inf}
-
-    def sample(probe):
-        if probe.tension > summary.peak_tension:
-            summary.peak_tension, summary.peak_tension_time = probe.tension, probe.t
-        slack = probe.slack_elements > 0
-        if state["slack"] is False and slack:
-            summary.slack_events += 1
-        state["slack"] = slack
-        summary.final_time = probe.t
-        summary.final_length, summary.final_distance = probe.deployed_length, probe.distance
-
-    def emit():
-        snap = model.snapshot()
-        sample(probe_of(snap))
-        state["last_emit"] = snap.t
-        summary.snapshots += 1
-        if observe is not None:  # feedback: the state the winch node gets on /tss/tether/state
-            observe(snap)
-        if on_snapshot is not None:
-            on_snapshot(snap)
-
+    outputs = _Outputs(model, summary, 1.0 / scenario.output.rate_hz, tol,
+                       getattr(controller, "observe_snapshot", None), on_snapshot)
     horizon = periods_per_horizon(command_horizon_s(scenario.winch), period)
     ahead = {}
-    j = int(math.floor(t_start / out_dt + _TIME_TOL)) + 1  # next output index after t_start
-    emit()
+    outputs.emit()
     k = controller.period_index(t_start)
     try:
         while model.t < t_final - tol:
@@ -246,25 +277,8 @@ def run(scenario, model=None, on_snapshot=None, on_command=None, progress=None, 
             cmd = ahead.pop(k)
             if on_command is not None:
                 on_command(cmd.t, cmd.velocity, cmd.acceleration)
-            while True:
-                t_out = j * out_dt
-                if t_out < t1 - tol:
-                    if t_out > model.t + tol:
-                        model.advance(t_out, cmd.velocity_at(model.t), cmd.acceleration)
-                        emit()
-                    j += 1
-                    continue
-                break
-            model.advance(t1, cmd.velocity_at(model.t), cmd.acceleration)
+            outputs.fly_period(cmd, t1, is_last=t1 >= t_final - tol)
             summary.steps += 1
-            on_output = abs(j * out_dt - t1) <= tol
-            if on_output:
-                j += 1
-            is_last = t1 >= t_final - tol
-            if on_output or is_last:
-                emit()
-            else:
-                sample(model.probe())
             if report.due():
                 report((model.t - t_start) / (t_final - t_start),
                        f"t = {model.t:.1f} / {t_final:.1f} s, L = {summary.final_length:.3f} m")
