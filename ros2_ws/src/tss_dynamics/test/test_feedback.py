@@ -97,3 +97,25 @@ def test_tension_bound_of_the_correction_against_the_dumbbell_model():
         assert model.tension == pytest.approx(tension, abs=1e-9)
     lo, hi = feedback.tension_acceleration_bounds(m, w, 600.0, 0.0, 0.0, 0.0, 0.4)
     assert hi == pytest.approx(3 * w * w * 600.0, rel=1e-12)
+
+
+def test_the_linearisation_is_the_derivative_of_the_planar_dumbbell():
+    """feedback's A (its theta'' row) is the Jacobian of planar_dumbbell.rhs: compared
+    with a complex-step derivative of the one definition of the equations (exact to
+    round-off, so 1e-9 relative is a real check)."""
+    import cmath
+
+    from tss_dynamics import planar_dumbbell
+    from tss_dynamics.feedback import linearisation
+
+    w = 1.1e-3
+    for y in ([600.0, 0.2, 0.3, 2e-4], [12.0, -1.5, -0.8, -3e-3], [300.0, 0.0, 0.0, 0.0]):
+        a, b = linearisation(w, *y)
+        h = 1e-30
+        for j in range(4):
+            yc = [complex(v) for v in y]
+            yc[j] += 1j * h
+            f = planar_dumbbell.rhs(yc, 0.0, w, cmath.sin, cmath.cos)
+            expected = f[3].imag / h
+            assert a[3, j] == pytest.approx(expected, rel=1e-9, abs=1e-18)
+        assert list(a[2]) == [0.0, 0.0, 0.0, 1.0] and list(b) == [0.0, 1.0, 0.0, 0.0]

@@ -49,6 +49,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from tss_dynamics import planar_dumbbell
 from tss_dynamics.deployment import WinchController
 from tss_dynamics.interface import in_plane_angle_rate
 from tss_dynamics.orbit import orbital_rate
@@ -100,10 +101,9 @@ def linearisation(w, length, velocity, theta, theta_dot):
     length, velocity, theta, theta_dot : float
         Planned L [m], L' [m/s], theta [rad], theta' [rad/s].
     """
-    big_w = theta_dot - w
-    a = np.array([[0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 1.0],
-                  [2.0 * velocity * big_w / length ** 2, -2.0 * big_w / length,
-                   -3.0 * w * w * math.cos(2.0 * theta), -2.0 * velocity / length]])
+    row = planar_dumbbell.angular_acceleration_gradient(length, velocity, theta, theta_dot, w,
+                                                        math.sin, math.cos)
+    a = np.array([[0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 1.0], row])
     return a, _B
 
 
@@ -306,7 +306,7 @@ def tension_acceleration_bounds(mass, w, length, theta, theta_dot, t_min, t_max)
     t_min, t_max : float
         Tension bounds [N].
     """
-    radial = length * ((theta_dot - w) ** 2 - w * w + 3.0 * w * w * math.cos(theta) ** 2)
+    radial = planar_dumbbell.radial_acceleration(length, theta_dot, math.cos(theta), w)
     return radial - t_max / mass, radial - t_min / mass
 
 

@@ -23,6 +23,7 @@ import math
 from dataclasses import dataclass, field, replace
 from typing import Any
 
+from tss_dynamics import planar_dumbbell
 from tss_dynamics.orbit import orbital_rate as orbit_rate  # the one orbit-rate formula
 
 OBJECTIVES = ("optimal", "improved")
@@ -427,7 +428,8 @@ class DeploymentProblem:
 
 
 def scaled_dynamics(x, u, sin, cos):
-    """Right-hand side of the scaled planar dumbbell (physics.md §2, module docstring).
+    """Right-hand side of the scaled planar dumbbell (physics.md §2, module docstring):
+    :func:`tss_dynamics.planar_dumbbell.rhs` with ``w = 1``.
 
     Works on CasADi symbols and on NumPy arrays alike: the caller passes the
     matching ``sin`` and ``cos``.
@@ -446,12 +448,7 @@ def scaled_dynamics(x, u, sin, cos):
     list of 4
         ``(Lambda', Lambda'', theta', theta'')``.
     """
-    lam, dlam, th, dth = x[0], x[1], x[2], x[3]
-    c = cos(th)
-    s = sin(th)
-    ddlam = lam * ((dth - 1.0) ** 2 - 1.0 + 3.0 * c * c) - u
-    ddth = -2.0 * (dlam / lam) * (dth - 1.0) - 3.0 * s * c
-    return [dlam, ddlam, dth, ddth]
+    return planar_dumbbell.rhs(x, u, 1.0, sin, cos)
 
 
 def running_cost(x, u, objective: str, weights, sin, cos):

@@ -25,6 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.integrate import solve_ivp
 
+from tss_dynamics import planar_dumbbell
 from tss_planner.problem import DeploymentProblem
 from tss_planner.transcription import Solution
 
@@ -33,7 +34,7 @@ RTOL = 1e-10
 
 
 def dumbbell_rhs(y, tension: float, mass: float, w: float) -> list:
-    """Planar dumbbell in SI units (physics.md §2).
+    """Planar dumbbell in SI units (physics.md §2): :func:`tss_dynamics.planar_dumbbell.rhs`.
 
     ``L'' = L [(theta' - w)^2 - w^2 + 3 w^2 cos^2 theta] - T / m``,
     ``theta'' = -2 (L' / L)(theta' - w) - 3 w^2 sin theta cos theta``.
@@ -54,12 +55,7 @@ def dumbbell_rhs(y, tension: float, mass: float, w: float) -> list:
     list of 4
         ``(L', L'', theta', theta'')`` [m/s, m/s^2, rad/s, rad/s^2].
     """
-    length, vel, th, dth = y
-    c = math.cos(th)
-    s = math.sin(th)
-    acc = length * ((dth - w) ** 2 - w * w + 3.0 * w * w * c * c) - tension / mass
-    ddth = -2.0 * (vel / length) * (dth - w) - 3.0 * w * w * s * c
-    return [vel, acc, dth, ddth]
+    return planar_dumbbell.rhs(y, tension / mass, w, math.sin, math.cos)
 
 
 def final_state_error(y_final: np.ndarray, problem: DeploymentProblem) -> float:
@@ -169,8 +165,7 @@ class Trajectory:
             y[sel] = self.pieces[int(k)](t[sel]).T
             tension[sel] = sol.tension(int(k), t[sel])
         w, m = p.orbit_rate_rad_s, p.reduced_mass_kg
-        acc = (y[:, 0] * ((y[:, 3] - w) ** 2 - w * w + 3 * w * w * np.cos(y[:, 2]) ** 2)
-               - tension / m)
+        acc = planar_dumbbell.radial_acceleration(y[:, 0], y[:, 3], np.cos(y[:, 2]), w) - tension / m
         return {"t": t, "length": y[:, 0], "velocity": y[:, 1], "acceleration": acc,
                 "tension": tension, "theta": y[:, 2], "theta_dot": y[:, 3]}
 
