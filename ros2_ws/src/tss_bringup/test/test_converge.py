@@ -90,3 +90,19 @@ def test_a_planned_scenario_is_flown_with_its_plan():
     rec, summary = converge.record_run("default", {"end_time_s": 50.0, "model": "dumbbell"}, None)
     assert summary.success, summary.message
     assert rec["deployed_length"][-1] > 10.0
+
+
+def test_the_lumped_model_refines_its_tolerances_not_the_hht_step():
+    # the lumped model's error control ignores integrator.step_s: a study that halved
+    # it would repeat one run; the step factors must tighten its tolerances instead
+    sc = load_scenario("slack-abrupt-stop-1000m", {"model": "lumped"})
+    runs = converge.refinements(sc, (1.0, 0.5), (1.0,))
+    assert [r.tolerance_factor for r in runs] == [1.0, 0.25]
+    assert {r.step_s for r in runs} == {sc.integrator.step_s}
+    assert runs[1].label == "tol x0.25 l=10m"
+    doc = converge.overrides(sc, runs[1], 50.0)
+    assert doc["lumped"]["rtol"] == pytest.approx(0.25 * sc.lumped.rtol)
+    assert doc["lumped"]["strain_tolerance"] == pytest.approx(0.25 * sc.lumped.strain_tolerance)
+    assert "lumped" not in converge.overrides(sc, runs[0], 50.0)
+    tight = load_scenario("slack-abrupt-stop-1000m", {**doc, "model": "lumped"})
+    assert tight.lumped.atol_position_m == pytest.approx(0.25 * sc.lumped.atol_position_m)

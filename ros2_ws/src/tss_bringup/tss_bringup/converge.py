@@ -7,6 +7,12 @@ computes the metrics of :func:`tss_bringup.slack_metrics.snap_metrics` for each 
 and writes a table (``convergence.md``), the numbers (``convergence.json``) and a
 figure (``convergence.png``) under the output folder.
 
+The lumped model integrates with its own error control (TR-BDF2), so the HHT step
+means nothing to it: for ``--model lumped`` a step factor ``f`` scales its error
+tolerances (``lumped.rtol``, ``atol_position_m``, ``atol_velocity_m_s``,
+``strain_tolerance``) by ``f^2`` instead, the error a second-order method's step
+``f h`` would leave, and the runs are labelled ``tol x f^2``.
+
 The criterion (issue 12): the scenario's own settings come within 5 % of the finest
 run (smallest step, shortest elements) on every metric.  A metric that misses it is
 reported with its spread over all the runs, so that a quantity without a practical
@@ -55,24 +61,37 @@ LABELS = {"shortfall_first_m": "largest L - d, first 1000 s after the stop [m]",
           "swing_deg": "station-keeping swing [deg]"}
 
 
+LUMPED_TOLERANCES = ("rtol", "atol_position_m", "atol_velocity_m_s", "strain_tolerance")
+"""The lumped model's error tolerances that its refinement scales (module docstring)."""
+
+
 @dataclass(frozen=True)
 class Refinement:
-    """One run of the study: time step [s] and nominal element length [m]."""
+    """One run of the study: time step [s], nominal element length [m] and the factor
+    on the lumped model's error tolerances [-]."""
 
     step_s: float
     element_length_m: float
+    tolerance_factor: float = 1.0
 
     @property
     def label(self) -> str:
+        if self.tolerance_factor != 1.0 or self.step_s == 0.0:
+            return f"tol x{self.tolerance_factor:g} l={self.element_length_m:g}m"
         return f"h={self.step_s:g}s l={self.element_length_m:g}m"
 
 
 def refinements(scenario, step_factors=STEP_FACTORS, element_factors=ELEMENT_FACTORS) -> list:
-    """The study's runs, the scenario's own settings first and the finest last."""
+    """The study's runs, the scenario's own settings first and the finest last (for the
+    lumped model the step factors refine its tolerances: module docstring)."""
     h, l = scenario.integrator.step_s, scenario.tether.element_length_m
-    runs = [Refinement(h * fs, l * fl) for fl in sorted(element_factors, reverse=True)
-            for fs in sorted(step_factors, reverse=True)]
-    if runs[0] != Refinement(h, l):
+    if scenario.model == "lumped":
+        runs = [Refinement(h, l * fl, fs * fs) for fl in sorted(element_factors, reverse=True)
+                for fs in sorted(step_factors, reverse=True)]
+    else:
+        runs = [Refinement(h * fs, l * fl) for fl in sorted(element_factors, reverse=True)
+                for fs in sorted(step_factors, reverse=True)]
+    if (runs[0].step_s, runs[0].element_length_m, runs[0].tolerance_factor) != (h, l, 1.0):
         raise ValueError("the step and element factors must include 1 (the scenario's own settings)")
     return runs
 
@@ -85,6 +104,8 @@ def overrides(scenario, ref: Refinement, end_time: float | None) -> dict:
            "tether": {"element_length_m": ref.element_length_m,
                       "insert_length_m": ratio * ref.element_length_m},
            "output": {"rate_hz": RATE_HZ}}
+    if ref.tolerance_factor != 1.0:
+        doc["lumped"] = {k: getattr(scenario.lumped, k) * ref.tolerance_factor for k in LUMPED_TOLERANCES}
     if end_time is not None:
         doc["end_time_s"] = float(end_time)
     return doc
@@ -170,14 +191,16 @@ def _figure(path: Path, runs: list, results: dict) -> None:
     keys = list(LABELS)
     fig, axes = new_figure(2, 4, (16, 7))
     lengths = sorted({r.element_length_m for r in runs}, reverse=True)
+    by_tolerance = any(r.tolerance_factor != 1.0 for r in runs)
     for ax, key in zip(np.ravel(axes), keys):
         for l in lengths:
             sel = [r for r in runs if r.element_length_m == l]
             y = [results[r.label]["metrics"][key] for r in sel]
             y = [np.nan if v is None else v for v in y]
-            ax.plot([r.step_s for r in sel], y, "o-", label=f"l = {l:g} m")
+            x = [r.tolerance_factor if by_tolerance else r.step_s for r in sel]
+            ax.plot(x, y, "o-", label=f"l = {l:g} m")
         ax.set_xscale("log")
-        ax.set_xlabel("time step h [s]")
+        ax.set_xlabel("factor on the error tolerances [-]" if by_tolerance else "time step h [s]")
         ax.set_title(LABELS[key], fontsize=9)
         ax.grid(True, alpha=0.3)
     np.ravel(axes)[0].legend(fontsize=8)
@@ -200,6 +223,7 @@ def converge(source: str, out: Path, model: str | None = None, end_time: float |
                          rec["tension_master"], rec["tension_subsatellite"], rec["slack_elements"],
                          t_stop)
         results[ref.label] = {"step_s": ref.step_s, "element_length_m": ref.element_length_m,
+                              "tolerance_factor": ref.tolerance_factor,
                               "t_stop_s": t_stop, "metrics": m, "success": summary.success,
                               "message": summary.message, "wall_s": time.monotonic() - t0}
     verdict = compare(results, runs[0].label, runs[-1].label)
