@@ -88,13 +88,14 @@ def calibration_study(out: Path, log=sys.stderr) -> Path:
 
     from tss_bringup.planning import resolve_deployment
     from tss_dynamics.analytic import orbital_rate
+    from tss_dynamics.planar_dumbbell import reduced_mass
     from tss_dynamics.scenario import load_scenario
     from tss_planner.planner import plan
 
     base = load_scenario("default")
     w = orbital_rate(base.orbit.altitude_m)
     m1, m2 = base.master.mass_kg, base.subsatellite.mass_kg
-    m = m1 * m2 / (m1 + m2)
+    m = reduced_mass(m1, m2)
     lf = base.planner.final_length_m
     t_eq = 3.0 * m * w * w * lf
     lines = ["# Calibration study", "",
@@ -127,7 +128,7 @@ def calibration_study(out: Path, log=sys.stderr) -> Path:
               "| E [Pa] | c [N s] | EA [N] | ζ | profile | T(tf) [N] | h [m] | shortfall [m] | slack intervals "
               "after stop | slack events (0.1 s) | min T after stop [N] | settle [s] |",
               "|---|---|---|---|---|---|---|---|---|---|---|---|"]
-    area = math.pi * base.tether.diameter_m ** 2 / 4.0
+    area = base.tether.area_m2
     with tempfile.TemporaryDirectory() as tmp:
         flown = {}
         for obj in ("optimal", "improved"):

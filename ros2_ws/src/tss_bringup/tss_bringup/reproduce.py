@@ -603,19 +603,19 @@ def all_claims(bags: dict, runs: dict, sections) -> list[Row]:
 
 def _parameter_lines() -> list[str]:
     from tss_dynamics.analytic import orbital_rate
+    from tss_dynamics.planar_dumbbell import reduced_mass
     from tss_dynamics.scenario import load_scenario
 
     s = load_scenario("default")
     m1, m2 = s.master.mass_kg, s.subsatellite.mass_kg
     t = s.tether
-    area = math.pi * t.diameter_m ** 2 / 4.0
     w = orbital_rate(s.orbit.altitude_m)
     p = s.planner
     return [f"- orbit: {s.orbit.altitude_m / 1e3:g} km, `{s.orbit.field}` field, period {2 * math.pi / w:.0f} s",
-            f"- masses: master {m1:g} kg, subsatellite {m2:g} kg (reduced mass {m1 * m2 / (m1 + m2):.1f} kg)",
+            f"- masses: master {m1:g} kg, subsatellite {m2:g} kg (reduced mass {reduced_mass(m1, m2):.1f} kg)",
             f"- tether: d = {t.diameter_m * 1e3:g} mm, ρ = {t.density_kg_m3:g} kg/m³, "
             f"E = {t.youngs_modulus_pa:.3g} Pa "
-            f"(EA = {t.youngs_modulus_pa * area:.4g} N), c = {t.damping_n_s:g} N s, {t.material_law}, "
+            f"(EA = {t.axial_stiffness_n:.4g} N), c = {t.damping_n_s:g} N s, {t.material_law}, "
             f"elements {t.element_length_m:g} m",
             f"- deployment: {s.initial.length_m:g} m → {p.final_length_m:g} m in {p.duration_s:g} s, "
             f"{p.tension_min_n:g} ≤ T ≤ {p.tension_max_n:g} N, "

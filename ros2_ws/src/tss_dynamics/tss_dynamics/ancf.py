@@ -61,6 +61,7 @@ from tss_dynamics.jit import njit
 from tss_dynamics.interface import (BodyState, Probe, Snapshot, SolverFailure, TetherModel,
                                     check_advance, relative_angles)
 from tss_dynamics.orbit import Orbit
+from tss_dynamics.planar_dumbbell import reduced_mass
 from tss_dynamics.satellite import make_body
 from tss_dynamics.tether import (MIN_WINCH_LENGTH_M, Layout, chain_integrals, chain_workspace,
                                  gauss_point_strains, initial_lengths, merge_winch_element,
@@ -201,7 +202,7 @@ class AncfModel(TetherModel):
             k = (w * w * (3.0 * u[2] ** 2 - u[1] ** 2) - 2.0 * w * thd * math.cos(ph) ** 2
                  + float(ud @ ud))
             k = max(k, 0.0)
-            mred = m1 * m2 / (m1 + m2)
+            mred = reduced_mass(m1, m2)
 
             def strain(s):
                 return k * (mred * L + 0.5 * rhoA * (L * L - s * s)) / EA

@@ -221,7 +221,7 @@ def summary(scenario, initial_velocity=None) -> dict:
 
     def values(sc, force):
         return {"subsatellite_mass_kg": sc.subsatellite.mass_kg,
-                "tether_ea_n": sc.tether.youngs_modulus_pa * math.pi * sc.tether.diameter_m ** 2 / 4,
+                "tether_ea_n": sc.tether.axial_stiffness_n,
                 "tether_damping_n_s": sc.tether.damping_n_s,
                 "in_plane_angle_rad": sc.initial.in_plane_angle_rad,
                 "in_plane_rate_rad_s": sc.initial.in_plane_rate_rad_s,

@@ -366,7 +366,7 @@ class DumbbellModel(TetherModel):
         lam = 0.0
         if tether_mass:
             t_set = scenario.tether
-            lam = t_set.density_kg_m3 * math.pi * t_set.diameter_m ** 2 / 4.0
+            lam = t_set.mass_per_length_kg_m
         if tension is None and scenario.tether.tension_ignored:
             tension = 0.0
         if tension is not None and not math.isfinite(float(tension)):

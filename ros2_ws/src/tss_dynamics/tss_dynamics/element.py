@@ -118,7 +118,7 @@ def tether_parameters(settings) -> tuple[np.ndarray, np.ndarray]:
         raise ValueError(f"unknown material law {settings.material_law!r}; "
                          f"choose one of {sorted(LAW_CODES)}")
     d = float(settings.diameter_m)
-    area = math.pi * d * d / 4.0
+    area = settings.area_m2
     inertia = math.pi * d ** 4 / 64.0
     ea = float(settings.youngs_modulus_pa) * area
     ej = float(settings.youngs_modulus_pa) * inertia if settings.bending else 0.0

@@ -234,7 +234,7 @@ class FeedbackController(WinchController):
         self._state = None
         self._w = orbital_rate(scenario.orbit.altitude_m) if scenario.orbit.field != "uniform" else 0.0
         m1, m2 = scenario.master.mass_kg, scenario.subsatellite.mass_kg
-        self._mass = m1 * m2 / (m1 + m2)
+        self._mass = planar_dumbbell.reduced_mass(m1, m2)
         self._tension = (scenario.planner.tension_min_n, scenario.planner.tension_max_n)
 
     def observe(self, t: float, length: float, velocity: float, theta: float,

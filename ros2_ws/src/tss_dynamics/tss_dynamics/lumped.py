@@ -71,6 +71,7 @@ from tss_dynamics import lumped_kernels as lk
 from tss_dynamics.interface import (BodyState, Snapshot, SolverFailure, TetherModel,
                                     check_advance, relative_angles, slack_count)
 from tss_dynamics.orbit import Orbit
+from tss_dynamics.planar_dumbbell import reduced_mass
 from tss_dynamics.tether import MIN_WINCH_LENGTH_M, initial_lengths
 
 _TIME_EPS = 1e-9
@@ -125,8 +126,8 @@ class LumpedModel(TetherModel):
         self.orbit = Orbit(scenario.orbit)
         self._fcode, self._fpar = self.orbit.kernel_parameters()
         ts, ls = scenario.tether, scenario.lumped
-        self.rhoA = ts.density_kg_m3 * math.pi * ts.diameter_m ** 2 / 4.0
-        self.EA = ts.youngs_modulus_pa * math.pi * ts.diameter_m ** 2 / 4.0
+        self.rhoA = ts.mass_per_length_kg_m
+        self.EA = ts.axial_stiffness_n
         v0 = _pay_out_velocity(scenario) if initial_velocity is None else float(initial_velocity)
         if not math.isfinite(v0):
             raise ValueError(f"initial pay-out velocity must be finite, got {v0}")
@@ -166,7 +167,7 @@ class LumpedModel(TetherModel):
         k = max(0.0, w * w * (3.0 * u[2] ** 2 - u[1] ** 2) - 2.0 * w * thd * math.cos(ph) ** 2
                 + float(ud @ ud))
         m1, m2 = sc.master.mass_kg, sc.subsatellite.mass_kg
-        mred = m1 * m2 / (m1 + m2)
+        mred = reduced_mass(m1, m2)
         return lambda s: k * (mred * L + 0.5 * self.rhoA * (L * L - s * s)) / self.EA
 
     def _build_initial_state(self, v0, u, ud):

@@ -21,6 +21,17 @@ its equations are these.)
 from __future__ import annotations
 
 
+def reduced_mass(m1: float, m2: float) -> float:
+    """Reduced mass ``m = m1 m2 / (m1 + m2)`` of the dumbbell [kg].
+
+    Parameters
+    ----------
+    m1, m2 : float
+        Master and subsatellite masses [kg].
+    """
+    return m1 * m2 / (m1 + m2)
+
+
 def radial_acceleration(length, theta_dot, cos_theta, w):
     """``L [(theta' - w)^2 - w^2 + 3 w^2 cos^2 theta]``: ``L''`` at zero tension [m/s^2].
 

@@ -135,6 +135,21 @@ class TetherSettings:
     gauss_points: int = field(default=5, metadata={"min": 2, "max": 10})
     """Gauss–Legendre points per element for mass, forces and reported tension."""
 
+    @property
+    def area_m2(self) -> float:
+        """Cross-section ``A = pi d^2 / 4`` of the solid circular section [m^2]."""
+        return math.pi * self.diameter_m ** 2 / 4.0
+
+    @property
+    def axial_stiffness_n(self) -> float:
+        """``EA`` [N]."""
+        return self.youngs_modulus_pa * self.area_m2
+
+    @property
+    def mass_per_length_kg_m(self) -> float:
+        """``rho A`` [kg/m]."""
+        return self.density_kg_m3 * self.area_m2
+
     def validate(self):
         if self.insert_length_m <= self.element_length_m:
             raise ValueError("insert_length_m must exceed element_length_m")

@@ -24,6 +24,7 @@ from dataclasses import dataclass, field, replace
 from typing import Any
 
 from tss_dynamics import planar_dumbbell
+from tss_dynamics.planar_dumbbell import reduced_mass
 from tss_dynamics.orbit import orbital_rate as orbit_rate  # the one orbit-rate formula
 
 OBJECTIVES = ("optimal", "improved")
@@ -37,22 +38,6 @@ use ``error``: the classical GPM of the paper is reproduced unchanged."""
 LAMBDA_FLOOR = 0.2
 """During the solve the length is kept above ``LAMBDA_FLOOR * min(L0, Lf)``: the
 dumbbell is singular at L = 0 and IPOPT must not step there."""
-
-
-def reduced_mass(m1: float, m2: float) -> float:
-    """Reduced mass ``m = m1 m2 / (m1 + m2)`` of the dumbbell (physics.md §2).
-
-    Parameters
-    ----------
-    m1, m2 : float
-        Master and subsatellite masses [kg].
-
-    Returns
-    -------
-    float
-        [kg]
-    """
-    return m1 * m2 / (m1 + m2)
 
 
 @dataclass(frozen=True)
