@@ -69,6 +69,39 @@ BERNSTEIN_MAX_POINTS = 17
 """Largest polynomial (number of values) whose bounds go on Bernstein coefficients."""
 
 
+
+class _LinearRows:
+    """Rows of the constant part ``A x + b`` of the constraints, collected as triplets."""
+
+    def __init__(self):
+        self.rows, self.cols, self.vals, self.constants = [], [], [], []
+
+    @property
+    def count(self) -> int:
+        """Rows so far."""
+        return len(self.constants)
+
+    def add(self, terms, constant: float = 0.0) -> None:
+        """Append one row: ``sum`` over ``(columns, coefficients)`` pairs, plus a constant."""
+        r = self.count
+        for cols, coef in terms:
+            cols = np.asarray(cols, dtype=int).ravel()
+            self.rows.append(np.full(cols.size, r))
+            self.cols.append(cols)
+            self.vals.append(np.asarray(coef, dtype=float).ravel())
+        self.constants.append(constant)
+
+    def matrix(self, columns: int) -> tuple:
+        """``(A, b)`` as CasADi DMs (duplicate entries summed)."""
+        from scipy.sparse import coo_matrix
+        cat = (lambda parts, t: np.concatenate(parts) if parts else np.zeros(0, dtype=t))
+        A = coo_matrix((cat(self.vals, float), (cat(self.rows, int), cat(self.cols, int))),
+                       shape=(self.count, columns)).tocsc()
+        A.sum_duplicates()
+        sp = ca.Sparsity(self.count, columns, A.indptr.tolist(), A.indices.tolist())
+        return ca.DM(sp, A.data.tolist()), ca.DM(np.asarray(self.constants, dtype=float))
+
+
 @dataclass
 class _Interval:
     """One solved interval, scaled: support states X (4, N+1), controls U (N), end XF."""
@@ -208,58 +241,86 @@ class GaussPseudospectral(Transcription):
         Nothing here depends on lengths, tensions or bounds, which enter through the
         variable and constraint bounds (:meth:`bounds`), so the solver is reused
         across requests on the same mesh and objective.
+
+        The constraints are ``g = A x + b + n(x)``: a constant sparse part (the
+        differentiation matrices, continuity, end conditions, polynomial bounds) and
+        the dynamics: ``-(h / 2) f(X_k, u_k)`` in the collocation rows and the Gauss
+        quadrature ``(h / 2) sum_k w_k f`` of the interval end states.  Its Jacobian
+        ``A + dn/dx`` is handed to IPOPT (``layout["nlpsol_options"]``): CasADi's
+        automatic one colours the dense differentiation blocks across the whole graph
+        and takes longer to build than the solve.
         """
         mesh = self.mesh
         par = ca.SX.sym("par", 4)
         tau_f, weights = par[0], [par[1], par[2], par[3]]
         fractions, free, edges = self._fractions()
-        xs, g, kinds = [], [], []
+        rows = _LinearRows()
+        xs, local, kinds = [], [], []
         cost = 0
         layout = {"intervals": [], "g": []}
         offset = 0
-        prev_end = None
+        prev_end = None  # the previous interval's state columns and quadrature term
         for k, n in enumerate(mesh.points):
             h = fractions[k] * tau_f
             nodes, quad = legendre_gauss(n)
-            D = ca.DM(gpm_differentiation_matrix(n))
+            D = gpm_differentiation_matrix(n)
             X = ca.SX.sym(f"X{k}", 4, n + 1)
             U = ca.SX.sym(f"U{k}", 1, n)
             xs += [ca.vec(X), ca.vec(U)]
             layout["intervals"].append({"X": offset, "U": offset + 4 * (n + 1), "n": n})
+            col_x = offset + np.arange(4 * (n + 1)).reshape((n + 1, 4)).T  # col_x[i, m]
+            col_u = offset + 4 * (n + 1) + np.arange(n)
             offset += 5 * n + 4
-            rows = [X[i, 1:] for i in range(4)]
-            F = ca.vertcat(*scaled_dynamics(rows, U, ca.sin, ca.cos))
-            G = running_cost(rows, U, objective, weights, ca.sin, ca.cos)
-            # collocation at the LG points: D X = (h / 2) f
-            g.append(ca.vec(ca.mtimes(X, D.T) - 0.5 * h * F))
+            states = [X[i, 1:] for i in range(4)]
+            F = ca.vertcat(*scaled_dynamics(states, U, ca.sin, ca.cos))
+            cost = cost + 0.5 * h * ca.mtimes(running_cost(states, U, objective, weights,
+                                                           ca.sin, ca.cos), ca.DM(quad))
+            # collocation at the LG points: D X - (h / 2) f = 0, row i + 4 j
+            first = rows.count
+            for j in range(n):
+                for i in range(4):
+                    rows.add([(col_x[i], D[j])])
+            local.append((first, ca.vec(-0.5 * h * F)))
             kinds.append(("zero", 4 * n))
-            # continuity with the previous interval's quadrature end state
-            if prev_end is not None:
-                g.append(X[:, 0] - prev_end)
+            if prev_end is not None:  # continuity with the previous interval's end state
+                local.append((rows.count, -prev_end[1]))
+                for i in range(4):
+                    rows.add([(col_x[i, :1], [1.0]), (prev_end[0][i, :1], [-1.0])])
                 kinds.append(("zero", 4))
-            prev_end = X[:, 0] + 0.5 * h * ca.mtimes(F, ca.DM(quad))
-            cost = cost + 0.5 * h * ca.mtimes(G, ca.DM(quad))
-            # tension polynomial between LG points
-            E = self._bound_matrix(nodes)
-            if E is not None:
-                g.append(ca.mtimes(ca.DM(E), U.T))
-                kinds.append(("tension", E.shape[0]))
-            # pay-out velocity polynomial between support points (monotone requests)
-            B = self._bound_matrix(support_points(n))
-            if B is not None:
-                g.append(ca.mtimes(ca.DM(B), X[1, :].T))
-                kinds.append(("velocity", B.shape[0]))
-        g.append(prev_end)  # terminal conditions on the quadrature end state
+            prev_end = (col_x, 0.5 * h * ca.mtimes(F, ca.DM(quad)))  # X_b = X_0 + this
+            for kind, points, cols in (("tension", nodes, col_u),
+                                       ("velocity", support_points(n), col_x[1])):
+                E = self._bound_matrix(points)
+                if E is not None:  # polynomial bounds between the points
+                    for r in E:
+                        rows.add([(cols, r)])
+                    kinds.append((kind, E.shape[0]))
+        local.append((rows.count, prev_end[1]))
+        for i in range(4):  # terminal conditions on the last interval's end state
+            rows.add([(prev_end[0][i, :1], [1.0])])
         kinds.append(("final", 4))
         if free is not None:  # switch times: phases keep a non-negative duration
             xs.append(free)
             layout["S"] = offset
+            cols = offset + np.arange(free.numel())
             offset += free.numel()
-            g.append(ca.diff(edges))
-            kinds.append(("order", edges.numel() - 1))
+            for j in range(free.numel() + 1):
+                terms = [(cols[j:j + 1], [1.0])] if j < free.numel() else []
+                terms += [(cols[j - 1:j], [-1.0])] if j > 0 else []
+                rows.add(terms, constant=1.0 if j == free.numel() else 0.0)
+            kinds.append(("order", free.numel() + 1))
+        x = ca.vertcat(*xs)
+        A, b = rows.matrix(offset)
+        nonlinear = ca.SX.zeros(rows.count)
+        for first, values in local:
+            nonlinear[first:first + values.numel()] = values
+        g = ca.mtimes(A, x) + b + nonlinear
+        jac = A + ca.jacobian(nonlinear, x)
         layout["g"] = kinds
         layout["size"] = offset
-        return ca.vertcat(*xs), par, cost, ca.vertcat(*g), layout
+        layout["nlpsol_options"] = {"jac_g": ca.Function(
+            "nlp_jac_g", [x, par], [g, jac], ["x", "p"], ["g", "jac_g_x"])}
+        return x, par, cost, g, layout
 
     def switch_bounds(self) -> tuple[np.ndarray, np.ndarray]:
         """Window of each free break around its guess (fractions of the horizon).

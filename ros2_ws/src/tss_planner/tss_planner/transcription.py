@@ -29,8 +29,11 @@ DEFAULT_IPOPT_OPTIONS = {
     "ipopt.max_wall_time": 30.0,
     "ipopt.mu_strategy": "adaptive",
     "print_time": False,
+    "calc_lam_p": False,
 }
-"""IPOPT settings of every transcription (exact Hessian, MUMPS).  The wall-time cap
+"""IPOPT settings of every transcription (exact Hessian, MUMPS).  ``calc_lam_p`` off:
+nothing uses the multipliers of the parameters, and their derivatives would more than
+double the build of a new solver.  The wall-time cap
 keeps a service responsive: the ``optimal`` objective is linear in the tension, so on
 very fine meshes its singular arcs chatter and IPOPT can crawl."""
 
@@ -217,7 +220,8 @@ class Transcription(abc.ABC):
         else:
             x, par, f, g, layout = self.structure(problem.objective)
             solver = ca.nlpsol(f"{self.name}_deployment", "ipopt",
-                               {"x": x, "p": par, "f": f, "g": g}, self.options)
+                               {"x": x, "p": par, "f": f, "g": g},
+                               {**self.options, **layout.get("nlpsol_options", {})})
             if self.cache:
                 _SOLVER_CACHE[key] = (solver, layout)
                 while len(_SOLVER_CACHE) > SOLVER_CACHE_SIZE:
