@@ -6,6 +6,7 @@ from tss_planner import bench, cli
 from tss_planner.profile import read_profile_csv
 
 JSON_KEYS = {"success", "message", "objective", "cost", "final_state_error_m", "solve_time_s",
+             "build_time_s",
              "iterations", "collocation_points", "solver_status", "solver_statuses",
              "start_time_s"}
 

@@ -69,7 +69,8 @@ def test_result_and_profile_are_complete(default_plans):
     assert prof.theta[0] == 0.0 and prof.theta_dot[0] == 0.0
     assert 0.0 <= prof.velocity[0] <= r.problem.initial_velocity_max_m_s
     assert set(r.summary()) == {"success", "message", "objective", "cost",
-                                "final_state_error_m", "solve_time_s", "iterations",
+                                "final_state_error_m", "solve_time_s", "build_time_s",
+                                "iterations",
                                 "collocation_points", "solver_status", "solver_statuses",
                                 "start_time_s"}
     assert r.summary()["solver_status"] == "Solve_Succeeded"

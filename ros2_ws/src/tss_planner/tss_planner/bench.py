@@ -3,8 +3,9 @@
 For the default scenario (physics.md §7 calibration: 10 m -> 600 m in 3000 s, 500 km)
 and both objectives it reports the cost, IPOPT's status (of the last solve, and of
 every pass), the build + solve time of a cold call (solvers built from scratch) and of
-a warm call (solvers reused from the cache), the verified final-state error and the §7
-comparison figures.  Target (issue 17): cold build plus solve, every refinement pass
+a warm call (solvers reused from the cache), the build part of the cold time, the CPU
+time of the cold call (process time: on a loaded machine wall time overstates the
+work), the verified final-state error and the §7 comparison figures.  Target (issue 17): cold build plus solve, every refinement pass
 included, under 2 s at a verified error under 0.1 m; the exit code is 1 if a target is
 missed.
 """
@@ -14,6 +15,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+import time
 
 TARGET_TIME_S = 2.0
 TARGET_ERROR_M = 0.1
@@ -27,10 +29,13 @@ def run(scenario: str = "default") -> list[dict]:
     rows = []
     for objective in ("optimal", "improved"):
         clear_solver_cache()
+        cpu = time.process_time()
         cold = plan(sc, objective=objective)
+        cpu = time.process_time() - cpu
         warm = plan(sc, objective=objective)
         row = {"objective": objective, "success": cold.success,
                "cold_solve_time_s": cold.solve_time_s, "warm_solve_time_s": warm.solve_time_s,
+               "cold_build_time_s": cold.build_time_s, "cold_plan_cpu_time_s": cpu,
                "verify_time_s": cold.verify_time_s,
                "final_state_error_m": cold.final_state_error_m, "cost": cold.cost,
                "solver_status": cold.solver_status, "solver_statuses": cold.solver_statuses,
@@ -62,6 +67,9 @@ def main(argv=None) -> int:
                   f"cold {r['cold_solve_time_s']:.3f} s  warm {r['warm_solve_time_s']:.3f} s  "
                   f"error {r['final_state_error_m']:.2e} m  "
                   f"{'OK' if r['meets_target'] else 'MISSED'}")
+            print(f"            cold: build {r['cold_build_time_s']:.3f} s + solve "
+                  f"{r['cold_solve_time_s'] - r['cold_build_time_s']:.3f} s wall; whole plan "
+                  f"call (verification included) {r['cold_plan_cpu_time_s']:.3f} s CPU")
             print(f"            {len(r['solver_statuses'])} solves "
                   f"({', '.join(r['solver_statuses'])}), {r['iterations']} iterations, "
                   f"{r['collocation_points']} points, {r['switches']} free switch breaks")

@@ -38,7 +38,8 @@ def _human(result) -> str:
              f"  objective            {s['objective']}",
              f"  cost                 {s['cost']}",
              f"  final-state error    {s['final_state_error_m']} m",
-             f"  build + solve time   {s['solve_time_s']:.3f} s",
+             f"  build + solve time   {s['solve_time_s']:.3f} s "
+             f"(build {s['build_time_s']:.3f} s)",
              f"  IPOPT iterations     {s['iterations']} (status {result.solver_status}; "
              f"passes: {', '.join(result.solver_statuses) or 'none'})",
              f"  collocation points   {s['collocation_points']} in {result.intervals} intervals"
@@ -64,6 +65,7 @@ def main(argv=None) -> int:
         if args.json:
             print(json.dumps({"success": False, "message": msg, "objective": args.objective,
                               "cost": None, "final_state_error_m": None, "solve_time_s": None,
+                              "build_time_s": None,
                               "iterations": 0, "collocation_points": 0,
                               "solver_status": "invalid_input", "solver_statuses": [],
                               "start_time_s": 0.0}))

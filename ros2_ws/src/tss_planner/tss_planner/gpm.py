@@ -29,6 +29,7 @@ from dataclasses import dataclass
 
 import casadi as ca
 import numpy as np
+from scipy.sparse import coo_matrix
 
 from tss_planner.collocation import (bernstein_from_values, gpm_differentiation_matrix,
                                      interpolation_matrix, legendre_gauss, support_points)
@@ -93,7 +94,6 @@ class _LinearRows:
 
     def matrix(self, columns: int) -> tuple:
         """``(A, b)`` as CasADi DMs (duplicate entries summed)."""
-        from scipy.sparse import coo_matrix
         cat = (lambda parts, t: np.concatenate(parts) if parts else np.zeros(0, dtype=t))
         A = coo_matrix((cat(self.vals, float), (cat(self.rows, int), cat(self.cols, int))),
                        shape=(self.count, columns)).tocsc()

@@ -46,7 +46,9 @@ class PlanResult:
     final_state_error_m : float
         Verified final-state error [m] (:mod:`tss_planner.verify`; NaN if none).
     solve_time_s : float
-        NLP build plus IPOPT time over every pass [s].
+        NLP build plus IPOPT time over every pass (probe included) [s].
+    build_time_s : float
+        The NLP build part of ``solve_time_s`` [s].
     iterations : int
         IPOPT iterations over every pass.
     collocation_points : int
@@ -79,6 +81,7 @@ class PlanResult:
     cost: float = math.nan
     final_state_error_m: float = math.nan
     solve_time_s: float = 0.0
+    build_time_s: float = 0.0
     iterations: int = 0
     collocation_points: int = 0
     solver_status: str = ""
@@ -108,6 +111,7 @@ class PlanResult:
             "cost": num(self.cost),
             "final_state_error_m": num(self.final_state_error_m),
             "solve_time_s": num(self.solve_time_s),
+            "build_time_s": num(self.build_time_s),
             "iterations": int(self.iterations),
             "collocation_points": int(self.collocation_points),
             "solver_status": self.solver_status,
@@ -290,7 +294,53 @@ def _next_mesh(state: dict, sol, base: Mesh, problem: DeploymentProblem):
     return None if new is sol.mesh else new
 
 
+def _probe(problem: DeploymentProblem, mesh: Mesh, options: dict, state: dict):
+    """The first switch-resolving pass: arcs of a probe bounded at the LG points only.
+
+    The probe solves the first mesh with ``control_bounds: lg``: with no bound between
+    the points its tension reaches the bounds where the optimum does, and its values
+    at the LG points show the arcs (:func:`tss_planner.switches.detect_arcs`
+    ``at_points``) that the conservatively bounded plan hides.  The probe's plan is
+    never the result (its polynomial rings outside the bounds), only the arcs and
+    the initial guess of the first arc mesh.
+
+    Returns
+    -------
+    (Mesh or None, Solution or None, float, int, str)
+        The arc mesh and the probe (None, None if it failed or found one arc),
+        build + solve time [s], IPOPT iterations and status.
+    """
+    program = GaussPseudospectral(mesh, **{**options, "control_bounds": "lg"}).transcribe(problem)
+    sol, elapsed = program.solve()
+    info = (program.build_time_s + elapsed, sol.iterations, sol.status)
+    state["build"] += program.build_time_s
+    if not sol.success:
+        return (None, None, *info)
+    arcs = switches.detect_arcs(sol, at_points=True)
+    if len(arcs) <= 1:
+        return (None, None, *info)
+    state.update(switch=1, arcs=arcs, probe=True)
+    return (switches.arc_mesh(arcs, mesh), sol, *info)
+
+
+def _resolved(sol, err: float, problem: DeploymentProblem) -> bool:
+    """Whether a verified plan on an arc mesh needs no further pass: within tolerance and
+    its collocation residual (:func:`tss_planner.switches.residual_errors`) below
+    :data:`RESIDUAL_TOL_M` on every interval."""
+    return (bool(sol.mesh.switches) and err <= problem.tolerance_m
+            and float(np.max(switches.residual_errors(sol))) <= RESIDUAL_TOL_M)
+
+
 def _solve_verified(problem: DeploymentProblem, mesh: Mesh | None, options: dict) -> PlanResult:
+    """:func:`_solve_passes`, with the build time of every NLP it built."""
+    state = {"switch": 0, "residual": 0, "arcs": [], "build": 0.0}
+    result = _solve_passes(problem, mesh, options, state)
+    result.build_time_s = state["build"]
+    return result
+
+
+def _solve_passes(problem: DeploymentProblem, mesh: Mesh | None, options: dict,
+                  state: dict) -> PlanResult:
     m = problem.mesh
     mesh = mesh or geometric_mesh(m.intervals, m.points_per_interval, m.clustering_ratio)
     base = mesh
@@ -304,7 +354,13 @@ def _solve_verified(problem: DeploymentProblem, mesh: Mesh | None, options: dict
     # continuous); the classical GPM (``lg``) keeps the paper's refinement.
     resolve = (m.refinement == "switches" and m.control_bounds != "lg"
                and problem.objective == "optimal")
-    state = {"switch": 0, "residual": 0, "arcs": []}
+    if resolve and m.max_refinements > 0:
+        found, probe, secs, its, status = _probe(problem, mesh, options, state)
+        solve_time += secs
+        iterations += its
+        statuses.append(status)
+        if found is not None:
+            mesh, guess = found, probe
     best = None
     for refinement in range(m.max_refinements + 1):
         extra = {}
@@ -313,6 +369,7 @@ def _solve_verified(problem: DeploymentProblem, mesh: Mesh | None, options: dict
         program = GaussPseudospectral(mesh, **options, **extra).transcribe(problem)
         sol, elapsed = program.solve(guess)
         solve_time += program.build_time_s + elapsed
+        state["build"] += program.build_time_s
         iterations += sol.iterations
         if not sol.success and guess is None:  # a second opinion before calling it infeasible
             statuses.append(sol.status)
@@ -326,6 +383,10 @@ def _solve_verified(problem: DeploymentProblem, mesh: Mesh | None, options: dict
                       refinements=refinement, problem=problem, solution=sol, mesh=sol.mesh,
                       solver_statuses=list(statuses))
         if not sol.success:
+            if state.pop("probe", False) and best is None:  # the probe's arcs: start plainly
+                mesh, guess = base, None
+                state.update(switch=0, arcs=[])
+                continue
             if best is not None:  # a refinement pass failed: keep the last verified plan
                 sol, traj, mesh = best
                 note = (f" A refinement pass stopped with IPOPT status {statuses[-1]}; the "
@@ -347,6 +408,8 @@ def _solve_verified(problem: DeploymentProblem, mesh: Mesh | None, options: dict
         if traj.complete and (best is None or not resolve or _better(sol, traj, best, problem)):
             best = (sol, traj, sol.mesh)
         if refinement == m.max_refinements or not traj.complete:
+            break
+        if resolve and _resolved(sol, err, problem):
             break
         nxt = _next_mesh(state, sol, base, problem) if resolve else None
         if nxt is None:

@@ -7,7 +7,8 @@ One polynomial across a switch converges slowly (and, bounded conservatively, si
 above the optimum).  This module
 
 1. classifies a solved plan sample by sample into arcs (:func:`detect_arcs`): upper
-   bound, lower bound, pay-out bound, interior;
+   bound, lower bound, pay-out bound, interior; the first arcs come from a probe
+   bounded at the LG points only, classified at those points (:func:`point_labels`);
 2. builds a mesh whose phase boundaries are those switch times, as NLP variables
    (:class:`tss_planner.mesh.Mesh` ``switches``), so the solver places each switch
    exactly and every interval carries one smooth arc (:func:`arc_mesh`);
@@ -65,11 +66,50 @@ def classify(solution, t: np.ndarray) -> np.ndarray:
     return label
 
 
-def detect_arcs(solution) -> list:
+def point_labels(solution) -> tuple[np.ndarray, np.ndarray]:
+    """Arc labels (as :func:`classify`) of a GPM solution at its LG points only.
+
+    The plan of a probe solved with the tension bounded at the LG points alone
+    (``control_bounds: lg``) reaches the bounds there while its polynomial rings in
+    between: its values at the points show the arcs, its interpolant does not.
+
+    Parameters
+    ----------
+    solution : tss_planner.gpm.GPMSolution
+
+    Returns
+    -------
+    (ndarray, ndarray of int)
+        The LG points as fractions of the horizon [-] and their labels.
+    """
+    p = solution.problem
+    span = max(p.tension_max_n - p.tension_min_n, 1e-12)
+    where, labels = [], []
+    for pc in solution.pieces:
+        s = support_points(pc.n)[1:]
+        u = pc.U * p.tension_scale_n
+        label = np.zeros(pc.n, dtype=int)
+        if p.monotone and p.direction != 0:
+            label[np.abs(pc.X[1, 1:]) < VELOCITY_TOL] = 2
+        label[u >= p.tension_max_n - BOUND_TOL * span] = 1
+        label[u <= p.tension_min_n + BOUND_TOL * span] = -1
+        where.append((pc.tau_a + 0.5 * (pc.tau_b - pc.tau_a) * (s + 1.0)) / p.tau_final)
+        labels.append(label)
+    return np.concatenate(where), np.concatenate(labels)
+
+
+def detect_arcs(solution, at_points: bool = False) -> list:
     """Arcs of a solved plan as ``(label, start, end)`` fractions of the horizon.
 
     Runs of one :func:`classify` label shorter than :data:`MIN_ARC` are absorbed by
     the longer neighbour, so chattering on a singular arc is one arc.
+
+    Parameters
+    ----------
+    solution : tss_planner.transcription.Solution
+    at_points : bool
+        Classify the LG points (:func:`point_labels`; each sample takes the label of
+        the nearest point) instead of the interpolated plan.
 
     Returns
     -------
@@ -77,7 +117,12 @@ def detect_arcs(solution) -> list:
     """
     tf = solution.problem.duration_s
     z = np.linspace(0.0, 1.0, SAMPLES)
-    label = classify(solution, z * tf)
+    if at_points:
+        where, labels = point_labels(solution)
+        nearest = np.searchsorted(0.5 * (where[1:] + where[:-1]), z)
+        label = labels[np.clip(nearest, 0, labels.size - 1)]
+    else:
+        label = classify(solution, z * tf)
     runs = []
     start = 0
     for i in range(1, z.size + 1):
