@@ -85,7 +85,7 @@ planner:                     # optimal deployment by the Gauss pseudospectral me
   clustering_ratio: 2.0      # geometric growth of the interval lengths from the start [-]
   control_bounds: bernstein  # where Tmin <= T <= Tmax holds: bernstein (everywhere) | dense (extra points) | lg (collocation points only: the classical GPM)
   max_refinements: 5         # mesh refinement passes allowed (switch, residual and verified-error passes) [-]
-  refinement: switches       # switches: breaks at the detected bang/singular switch times (optimal objective), residual refinement | error: verified-error refinement only
+  refinement: switches       # switches (optimal objective): arcs of an lg probe, breaks at the switch times as NLP variables, stop once the collocation residual is < 1 m, else re-detect / residual refinement | error: verified-error refinement only
   strict: false              # true: IPOPT's Solved_To_Acceptable_Level counts as a failure
   tolerance_m: 0.1           # largest accepted final-state error of the verified plan [m]
   sample_rate_hz: 1.0        # sampling of the written profile [Hz]

@@ -8,7 +8,9 @@ Its own discretisation error: 1000 cells against 2000 differ by 2e-5 in the cost
 import numpy as np
 import pytest
 
-from tss_planner import verify
+from tss_planner import switches, verify
+from tss_planner.gpm import GaussPseudospectral
+from tss_planner.mesh import geometric_mesh
 from tss_planner.planner import plan
 from tss_planner.reference import solve_reference
 
@@ -59,3 +61,32 @@ def test_switch_resolved_plan_puts_breaks_at_the_reference_switches(default_plan
     assert 200.0 < first_drop < 300.0  # about 250 s: 2.4 m/s braked at 0.4 N / 40 kg
     breaks = np.asarray(result.mesh.breaks)[list(result.mesh.switches)] * p.duration_s
     assert np.min(np.abs(breaks - first_drop)) < 5.0, (first_drop, breaks)
+
+
+def _coasts(t, on):
+    """(start, end) times of the runs where ``on`` holds."""
+    edges = np.flatnonzero(np.diff(np.concatenate(([0], on.astype(int), [0]))))
+    return [(t[a], t[b - 1]) for a, b in zip(edges[::2], edges[1::2])]
+
+
+def test_the_lg_probe_shows_the_coast_arcs_the_bounded_plan_hides(make_problem, reference):
+    """The switch-resolving planner reads its first arcs from a probe bounded at the LG
+    points only.  Each coast (T = Tmin) of the reference longer than 100 s overlaps a
+    T = Tmin arc of the probe's LG points; the plan bounded everywhere on the same mesh
+    shows none (why the probe is needed)."""
+    p = make_problem("optimal")
+    mesh = geometric_mesh(8, 12, 2.0)
+    t = np.linspace(0.0, p.duration_s, 30001)
+    coast = reference.control(t) <= p.tension_min_n + switches.BOUND_TOL * p.tension_max_n
+    coasts = [(a, b) for a, b in _coasts(t, coast) if b - a > 100.0]
+    assert len(coasts) == 2, coasts  # about 1190-1390 s and 2740-2940 s
+    found = {}
+    for bounds in ("lg", "bernstein"):
+        sol, _ = GaussPseudospectral(mesh, control_bounds=bounds).transcribe(p).solve()
+        assert sol.success, sol.status
+        found[bounds] = [(a * p.duration_s, b * p.duration_s)
+                         for lab, a, b in switches.detect_arcs(sol, at_points=bounds == "lg")
+                         if lab == -1]
+    for a, b in coasts:
+        assert any(min(b, d) - max(a, c) > 0.3 * (b - a) for c, d in found["lg"]), (a, b, found)
+    assert found["bernstein"] == []
