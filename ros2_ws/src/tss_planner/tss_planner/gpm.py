@@ -92,14 +92,26 @@ class _LinearRows:
             self.vals.append(np.asarray(coef, dtype=float).ravel())
         self.constants.append(constant)
 
-    def matrix(self, columns: int) -> tuple:
-        """``(A, b)`` as CasADi DMs (duplicate entries summed)."""
+    def add_at(self, row: int, cols, coef) -> None:
+        """Add entries to a given row (rows counted by the caller)."""
+        cols = np.asarray(cols, dtype=int).ravel()
+        self.rows.append(np.full(cols.size, row))
+        self.cols.append(cols)
+        self.vals.append(np.asarray(coef, dtype=float).ravel())
+
+    def sparse(self, rows: int, columns: int) -> ca.DM:
+        """The collected entries as a CasADi DM of this shape (duplicates summed)."""
         cat = (lambda parts, t: np.concatenate(parts) if parts else np.zeros(0, dtype=t))
         A = coo_matrix((cat(self.vals, float), (cat(self.rows, int), cat(self.cols, int))),
-                       shape=(self.count, columns)).tocsc()
+                       shape=(rows, columns)).tocsc()
         A.sum_duplicates()
-        sp = ca.Sparsity(self.count, columns, A.indptr.tolist(), A.indices.tolist())
-        return ca.DM(sp, A.data.tolist()), ca.DM(np.asarray(self.constants, dtype=float))
+        sp = ca.Sparsity(rows, columns, A.indptr.tolist(), A.indices.tolist())
+        return ca.DM(sp, A.data.tolist())
+
+    def matrix(self, columns: int) -> tuple:
+        """``(A, b)`` as CasADi DMs."""
+        return (self.sparse(self.count, columns),
+                ca.DM(np.asarray(self.constants, dtype=float)))
 
 
 @dataclass
@@ -242,13 +254,16 @@ class GaussPseudospectral(Transcription):
         variable and constraint bounds (:meth:`bounds`), so the solver is reused
         across requests on the same mesh and objective.
 
-        The constraints are ``g = A x + b + n(x)``: a constant sparse part (the
+        The constraints are ``g = A x + b + M n(x)``: a constant sparse part (the
         differentiation matrices, continuity, end conditions, polynomial bounds) and
-        the dynamics: ``-(h / 2) f(X_k, u_k)`` in the collocation rows and the Gauss
-        quadrature ``(h / 2) sum_k w_k f`` of the interval end states.  Its Jacobian
-        ``A + dn/dx`` is handed to IPOPT (``layout["nlpsol_options"]``): CasADi's
-        automatic one colours the dense differentiation blocks across the whole graph
-        and takes longer to build than the solve.
+        the dynamics ``n = -(h / 2) f(X_k, u_k)``, local to each LG point, which enter
+        the collocation rows and, through the Gauss weights in ``M``, the interval end
+        states ``X_0 + (h / 2) sum_k w_k f``.  The Jacobian ``A + M dn/dx`` is handed
+        to IPOPT (``layout["nlpsol_options"]``): CasADi's automatic one colours the
+        dense differentiation blocks across the whole graph and takes longer to build
+        than the solve, while ``dn/dx`` needs a handful of colours.  Likewise the
+        Hessian of the Lagrangian, ``sigma J + (M^T lambda) . n``: the linear part has
+        none.
         """
         mesh = self.mesh
         par = ca.SX.sym("par", 4)
@@ -256,6 +271,7 @@ class GaussPseudospectral(Transcription):
         fractions, free, edges = self._fractions()
         rows = _LinearRows()
         xs, local, kinds = [], [], []
+        mix = _LinearRows()  # M: constraint row <- local dynamics entries
         cost = 0
         layout = {"intervals": [], "g": []}
         offset = 0
@@ -280,14 +296,17 @@ class GaussPseudospectral(Transcription):
             for j in range(n):
                 for i in range(4):
                     rows.add([(col_x[i], D[j])])
-            local.append((first, ca.vec(-0.5 * h * F)))
+            loc = sum(v.numel() for v in local)  # first entry of this interval in n
+            local.append(ca.vec(-0.5 * h * F))
+            for r in range(4 * n):
+                mix.add_at(first + r, [loc + r], [1.0])
             kinds.append(("zero", 4 * n))
             if prev_end is not None:  # continuity with the previous interval's end state
-                local.append((rows.count, -prev_end[1]))
                 for i in range(4):
+                    mix.add_at(rows.count, prev_end[1] + i, prev_end[2])
                     rows.add([(col_x[i, :1], [1.0]), (prev_end[0][i, :1], [-1.0])])
                 kinds.append(("zero", 4))
-            prev_end = (col_x, 0.5 * h * ca.mtimes(F, ca.DM(quad)))  # X_b = X_0 + this
+            prev_end = (col_x, loc + 4 * np.arange(n), quad)  # X_b = X_0 - sum_k w_k n_k
             for kind, points, cols in (("tension", nodes, col_u),
                                        ("velocity", support_points(n), col_x[1])):
                 E = self._bound_matrix(points)
@@ -295,8 +314,8 @@ class GaussPseudospectral(Transcription):
                     for r in E:
                         rows.add([(cols, r)])
                     kinds.append((kind, E.shape[0]))
-        local.append((rows.count, prev_end[1]))
         for i in range(4):  # terminal conditions on the last interval's end state
+            mix.add_at(rows.count, prev_end[1] + i, -prev_end[2])
             rows.add([(prev_end[0][i, :1], [1.0])])
         kinds.append(("final", 4))
         if free is not None:  # switch times: phases keep a non-negative duration
@@ -311,15 +330,19 @@ class GaussPseudospectral(Transcription):
             kinds.append(("order", free.numel() + 1))
         x = ca.vertcat(*xs)
         A, b = rows.matrix(offset)
-        nonlinear = ca.SX.zeros(rows.count)
-        for first, values in local:
-            nonlinear[first:first + values.numel()] = values
-        g = ca.mtimes(A, x) + b + nonlinear
-        jac = A + ca.jacobian(nonlinear, x)
+        local = ca.vertcat(*local)
+        M = mix.sparse(rows.count, local.numel())
+        g = ca.mtimes(A, x) + b + ca.mtimes(M, local)
+        jac = A + ca.mtimes(M, ca.jacobian(local, x))
         layout["g"] = kinds
         layout["size"] = offset
-        layout["nlpsol_options"] = {"jac_g": ca.Function(
-            "nlp_jac_g", [x, par], [g, jac], ["x", "p"], ["g", "jac_g_x"])}
+        sigma = ca.SX.sym("lam_f")
+        lam = ca.SX.sym("lam_g", rows.count)
+        hess = ca.triu(ca.hessian(sigma * cost + ca.dot(ca.mtimes(M.T, lam), local), x)[0])
+        layout["nlpsol_options"] = {
+            "jac_g": ca.Function("nlp_jac_g", [x, par], [g, jac], ["x", "p"], ["g", "jac_g_x"]),
+            "hess_lag": ca.Function("nlp_hess_l", [x, par, sigma, lam], [hess],
+                                    ["x", "p", "lam_f", "lam_g"], ["triu_hess_gamma_x_x"])}
         return x, par, cost, g, layout
 
     def switch_bounds(self) -> tuple[np.ndarray, np.ndarray]:
