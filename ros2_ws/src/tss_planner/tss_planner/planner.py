@@ -259,12 +259,12 @@ RESIDUAL_PASSES = 1
 """ph refinements on the collocation residual after the switch passes."""
 RESIDUAL_TOL_M = 1.0
 """Residual (:func:`tss_planner.switches.residual_errors`) that triggers a refinement [m]."""
-WARM_IPOPT = {"ipopt.mu_init": 1e-4, "ipopt.mumps_scaling": 0}
-"""IPOPT options of the switch passes: they start from the previous pass's solution, so
-the barrier starts small instead of re-centring far from it; MUMPS without its own
-scaling of the KKT matrix (its automatic choice costs more than the factorisation on
-these arc meshes: the default arc pass takes 120 iterations at 18 ms instead of 98 at
-6 ms, to the same optimum)."""
+WARM_IPOPT = {"ipopt.mumps_scaling": 0}
+"""IPOPT options of the arc passes: MUMPS without its own scaling of the KKT matrix (its
+automatic choice costs more than the factorisation on these arc meshes: the default
+arc pass takes 120 iterations at about 18 ms instead of 97 at 6 ms, to the same
+optimum).  A smaller ``mu_init`` would not matter: the adaptive barrier strategy
+ignores it."""
 
 
 def _settled(old: list, new: list) -> bool:
