@@ -135,7 +135,7 @@ dispersion:                  # how the flown system differs from this nominal on
   ejection_direction_rad: 0.0         # tilt of the ejection velocity from the tether line in the orbital plane, positive ahead: L'(0) = v_e cos, theta'(0) += v_e sin / L0 [rad], |.| <= pi/2
   initial_angle_error_rad: 0.0        # added to initial.in_plane_angle_rad [rad]
   initial_rate_error_rad_s: 0.0       # added to initial.in_plane_rate_rad_s [rad/s]
-  disturbance:                        # force on the subsatellite, orbital frame, sum of the terms (dumbbell model only; the others refuse it)
+  disturbance:                        # force on the subsatellite, orbital frame, sum of the terms (dumbbell, ancf, lumped; analytic refuses it)
     constant_force_n: [0.0, 0.0, 0.0] # constant force [N]
     periodic_force_n: [0.0, 0.0, 0.0] # amplitude A of A cos(w t + phase), w the orbit rate [N]
     periodic_phase_rad: 0.0           # phase at t = 0 [rad]

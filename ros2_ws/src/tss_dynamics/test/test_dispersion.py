@@ -143,7 +143,7 @@ def test_bad_dispersions_are_refused_with_the_entry_named():
         load_scenario("smoke", {"dispersion": {"subsatellite_mass_scale": -1.0}})
     with pytest.raises(SettingsError, match="dispersion.winch.delay_s"):
         load_scenario("smoke", {"dispersion": {"winch": {"delay_s": -0.1}}})
-    sc = load_scenario("smoke", {"model": "ancf", "dispersion": {"disturbance": {"drag": True}}})
+    sc = load_scenario("smoke", {"model": "analytic", "dispersion": {"disturbance": {"drag": True}}})
     with pytest.raises(ValueError, match="does not take a disturbance force"):
         make_model(sc, initial_velocity=0.0)
 

@@ -1,4 +1,4 @@
-"""A node inserted into a slack winch element does not create a force (issue 12).
+"""A node inserted into (or merged out of) a slack winch element does not create a force (issues 12, 18).
 
 A long slack element can hold a stretch between a node and its first Gauss point that
 no quadrature point sees (it carries no force and no energy); the exact restriction of
@@ -75,3 +75,51 @@ def test_no_spurious_snap_at_the_first_insertion_of_a_slack_deployment():
         t = round(t + 0.1, 10)
         m.advance(t, law.velocity(t - 0.1), 0.0)
     assert peak < 1.0  # newtons; the exact split gave 688 N
+
+
+def two_elements(r0, d0, r1, d1, r2, d2):
+    lay = Layout(3)
+    q = np.zeros(lay.size)
+    b = lay.node0
+    q[b:b + 18] = np.concatenate([r0, d0, r1, d1, r2, d2])
+    return lay, q
+
+
+def test_merging_a_slack_winch_element_hands_on_no_hidden_stretch():
+    """The mirror image at a merge (retrieval): a 30 m slack element whose far slope is
+    22 % long, hidden from its Gauss points, behind a 0.9 m winch element that turns the
+    tether round at the exit.  The merged cubic through the outer nodes shows that
+    stretch at its last Gauss point (the exit slope now points the other way); capped at
+    what the two old elements' Gauss points saw, it does not."""
+    from tss_dynamics.tether import merge_winch_element
+
+    ex = np.array([1.0, 0.0, 0.0])
+    lay, q = two_elements(np.zeros(3), -ex, np.array([-0.3, 0.2, 0.0]), ex,
+                          np.array([-0.2, 0.5, 0.0]), 1.22 * ex)
+    lengths = np.array([0.9, 30.0])
+    seen = max(gauss_point_strains(lay, q, lengths, GX, k).max() for k in (0, 1))
+    assert seen <= 0.0                                   # slack at every Gauss point
+    zeros = np.zeros_like(q)
+    new_lay, (plain, _, _), new_lengths = merge_winch_element(
+        lay, (q, zeros, zeros), lengths, conserve_momentum=False)
+    assert gauss_point_strains(new_lay, plain, new_lengths, GX).max() > 0.05
+    new_lay, (capped, _, _), _ = merge_winch_element(
+        lay, (q, zeros, zeros), lengths, conserve_momentum=False, max_strain=float(seen))
+    assert gauss_point_strains(new_lay, capped, new_lengths, GX).max() <= 1e-12
+
+
+def test_merging_a_uniformly_stretched_taut_tether_leaves_the_slopes():
+    from tss_dynamics.tether import merge_winch_element
+
+    eps, ez = 2e-4, np.array([0.0, 0.0, 1.0])
+    lay, q = two_elements(np.zeros(3), (1 + eps) * ez, 0.9 * (1 + eps) * ez, (1 + eps) * ez,
+                          30.9 * (1 + eps) * ez, (1 + eps) * ez)
+    lengths = np.array([0.9, 30.0])
+    seen = max(gauss_point_strains(lay, q, lengths, GX, k).max() for k in (0, 1))
+    assert seen == pytest.approx(eps, abs=1e-12)
+    zeros = np.zeros_like(q)
+    _, (plain, _, _), _ = merge_winch_element(lay, (q, zeros, zeros), lengths,
+                                              conserve_momentum=False)
+    _, (capped, _, _), _ = merge_winch_element(lay, (q, zeros, zeros), lengths,
+                                               conserve_momentum=False, max_strain=float(seen))
+    assert np.array_equal(plain, capped)

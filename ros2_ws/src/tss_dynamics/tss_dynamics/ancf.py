@@ -31,6 +31,11 @@ force-free material is ill-posed (the exit slope is free, material leaves along 
 and the Galerkin system drifts).  The exit slope is then held at the initial
 direction ``u``, the winch's exit guide; with tether forces it is free.
 
+Disturbance (``dispersion.disturbance``): a force ``F`` on the subsatellite's centre
+of mass, orbital frame, added to its translation equation ``m a = m a_orb + lambda + F``
+(:data:`tss_dynamics.satellite.BP_FORCE`), held over the pieces of
+:func:`tss_dynamics.dispersion.disturbance_spans` at their midpoint value.
+
 Snapshot kinematics: ``node_positions`` / ``node_velocities`` are the nodes' position
 coordinates and their rates; node 0 is the winch exit (Eulerian), so its velocity is
 the attachment point's on the master (``v_master``, plus ``omega x A d`` for a rigid
@@ -52,6 +57,7 @@ import numpy as np
 from scipy.integrate import trapezoid
 
 from tss_dynamics.banded import LDAB
+from tss_dynamics.dispersion import disturbance_spans
 from tss_dynamics.element import gauss_legendre_01, tether_parameters
 from tss_dynamics.integrator import (SNAP_FLOOR_FRACTION, DOF_COORDINATE, DOF_MULTIPLIER, DOF_PRESCRIBED, DOF_ROTATION, FP_ACMD, FP_TCMD, FP_VCMD, STATUS_FAILED, STATUS_INSERT,
                                      STATUS_MERGE, STATUS_RETRIEVED, ST_ITERS, ST_JACOBIANS, ST_PHI, ST_PIVOTED, ST_REJECTED,
@@ -61,7 +67,7 @@ from tss_dynamics.jit import njit
 from tss_dynamics.interface import (BodyState, Probe, Snapshot, SolverFailure, TetherModel,
                                     check_advance, relative_angles)
 from tss_dynamics.orbit import Orbit
-from tss_dynamics.satellite import make_body
+from tss_dynamics.satellite import BP_FORCE, make_body
 from tss_dynamics.tether import (MIN_WINCH_LENGTH_M, Layout, chain_integrals, chain_workspace,
                                  gauss_point_strains, initial_lengths, merge_winch_element,
                                  split_winch_element, unstretch_slopes)
@@ -315,9 +321,11 @@ class AncfModel(TetherModel):
             unstretch_slopes(lay, vecs[0], (0, 1), seen)
             self.insertions += 1
         else:
+            seen = max(float(gauss_point_strains(self.layout, self.q, self.lengths, self._gx,
+                                                 k).max()) for k in (0, 1))
             lay, vecs, lengths = merge_winch_element(
                 self.layout, vecs, self.lengths, self._v, self._tp, self._ti, self._gx,
-                self._gw, conserve_momentum=not self._ts.tension_ignored)
+                self._gw, conserve_momentum=not self._ts.tension_ignored, max_strain=seen)
             self.merges += 1
         self.layout, self.lengths = lay, lengths
         self.q, self.qd, self.qdd = vecs
@@ -362,6 +370,14 @@ class AncfModel(TetherModel):
         fp[FP_TCMD], fp[FP_VCMD], fp[FP_ACMD] = t_cmd, float(velocity), float(acceleration)
         self._v = float(velocity)
         self._vd = float(acceleration)
+        for t_stop, force in disturbance_spans(self.scenario.dispersion.disturbance,
+                                               self.scenario.orbit.altitude_m, t_cmd, t_end):
+            self._bpar[1, BP_FORCE:BP_FORCE + 3] = force
+            self._integrate(t_stop, velocity, acceleration, t_cmd)
+
+    def _integrate(self, t_end, velocity, acceleration, t_cmd):
+        """HHT steps to ``t_end`` under the command set by :meth:`advance` at ``t_cmd``."""
+        fp = self._fp
         h_nom = self.integrator.step
         while t_end - self._t > _TIME_EPS:
             remaining = t_end - self._t

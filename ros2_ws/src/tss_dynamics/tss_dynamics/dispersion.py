@@ -159,6 +159,45 @@ def disturbance_force(settings: DisturbanceSettings, altitude_m: float, t: float
     return f
 
 
+DISTURBANCE_SPAN_S = 10.0
+"""Longest span over which the stepped models (ANCF-ALE, lumped) hold an orbit-periodic
+disturbance at its midpoint value [s]: the impulse of ``A cos(w t)`` over a span ``h``
+is then off by at most ``(w h)^2 / 24`` of itself (5e-6 at 500 km)."""
+
+
+def disturbance_spans(settings: DisturbanceSettings, altitude_m: float, t0: float,
+                      t1: float) -> list:
+    """Pieces of ``[t0, t1]`` over which a model holds the disturbance force constant.
+
+    The dumbbell evaluates :func:`disturbance_force` at every right-hand side; the ANCF-ALE
+    and lumped models take it as a constant force on the subsatellite over each piece,
+    its value at the piece's midpoint (exact for the constant force and drag; pieces of
+    at most :data:`DISTURBANCE_SPAN_S` when a periodic force is set).
+
+    Parameters
+    ----------
+    settings : DisturbanceSettings
+    altitude_m : float
+        Altitude of the reference orbit [m].
+    t0, t1 : float
+        Start and end of the advance [s].
+
+    Returns
+    -------
+    list of (float, ndarray)
+        ``(end of the piece [s], force in the orbital frame [N])``, in time order.
+    """
+    if not settings.active:
+        return [(t1, np.zeros(3))]
+    n = 1
+    if any(settings.periodic_force_n):
+        n = max(1, math.ceil((t1 - t0) / DISTURBANCE_SPAN_S - 1e-9))
+    cuts = [t0 + (t1 - t0) * k / n for k in range(n + 1)]
+    cuts[-1] = t1
+    return [(b, disturbance_force(settings, altitude_m, 0.5 * (a + b)))
+            for a, b in zip(cuts[:-1], cuts[1:])]
+
+
 def drag_force(settings: DisturbanceSettings, altitude_m: float) -> float:
     """Drag magnitude ``1/2 rho C_D A V^2`` with ``V = w (R_E + h)`` [N]."""
     speed = orbital_rate(altitude_m) * (R_EARTH + altitude_m)

@@ -153,7 +153,7 @@ def assemble_system(lay, q, qd, qdd, lengths, v, vd, tp, ti, gx, gw, fcode, fpar
         Tether, quadrature and orbit parameters.
     kinds : ndarray of int, shape (2,)
         Body kinds (master, subsatellite).
-    bpar : ndarray, shape (2, 12)
+    bpar : ndarray, shape (2, 15)
         Body parameter rows (:data:`tss_dynamics.satellite.BODY_PARAMETERS`).
     cM, cK, cC : float
         Weights of the Jacobian of the coordinate rows w.r.t. accelerations.
@@ -305,7 +305,7 @@ def consistent_accelerations(lay, dyn, q, qd, qdd, lengths, v, vd, tp, ti, gx, g
     """
     n = lay[_L_SIZE]
     for body in range(2):
-        for j in range(8, bpar.shape[1]):
+        for j in range(8, 12):
             bpar[body, j] = 0.0
     fin = np.empty(n)
     fout = np.empty(n)

@@ -58,7 +58,8 @@ the last the subsatellite); ``axial_force`` is N of each segment by the law abov
 ``newton_iterations`` counts the integrator's Newton iterations.
 
 Ends: point masses at the chain's ends, attachment offsets ignored; ``rigid: true``
-is refused.
+is refused.  The disturbance of ``dispersion.disturbance`` acts on the subsatellite bead,
+held over the pieces of :func:`tss_dynamics.dispersion.disturbance_spans`.
 """
 
 from __future__ import annotations
@@ -68,6 +69,7 @@ import math
 import numpy as np
 
 from tss_dynamics import lumped_kernels as lk
+from tss_dynamics.dispersion import disturbance_spans
 from tss_dynamics.interface import (BodyState, Snapshot, SolverFailure, TetherModel,
                                     check_advance, relative_angles, slack_count)
 from tss_dynamics.orbit import Orbit
@@ -267,6 +269,17 @@ class LumpedModel(TetherModel):
         check_advance(self._t, t_end, velocity, acceleration, _TIME_EPS)
         t0 = self._t
         tl = np.array([t0, float(velocity), float(acceleration), t0, self.lengths[0], self._paid])
+        for t_stop, force in disturbance_spans(self.scenario.dispersion.disturbance,
+                                               self.scenario.orbit.altitude_m, t0, t_end):
+            self._p[lk.P_FX:lk.P_FZ + 1] = force
+            self._integrate(t_stop, velocity, acceleration, t0, tl)
+        self._t = float(t_end)
+        if not self.masses()[0] > 0.0:
+            raise SolverFailure(f"lumped model: the master's stored tether is used up at "
+                                f"t = {self._t:.6g} s (master mass m1 - rhoA P <= 0)")
+
+    def _integrate(self, t_end, velocity, acceleration, t0, tl) -> None:
+        """Steps to ``t_end`` under the pay-out law ``tl`` set by :meth:`advance` at ``t0``."""
         while t_end - self._t > _TIME_EPS:
             status, t, h = lk.advance_chain(self.X, self.V, self.lengths, self.mode, self._t,
                                             float(t_end), self._h, self._p, self._fcode,
@@ -284,9 +297,6 @@ class LumpedModel(TetherModel):
                 raise SolverFailure(self._failure(status))
             tl[lk.TL_L0] = self.lengths[0]
         self._t = float(t_end)
-        if not self.masses()[0] > 0.0:
-            raise SolverFailure(f"lumped model: the master's stored tether is used up at "
-                                f"t = {self._t:.6g} s (master mass m1 - rhoA P <= 0)")
 
     def _failure(self, status) -> str:
         where = f"at t = {self._t:.6g} s"

@@ -38,8 +38,8 @@ from tss_dynamics.orbit import field_rows
 
 # parameter vector p
 (P_EA, P_C, P_RHOA, P_M1, P_M2, P_TI, P_RTOL, P_ATOLX, P_ATOLV, P_STRAIN, P_HMAX, P_HMIN,
- P_INSERT, P_MERGE, P_UX, P_UY, P_UZ, P_MINLEN, P_MAXEV) = range(19)
-N_PARAMS = 19
+ P_INSERT, P_MERGE, P_UX, P_UY, P_UZ, P_MINLEN, P_MAXEV, P_FX, P_FY, P_FZ) = range(22)
+N_PARAMS = 22       # P_FX..P_FZ: external force on the subsatellite bead, orbital frame [N]
 # pay-out law tl: v(t) = tl[1] + tl[2] (t - tl[0]); tl[3] = time of (l0, P) = (tl[4], tl[5])
 TL_TREF, TL_VREF, TL_AREF, TL_TCUR, TL_L0, TL_P = range(6)
 # statistics
@@ -165,6 +165,8 @@ def chain_forces(X, V, lengths, l0, vpay, mode, m, p, fcode, fpar, F, jac, G, H,
                     proj = (1.0 if k == q else 0.0) - e[k] * e[q]
                     G[j, k, q] = e[k] * dn + nf * proj / dl
                     H[j, k, q] = p[P_C] / l * e[k] * e[q]
+    for k in range(3):
+        F[nb - 1, k] += p[P_FX + k]
     # momentum of the paid-out material
     mdot = p[P_RHOA] * vpay
     if mdot != 0.0:

@@ -21,7 +21,7 @@ MODELS = {
     "lumped": ("tss_dynamics.lumped", "LumpedModel"),
 }
 """Model name -> (module, class)."""
-DISTURBANCE_MODELS = ("dumbbell",)
+DISTURBANCE_MODELS = ("dumbbell", "ancf", "lumped")
 """Models that apply ``dispersion.disturbance`` (a force on the subsatellite)."""
 
 

@@ -63,10 +63,14 @@ from tss_dynamics.orbit import field_terms
 
 BODY_POINT_MASS = 0
 BODY_RIGID = 1
-BODY_PARAMETERS = 12
-"""Length of a body's parameter row: ``[mass, dx, dy, dz, Jx, Jy, Jz, 0, s0, s1, s2, s3]``;
-``s = alpha p_ddot_n`` is the integrator's memory of a rigid body (see
-:func:`body_kernel`), kept and updated by :func:`tss_dynamics.integrator.hht_steps`."""
+BODY_PARAMETERS = 15
+"""Length of a body's parameter row: ``[mass, dx, dy, dz, Jx, Jy, Jz, 0, s0, s1, s2, s3,
+Fx, Fy, Fz]``; ``s = alpha p_ddot_n`` is the integrator's memory of a rigid body (see
+:func:`body_kernel`), kept and updated by :func:`tss_dynamics.integrator.hht_steps`;
+``F`` an external force at the centre of mass, orbital frame [N] (the disturbance of
+:mod:`tss_dynamics.dispersion`, set by the model between steps)."""
+BP_FORCE = 12
+"""First slot of the external force ``F`` in a body's parameter row."""
 
 
 # ---------------------------------------------------------------- quaternion algebra
@@ -403,10 +407,11 @@ def body_kernel(kind, bp, q, qd, qdd, ib, il, ia, fcode, fpar, cM, cK, cC, lamc,
     ----------
     kind : int
         :data:`BODY_POINT_MASS` or :data:`BODY_RIGID`.
-    bp : ndarray, shape (12,)
-        Parameter row ``[mass (kg), offset (m, 3), Jx, Jy, Jz (kg m^2), 0, s (4)]``;
+    bp : ndarray, shape (15,)
+        Parameter row ``[mass (kg), offset (m, 3), Jx, Jy, Jz (kg m^2), 0, s (4), F (N, 3)]``;
         ``s = alpha p_ddot_n`` [1/s^2], added to the Euler-parameter accelerations that
-        the rigid body's mass matrix multiplies (0 outside HHT steps).
+        the rigid body's mass matrix multiplies (0 outside HHT steps); ``F`` an external
+        force on the centre of mass (orbital frame), independent of the state.
     q, qd, qdd : ndarray
         System vectors (multipliers in ``q``).
     ib, il, ia : int
@@ -451,15 +456,16 @@ def body_gamma(kind, bp, q, qd, ib, il, rhs):
 
 
 @njit(cache=True, inline="always")
-def _translation_residual(m, q, qd, qdd, ib, il, ia, fcode, fpar, fin, fout, Ar, Av):
-    """Translation rows of a body (point mass or rigid): ``m a - m a_orb(r, v) - lambda``
-    on the body, ``+lambda`` on the attached node; fills the field Jacobians ``Ar``, ``Av``."""
+def _translation_residual(m, q, qd, qdd, ib, il, ia, fcode, fpar, fin, fout, Ar, Av, fext):
+    """Translation rows of a body (point mass or rigid): ``m a - m a_orb(r, v) - lambda -
+    F`` on the body, ``+lambda`` on the attached node; fills the field Jacobians ``Ar``,
+    ``Av``.  ``fext``: the external force ``F`` [N] (constant: no Jacobian)."""
     fa = np.empty(3)
     field_terms(fcode, fpar, q[ib:ib + 3], qd[ib:ib + 3], fa, Ar, Av)
     for i in range(3):
         lam = q[il + i]
         fin[ib + i] += m * qdd[ib + i]
-        fout[ib + i] += -m * fa[i] - lam
+        fout[ib + i] += -m * fa[i] - lam - fext[i]
         fout[ia + i] += lam
 
 
@@ -483,7 +489,8 @@ def _point_kernel(bp, q, qd, qdd, ib, il, ia, fcode, fpar, cM, cK, cC, lamc, wan
     m = bp[0]
     Ar = np.empty((3, 3))
     Av = np.empty((3, 3))
-    _translation_residual(m, q, qd, qdd, ib, il, ia, fcode, fpar, fin, fout, Ar, Av)
+    _translation_residual(m, q, qd, qdd, ib, il, ia, fcode, fpar, fin, fout, Ar, Av,
+                          bp[BP_FORCE:BP_FORCE + 3])
     for i in range(3):
         phi[il + i] = q[ia + i] - q[ib + i] - bp[1 + i]
     if not want_jac:
@@ -505,7 +512,8 @@ def _rigid_kernel(bp, q, qd, qdd, ib, il, ia, fcode, fpar, cM, cK, cC, lamc, wan
     # ---- translation (as a point mass)
     Ar = np.empty((3, 3))
     Av = np.empty((3, 3))
-    _translation_residual(m, q, qd, qdd, ib, il, ia, fcode, fpar, fin, fout, Ar, Av)
+    _translation_residual(m, q, qd, qdd, ib, il, ia, fcode, fpar, fin, fout, Ar, Av,
+                          bp[BP_FORCE:BP_FORCE + 3])
     # ---- rotation
     p = q[ip:ip + 4]
     pd = qd[ip:ip + 4]

@@ -5,7 +5,8 @@ Node 0 is the winch exit on the master (Eulerian: its arc length ``x1(t)`` moves
 element, has a variable length; every other element keeps its unstretched length.
 When the winch element grows past ``insert_length_m`` a node is inserted inside it at
 ``element_length_m`` from its material end (:func:`split_winch_element`); on retrieval,
-below ``merge_length_m`` it is merged with its neighbour (:func:`merge_winch_element`).
+below ``merge_length_m`` it is merged with its neighbour (:func:`merge_winch_element`,
+the mirror image, in this file too).
 
 Splitting is exact: Hermite data of a cubic at an interior point rebuild the same cubic
 on both parts, and the material rates of the new node make the new velocity field the
@@ -263,13 +264,15 @@ def split_winch_element(layout: Layout, vectors, lengths, element_length_m, v, v
     return new_layout, out, new_lengths
 
 
-def gauss_point_strains(layout: Layout, q, lengths, gx) -> np.ndarray:
-    """Axial strain ``|r'| - 1`` of the winch element at the element coordinates ``gx``."""
+def gauss_point_strains(layout: Layout, q, lengths, gx, element: int = 0) -> np.ndarray:
+    """Axial strain ``|r'| - 1`` of an element (default the winch element) at the element
+    coordinates ``gx``."""
     out = np.empty((3, NODE_DOF))
     zero = np.zeros_like(q)
     strains = np.empty(len(gx))
+    b = layout.node0 + NODE_DOF * element
     for k, xi in enumerate(gx):
-        interpolate_node(q, zero, zero, layout.node0, float(lengths[0]), 0.0, 0.0, float(xi), out)
+        interpolate_node(q, zero, zero, b, float(lengths[element]), 0.0, 0.0, float(xi), out)
         strains[k] = np.linalg.norm(out[0, 3:6]) - 1.0
     return strains
 
@@ -317,10 +320,16 @@ def unstretch_slopes(layout: Layout, q, nodes, max_strain: float) -> int:
 
 
 def merge_winch_element(layout: Layout, vectors, lengths, v=0.0, tp=None, ti=None, gx=None,
-                        gw=None, conserve_momentum=True):
+                        gw=None, conserve_momentum=True, max_strain=None):
     """Merge the winch element with its neighbour by removing node 1.
 
     The merged cubic goes through node 0 and node 2; the tether's mass is kept exactly.
+    The mirror image of :func:`split_winch_element` and :func:`unstretch_slopes`: with
+    ``max_strain`` (the largest strain the two old elements' Gauss points saw) the
+    merged element's two nodal slopes are capped at ``1 + max(0, max_strain)`` before
+    the momentum correction, so that the merged cubic cannot hand a slack tether a
+    stretch the discrete tether did not carry (a spurious snap); a taut tether meets
+    the cap.
     With ``conserve_momentum`` (and ``tp, ti, gx, gw`` given) the rate of the exit slope
     ``r0'`` is corrected so that the linear momentum of the merged element (material
     velocity ``S e_dot + S_dot e``) equals that of the two elements it replaces: it
@@ -340,6 +349,8 @@ def merge_winch_element(layout: Layout, vectors, lengths, v=0.0, tp=None, ti=Non
     tp, ti, gx, gw : ndarray, optional
         Tether and quadrature parameters (needed for ``conserve_momentum``).
     conserve_momentum : bool
+    max_strain : float, optional
+        Cap of the merged element's nodal slopes, ``|r'| - 1`` [-].
 
     Returns
     -------
@@ -351,6 +362,9 @@ def merge_winch_element(layout: Layout, vectors, lengths, v=0.0, tp=None, ti=Non
     cut = layout.node0 + NODE_DOF
     out = [np.concatenate([vec[:cut], vec[cut + NODE_DOF:]]) for vec in vectors]
     new_lengths = np.concatenate([[lengths[0] + lengths[1]], lengths[2:]])
+    new_layout = layout.resized(layout.n_nodes - 1)
+    if max_strain is not None:
+        unstretch_slopes(new_layout, out[0], (0, 1), max_strain)
     if conserve_momentum and tp is not None:
         q, qd = vectors[0], vectors[1]
         b = layout.node0
@@ -365,4 +379,4 @@ def merge_winch_element(layout: Layout, vectors, lengths, v=0.0, tp=None, ti=Non
                           tp, ti, gx, gw, 2, zero, tmp)
         l = float(new_lengths[0])
         out[1][b + 3:b + 6] += 12.0 * (p_old - tmp[1:4]) / (tp[0] * l * l)
-    return layout.resized(layout.n_nodes - 1), out, new_lengths
+    return new_layout, out, new_lengths
