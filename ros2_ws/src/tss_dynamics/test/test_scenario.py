@@ -19,7 +19,9 @@ SHIPPED = ["default", "smoke", "paper-5.1.1", "paper-5.1.1-dumbbell-L0-0.01",
            "paper-5.1.1-dumbbell-L0-1", "paper-5.1.2", "paper-5.2.1-optimal",
            "paper-5.2.2-improved", "paper-5.3-optimal", "paper-5.3-improved",
            "retrieval-open-loop", "retrieval-closed-loop", "deployment-dispersed-open-loop",
-           "deployment-dispersed-closed-loop"]
+           "deployment-dispersed-closed-loop", "retrieval-ancf-open-loop",
+           "retrieval-ancf-closed-loop", "retrieval-lumped-open-loop",
+           "retrieval-lumped-closed-loop"]
 NOT_IN_FILES = {"name", "source"}  # name: from the file name; source: set by the loader
 
 

@@ -1,0 +1,6 @@
+# retrieval-ancf-open-loop flown with the feedback winch (winch.mode: feedback, the
+# time-varying LQR of docs/closed-loop.md): same plan, same dispersions, ANCF-ALE tether.
+description: "Retrieval 600 m -> 100 m in 3000 s under dispersions, feedback winch (ANCF-ALE)"
+base: retrieval-ancf-open-loop
+winch:
+  mode: feedback
