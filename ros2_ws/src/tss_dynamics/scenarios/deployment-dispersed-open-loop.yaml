@@ -1,12 +1,14 @@
 # The default deployment (paper Sec. 5.2.2, improved profile, ANCF-ALE tether), planned on
 # the nominal system and flown OPEN LOOP on a dispersed one: subsatellite 20 % heavier,
-# ejected 0.05 m/s faster than planned, and a winch 1 % fast.  (Drag acts in the dumbbell
-# only, see docs/closed-loop.md.)  Compare deployment-dispersed-closed-loop.
-description: "Default deployment under mass, ejection and winch dispersions, open loop (ANCF-ALE), to 5000 s"
+# ejected 0.05 m/s faster than planned, a winch 1 % fast, and drag at 500 km on the
+# subsatellite (6.4 uN, docs/closed-loop.md).  Compare deployment-dispersed-closed-loop.
+description: "Default deployment under mass, ejection, winch and drag dispersions, open loop (ANCF-ALE), to 5000 s"
 base: default
 end_time_s: 5000.0
 dispersion:
   subsatellite_mass_scale: 1.2
   ejection_velocity_error_m_s: 0.05
+  disturbance:
+    drag: true
   winch:
     velocity_scale: 1.01
