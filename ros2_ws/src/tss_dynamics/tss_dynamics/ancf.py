@@ -155,6 +155,9 @@ class AncfModel(TetherModel):
         self._fcode, self._fpar = self.orbit.kernel_parameters()
         self._kinds = np.array([self.master.kind, self.subsatellite.kind], dtype=np.int64)
         self._bpar = np.vstack([self.master.parameters(), self.subsatellite.parameters()])
+        # the disturbance at t = 0, so that the initial accelerations are consistent with it
+        self._bpar[1, BP_FORCE:BP_FORCE + 3] = disturbance_spans(
+            scenario.dispersion.disturbance, scenario.orbit.altitude_m, 0.0, 0.0)[0][1]
         self._ip = np.array([self._fcode, self._kinds[0], self._kinds[1],
                              self.integrator.max_iterations,
                              self.integrator.jacobian_reuse_steps], dtype=np.int64)
