@@ -34,6 +34,30 @@ def plan_law(scenario) -> deployment.ProfileLaw:
     return deployment.ProfileLaw.from_plan(plan(scenario))
 
 
+def replanner(scenario):
+    """The feedback controller's re-planner for :func:`tss_dynamics.runner.run`: a plan
+    from the requested state ``(t, L, L', theta, theta')`` at mission time t to the
+    nominal ``scenario.planner`` end state at its end time ``duration_s``, through
+    :func:`tss_planner.planner.plan_request` (what the planner service solves for a
+    request with ``from_state``).  Returns ``(ProfileLaw, reason)`` or ``(None, the
+    planner's message)``."""
+    from tss_planner.planner import plan_request
+
+    def answer(request):
+        t, length, velocity, theta, theta_dot = request
+        result = plan_request(scenario, initial_length=length,
+                              duration=scenario.planner.duration_s - t,
+                              initial_velocity=velocity, initial_angle=theta,
+                              initial_angle_rate=theta_dot, start_time=t)
+        if not result.success:
+            return None, f"the planner refused: {result.message}"
+        return (deployment.ProfileLaw.from_plan(result),
+                f"re-planned from t = {t:.6g} s: cost {result.cost:.6g}, final-state error "
+                f"{result.final_state_error_m:.3g} m")
+
+    return answer
+
+
 def make_law(scenario) -> deployment.DeploymentLaw:
     """:func:`tss_dynamics.deployment.make_law`, with ``kind: plan`` solved by the planner."""
     if scenario.deployment.kind == "plan":

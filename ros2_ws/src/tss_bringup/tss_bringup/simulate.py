@@ -24,7 +24,7 @@ import numpy as np
 from rclpy.serialization import serialize_message
 
 from tss_bringup.bagio import BagWriter
-from tss_bringup.planning import make_law, resolve_deployment
+from tss_bringup.planning import make_law, replanner, resolve_deployment
 from tss_bringup.progress import Progress
 from tss_dynamics import cdr, convert, dispersion
 from tss_dynamics.runner import run
@@ -120,7 +120,8 @@ def simulate(scenario, bag_path: Path, model_name: str | None = None, end_time: 
             write_clock(ns)
 
         summary = run(scenario, on_snapshot=on_snapshot, on_horizon=on_horizon,
-                      progress=progress, end_time=end_time, law=law)
+                      progress=progress, end_time=end_time, law=law,
+                      replanner=replanner(scenario))
         if summary.controller_events:
             writer.custom_data.update(dispersion.custom_data(scenario, law.velocity(0.0),
                                                              summary.controller_events))

@@ -39,6 +39,12 @@ bounds (:func:`tension_acceleration_bounds`), so the correction never slackens t
 tether on the model it was designed on.  The design refuses a Riccati
 solve that fails or leaves P not positive semi-definite, and an end-state loop
 ``A - B K`` that is not asymptotically stable.
+
+Re-planning (``winch.feedback.replan_threshold_rad`` > 0): a sample whose angle error
+exceeds the threshold sets :attr:`FeedbackController.replan_request` once; whoever runs
+the controller (the offline runner, the winch node) answers it through
+:meth:`FeedbackController.replan_answer` with a plan from that state, which is then
+tracked with gains designed along it.
 """
 
 from __future__ import annotations
@@ -236,6 +242,11 @@ class FeedbackController(WinchController):
         m1, m2 = scenario.master.mass_kg, scenario.subsatellite.mass_kg
         self._mass = m1 * m2 / (m1 + m2)
         self._tension = (scenario.planner.tension_min_n, scenario.planner.tension_max_n)
+        self._scenario = scenario
+        self.replan_request = None
+        """``(t, L, L', theta, theta')`` of a re-plan asked for and not yet answered, else
+        None (``winch.feedback.replan_threshold_rad``; at most one per run)."""
+        self._replan_asked = False
 
     def observe(self, t: float, length: float, velocity: float, theta: float,
                 theta_dot: float) -> None:
@@ -251,6 +262,42 @@ class FeedbackController(WinchController):
         x_ref, k = self.design.at(t)
         dx = np.array([length, velocity, theta, theta_dot]) - x_ref
         self.correction = float(-k @ dx)
+        limit = self.settings.replan_threshold_rad
+        if (limit > 0.0 and not self._replan_asked and abs(dx[2]) > limit
+                and t < self.design.times[-1] - self.sample_period):
+            self._replan_asked = True
+            self.replan_request = (float(t), float(length), float(velocity), float(theta),
+                                   float(theta_dot))
+            self._record(t, "replan_requested", f"angle error {math.degrees(dx[2]):.3g} deg > "
+                         f"replan_threshold_rad = {limit:g} rad")
+
+    def replan_answer(self, law=None, reason: str = "") -> None:
+        """The answer to :attr:`replan_request`: a new plan from the requested state (a law
+        with a planned state, mission time) is tracked from now on with gains designed
+        along it; None (the planner refused, or the design failed) keeps the old plan.
+        Either way logged and kept in :attr:`events`."""
+        t = self.replan_request[0] if self.replan_request else self._last_state_t
+        self.replan_request = None
+        if law is not None:
+            try:
+                gains = design(law, self._scenario)
+            except FeedbackDesignError as exc:
+                law, reason = None, f"the new plan's feedback design failed: {exc}"
+        if law is None:
+            self._record(t, "replan_refused", reason or "no plan")
+            return
+        self.law, self.design = law, gains
+        if self._state is not None:
+            length, theta, theta_dot = self._state
+            x_ref, k = self.design.at(t)
+            v = self.limiter.last.end_velocity if self.limiter.last is not None else float(
+                law.velocity(t))
+            self.correction = float(-k @ (np.array([length, v, theta, theta_dot]) - x_ref))
+        self._record(t, "replanned", reason or "tracking the new plan")
+
+    def _record(self, t, what, reason):
+        self.events.append((float(t), what, reason))
+        LOG.info("winch at t = %.6g s: %s (%s)", t, what, reason)
 
     def observe_snapshot(self, snap) -> None:
         """:meth:`observe` of a model snapshot (deployed length, winch velocity, in-plane

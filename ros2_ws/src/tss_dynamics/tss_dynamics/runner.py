@@ -147,7 +147,7 @@ def _horizon_commands(controller, k: int, periods: int, t_final: float, summary,
 
 
 def run(scenario, model=None, on_snapshot=None, on_command=None, progress=None, end_time=None,
-        on_reject=None, law=None, on_horizon=None) -> RunSummary:
+        on_reject=None, law=None, on_horizon=None, replanner=None) -> RunSummary:
     """Simulate ``scenario`` from the model's current time to ``end_time``.
 
     Parameters
@@ -177,6 +177,12 @@ def run(scenario, model=None, on_snapshot=None, on_command=None, progress=None, 
         The controller is :func:`~tss_dynamics.feedback.make_controller`'s: with
         ``winch.mode: feedback`` it sees every emitted snapshot (the state the graph's
         winch node receives on ``/tss/tether/state``).
+    replanner : callable(request) -> (law or None, str), optional
+        Answers the feedback controller's re-plan request ``(t, L, L', theta, theta')``
+        (``winch.feedback.replan_threshold_rad``) with a new plan from that state, or
+        None and the reason (:func:`tss_bringup.planning.replanner`); asked right after
+        the state that raised it, before the next command, as the winch node does.
+        Without one a request is answered "no planner" (kept in the events).
 
     Returns
     -------
@@ -224,6 +230,10 @@ def run(scenario, model=None, on_snapshot=None, on_command=None, progress=None, 
         summary.snapshots += 1
         if observe is not None:  # feedback: the state the winch node gets on /tss/tether/state
             observe(snap)
+            if controller.replan_request is not None:
+                answer = (replanner(controller.replan_request) if replanner is not None
+                          else (None, "no planner in this run"))
+                controller.replan_answer(*answer)
         if on_snapshot is not None:
             on_snapshot(snap)
 

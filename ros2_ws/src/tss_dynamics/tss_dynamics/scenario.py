@@ -268,6 +268,9 @@ class FeedbackSettings:
     on the default 40 kg reduced mass) [m/s^2]."""
     state_timeout_s: float = field(default=5.0, metadata={"gt": 0.0})
     """No state for longer than this [s of simulation time]: fall back to the open-loop plan."""
+    replan_threshold_rad: float = field(default=0.0, metadata={"min": 0.0})
+    """An angle error from the plan above this asks the planner once for a new plan from
+    the measured state to the same end state and time [rad]; 0: never."""
 
 
 @dataclass

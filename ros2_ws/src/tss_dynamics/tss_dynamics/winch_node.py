@@ -66,6 +66,15 @@ LATCHED_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
                          reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 
+def _law_of_profile(prof) -> ProfileLaw:
+    """The law of a ``DeploymentProfile`` message (mission time), with its planned state."""
+    cols = {"t": list(prof.time), "length": list(prof.length), "velocity": list(prof.velocity),
+            "theta": list(prof.in_plane_angle), "theta_dot": list(prof.in_plane_rate)}
+    return ProfileLaw(list(prof.time), list(prof.velocity), list(prof.acceleration),
+                      metadata={"objective": prof.objective}, source="planner service",
+                      columns={k: v for k, v in cols.items() if len(v) == len(prof.time)})
+
+
 class WinchNode(Node):
     """Thin ROS wrapper of :class:`tss_dynamics.deployment.WinchController`."""
 
@@ -150,6 +159,7 @@ class WinchNode(Node):
         self.failure = ""
         self.client = None
         self.future = None
+        self.replan_future = None
         self.request_started = None
         self.plans_published = 0
         self.guard = guard_node(self, ["/clock"])
@@ -219,15 +229,47 @@ class WinchNode(Node):
         if res is None or not res.success:
             self._fail(f"the planner refused: {res.message if res else 'no answer'}")
             return
-        prof = res.profile
-        cols = {"t": list(prof.time), "length": list(prof.length), "velocity": list(prof.velocity),
-                "theta": list(prof.in_plane_angle), "theta_dot": list(prof.in_plane_rate)}
-        law = ProfileLaw(list(prof.time), list(prof.velocity), list(prof.acceleration),
-                         metadata={"objective": prof.objective}, source="planner service",
-                         columns={k: v for k, v in cols.items() if len(v) == len(prof.time)})
         self.get_logger().info(f"plan received: cost {res.cost:.6g}, final-state error "
                                f"{res.final_state_error:.3g} m, solved in {res.solve_time:.2f} s")
-        self._use(law, prof)
+        self._use(_law_of_profile(res.profile), res.profile)
+
+    # -- re-planning (feedback, winch.feedback.replan_threshold_rad) -------------------
+    def _ask_replan(self) -> None:
+        """The controller asked for a plan from the measured state: one request to the
+        planner service (``from_state``), the stream held until it is answered (the
+        offline runner's order: state, re-plan, then the next command)."""
+        if self.replan_future is not None:
+            return
+        t, length, velocity, theta, theta_dot = self.controller.replan_request
+        if self.client is None:
+            self.client = self.create_client(PlanDeployment, self.get_parameter("service_name").value)
+        if not self.client.service_is_ready():
+            self.controller.replan_answer(None, "no planner service to re-plan with")
+            return
+        pl = self.scenario.planner
+        req = PlanDeployment.Request(
+            initial_length=length, final_length=pl.final_length_m, duration=pl.duration_s - t,
+            tension_min=pl.tension_min_n, tension_max=pl.tension_max_n, objective=pl.objective,
+            collocation_points=0, from_state=True, initial_velocity=velocity,
+            initial_angle=theta, initial_angle_rate=theta_dot, start_time=t, strict=pl.strict)
+        self.get_logger().info(f"re-plan requested at t = {t:.6g} s from L = {length:.6g} m, "
+                               f"theta = {theta:.4g} rad")
+        self.replan_future = self.client.call_async(req)
+        self.replan_future.add_done_callback(self.on_replan)
+
+    def on_replan(self, future) -> None:
+        res = future.result()
+        if res is None or not res.success:
+            self.controller.replan_answer(None, f"the planner refused: {res.message if res else 'no answer'}")
+        else:
+            self.controller.replan_answer(
+                _law_of_profile(res.profile),
+                f"re-planned from t = {res.profile.time[0]:.6g} s: cost {res.cost:.6g}, "
+                f"final-state error {res.final_state_error:.3g} m")
+        self.get_logger().info(f"re-plan answered: {self.controller.events[-1][1]}")
+        self.replan_future = None
+        if self.pending_k is not None:
+            self._send(self.pending_k)
 
     def _profile_msg_from_law(self, law: ProfileLaw):
         return convert.law_profile_message(law, self.scenario.initial.length_m)
@@ -275,6 +317,8 @@ class WinchNode(Node):
         if self.controller is not None and hasattr(self.controller, "observe"):
             self.controller.observe(t, msg.deployed_length, msg.deployment_velocity,
                                     msg.in_plane_angle, msg.in_plane_angle_rate)
+            if self.controller.replan_request is not None:
+                self._ask_replan()
         if self.pending_k is not None and self.controller is not None:
             self._send(self.pending_k)
 
@@ -304,8 +348,9 @@ class WinchNode(Node):
                 self.pending_k = k
                 return
             self.subscribed = True   # matched once: the stream starts and never waits again
-        if self.next_horizon <= horizon.horizon_index(k, self.horizon) and \
-                self._awaits_state(self.next_horizon * self.horizon):
+        if self.replan_future is not None or (
+                self.next_horizon <= horizon.horizon_index(k, self.horizon)
+                and self._awaits_state(self.next_horizon * self.horizon)):
             self.pending_k = k
             return
         self.pending_k = None
