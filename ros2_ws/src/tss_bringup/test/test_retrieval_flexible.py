@@ -12,10 +12,13 @@ the plan is more than twice the initial 3 deg (Coriolis pumping on retrieval; me
 17 deg on both models).  Bounded: the feedback's largest angle error over the whole plan
 stays below 1.5 x 3 deg (measured 3.8 deg) and its end state is within 1 m and 0.5 deg
 of the plan's.  The open loop also ends 5 m short (the 1 % winch error on the 500 m
-reeled in, to 0.1 m) and its tether is slack for more than 300 s of the plan's last
-500 s (measured 327 s ANCF-ALE, 412 s lumped), the feedback's for less than a quarter of
-that (9 s, 71 s: the lumped chain counts a segment slack more readily at the plan's
-1 mN tension floor).  Retrieval through the
+reeled in, to 0.1 m) and over the plan's last 500 s its winch tension is below half
+the plan's 1 mN floor more than 90 % of the time (measured 100 % on both models; the
+feedback: less than 50 %, measured 30 %), and an element is slack for more than 150 s
+(measured 218 s ANCF-ALE, 412 s lumped; a count that moves by tens of percent with
+small changes, as a tether hovering at zero tension does), the feedback's for less than
+a quarter of that (6 s, 71 s: the lumped chain counts a segment slack more readily at
+the plan's 1 mN floor).  Retrieval through the
 winch: the mesh ends with fewer nodes than it started (elements merged).
 """
 
@@ -50,6 +53,13 @@ def late_slack_s(bag, tf):
         np.median(np.diff(bag.t)))
 
 
+def late_unloaded(bag, tf):
+    """Fraction of the last 500 s of the plan with the winch tension below 0.5 mN, half
+    the plan's 1 mN floor [-]."""
+    sel = (bag.t >= tf - 500.0) & (bag.t < tf)
+    return float(np.mean(bag.series["tension_master"][sel] < 5e-4))
+
+
 @pytest.mark.parametrize("model", ["ancf", "lumped"])
 def test_open_loop_libration_grows_while_feedback_holds_it(model, tmp_path):
     rows, err = {}, {}
@@ -72,8 +82,11 @@ def test_open_loop_libration_grows_while_feedback_holds_it(model, tmp_path):
     assert abs(fb["final_length_error_m"]) < 1.0 and abs(fb["final_angle_deg"]) < 0.5
     assert abs(ol["final_length_error_m"] + 5.0) < 0.1
     slack_ol, slack_fb = late_slack_s(bag, tf), late_slack_s(err["closed"][0], tf)
-    print(model, "slack in the last 500 s of the plan:", slack_ol, slack_fb)
-    assert slack_ol > 300.0 and slack_fb < 0.25 * slack_ol
+    low_ol, low_fb = late_unloaded(bag, tf), late_unloaded(err["closed"][0], tf)
+    print(model, "slack in the last 500 s of the plan:", slack_ol, slack_fb,
+          "fraction below 0.5 mN:", low_ol, low_fb)
+    assert slack_ol > 150.0 and slack_fb < 0.25 * slack_ol
+    assert low_ol > 0.9 and low_fb < 0.5
     assert len(bag.nodes[-1]) < len(bag.nodes[0]) - 10          # merged through the winch
     flown = json.loads(json.dumps(fb["dispersion"]["flown"]))
     assert flown["disturbance_force_n_at_t0"][0] < 0.0          # drag, against the flight
