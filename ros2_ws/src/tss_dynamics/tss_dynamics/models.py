@@ -23,7 +23,7 @@ MODELS = {
 """Model name -> (module, class)."""
 MISSION_MODELS = ("ancf", "dumbbell", "lumped")
 """Models that follow a winch command, so can fly a mission (``analytic`` is tension-free)."""
-DISTURBANCE_MODELS = ("dumbbell",)
+DISTURBANCE_MODELS = ("dumbbell", "ancf", "lumped")
 """Models that apply ``dispersion.disturbance`` (a force on the subsatellite)."""
 
 

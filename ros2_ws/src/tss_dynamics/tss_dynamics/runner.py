@@ -150,9 +150,11 @@ class _Outputs:
     """The run's output instants (every ``out_dt`` of simulation time, on the output
     grid) and the summary figures sampled at each, and at each period's end."""
 
-    def __init__(self, model, summary, out_dt: float, tol: float, observe, on_snapshot):
+    def __init__(self, model, summary, out_dt: float, tol: float, controller, on_snapshot,
+                 replanner):
         self.model, self.summary, self.out_dt, self.tol = model, summary, out_dt, tol
-        self.observe, self.on_snapshot = observe, on_snapshot
+        self.controller, self.on_snapshot, self.replanner = controller, on_snapshot, replanner
+        self.observe = getattr(controller, "observe_snapshot", None)
         self.slack = None
         self.j = int(math.floor(model.t / out_dt + _TIME_TOL)) + 1  # next output index
 
@@ -170,12 +172,18 @@ class _Outputs:
 
     def emit(self) -> None:
         """A snapshot at the model's time: sampled, shown to a feedback controller (the
-        state the graph's winch node gets on /tss/tether/state), then handed on."""
+        state the graph's winch node gets on /tss/tether/state; a re-plan it asks for
+        is answered before the next command), then handed on."""
         snap = self.model.snapshot()
         self.sample(probe_of(snap))
         self.summary.snapshots += 1
         if self.observe is not None:
             self.observe(snap)
+            request = self.controller.replan_request
+            if request is not None:
+                answer = (self.replanner(request) if self.replanner is not None
+                          else (None, "no planner in this run"))
+                self.controller.replan_answer(*answer)
         if self.on_snapshot is not None:
             self.on_snapshot(snap)
 
@@ -201,7 +209,7 @@ class _Outputs:
 
 
 def run(scenario, model=None, on_snapshot=None, on_command=None, progress=None, end_time=None,
-        on_reject=None, law=None, on_horizon=None) -> RunSummary:
+        on_reject=None, law=None, on_horizon=None, replanner=None) -> RunSummary:
     """Simulate ``scenario`` from the model's current time to ``end_time``.
 
     Parameters
@@ -231,6 +239,12 @@ def run(scenario, model=None, on_snapshot=None, on_command=None, progress=None, 
         The controller is :func:`~tss_dynamics.feedback.make_controller`'s: with
         ``winch.mode: feedback`` it sees every emitted snapshot (the state the graph's
         winch node receives on ``/tss/tether/state``).
+    replanner : callable(request) -> (law or None, str), optional
+        Answers the feedback controller's re-plan request ``(t, L, L', theta, theta')``
+        (``winch.feedback.replan_threshold_rad``) with a new plan from that state, or
+        None and the reason (:func:`tss_bringup.planning.replanner`); asked right after
+        the state that raised it, before the next command, as the winch node does.
+        Without one a request is answered "no planner" (kept in the events).
 
     Returns
     -------
@@ -257,8 +271,8 @@ def run(scenario, model=None, on_snapshot=None, on_command=None, progress=None, 
     summary = RunSummary(scenario=scenario.name, model=model.name, start_time=t_start,
                          end_time=t_final)
     report = _Throttle(progress, PROGRESS_INTERVAL_S)
-    outputs = _Outputs(model, summary, 1.0 / scenario.output.rate_hz, tol,
-                       getattr(controller, "observe_snapshot", None), on_snapshot)
+    outputs = _Outputs(model, summary, 1.0 / scenario.output.rate_hz, tol, controller,
+                       on_snapshot, replanner)
     horizon = periods_per_horizon(command_horizon_s(scenario.winch), period)
     ahead = {}
     outputs.emit()
