@@ -36,6 +36,7 @@ def synthetic(points: np.ndarray, t: float = 12.3456789, slack: int = 0) -> Snap
 
 def assert_same(snap: Snapshot) -> None:
     fast = cdr.snapshot_messages(snap, convert.SATELLITE_MARKER_SIZE_M)
+    assert fast == cdr.written_messages(snap, convert.SATELLITE_MARKER_SIZE_M)   # the templates
     slow = convert.snapshot_messages(snap)
     assert [t for t, _ in fast] == [t for t, _ in slow]
     for (topic, data), (_, msg) in zip(fast, slow):
@@ -73,3 +74,21 @@ def test_winch_commands_serialize_alike():
             (b.header, b.velocity, b.acceleration, b.control_period)
         np.testing.assert_array_equal(a.velocities, b.velocities)   # NaN-aware equality
         np.testing.assert_array_equal(a.accelerations, b.accelerations)
+
+
+def test_templates_write_what_the_writer_writes():
+    """A layout's template, built from one message, encodes others of that layout byte for
+    byte as the field-by-field writer does: new times, states, slack counts and colours."""
+    rng = np.random.default_rng(7)
+    sizes = convert.SATELLITE_MARKER_SIZE_M
+    for n in (5, 5, 6, 5):                  # the second and the last reuse a template
+        for t, slack in ((3.25, 0), (1234567.891, 3), (0.0, 0)):
+            snap = synthetic(rng.normal(size=(n, 3)), t=t, slack=slack)
+            snap.deployed_length = float(rng.normal())
+            snap.master.position = rng.normal(size=3)
+            assert cdr.snapshot_messages(snap, sizes) == cdr.written_messages(snap, sizes)
+    for args in ((0.1, 0.5, -0.02), (7.5, 0.25, 0.1, 0.1, [0.25, 0.24], [0.0, -0.1]),
+                 (8.5, 0.3, 0.2, 0.1, [0.3, 0.31], [0.1, 0.2])):
+        w = cdr.Writer()
+        cdr.write_winch_command(w, *args)
+        assert cdr.winch_command(*args) == w.bytes()

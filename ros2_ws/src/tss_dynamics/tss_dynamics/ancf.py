@@ -99,6 +99,25 @@ def element_forces(ngp, axial):
     return peak, slack
 
 
+@njit(cache=True)
+def peak_and_slack(ngp):
+    """:func:`element_forces`' largest element force [N] and slack count without the
+    forces themselves (the same arithmetic, no array: the runner's per-period probe)."""
+    n_el, n_gp = ngp.shape
+    peak = -np.inf
+    slack = 0
+    for k in range(n_el):
+        acc = 0.0
+        for j in range(n_gp):
+            acc += ngp[k, j]
+        axial = acc / n_gp
+        if axial > peak:
+            peak = axial
+        if axial <= 0.0:
+            slack += 1
+    return peak, slack
+
+
 def _element_forces(ngp: np.ndarray) -> tuple[np.ndarray, float, int]:
     """(axial forces [N], their maximum [N], slack elements) of Gauss-point forces ``ngp``."""
     axial = np.empty(ngp.shape[0])
@@ -433,10 +452,10 @@ class AncfModel(TetherModel):
         """:meth:`snapshot`'s tension, slack count, length and distance only (no nodes,
         no bodies, no messages), from the Gauss-point forces the integrator evaluated at
         the accepted state (``_ngp_state``, the same evaluation :meth:`snapshot` repeats)."""
-        lay = self.layout
-        _, peak, slack = _element_forces(self._ngp_state)
-        rel = self.q[lay.sub:lay.sub + 3] - self.q[lay.master:lay.master + 3]
-        return Probe(self._t, self.deployed_length, _norm3(rel), float(peak), int(slack))
+        lay, q = self.layout, self.q
+        peak, slack = peak_and_slack(self._ngp_state)
+        rel = q[lay.sub:lay.sub + 3] - q[lay.master:lay.master + 3]
+        return Probe(self._t, float(self.lengths.sum()), _norm3(rel), peak, slack)
 
     def _body_state(self, body, off, position) -> BodyState:
         block = self.q[off:off + body.n_block]

@@ -5,7 +5,10 @@ those of ``rclpy.serialization.serialize_message`` do (test_cdr.py); they are th
 encoding itself, without the uninitialised alignment and trailing bytes rclpy's buffers
 carry, written here without
 building one Python object per node: a sequence of ``geometry_msgs/Point`` is one
-``float64`` block of the ``(n, 3)`` array.  Used where the per-message Python work is the
+``float64`` block of the ``(n, 3)`` array.  The :class:`Writer` writes a message field by
+field once per layout (sequence lengths and strings); a :class:`Template` keeps those bytes
+and where the varying fields went, so that every later message of that layout is a copy
+and a few array stores.  Used where the per-message Python work is the
 cost (``./tss simulate`` and the dynamics node publish these bytes; rclpy publishes
 serialized messages as they are).
 
@@ -32,13 +35,23 @@ _MARKER_ADD, _LINE_STRIP, _CUBE = 0, 4, 1
 
 
 class Writer:
-    """Append CDR fields to a buffer; offsets count from after the encapsulation header."""
+    """Append CDR fields to a buffer; offsets count from after the encapsulation header.
 
-    __slots__ = ("parts", "n")
+    With ``marks`` (a list) it also records where the variable fields went, for a
+    :class:`Template`: ``("f", offset, count)`` for every ``float64`` run (:meth:`f64s`,
+    :meth:`f64_block`) and ``("i", offset, count)`` for every ``uint32`` run that varies
+    (:meth:`time`, :meth:`var_u32`), offsets in bytes from after the header."""
 
-    def __init__(self):
+    __slots__ = ("parts", "n", "marks")
+
+    def __init__(self, marks: list | None = None):
         self.parts = [HEAD]
         self.n = 0
+        self.marks = marks
+
+    def _mark(self, kind: str, count: int) -> None:
+        if self.marks is not None:
+            self.marks.append((kind, self.n, count))
 
     def _pad(self, size: int) -> None:
         r = self.n % size
@@ -57,7 +70,15 @@ class Writer:
     def i32(self, v: int) -> None:
         self.raw("i", 4, 4, v)
 
+    def var_u32(self, v: int) -> None:
+        """A ``uint32`` that varies from message to message (marked)."""
+        self._pad(4)
+        self._mark("i", 1)
+        self.raw("I", 4, 4, v)
+
     def f64s(self, *v) -> None:
+        self._pad(8)
+        self._mark("f", len(v))
         self.raw(f"{len(v)}d", 8 * len(v), 8, *v)
 
     def f32s(self, *v) -> None:
@@ -76,13 +97,17 @@ class Writer:
         """A sequence of ``count`` elements made of float64 only (``a`` holds them all:
         ``float64[]``, ``Point[]``, ...); the data aligned to 8 bytes, no padding when empty."""
         self.u32(count)
+        data = np.ascontiguousarray(a, dtype="<f8").tobytes() if count else b""
         if count:
             self._pad(8)
-            data = np.ascontiguousarray(a, dtype="<f8").tobytes()
+        self._mark("f", len(data) // 8)
+        if count:
             self.parts.append(data)
             self.n += len(data)
 
     def time(self, ns: int) -> None:
+        self._pad(4)
+        self._mark("i", 2)
         self.raw("iI", 8, 4, ns // 1_000_000_000, ns % 1_000_000_000)
 
     def header(self, ns: int, frame: bytes = FRAME) -> None:
@@ -108,16 +133,84 @@ def clock_ns(ns: int) -> bytes:
     return HEAD + struct.pack("<iI", ns // 1_000_000_000, ns % 1_000_000_000)
 
 
-def winch_command(t: float, velocity: float, acceleration: float, period: float = 0.0,
-                  velocities=(), accelerations=()) -> bytes:
-    """``tss_msgs/WinchCommand``: a single command, or a horizon of ``len(velocities)``
-    control periods of ``period`` [s] (``tss_msgs/msg/WinchCommand.msg``)."""
-    w = Writer()
+class Template:
+    """The bytes of one message with the places of its variable fields (a :class:`Writer`'s
+    marks): another message of the same layout (same sequence lengths and strings) is a
+    copy of these bytes and one array store per variable run, the same bytes the
+    :class:`Writer` would write field by field.
+
+    Parameters
+    ----------
+    write : callable(Writer)
+        Writes one message of the layout into the (marking) writer it is given.
+    """
+
+    __slots__ = ("data", "floats", "ints")
+
+    def __init__(self, write):
+        marks: list = []
+        w = Writer(marks)
+        write(w)
+        self.data = w.bytes()
+        self.floats = [(off // 8, off // 8 + count) for kind, off, count in marks if kind == "f"]
+        self.ints = [(off // 4, off // 4 + count) for kind, off, count in marks if kind == "i"]
+
+    def fill(self, floats, ints) -> bytes:
+        """The message with ``floats`` (one sequence per ``float64`` run, in writing order)
+        and ``ints`` (one per varying ``uint32`` run) in place."""
+        buf = bytearray(self.data)
+        size = len(buf) - len(HEAD)
+        f64 = np.frombuffer(buf, "<f8", size // 8, len(HEAD))
+        for (a, b), v in zip(self.floats, floats, strict=True):
+            f64[a:b] = v
+        u32 = np.frombuffer(buf, "<u4", size // 4, len(HEAD))
+        for (a, b), v in zip(self.ints, ints, strict=True):
+            u32[a:b] = v
+        del f64, u32
+        return bytes(buf)
+
+
+_TEMPLATES: dict = {}
+""":class:`Template` by message layout key; cleared past :data:`_MAX_TEMPLATES` entries."""
+_MAX_TEMPLATES = 4096
+_NONE = np.zeros(0)
+
+
+def _template(key: tuple, write) -> Template:
+    tpl = _TEMPLATES.get(key)
+    if tpl is None:
+        if len(_TEMPLATES) >= _MAX_TEMPLATES:
+            _TEMPLATES.clear()
+        tpl = _TEMPLATES[key] = Template(write)
+    return tpl
+
+
+def _stamp(ns: int) -> tuple[int, int]:
+    return ns // 1_000_000_000, ns % 1_000_000_000
+
+
+def _flat(a) -> np.ndarray:
+    return np.asarray(a, dtype=float).reshape(-1)
+
+
+def write_winch_command(w: Writer, t: float, velocity: float, acceleration: float,
+                        period: float = 0.0, velocities=(), accelerations=()) -> None:
+    """Field by field: ``tss_msgs/WinchCommand`` (see :func:`winch_command`)."""
     w.header(time_ns(t))
     w.f64s(float(velocity), float(acceleration), float(period))
     w.f64_block(np.asarray(velocities, dtype=float), len(velocities))
     w.f64_block(np.asarray(accelerations, dtype=float), len(accelerations))
-    return w.bytes()
+
+
+def winch_command(t: float, velocity: float, acceleration: float, period: float = 0.0,
+                  velocities=(), accelerations=()) -> bytes:
+    """``tss_msgs/WinchCommand``: a single command, or a horizon of ``len(velocities)``
+    control periods of ``period`` [s] (``tss_msgs/msg/WinchCommand.msg``)."""
+    args = (t, velocity, acceleration, period, velocities, accelerations)
+    tpl = _template(("WinchCommand", len(velocities), len(accelerations)),
+                    lambda w: write_winch_command(w, *args))
+    return tpl.fill(((velocity, acceleration, period), velocities, accelerations),
+                    (_stamp(time_ns(t)),))
 
 
 def horizon_command(cmds, period: float) -> bytes:
@@ -128,9 +221,8 @@ def horizon_command(cmds, period: float) -> bytes:
     return winch_command(cmds[0].t, v[0], a[0], period, v, a)
 
 
-def tether_state(s) -> bytes:
-    """``tss_msgs/TetherState`` of a :class:`~tss_dynamics.interface.Snapshot`."""
-    w = Writer()
+def write_tether_state(w: Writer, s) -> None:
+    """Field by field: ``tss_msgs/TetherState`` (see :func:`tether_state`)."""
     w.header(time_ns(s.t))
     w.string(s.model.encode())
     w.f64s(float(s.deployed_length), float(s.deployment_velocity), float(s.distance),
@@ -141,8 +233,19 @@ def tether_state(s) -> bytes:
     w.f64_block(s.node_arc_length, len(s.node_arc_length))
     w.f64_block(s.axial_force, len(s.axial_force))
     w.f64s(float(s.tension_master), float(s.tension_subsatellite))
-    w.u32(int(s.slack_elements))
-    return w.bytes()
+    w.var_u32(int(s.slack_elements))
+
+
+def tether_state(s) -> bytes:
+    """``tss_msgs/TetherState`` of a :class:`~tss_dynamics.interface.Snapshot`."""
+    key = ("TetherState", s.model, len(s.node_positions), len(s.node_velocities),
+           len(s.node_arc_length), len(s.axial_force))
+    tpl = _template(key, lambda w: write_tether_state(w, s))
+    return tpl.fill(((s.deployed_length, s.deployment_velocity, s.distance, s.in_plane_angle,
+                      in_plane_angle_rate(s), s.out_of_plane_angle),
+                     _flat(s.node_positions), _flat(s.node_velocities), _flat(s.node_arc_length),
+                     _flat(s.axial_force), (s.tension_master, s.tension_subsatellite)),
+                    (_stamp(time_ns(s.t)), (int(s.slack_elements),)))
 
 
 def tangent_quaternions(p: np.ndarray) -> np.ndarray:
@@ -186,14 +289,23 @@ def _tangent_quaternions(p, q):
         q[i, 1], q[i, 2], q[i, 3] = -(d2 / norm) * half, (d1 / norm) * half, w
 
 
+def _pose_block(p: np.ndarray) -> np.ndarray:
+    """``(n, 7)`` poses of the nodes at ``p``: position and tangent quaternion."""
+    return np.hstack([p, tangent_quaternions(p)]) if len(p) else np.zeros((0, 7))
+
+
+def write_node_poses(w: Writer, s) -> None:
+    """Field by field: ``geometry_msgs/PoseArray`` (see :func:`node_poses`)."""
+    p = np.asarray(s.node_positions, dtype=float)
+    w.header(time_ns(s.t))
+    w.f64_block(_pose_block(p), len(p))
+
+
 def node_poses(s) -> bytes:
     """``geometry_msgs/PoseArray`` of the tether nodes (orientation along the tangent)."""
     p = np.asarray(s.node_positions, dtype=float)
-    w = Writer()
-    w.header(time_ns(s.t))
-    block = np.hstack([p, tangent_quaternions(p)]) if len(p) else np.zeros((0, 7))
-    w.f64_block(block, len(p))
-    return w.bytes()
+    tpl = _template(("PoseArray", len(p)), lambda w: write_node_poses(w, s))
+    return tpl.fill((_pose_block(p).reshape(-1),), (_stamp(time_ns(s.t)),))
 
 
 def _pose(w: Writer, position, q) -> None:
@@ -231,18 +343,16 @@ _EMPTY_TAILS: dict = {}
 """Encoded empty tail of a ``Marker`` by the alignment (offset mod 8) it starts at."""
 
 
-def markers(s, sizes: dict) -> bytes:
-    """``visualization_msgs/MarkerArray``: the tether line strip and one cube per satellite
-    (``sizes``: cube edge per body name [m]), as :func:`tss_dynamics.convert.markers`."""
+def write_markers(w: Writer, s, sizes: dict) -> None:
+    """Field by field: ``visualization_msgs/MarkerArray`` (see :func:`markers`)."""
     ns = time_ns(s.t)
-    w = Writer()
     w.u32(3)
     slack = s.slack_elements > 0
     w.header(ns)
     w.string(b"tss")
     w.raw("iii", 12, 4, 0, _LINE_STRIP, _MARKER_ADD)
-    _pose(w, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0))
-    w.f64s(0.5, 0.0, 0.0)
+    _pose(w, *_STRIP_POSE)
+    w.f64s(*_STRIP_SCALE)
     w.f32s(1.0, 0.3 if slack else 0.8, 0.1, 1.0)
     _marker_tail(w, np.asarray(s.node_positions, dtype=float))
     for i, b in enumerate((s.master, s.subsatellite), start=1):
@@ -254,18 +364,43 @@ def markers(s, sizes: dict) -> bytes:
         w.f64s(size, size, size)
         w.f32s(0.6, 0.7, 1.0, 1.0)
         _marker_tail(w, None)
-    return w.bytes()
 
 
-def satellite_state(t: float, b) -> bytes:
-    """``tss_msgs/SatelliteState`` of one :class:`~tss_dynamics.interface.BodyState`."""
-    w = Writer()
+_STRIP_POSE = ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0))
+_STRIP_SCALE = (0.5, 0.0, 0.0)
+
+
+def markers(s, sizes: dict) -> bytes:
+    """``visualization_msgs/MarkerArray``: the tether line strip and one cube per satellite
+    (``sizes``: cube edge per body name [m]), as :func:`tss_dynamics.convert.markers`."""
+    m, b = s.master, s.subsatellite
+    sm, sb = float(sizes[m.name]), float(sizes[b.name])
+    key = ("MarkerArray", len(s.node_positions), s.slack_elements > 0, m.name, b.name, sm, sb)
+    tpl = _template(key, lambda w: write_markers(w, s, sizes))
+    stamp = _stamp(time_ns(s.t))
+    return tpl.fill((_STRIP_POSE[0] + _STRIP_POSE[1], _STRIP_SCALE, _flat(s.node_positions),
+                     _pose_values(m), (sm, sm, sm), _NONE, _pose_values(b), (sb, sb, sb), _NONE),
+                    (stamp, stamp, stamp))
+
+
+def _pose_values(b) -> np.ndarray:
+    return np.concatenate((_flat(b.position), _flat(b.orientation_xyzw)))
+
+
+def write_satellite_state(w: Writer, t: float, b) -> None:
+    """Field by field: ``tss_msgs/SatelliteState`` (see :func:`satellite_state`)."""
     w.header(time_ns(t))
     w.string(b.name.encode())
     _pose(w, b.position, b.orientation_xyzw)
     v, om = b.velocity, b.angular_velocity
     w.f64s(float(v[0]), float(v[1]), float(v[2]), float(om[0]), float(om[1]), float(om[2]))
-    return w.bytes()
+
+
+def satellite_state(t: float, b) -> bytes:
+    """``tss_msgs/SatelliteState`` of one :class:`~tss_dynamics.interface.BodyState`."""
+    tpl = _template(("SatelliteState", b.name), lambda w: write_satellite_state(w, t, b))
+    return tpl.fill((_pose_values(b), np.concatenate((_flat(b.velocity), _flat(b.angular_velocity)))),
+                    (_stamp(time_ns(t)),))
 
 
 def snapshot_messages(s, sizes: dict) -> list[tuple[str, bytes]]:
@@ -277,3 +412,19 @@ def snapshot_messages(s, sizes: dict) -> list[tuple[str, bytes]]:
         ("/tss/master/state", satellite_state(s.t, s.master)),
         ("/tss/subsatellite/state", satellite_state(s.t, s.subsatellite)),
     ]
+
+
+def written_messages(s, sizes: dict) -> list[tuple[str, bytes]]:
+    """:func:`snapshot_messages` written field by field by a :class:`Writer` (no
+    :class:`Template`): the reference the templates reproduce byte for byte."""
+    out = []
+    for topic, write in (("/tss/tether/state", lambda w: write_tether_state(w, s)),
+                         ("/tss/tether/nodes", lambda w: write_node_poses(w, s)),
+                         ("/tss/tether/markers", lambda w: write_markers(w, s, sizes)),
+                         ("/tss/master/state", lambda w: write_satellite_state(w, s.t, s.master)),
+                         ("/tss/subsatellite/state",
+                          lambda w: write_satellite_state(w, s.t, s.subsatellite))):
+        w = Writer()
+        write(w)
+        out.append((topic, w.bytes()))
+    return out
