@@ -162,6 +162,7 @@ class BagWriter:
         # at the head of the file too, so that a recovered bag keeps scenario and model
         self._writer.add_metadata(EARLY_METADATA, dict(self.custom_data))
         self._file.flush()
+        self._pos = self._file.tell()     # the file's end: it moves when a chunk is written
         self.start_ns: int | None = None
         self.end_ns = 0
         self.closed = False
@@ -232,15 +233,19 @@ class BagWriter:
         t = self._topics.get(topic)
         if t is None:
             raise BagError(f"topic {topic} was not declared with add_topic()")
-        before = self._file.tell()
-        self._writer.add_message(channel_id=t.channel_id, log_time=int(log_time_ns), data=bytes(data),
-                                 publish_time=int(publish_time_ns if publish_time_ns is not None else log_time_ns),
-                                 sequence=t.count)
-        if self._file.tell() != before:  # a chunk was completed: make it durable now
+        log_time_ns = int(log_time_ns)
+        self._writer.add_message(t.channel_id, log_time_ns, bytes(data),
+                                 log_time_ns if publish_time_ns is None else int(publish_time_ns),
+                                 t.count)
+        pos = self._file.tell()
+        if pos != self._pos:  # a chunk was completed: make it durable now
             self._file.flush()
+            self._pos = pos
         t.count += 1
-        self.start_ns = log_time_ns if self.start_ns is None else min(self.start_ns, log_time_ns)
-        self.end_ns = max(self.end_ns, log_time_ns)
+        if self.start_ns is None or log_time_ns < self.start_ns:
+            self.start_ns = log_time_ns
+        if log_time_ns > self.end_ns:
+            self.end_ns = log_time_ns
 
     def write_message(self, topic: str, log_time_ns: int, msg: Any) -> None:
         """Serialize a rosbags message object with the typestore and append it."""

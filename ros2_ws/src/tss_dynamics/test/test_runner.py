@@ -13,7 +13,8 @@ import pytest
 
 from tss_dynamics import runner
 from tss_dynamics.analytic import point_mass_snapshot
-from tss_dynamics.deployment import TableLaw
+from tss_dynamics.ancf import AncfModel
+from tss_dynamics.deployment import TableLaw, make_law
 from tss_dynamics.interface import SolverFailure, TetherModel
 from tss_dynamics.models import make_model, model_class
 from tss_dynamics.scenario import load_scenario
@@ -167,3 +168,22 @@ def test_make_model_by_name():
 def test_bad_end_time():
     with pytest.raises(ValueError, match="end time"):
         runner.run(smoke(model="analytic"), end_time=-1.0)
+
+
+class _Probed(AncfModel):
+    """The ANCF-ALE model without its watch: the runner probes it every period."""
+
+    watch = None
+
+
+def test_watched_figures_equal_the_probed_ones():
+    """An ANCF-ALE run's peak tension, its time, slack onsets and final state from the
+    model's own watch equal those of the per-period probes, on a run that goes slack."""
+    sc = load_scenario("slack-ramp-from-rest", {"end_time_s": 60.0})
+    law = make_law(sc)
+    runs = [runner.run(sc, model=cls(sc, initial_velocity=law.velocity(0.0)), law=law)
+            for cls in (AncfModel, _Probed)]
+    keys = ("peak_tension", "peak_tension_time", "slack_events", "final_time", "final_length",
+            "final_distance", "steps", "snapshots")
+    assert [getattr(runs[0], k) for k in keys] == [getattr(runs[1], k) for k in keys]
+    assert runs[0].success and runs[0].slack_events >= 1

@@ -118,6 +118,38 @@ def peak_and_slack(ngp):
     return peak, slack
 
 
+WATCH_FIELDS = ("peak_tension", "peak_tension_time", "slack", "slack_events", "t",
+                "deployed_length", "distance")
+"""The entries of :meth:`AncfModel.watch`'s array."""
+
+
+@njit(cache=True)
+def watch_state(ngp, q, lengths, master, sub, t, w):
+    """Update a run's figures ``w`` (:data:`WATCH_FIELDS`) with the state at ``t`` [s]:
+    the largest element force seen [N] and when [s] (the first of equal ones), whether
+    an element is slack now (1, 0; -1 before the first state), the taut -> slack
+    transitions, and the time [s], deployed length [m] and satellite distance [m] of
+    this state; from the Gauss-point forces ``ngp`` [N] as :func:`peak_and_slack`."""
+    peak, slack = peak_and_slack(ngp)
+    if peak > w[0]:
+        w[0] = peak
+        w[1] = t
+    now = 1.0 if slack > 0 else 0.0
+    if w[2] == 0.0 and now == 1.0:
+        w[3] += 1.0
+    w[2] = now
+    w[4] = t
+    total = 0.0
+    for k in range(lengths.shape[0]):
+        total += lengths[k]
+    w[5] = total
+    d2 = 0.0
+    for i in range(3):
+        x = q[sub + i] - q[master + i]
+        d2 += x * x
+    w[6] = math.sqrt(d2)
+
+
 def _element_forces(ngp: np.ndarray) -> tuple[np.ndarray, float, int]:
     """(axial forces [N], their maximum [N], slack elements) of Gauss-point forces ``ngp``."""
     axial = np.empty(ngp.shape[0])
@@ -192,6 +224,7 @@ class AncfModel(TetherModel):
         self.constraint_residual = 0.0
         self.insertions = 0
         self.merges = 0
+        self._watch = None
         self._build_initial_state(v0)
 
     # ------------------------------------------------------------------ set-up
@@ -420,6 +453,8 @@ class AncfModel(TetherModel):
                 self._remesh(status)
             elif h_try < h_nom:
                 self._h = min(h_nom, 2.0 * h_try)
+        if self._watch is not None:
+            self._watch_now()
 
     def snapshot(self) -> Snapshot:
         lay = self.layout
@@ -456,6 +491,20 @@ class AncfModel(TetherModel):
         peak, slack = peak_and_slack(self._ngp_state)
         rel = q[lay.sub:lay.sub + 3] - q[lay.master:lay.master + 3]
         return Probe(self._t, float(self.lengths.sum()), _norm3(rel), peak, slack)
+
+    def watch(self) -> np.ndarray:
+        """Keep a run's summary figures from now on: the array :data:`WATCH_FIELDS`,
+        updated with the current state and at the end of every :meth:`advance` (one
+        kernel call, no probe), the peak and slack as :meth:`probe` finds them; length
+        and distance summed in the kernel (equal to the probe's to round-off)."""
+        self._watch = np.array([-np.inf, np.nan, -1.0, 0.0, np.nan, np.nan, np.nan])
+        self._watch_now()
+        return self._watch
+
+    def _watch_now(self) -> None:
+        lay = self.layout
+        watch_state(self._ngp_state, self.q, self.lengths, lay.master, lay.sub, self._t,
+                    self._watch)
 
     def _body_state(self, body, off, position) -> BodyState:
         block = self.q[off:off + body.n_block]

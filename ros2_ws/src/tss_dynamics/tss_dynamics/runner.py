@@ -11,8 +11,9 @@ output interval is a multiple of ``P`` (the shipped scenarios).
 
 The run's figures (peak tension, slack events) are sampled at every control-period
 boundary, not only at the output rate, from the model's cheap
-:meth:`~tss_dynamics.interface.TetherModel.probe`; full snapshots are taken only at the
-output times.  A
+:meth:`~tss_dynamics.interface.TetherModel.probe`, or, for a model that keeps them at
+the end of every advance itself (:meth:`tss_dynamics.ancf.AncfModel.watch`), from its
+figures; full snapshots are taken only at the output times.  A
 :class:`~tss_dynamics.interface.SolverFailure` ends the run cleanly: the summary
 carries the message and everything up to the last good state has been emitted.
 """
@@ -155,6 +156,9 @@ class _Outputs:
         self.observe, self.on_snapshot = observe, on_snapshot
         self.slack = None
         self.j = int(math.floor(model.t / out_dt + _TIME_TOL)) + 1  # next output index
+        # a model that keeps the figures itself at every advance end (AncfModel.watch)
+        # needs no probe per period; the others are probed
+        self.watch = model.watch() if callable(getattr(model, "watch", None)) else None
 
     def sample(self, probe) -> None:
         """Peak tension, slack onsets and the final state from one probe."""
@@ -172,7 +176,11 @@ class _Outputs:
         """A snapshot at the model's time: sampled, shown to a feedback controller (the
         state the graph's winch node gets on /tss/tether/state), then handed on."""
         snap = self.model.snapshot()
-        self.sample(probe_of(snap))
+        if self.watch is None:
+            self.sample(probe_of(snap))
+        else:
+            s = self.summary
+            s.final_time, s.final_length, s.final_distance = snap.t, snap.deployed_length, snap.distance
         self.summary.snapshots += 1
         if self.observe is not None:
             self.observe(snap)
@@ -196,8 +204,18 @@ class _Outputs:
             self.j += 1
         if on_output or is_last:
             self.emit()
-        else:
+        elif self.watch is None:
             self.sample(model.probe())
+
+    def finish(self) -> None:
+        """The watched figures into the summary (the state of the last advance's end
+        where it is later than the last snapshot: after a failure)."""
+        w, s = self.watch, self.summary
+        if w is None:
+            return
+        s.peak_tension, s.peak_tension_time, s.slack_events = float(w[0]), float(w[1]), int(w[3])
+        if w[4] > s.final_time:
+            s.final_time, s.final_length, s.final_distance = float(w[4]), float(w[5]), float(w[6])
 
 
 def run(scenario, model=None, on_snapshot=None, on_command=None, progress=None, end_time=None,
@@ -287,6 +305,7 @@ def run(scenario, model=None, on_snapshot=None, on_command=None, progress=None, 
         summary.success = False
         summary.message = str(exc)
         LOG.error("run of %s ended at t = %.6g s: %s", scenario.name, model.t, exc)
+    outputs.finish()
     summary.controller_events = list(getattr(controller, "events", []))
     summary.wall_time_s = time.perf_counter() - wall0
     report((summary.final_time - t_start) / (t_final - t_start),
