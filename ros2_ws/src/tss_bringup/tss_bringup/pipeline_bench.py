@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import resource
 import sys
 import tempfile
@@ -107,8 +108,9 @@ def pipeline(name: str = "default", end_time: float | None = None, domain_id: in
         ``mission_ratio`` [-], ``elements`` (at the end), ``sim_seconds`` [s],
         ``plan_s`` [s], the CPU seconds ``*_cpu_s`` and ratios ``*_cpu_ratio``,
         ``mission_stepping_s`` (the dynamics node's wall from its first to its last
-        period) and ``mission_dynamics_cpu_s`` [s], ``failure`` ('' when all three
-        reached the end).
+        period) and ``mission_dynamics_cpu_s`` [s], ``load_average`` (the machine's 1,
+        5 and 15 min load averages at the end), ``failure`` ('' when all three reached
+        the end).
     """
     from tss_bringup.mission import run_mission
     from tss_bringup.simulate import simulate
@@ -141,6 +143,7 @@ def pipeline(name: str = "default", end_time: float | None = None, domain_id: in
     failures = [f"simulate: {sim['failure']}" if sim.get("failure") else "",
                 f"mission: {mis['failure']}" if mis.get("failure") else ""]
     out["failure"] = "; ".join(f for f in failures if f)
+    out["load_average"] = list(os.getloadavg())   # the machine's load as the run ended (1, 5, 15 min)
     return out
 
 
@@ -151,6 +154,8 @@ def table(res: dict) -> str:
             ("mission", res["mission_s"], res["mission_ratio"], res["mission_cpu_s"], res["mission_cpu_ratio"])]
     head = (f"pipeline benchmark: scenario {res['scenario']}, {res['sim_seconds']:.0f} s simulated, "
             f"{res['elements']} elements at the end (plan solved beforehand in {res['plan_s']:.1f} s)")
+    if "load_average" in res:
+        head += "; load average " + " / ".join(f"{x:.1f}" for x in res["load_average"]) + " (1, 5, 15 min)"
     lines = [head, f"  {'path':10s} {'wall [s]':>10s} {'x core':>8s} {'CPU [s]':>10s} {'x core':>8s}"]
     lines += [f"  {n:10s} {w:10.2f} {r:8.2f} {c:10.2f} {rc:8.2f}" for n, w, r, c, rc in rows]
     lines.append(f"  mission: the dynamics node stepped for {res['mission_stepping_s']:.2f} s wall "
