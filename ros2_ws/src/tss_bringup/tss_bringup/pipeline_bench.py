@@ -7,7 +7,8 @@ One scenario is flown three ways in one run, and the walls are compared:
     winch control period with the controller's command; no snapshots, no messages),
     Numba compilation excluded by a short warm-up run first;
 ``simulate``
-    :func:`tss_bringup.simulate.simulate`: the offline run into a bag;
+    :func:`tss_bringup.simulate.simulate`: the offline run into a bag, after a short
+    warm-up run as for the core (kernels and message types loaded once per process);
 ``mission``
     :func:`tss_bringup.mission.run_mission`: the ROS graph (dynamics, winch, recorder
     and, for a planned scenario, planner processes), bag summary included.
@@ -123,6 +124,9 @@ def pipeline(name: str = "default", end_time: float | None = None, domain_id: in
         scenario = load_scenario(str(path))
         out = {"scenario": name, "plan_s": plan_s}
         out.update(fly_core(scenario))
+        # warm, as the core is: a short run loads the kernels and message types first
+        simulate(scenario, work / "simulate-warmup",
+                 end_time=min(out["sim_seconds"], WARMUP_PERIODS * scenario.winch.control_period_s))
         t0, c0 = time.perf_counter(), _cpu()
         sim = simulate(scenario, work / "simulate")
         out["simulate_s"], out["simulate_cpu_s"] = time.perf_counter() - t0, _cpu() - c0
