@@ -285,10 +285,22 @@ class DynamicsNode(Node):
         else:
             self.get_logger().info(f"run ended at t = {t:.3f} s: {why}")
         self._write_stats()
-        for pub in self.pub.values():  # deliver everything before going away
-            pub.wait_for_all_acked(Duration(seconds=5.0))
+        self._drain()
         if self.get_parameter("exit_at_end").value:
             raise SystemExit(1 if error else 0)
+
+    def _drain(self) -> None:
+        """Deliver everything before going away: wait until every publisher's samples are
+        acknowledged, all publishers in turn, for up to ``command_timeout_s`` (at least
+        5 s) in all; a reader still behind (a loaded recorder taking its topics in turn)
+        otherwise loses what it has not taken when the writers go."""
+        deadline = time.monotonic() + max(5.0, self.timeout)
+        pending = list(self.pub.values())
+        while pending and time.monotonic() < deadline:
+            pending = [p for p in pending if not p.wait_for_all_acked(Duration(seconds=0.5))]
+        if pending:
+            self.get_logger().warning(f"{len(pending)} publisher(s) not acknowledged within "
+                                      f"{max(5.0, self.timeout):g} s")
 
     def _write_stats(self) -> None:
         stats = self.get_parameter("stats_file").value
