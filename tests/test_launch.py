@@ -15,9 +15,8 @@ from pathlib import Path
 
 import pytest
 
-from tss_bringup.mission import NODES, START_ORDER, mission_setup
+from tss_bringup.mission import NODES, START_ORDER, mission_setup, node_identity
 from tss_bringup.outcome import MissionError
-from tss_dynamics.guard import run_namespace
 from tss_dynamics.scenario import available_scenarios
 from tss_dynamics.settings import SettingsError
 
@@ -106,7 +105,9 @@ def test_launch_starts_the_runners_nodes_with_its_parameters(launch_file, scenar
     _, _, stats, want = mission_setup(scenario, bag, run_id=run_id)
     for node in nodes:
         assert node.kwargs["parameters"] == [want[node_name(node)]], node_name(node)
-        assert node.kwargs["namespace"] == run_namespace(run_id)
+        ident = node_identity(node_name(node), run_id)
+        assert {k: node.kwargs[k] for k in ident} == ident
+        assert ident["namespace"] == "/" and ident["name"].endswith(f"_run_{run_id}")
     assert stats.is_dir()  # where the nodes write their statistics
     got = {node_name(n): n.kwargs["parameters"][0] for n in nodes}
     assert got["recorder"]["scenario"] == scenario and got["recorder"]["model"]
@@ -142,3 +143,18 @@ def test_a_bad_scenario_or_used_bag_stops_the_launch_before_any_node(launch_file
     (tmp_path / "used" / "metadata.yaml").write_text("x")
     with pytest.raises(MissionError, match="exists and is not empty; nothing was started"):
         launch(launch_file, scenario="smoke", bag=str(tmp_path / "used"))
+
+
+def test_the_namespace_argument_is_the_runners(launch_file, tmp_path):
+    """``namespace:=`` gives the nodes the namespace (and names, and clock remapping)
+    the runner's ``--namespace`` gives; a bad one stops the launch before any node."""
+    nodes, _ = launch(launch_file, scenario="smoke", bag=str(tmp_path / "a"), namespace="fleet/run_a")
+    run_id = nodes[0].kwargs["parameters"][0]["run_id"]
+    for node in nodes:
+        ident = node_identity(node_name(node), run_id, "/fleet/run_a")
+        assert {k: node.kwargs[k] for k in ident} == ident
+        assert node.kwargs["remappings"] == [("/clock", "clock")]
+    assert {n.kwargs["namespace"] for n in nodes} == {"/fleet/run_a"}
+    with pytest.raises(MissionError, match="is not a ROS namespace"):
+        launch(launch_file, scenario="smoke", bag=str(tmp_path / "b"), namespace="9lives")
+    assert not (tmp_path / "b.stats").exists()

@@ -2,12 +2,15 @@
 
     ros2 launch tss_bringup mission.launch.py scenario:=smoke bag:=bags/smoke
     ros2 launch tss_bringup mission.launch.py scenario:=paper-5.2.2-improved model:=dumbbell objective:=optimal
+    ros2 launch tss_bringup mission.launch.py scenario:=smoke bag:=bags/a namespace:=run_a   # /run_a/tss/...
 
 The nodes and every parameter come from the function ``./tss mission`` uses
 (:func:`tss_bringup.mission.mission_setup`), evaluated over the scenario when the
 launch runs (an ``OpaqueFunction``): the same checks before anything starts, the same
 winch source (the planner for ``deployment.kind: plan``, else the scenario's own law),
-model, timeouts, run namespace ``/tss_run_<id>`` and bag ``custom_data``.
+model, timeouts, node names ``<role>_run_<id>``, namespace (``namespace:=NS`` puts the
+topics under ``/NS``; none by default: ``/tss/...`` and ``/clock``), the ``/clock:=clock``
+remapping of sim time (:func:`tss_bringup.mission.node_identity`) and bag ``custom_data``.
 
 When the dynamics reaches the scenario's end time, the winch controller, the planner
 and the recorder get SIGINT; the launch shuts down once the recorder has exited, i.e.
@@ -30,21 +33,22 @@ ARGUMENTS = {
     "bag": ("bags/mission", "new bag directory"),
     "objective": ("", "planner objective: optimal or improved (default: the scenario's)"),
     "model": ("", "dynamics model: ancf or dumbbell (default: the scenario's)"),
+    "namespace": ("", "ROS namespace of the mission's topics (default: none, /tss/... and /clock)"),
 }
 
 
 def mission_nodes(context):
     """The mission's nodes, from the launch arguments (``OpaqueFunction`` body)."""
-    from tss_bringup.mission import EXECUTABLES, START_ORDER, mission_setup
-    from tss_dynamics.guard import run_namespace
+    from tss_bringup.mission import EXECUTABLES, START_ORDER, check_namespace, mission_setup, node_identity
 
     args = {name: LaunchConfiguration(name).perform(context) for name in ARGUMENTS}
     run_id = uuid.uuid4().hex[:12]
+    namespace = check_namespace(args["namespace"])
     _, _, stats, params = mission_setup(args["scenario"], args["bag"], objective=args["objective"],
                                         model=args["model"], run_id=run_id)
     stats.mkdir(parents=True, exist_ok=True)
     nodes = {name: Node(package=EXECUTABLES[name][0], executable=EXECUTABLES[name][1],
-                        namespace=run_namespace(run_id), parameters=[params[name]], output="screen")
+                        **node_identity(name, run_id, namespace), parameters=[params[name]], output="screen")
              for name in START_ORDER}
     stop = [EmitEvent(event=SignalProcess(signal_number=signal.SIGINT,
                                           process_matcher=matches_action(nodes[name])))

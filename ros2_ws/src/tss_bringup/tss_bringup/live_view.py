@@ -191,8 +191,9 @@ def _node_class():
                            unit="Hz", low=0.0)
             self.stream = FoxgloveStream(host, int(port), float(rate))
             qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
-            self.create_subscription(TetherState, "/tss/tether/state", self.stream.on_tether, qos)
-            for topic in ("/tss/master/state", "/tss/subsatellite/state"):
+            # relative names: the mission of the node's namespace (/tss/... in the root one)
+            self.create_subscription(TetherState, "tss/tether/state", self.stream.on_tether, qos)
+            for topic in ("tss/master/state", "tss/subsatellite/state"):
                 self.create_subscription(SatelliteState, topic, self.stream.on_body, qos)
             self.get_logger().info(f"Foxglove live view on ws://{host}:{self.stream.port}")
 

@@ -2,7 +2,7 @@
 
 There is no ``ros2 launch`` in the pip environment, so this runner starts the four
 nodes itself (``launch/mission.launch.py`` does the same on a stock install), shows a
-progress line from ``/tss/tether/state``, waits for the dynamics node to reach the
+progress line from ``tss/tether/state``, waits for the dynamics node to reach the
 scenario's end time, stops the others with SIGINT (the recorder closes its bag), and
 prints a summary read back from the bag.
 
@@ -11,9 +11,12 @@ Guarantees (README, "Guarantees"):
 * Before any node starts, the scenario is validated and the bag path checked
   (:mod:`tss_bringup.outcome`); a bad one is one line and exit code 2.
 * Every run has a ROS domain of its own (a free ``ROS_DOMAIN_ID`` from
-  ``domain_coordinator`` unless ``--domain-id`` is given) and a run id: its nodes live in
-  the namespace ``/tss_run_<id>`` and stop the run when another run's node shows up
-  (:mod:`tss_dynamics.guard`).
+  ``domain_coordinator`` unless ``--domain-id`` is given) and a run id: its nodes are
+  named ``<role>_run_<id>`` and stop the run when a node of another run publishes on
+  one of its topics (:mod:`tss_dynamics.guard`).
+* The nodes' topic names are relative: ``--namespace NS`` puts a run's topics under
+  ``/NS`` (``/NS/tss/...``, ``/NS/clock``), so runs in different namespaces can share a
+  domain; the recorder strips the namespace, so every bag has ``/tss/...`` and ``/clock``.
 * Parameters reach the nodes verbatim through generated parameter files.
 * The nodes die with the runner (kernel parent-death signal); SIGINT / SIGTERM of the
   runner stop the run and still print the summary.
@@ -47,8 +50,38 @@ NODES = {
     "recorder": "tss_bringup.recorder_node",
     "live": "tss_bringup.live_view",  # only with --live (tss_bringup.live_view)
 }
+NODE_NAMES = {"planner": "planner", "dynamics": "dynamics", "winch": "winch_controller",
+              "recorder": "recorder", "live": "live_view"}
+"""The ROS node name of each of :data:`NODES` (a run's node adds ``_run_<id>``)."""
+CLOCK_REMAP = ("/clock", "clock")
+"""The remapping every node of a mission gets: rclpy's sim-time subscription is to the
+absolute ``/clock``; this turns it to the ``clock`` of the node's namespace (``/clock``
+itself in the root one), which the dynamics node publishes."""
 INTERRUPTED = {signal.SIGINT: 130, signal.SIGTERM: 143}
 """Exit codes of a run stopped by a signal to the runner."""
+
+
+def check_namespace(namespace: str) -> str:
+    """``namespace`` (``run_a``, ``/fleet/run_a``) as an absolute ROS namespace, ``''`` for
+    the root one (none given); :class:`MissionError` when it is not a ROS namespace."""
+    if namespace.strip("/") == "":
+        return ""
+    ns = "/" + namespace.strip("/")
+    if any(not t or not (t[0].isalpha() or t[0] == "_") or not t.replace("_", "").isalnum() or not t.isascii()
+           for t in ns[1:].split("/")):
+        raise MissionError(f"--namespace {namespace!r} is not a ROS namespace: use names of letters, digits "
+                           f"and underscores, each starting with a letter or underscore, separated by '/'")
+    return ns
+
+
+def node_identity(name: str, run_id: str = "", namespace: str = "") -> dict:
+    """The ROS node name, namespace and remappings the ``name`` node of run ``run_id`` in
+    ``namespace`` (:func:`check_namespace`) starts with: the runner's command line and the
+    launch file's ``Node`` both take them from here."""
+    from tss_dynamics.guard import run_node_name
+
+    return {"name": run_node_name(NODE_NAMES[name], run_id) if run_id else NODE_NAMES[name],
+            "namespace": namespace or "/", "remappings": [CLOCK_REMAP]}
 
 
 def _yaml_value(v) -> str:
@@ -67,11 +100,12 @@ def write_params_file(path: Path, params: dict) -> Path:
 
 
 def node_command(module: str, params: dict, params_file: Path | None = None,
-                 namespace: str = "") -> list[str]:
+                 identity: dict | None = None) -> list[str]:
     """Command line of a node: ``python -m module`` (or an executable path, such as an
     installed ``lib/<pkg>/<exe>``) with ``--ros-args``: the parameters in ``params_file``
     when given (written from ``params``), else as ``-p name:=value`` with every string
-    quoted so that it arrives verbatim; ``namespace`` remaps the node's namespace."""
+    quoted so that it arrives verbatim; ``identity`` (:func:`node_identity`) sets the
+    node's name, namespace and remappings."""
     cmd = [module] if "/" in module else [sys.executable, "-m", module]
     cmd.append("--ros-args")
     if params_file is not None:
@@ -79,8 +113,10 @@ def node_command(module: str, params: dict, params_file: Path | None = None,
     else:
         for k, v in params.items():
             cmd += ["-p", f"{k}:={_yaml_value(v)}"]
-    if namespace:
-        cmd += ["-r", f"__ns:={namespace}"]
+    if identity is not None:
+        cmd += ["-r", f"__node:={identity['name']}", "-r", f"__ns:={identity['namespace']}"]
+        for src, dst in identity["remappings"]:
+            cmd += ["-r", f"{src}:={dst}"]
     return cmd
 
 
@@ -175,16 +211,18 @@ def describe_exit(code: int) -> str:
 class Mission:
     """The four processes of one mission, their supervision and their shutdown."""
 
-    def __init__(self, params: dict, env: dict, log_dir: Path, namespace: str = ""):
+    def __init__(self, params: dict, env: dict, log_dir: Path, run_id: str = "", namespace: str = ""):
         self.params = params
         self.env = env
         self.log_dir = log_dir
+        self.run_id = run_id
         self.namespace = namespace
         self.procs: dict[str, subprocess.Popen] = {}
 
     def start(self, name: str) -> None:
         log = open(self.log_dir / f"{name}.log", "w")
-        cmd = node_command(NODES[name], self.params[name], self.log_dir / f"{name}.params.yaml", self.namespace)
+        cmd = node_command(NODES[name], self.params[name], self.log_dir / f"{name}.params.yaml",
+                           node_identity(name, self.run_id, self.namespace))
         self.procs[name] = subprocess.Popen(cmd, env=self.env, stdout=log, stderr=subprocess.STDOUT,
                                             start_new_session=True)
 
@@ -268,10 +306,10 @@ class Mission:
 
 
 class Monitor:
-    """The runner's own node (in the run's namespace): progress, the plan's arrival, and
-    the same foreign-traffic check as the nodes."""
+    """The runner's own node (a node of the run, in its namespace): progress, the plan's
+    arrival, and the same foreign-traffic check as the nodes."""
 
-    def __init__(self, env: dict, namespace: str, end_time: float, label: str, show: bool,
+    def __init__(self, env: dict, run_id: str, namespace: str, end_time: float, label: str, show: bool,
                  planning: bool = False):
         import rclpy
         from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
@@ -279,24 +317,24 @@ class Monitor:
         from tss_msgs.msg import DeploymentProfile, TetherState
 
         from tss_bringup.progress import Progress
-        from tss_dynamics.guard import RunGuard
+        from tss_dynamics.guard import RunGuard, run_node_name
 
         self.end_time = end_time
         self.prog = Progress(label) if show else None
         self.ctx = rclpy.Context()
         rclpy.init(context=self.ctx, domain_id=int(env.get("ROS_DOMAIN_ID", "0")),
                    signal_handler_options=SignalHandlerOptions.NO)  # the runner handles signals
-        self.node = rclpy.create_node("mission_monitor", namespace=namespace or None, context=self.ctx)
+        self.node = rclpy.create_node(run_node_name("mission_monitor", run_id) if run_id else "mission_monitor",
+                                      namespace=namespace or None, context=self.ctx)
         self.last_t = 0.0
         self.plan_received = False
         self.planning = planning
         self.started = time.monotonic()
         latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                              durability=DurabilityPolicy.TRANSIENT_LOCAL)
-        self.node.create_subscription(TetherState, "/tss/tether/state", self.on_state, QoSProfile(depth=100))
-        self.node.create_subscription(DeploymentProfile, "/tss/plan", self.on_plan, latched)
-        self.guard = RunGuard(self.node, ["/tss/winch/command", "/tss/tether/state", "/clock"]) \
-            if namespace else None
+        self.node.create_subscription(TetherState, "tss/tether/state", self.on_state, QoSProfile(depth=100))
+        self.node.create_subscription(DeploymentProfile, "tss/plan", self.on_plan, latched)
+        self.guard = RunGuard(self.node, ["tss/winch/command", "tss/tether/state", "clock"]) if run_id else None
         self.executor = rclpy.executors.SingleThreadedExecutor(context=self.ctx)
         self.executor.add_node(self.node)
 
@@ -413,11 +451,14 @@ def _fly(m: Mission, monitor: Monitor, caught: list) -> str:
 def run_mission(scenario_name: str, bag: Path, *, objective: str = "", model: str = "",
                 domain_id: int | None = None, timeout_s: float = 30.0, plan_timeout_s: float = 600.0,
                 show_progress: bool = True, real_time_factor: float = 0.0,
-                live: dict | None = None) -> dict:
+                live: dict | None = None, namespace: str = "") -> dict:
     """Run one mission to the end and return its summary (see :func:`summarize`), with
-    ``failure`` (``''`` on success), ``exit_codes``, ``run_id`` and ``domain_id``.
+    ``failure`` (``''`` on success), ``exit_codes``, ``run_id``, ``domain_id`` and
+    ``namespace``.
 
     ``live``: parameters of a live-view node to start too (``./tss mission --live``).
+    ``namespace``: the ROS namespace of the run's topics (:func:`check_namespace`; none:
+    ``/tss/...`` and ``/clock``).
 
     Raises
     ------
@@ -425,13 +466,11 @@ def run_mission(scenario_name: str, bag: Path, *, objective: str = "", model: st
         Before any node starts: a bad scenario, or a bag path in use.
     """
     run_id = uuid.uuid4().hex[:12]
+    namespace = check_namespace(namespace)
     scenario, bag, stats, params = mission_setup(
         scenario_name, bag, objective=objective, model=model, timeout_s=timeout_s,
         plan_timeout_s=plan_timeout_s, real_time_factor=real_time_factor, run_id=run_id)
     stats.mkdir(parents=True, exist_ok=True)
-    from tss_dynamics.guard import run_namespace
-
-    namespace = run_namespace(run_id)
     source = params["winch"]["source"]
     failure, codes = "", {}
     with _domain(domain_id) as did:
@@ -440,12 +479,12 @@ def run_mission(scenario_name: str, bag: Path, *, objective: str = "", model: st
         env.pop("_ROS_WHEELS_BOOTSTRAP_COMPLETE", None)
         if live is not None:
             params["live"] = live
-        m = Mission(params, env, stats, namespace)
+        m = Mission(params, env, stats, run_id, namespace)
         monitor = None
         with _signals_noted() as caught:
             try:
-                monitor = Monitor(env, namespace, scenario.end_time_s, f"mission {scenario.name}", show_progress,
-                                  source == "planner")
+                monitor = Monitor(env, run_id, namespace, scenario.end_time_s, f"mission {scenario.name}",
+                                  show_progress, source == "planner")
                 failure = _fly(m, monitor, caught)
             finally:
                 codes = m.stop_all()
@@ -453,7 +492,9 @@ def run_mission(scenario_name: str, bag: Path, *, objective: str = "", model: st
                     monitor.close()
             failure = failure or m.exit_failure(codes)
             interrupted = caught[0] if caught else 0
-    return _conclude(scenario, bag, stats, failure, codes, run_id, did, interrupted)
+    out = _conclude(scenario, bag, stats, failure, codes, run_id, did, interrupted)
+    out["namespace"] = namespace or "/"
+    return out
 
 
 def _conclude(scenario, bag, stats, failure, codes, run_id, did, interrupted) -> dict:
@@ -504,6 +545,9 @@ def main(argv=None) -> int:
                     help="planner objective (default: the scenario's)")
     ap.add_argument("--model", default="", choices=("", "ancf", "dumbbell", "lumped"), help="default: the scenario's")
     ap.add_argument("--domain-id", type=int, help="ROS_DOMAIN_ID for all nodes (default: a free one)")
+    ap.add_argument("--namespace", default="", metavar="NS",
+                    help="ROS namespace of the run's topics: /NS/tss/..., /NS/clock (default: none, "
+                         "/tss/... and /clock); runs in different namespaces may share a domain")
     ap.add_argument("--timeout", type=float, default=30.0,
                     help="wall seconds a wait may take once the run flies (a lockstep command, the "
                          "subscribers) (default 30)")
@@ -523,7 +567,7 @@ def main(argv=None) -> int:
         out = run_mission(args.scenario, bag, objective=args.objective, model=args.model,
                           domain_id=args.domain_id, timeout_s=args.timeout, plan_timeout_s=args.plan_timeout,
                           real_time_factor=args.real_time_factor, show_progress=not args.json,
-                          live=None if args.live is None else {"port": args.live})
+                          live=None if args.live is None else {"port": args.live}, namespace=args.namespace)
     except (SettingsError, MissionError) as exc:
         print(f"tss mission: {exc}", file=sys.stderr)
         return 2
@@ -540,7 +584,8 @@ def print_summary(out: dict, as_json: bool) -> None:
     if as_json:
         print(json.dumps(out))
         return
-    print(f"bag: {out['bag']}  (run {out['run_id']}, ROS domain {out['domain_id']})")
+    ns = f", namespace {out['namespace']}" if out.get("namespace", "/") != "/" else ""
+    print(f"bag: {out['bag']}  (run {out['run_id']}, ROS domain {out['domain_id']}{ns})")
     for topic, n in sorted(out["messages"].items()):
         print(f"  {topic:28s} {n:8d}")
     print(f"final length: {out['final_length_m']:.3f} m")

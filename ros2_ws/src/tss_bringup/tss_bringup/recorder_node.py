@@ -1,4 +1,12 @@
-"""recorder_node: records every ``/tss/*`` topic and ``/clock`` into a rosbag2 MCAP bag.
+"""recorder_node: records every ``tss/*`` topic and ``clock`` of its namespace into a rosbag2 MCAP bag.
+
+In the root namespace these are ``/tss/*`` and ``/clock``; a recorder in ``/<ns>``
+records ``/<ns>/tss/*`` and ``/<ns>/clock`` and writes them with the namespace stripped
+(``/tss/*``, ``/clock``), so every bag has the same topic names whatever namespace its
+mission ran in, and replay, report and ``--resimulate`` read it unchanged (the namespace
+goes into ``custom_data``).  Its log time follows the clock of its namespace when it is
+started with ``-r /clock:=clock`` (the mission runner and the launch file do: rclpy's
+sim-time subscription is to the absolute ``/clock``).
 
 Subscriptions are raw (serialized CDR bytes go straight into the bag, nothing is
 deserialized), reliable, with deep queues; topics that appear later are picked up by a
@@ -14,7 +22,8 @@ Parameters
 bag : str
     Bag directory to create.
 topics_prefix : str
-    Record topics starting with this (default ``/tss/``), plus ``/clock``.
+    Record topics starting with this (default ``tss/``: relative, in the node's
+    namespace), plus the namespace's ``clock``.
 scan_period_s : float
     Wall time between scans of the graph for new topics.
 chunk_size : int
@@ -89,7 +98,8 @@ class RecorderNode(Node):
     def __init__(self):
         super().__init__("recorder", parameter_overrides=[Parameter("use_sim_time", value=True)])
         declare(self, "bag", "bags/recording", "bag directory to create (must not exist or be empty)")
-        declare(self, "topics_prefix", "/tss/", "record the topics starting with this, and /clock")
+        declare(self, "topics_prefix", "tss/", "record the topics starting with this (relative: in the node's "
+                "namespace), and the namespace's clock")
         declare(self, "scan_period_s", 0.2, "wall time between scans of the graph for new topics", unit="s",
                 low=0.001)
         declare(self, "chunk_size", 256 * 1024, "MCAP chunk size, the most a SIGKILL can lose", unit="bytes",
@@ -100,21 +110,26 @@ class RecorderNode(Node):
         declare(self, "scenario_file", "", "scenario YAML path, written into the bag's custom_data")
         declare(self, "run_id", "", "mission run id, written into the bag's custom_data")
         p = self.get_parameter
-        self.prefix = p("topics_prefix").value
+        ns = self.get_namespace().rstrip("/")
+        self.strip = ns  # wire name = self.strip + bag name, for the topics of the node's namespace
+        self.prefix = self.resolve_topic_name(p("topics_prefix").value.rstrip("/") or "tss", only_expand=True) + "/"
+        self.clock_topic = self.resolve_topic_name("clock", only_expand=True)
         self.parent = os.getppid()
         self.failure = ""
         self.writer = BagWriter(p("bag").value, chunk_size=int(p("chunk_size").value),
                                 custom_data={"producer": "tss recorder_node", "scenario": p("scenario").value,
                                              "model": p("model").value, "scenario_file": p("scenario_file").value,
-                                             "run_id": p("run_id").value})
+                                             "run_id": p("run_id").value, "namespace": ns or "/"})
         self.subs = {}
-        self.types: dict[str, str] = {}
+        self.types: dict[str, str] = {}  # keyed by wire name, as subs and pending
         self.pending: dict[str, list] = {}  # topic -> (log time, data) waiting for its publishers
         self.guard = None
         try:  # a signal during start-up invalidates the context: the bag is closed all the same
-            self.guard = guard_node(self, list(TOPICS))
+            self.guard = guard_node(self, [])
             for topic, msgtype in TOPICS.items():  # the mission's topics, before they even exist
-                self.record(topic, msgtype)
+                self.record(self.strip + topic, msgtype)
+                if self.guard is not None:
+                    self.guard.add(self.strip + topic)
             self.scan()
             # wall-clock timer: with use_sim_time a ROS-time timer would wait for /clock
             self.timer = self.create_timer(float(p("scan_period_s").value), self.scan,
@@ -122,15 +137,16 @@ class RecorderNode(Node):
         except Exception:
             self.on_shutdown()
             raise
-        self.get_logger().info(f"recording {self.prefix}* and /clock into {self.writer.path}")
+        self.get_logger().info(f"recording {self.prefix}* and {self.clock_topic} into {self.writer.path}"
+                               + (f" (as /tss/* and /clock: {ns} stripped)" if ns else ""))
 
     def scan(self) -> None:
         """Subscribe to every matching topic that appeared since the last scan."""
         for topic, types in self.get_topic_names_and_types():
-            if topic not in self.subs and (topic.startswith(self.prefix) or topic == "/clock"):
+            if topic not in self.subs and (topic.startswith(self.prefix) or topic == self.clock_topic):
                 self.record(topic, types[0])
                 if self.guard is not None:
-                    self.guard.topics.append(topic)
+                    self.guard.add(topic)
         for topic in list(self.pending):
             self.declare(topic)
 
@@ -140,7 +156,14 @@ class RecorderNode(Node):
         self.types[topic] = msgtype
         self.pending[topic] = []
         self.subs[topic] = self.create_subscription(
-            cls, topic, lambda data, topic=topic: self.on_message(topic, data), qos_for(topic), raw=True)
+            cls, topic, lambda data, topic=topic: self.on_message(topic, data), qos_for(self.bag_name(topic)),
+            raw=True)
+
+    def bag_name(self, topic: str) -> str:
+        """The name ``topic`` (fully qualified) has in the bag: the node's namespace stripped."""
+        if self.strip and topic.startswith(self.strip + "/"):
+            return topic[len(self.strip):]
+        return topic
 
     def declare(self, topic: str, final: bool = False) -> bool:
         """Put ``topic`` into the bag with the QoS its publishers offered and the type
@@ -158,10 +181,11 @@ class RecorderNode(Node):
         if not infos and not final:
             return False
         hashes = [str(i.topic_type_hash) for i in infos if str(i.topic_type_hash).startswith("RIHS")]
-        self.writer.add_topic(topic, self.types[topic], qos=[qos_from_profile(i.qos_profile) for i in infos],
+        name = self.bag_name(topic)
+        self.writer.add_topic(name, self.types[topic], qos=[qos_from_profile(i.qos_profile) for i in infos],
                               type_hash=hashes[0] if hashes else "")
         for t, data in self.pending.pop(topic):
-            self.writer.write(topic, t, data)
+            self.writer.write(name, t, data)
         return True
 
     def on_message(self, topic: str, data: bytes) -> None:
@@ -172,7 +196,7 @@ class RecorderNode(Node):
         t = self.get_clock().now().nanoseconds
         try:
             if self.declare(topic):
-                self.writer.write(topic, t, data)
+                self.writer.write(self.bag_name(topic), t, data)
             else:
                 self.pending[topic].append((t, data))
         except OSError as exc:

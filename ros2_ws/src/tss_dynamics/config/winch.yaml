@@ -5,7 +5,7 @@ winch_controller:
     source: planner                 # planner (service) | profile (CSV) | scenario (its deployment)
     objective: ""                   # optimal | improved; "" = the scenario's planner.objective
     profile_file: ""                # profile CSV for source=profile ("" = scenario deployment.profile_file)
-    service_name: /tss/plan_deployment
+    service_name: tss/plan_deployment  # relative: in the node's namespace
     service_timeout_s: 60.0         # wall time to wait for the planner service to appear [s]
     plan_timeout_s: 600.0           # wall time the planner may take to answer [s]; 0 = no limit
     # plan request (source=planner); defaults are the scenario's initial/planner sections

@@ -45,6 +45,14 @@ TOPICS = {
 LATCHED_TOPICS = ("/tss/plan", VIEW_FRAME_TOPIC)
 
 
+def relative(topic: str) -> str:
+    """The name a node gives the topic :data:`TOPICS` names ``topic``: relative
+    (``tss/tether/state``, ``clock``), so that it resolves in the node's namespace:
+    ``/tss/tether/state`` and ``/clock`` in the root namespace (the names bags keep),
+    ``/<ns>/tss/tether/state`` and ``/<ns>/clock`` in ``/<ns>`` (README, "Topics")."""
+    return topic.lstrip("/")
+
+
 def to_time(t: float) -> Time:
     """Simulation time [s] -> builtin_interfaces/Time (non-negative)."""
     ns = int(round(max(0.0, t) * 1e9))

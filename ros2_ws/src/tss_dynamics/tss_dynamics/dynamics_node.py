@@ -36,9 +36,11 @@ min_subscribers : int
 (:func:`tss_dynamics.horizon.clock_due`), and repeated every 0.5 s of wall time while
 waiting for a command.
 
-Publishes ``/clock``, ``/tss/tether/state``, ``/tss/tether/nodes``,
-``/tss/tether/markers``, ``/tss/master/state``, ``/tss/subsatellite/state``;
-subscribes ``/tss/winch/command``.  Topic names can be remapped with ``--ros-args -r``.
+Publishes ``clock``, ``tss/tether/state``, ``tss/tether/nodes``, ``tss/tether/markers``,
+``tss/master/state``, ``tss/subsatellite/state``, ``tss/view_frame`` (and ``tf_static``);
+subscribes ``tss/winch/command``.  The names are relative: ``/tss/...`` and ``/clock`` in
+the root namespace, ``/<ns>/tss/...`` and ``/<ns>/clock`` in the namespace ``/<ns>``
+(``--ros-args -r __ns:=/<ns>``); each can be remapped with ``--ros-args -r``.
 """
 
 from __future__ import annotations
@@ -109,16 +111,13 @@ class DynamicsNode(Node):
         self.horizon = horizon.periods_per_horizon(horizon.command_horizon_s(self.scenario.winch), self.period)
         self.limiter = WinchLimiter(self.scenario.winch)
 
-        self.pub = {
-            "/clock": self.create_publisher(Clock, "/clock", qos),
-            "/tss/tether/state": self.create_publisher(TetherState, "/tss/tether/state", qos),
-            "/tss/tether/nodes": self.create_publisher(PoseArray, "/tss/tether/nodes", qos),
-            "/tss/tether/markers": self.create_publisher(MarkerArray, "/tss/tether/markers", qos),
-            "/tss/master/state": self.create_publisher(SatelliteState, "/tss/master/state", qos),
-            "/tss/subsatellite/state": self.create_publisher(SatelliteState, "/tss/subsatellite/state", qos),
-        }
-        self.create_subscription(WinchCommand, "/tss/winch/command", self.on_command, qos)
-        self.guard = guard_node(self, ["/tss/winch/command", *self.pub])
+        types = {"/clock": Clock, "/tss/tether/state": TetherState, "/tss/tether/nodes": PoseArray,
+                 "/tss/tether/markers": MarkerArray, "/tss/master/state": SatelliteState,
+                 "/tss/subsatellite/state": SatelliteState}
+        # keyed by the bag's names; relative on the wire (convert.relative: in the node's namespace)
+        self.pub = {topic: self.create_publisher(cls, convert.relative(topic), qos) for topic, cls in types.items()}
+        self.create_subscription(WinchCommand, convert.relative("/tss/winch/command"), self.on_command, qos)
+        self.guard = guard_node(self, [convert.relative(t) for t in ("/tss/winch/command", *self.pub)])
         self.stats_written = False
         self.counts: Counter = Counter()
         self._publish_view_frame()
@@ -142,7 +141,7 @@ class DynamicsNode(Node):
     def on_command(self, msg: WinchCommand) -> None:
         """Store a single command or each period of a horizon (``WinchCommand.msg``)."""
         if self.guard is not None:
-            self.guard.check_topic("/tss/winch/command")
+            self.guard.check_topic(self.guard.topics[0])
         t = msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec
         try:
             periods = horizon.unpack(int(round(t / self.period)), msg.velocity, msg.acceleration,
@@ -253,14 +252,14 @@ class DynamicsNode(Node):
         """Latch the z-up view frame (:func:`tss_dynamics.convert.view_frame_transform`)."""
         latched = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1, reliability=ReliabilityPolicy.RELIABLE,
                              durability=DurabilityPolicy.TRANSIENT_LOCAL)
-        self.view_pub = self.create_publisher(TransformStamped, convert.VIEW_FRAME_TOPIC, latched)
+        self.view_pub = self.create_publisher(TransformStamped, convert.relative(convert.VIEW_FRAME_TOPIC), latched)
         self.view_pub.publish(convert.view_frame_transform())
         self.counts[convert.VIEW_FRAME_TOPIC] += 1
         try:  # /tf_static for RViz where tf2_msgs exists (a stock install; not the pip wheels)
             tf = convert.view_frame_tf()
         except ImportError:
             return
-        self.tf_pub = self.create_publisher(type(tf), "/tf_static", latched)
+        self.tf_pub = self.create_publisher(type(tf), "tf_static", latched)  # /tf_static in the root namespace
         self.tf_pub.publish(tf)
 
     def _publish(self, topic: str, msg) -> None:

@@ -4,12 +4,12 @@ At start it obtains the deployment law: from the planner service (``source: plan
 objective and constraints from the scenario's ``planner`` section, the objective
 overridable by a parameter), from a profile CSV (``source: profile``) or from the
 scenario's own ``deployment`` section (``source: scenario``).  A profile is published
-latched on ``/tss/plan``.  Then it streams the commands on ``/tss/winch/command`` one
+latched on ``tss/plan``.  Then it streams the commands on ``tss/winch/command`` one
 horizon per message (``horizon_s`` of control periods stamped at the first one,
 ``tss_msgs/msg/WinchCommand.msg``), up to ``lead_horizons`` horizons ahead of the
-control period ``/clock`` is in, so a lockstep dynamics node is deterministic and waits
+control period ``clock`` is in, so a lockstep dynamics node is deterministic and waits
 only when its horizon runs out (a feedback controller would send a horizon of its
-feedback period with no lead).  A constant or table law is published on ``/tss/plan`` too, sampled at
+feedback period with no lead).  A constant or table law is published on ``tss/plan`` too, sampled at
 1 Hz (objective ``constant`` / ``table``, tension and angles empty), so the bag always
 holds the profile that was flown.  Commands outside the velocity/acceleration limits or not finite are
 refused and logged, never sent; the hold command goes out instead.
@@ -28,7 +28,10 @@ instant before its command goes out); horizon_s (default the scenario's
 ``winch.horizon_s``), lead_horizons, end_time_s (0 = the scenario's; no command
 beyond it); min_subscribers, stats_file.
 
-Feedback (``mode: feedback``): the node subscribes to ``/tss/tether/state`` and hands
+Topic and service names are relative (``tss/...``, ``clock``): they resolve in the node's
+namespace (``/tss/...`` and ``/clock`` in the root one).
+
+Feedback (``mode: feedback``): the node subscribes to ``tss/tether/state`` and hands
 each state to :class:`tss_dynamics.feedback.FeedbackController`, which holds the law.
 A horizon is then at most one feedback period long and streamed with no lead, and a
 horizon that starts at an output instant waits for that instant's state, as the
@@ -78,7 +81,8 @@ class WinchNode(Node):
                 "profile (a CSV) | scenario (its deployment)")
         declare(self, "objective", "", "planner objective: optimal | improved; empty = the scenario's")
         declare(self, "profile_file", "", "deployment profile CSV; empty = the scenario's profile_file")
-        declare(self, "service_name", "/tss/plan_deployment", "planner service to ask for the plan")
+        declare(self, "service_name", "tss/plan_deployment", "planner service to ask for the plan (relative: "
+                "in the node's namespace)")
         declare(self, "service_timeout_s", 60.0, "wall time to wait for the planner service; 0 = no limit",
                 unit="s", low=0.0)
         declare(self, "plan_timeout_s", 600.0, "wall time the planner may take to solve; 0 = no limit",
@@ -125,13 +129,13 @@ class WinchNode(Node):
             feedback=dataclasses.replace(w.feedback, rate_hz=p("feedback_rate_hz").value))
         self._check_winch()
 
-        self.cmd_pub = self.create_publisher(WinchCommand, "/tss/winch/command", COMMAND_QOS)
-        self.plan_pub = self.create_publisher(DeploymentProfile, "/tss/plan", LATCHED_QOS)
-        self.create_subscription(Clock, "/clock", self.on_clock, CLOCK_QOS)
+        self.cmd_pub = self.create_publisher(WinchCommand, "tss/winch/command", COMMAND_QOS)
+        self.plan_pub = self.create_publisher(DeploymentProfile, "tss/plan", LATCHED_QOS)
+        self.create_subscription(Clock, "clock", self.on_clock, CLOCK_QOS)
         self.state_t = -1.0
         self.state_wait_since = None
         if self.winch.mode == "feedback":
-            self.create_subscription(TetherState, "/tss/tether/state", self.on_state, COMMAND_QOS)
+            self.create_subscription(TetherState, "tss/tether/state", self.on_state, COMMAND_QOS)
         self.controller: WinchController | None = None
         self.next_horizon = 0
         self.subscribed = False
@@ -152,7 +156,7 @@ class WinchNode(Node):
         self.future = None
         self.request_started = None
         self.plans_published = 0
-        self.guard = guard_node(self, ["/clock"])
+        self.guard = guard_node(self, ["clock"])
         self.timer = self.create_timer(0.05, self.on_setup)
 
     # -- obtaining the profile -------------------------------------------------------

@@ -6,7 +6,7 @@ scenario : str
     Scenario that supplies the physical parameters (orbit, masses) and the planner
     defaults (weights, mesh, tolerance).
 service_name : str
-    Name of the service (default ``/tss/plan_deployment``).
+    Name of the service (default ``tss/plan_deployment``: relative, in the node's namespace).
 
 A request plans from the scenario's initial state, or (``from_state``) from the start
 state and mission time it carries, so a running mission can ask for a re-plan; the
@@ -34,7 +34,8 @@ class PlannerNode(Node):
         super().__init__("planner", **node_kwargs)
         self.scenario = load_scenario(declare(self, "scenario", "default",
                                               "shipped scenario name or scenario YAML path"))
-        name = declare(self, "service_name", "/tss/plan_deployment", "name of the plan_deployment service")
+        name = declare(self, "service_name", "tss/plan_deployment", "name of the plan_deployment service "
+                       "(relative: in the node's namespace)")
         self.srv = self.create_service(PlanDeployment, name, self.on_request)
         self.served = 0
         self.get_logger().info(f"serving {name} for scenario '{self.scenario.name}' "
