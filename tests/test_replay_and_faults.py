@@ -18,7 +18,7 @@ import pytest
 import yaml
 
 from rosproc import NodeProcess, wait_until
-from tss_bringup.bagio import bag_topics, iter_raw_messages, read_messages, recover_bag
+from tss_bringup.bagio import bag_topics, custom_data, iter_raw_messages, read_messages, recover_bag
 from tss_bringup.mission import run_mission
 from tss_bringup.replay import replay, resimulate
 
@@ -168,3 +168,5 @@ def test_solver_failure_ends_the_run_cleanly_with_a_readable_bag(tmp_path, modul
     states = [m.msg for m in read_messages(bag, ["/tss/tether/state"])]
     assert 5 < len(states) and states[-1].header.stamp.sec < 11
     assert out["nodes"]["dynamics"]["failure"].startswith("solver failure")
+    meta = custom_data(bag)  # the reason is in the bag's metadata too (issue 13, item 5)
+    assert meta["outcome"] == "failed" and meta["failure"] == out["failure"]

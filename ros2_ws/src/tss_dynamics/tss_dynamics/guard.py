@@ -112,7 +112,8 @@ class RunGuard:
                     known = False
                 elif not self.belongs(info):
                     where = f"{info.node_namespace.rstrip('/')}/{info.node_name}"
-                    other = "of another mission run" if node_run_id(info.node_name) else "not of this run"
+                    other = ("of another mission run" if node_run_id(info.node_name) not in ("", self.run_id)
+                             else "not of this run")
                     raise ForeignTraffic(f"node {where}, {other}, publishes on {topic} (ROS domain "
                                          f"{self.domain()}); two runs must not share a domain")
             self._counts[topic] = self.node.count_publishers(topic) if known else None
