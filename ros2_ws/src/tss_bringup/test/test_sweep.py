@@ -254,3 +254,12 @@ def test_distribution_draws_respect_bounds_and_moments():
     assert y.mean() == pytest.approx(2.0, rel=0.02) and y.std() == pytest.approx(0.5, rel=0.05)
     with pytest.raises(SweepError, match="not valid YAML"):
         load_sweep(Path(__file__))  # not a sweep file: a Python source
+
+
+def test_numbers_written_1e9_are_numbers_as_in_a_scenario(tmp_path):
+    # PyYAML (YAML 1.1) reads 6e1 and 1.0e9 as strings; a sweep file sets scenario
+    # values, so it reads them as the scenario loader does (issue 16)
+    text = SMOKE.format(name="e", end="6e1") + "grid:\n  tether.youngs_modulus_pa: [1e9, 1.5e9, 2E+9]\n"
+    spec = load_sweep(write(tmp_path, "e", text))
+    assert spec.fixed["end_time_s"] == 60.0 and isinstance(spec.fixed["end_time_s"], float)
+    assert spec.axes[0].values == [1e9, 1.5e9, 2e9]

@@ -27,7 +27,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from tss_dynamics.scenario import Scenario, load_scenario
+from tss_dynamics.scenario import Scenario, ScenarioLoader, load_scenario
 from tss_dynamics.settings import SettingsError, build, deep_merge
 
 DISTRIBUTIONS = ("normal", "uniform", "lognormal")
@@ -319,7 +319,7 @@ def load_sweep(path) -> SweepSpec:
         raise SweepError(f"sweep file not found: {src}")
     text = src.read_text()
     try:
-        d = yaml.safe_load(text) or {}
+        d = yaml.load(text, Loader=ScenarioLoader) or {}  # 1e9 is a number, as in a scenario
     except yaml.YAMLError as exc:
         raise _err(src, f"not valid YAML ({str(exc).splitlines()[0]})") from None
     if not isinstance(d, dict):
