@@ -61,7 +61,7 @@ def test_a_publisher_of_another_run_or_namespace_is_foreign(publisher, foreign):
         return
     with pytest.raises(ForeignTraffic, match=foreign) as err:
         guard.check()
-    assert topic in str(err.value) and "ROS domain 7" in str(err.value)
+    assert topic in str(err.value) and "ROS domain 7" in str(err.value) and "--namespace" in str(err.value)
 
 
 def test_the_per_message_check_looks_again_when_the_publisher_count_changes():

@@ -115,7 +115,7 @@ class RunGuard:
                     other = ("of another mission run" if node_run_id(info.node_name) not in ("", self.run_id)
                              else "not of this run")
                     raise ForeignTraffic(f"node {where}, {other}, publishes on {topic} (ROS domain "
-                                         f"{self.domain()}); two runs must not share a domain")
+                                         f"{self.domain()}); two runs on one domain need two namespaces (--namespace)")
             self._counts[topic] = self.node.count_publishers(topic) if known else None
 
     def check_topic(self, topic: str) -> None:
