@@ -158,3 +158,16 @@ def test_the_namespace_argument_is_the_runners(launch_file, tmp_path):
     with pytest.raises(MissionError, match="is not a ROS namespace"):
         launch(launch_file, scenario="smoke", bag=str(tmp_path / "b"), namespace="9lives")
     assert not (tmp_path / "b.stats").exists()
+
+
+@pytest.mark.parametrize("given, want", [("", ""), ("/", ""), ("run_a", "/run_a"), ("/run_a/", "/run_a"),
+                                         ("fleet/_b2", "/fleet/_b2"), ("9lives", None), ("a//b", None),
+                                         ("run-a", None), ("r\u00e4n", None), ("a b", None)])
+def test_namespaces_are_checked_and_made_absolute(given, want):
+    from tss_bringup.mission import check_namespace
+
+    if want is None:
+        with pytest.raises(MissionError, match="is not a ROS namespace"):
+            check_namespace(given)
+    else:
+        assert check_namespace(given) == want

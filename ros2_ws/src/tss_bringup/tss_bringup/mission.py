@@ -31,6 +31,7 @@ import argparse
 import contextlib
 import json
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -54,9 +55,8 @@ NODE_NAMES = {"planner": "planner", "dynamics": "dynamics", "winch": "winch_cont
               "recorder": "recorder", "live": "live_view"}
 """The ROS node name of each of :data:`NODES` (a run's node adds ``_run_<id>``)."""
 CLOCK_REMAP = ("/clock", "clock")
-"""The remapping every node of a mission gets: rclpy's sim-time subscription is to the
-absolute ``/clock``; this turns it to the ``clock`` of the node's namespace (``/clock``
-itself in the root one), which the dynamics node publishes."""
+"""Every mission node's remapping: rclpy's sim-time subscription (absolute ``/clock``) to the
+``clock`` of the node's namespace, which the dynamics node publishes (``/clock`` in the root one)."""
 INTERRUPTED = {signal.SIGINT: 130, signal.SIGTERM: 143}
 """Exit codes of a run stopped by a signal to the runner."""
 
@@ -64,14 +64,11 @@ INTERRUPTED = {signal.SIGINT: 130, signal.SIGTERM: 143}
 def check_namespace(namespace: str) -> str:
     """``namespace`` (``run_a``, ``/fleet/run_a``) as an absolute ROS namespace, ``''`` for
     the root one (none given); :class:`MissionError` when it is not a ROS namespace."""
-    if namespace.strip("/") == "":
-        return ""
-    ns = "/" + namespace.strip("/")
-    if any(not t or not (t[0].isalpha() or t[0] == "_") or not t.replace("_", "").isalnum() or not t.isascii()
-           for t in ns[1:].split("/")):
+    ns = namespace.strip("/")
+    if ns and not re.fullmatch(r"[A-Za-z_]\w*(/[A-Za-z_]\w*)*", ns, flags=re.ASCII):
         raise MissionError(f"--namespace {namespace!r} is not a ROS namespace: use names of letters, digits "
                            f"and underscores, each starting with a letter or underscore, separated by '/'")
-    return ns
+    return f"/{ns}" if ns else ""
 
 
 def node_identity(name: str, run_id: str = "", namespace: str = "") -> dict:
