@@ -30,6 +30,7 @@ import yaml
 from tss_dynamics.models import MODELS
 from tss_dynamics.scenario import Scenario, load_scenario
 from tss_dynamics.settings import SettingsError, build, deep_merge
+from tss_dynamics.scenario import ScenarioLoader  # YAML 1.2 floats (1e9), as scenario files
 
 DISTRIBUTIONS = ("normal", "uniform", "lognormal")
 MODES = ("value", "offset", "factor")
@@ -320,7 +321,7 @@ def load_sweep(path) -> SweepSpec:
         raise SweepError(f"sweep file not found: {src}")
     text = src.read_text()
     try:
-        d = yaml.safe_load(text) or {}
+        d = yaml.load(text, Loader=ScenarioLoader) or {}  # 1e9 is a number, as in a scenario
     except yaml.YAMLError as exc:
         raise _err(src, f"not valid YAML ({str(exc).splitlines()[0]})") from None
     if not isinstance(d, dict):
