@@ -28,9 +28,8 @@ import numpy as np
 import yaml
 
 from tss_dynamics.models import MODELS
-from tss_dynamics.scenario import Scenario, load_scenario
+from tss_dynamics.scenario import Scenario, ScenarioLoader, load_scenario  # ScenarioLoader: YAML 1.2 floats (1e9)
 from tss_dynamics.settings import SettingsError, build, deep_merge
-from tss_dynamics.scenario import ScenarioLoader  # YAML 1.2 floats (1e9), as scenario files
 
 DISTRIBUTIONS = ("normal", "uniform", "lognormal")
 MODES = ("value", "offset", "factor")
