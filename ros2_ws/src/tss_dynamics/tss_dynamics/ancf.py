@@ -87,22 +87,25 @@ def _initial_velocity(scenario) -> float:
 
 
 @njit(cache=True)
+def _mean_force(ngp, k):
+    """Mean of element ``k``'s Gauss-point axial forces [N]."""
+    acc = 0.0
+    for j in range(ngp.shape[1]):
+        acc += ngp[k, j]
+    return acc / ngp.shape[1]
+
+
+@njit(cache=True)
 def element_forces(ngp, axial):
     """Element axial forces, the mean of each element's Gauss-point forces, into ``axial``
     [N]; returns the largest of them [N] and the number ``<= 0`` (slack, as
     :func:`~tss_dynamics.interface.slack_count`)."""
-    n_el, n_gp = ngp.shape
     peak = -np.inf
     slack = 0
-    for k in range(n_el):
-        acc = 0.0
-        for j in range(n_gp):
-            acc += ngp[k, j]
-        axial[k] = acc / n_gp
-        if axial[k] > peak:
-            peak = axial[k]
-        if axial[k] <= 0.0:
-            slack += 1
+    for k in range(ngp.shape[0]):
+        axial[k] = _mean_force(ngp, k)
+        peak = max(peak, axial[k])
+        slack += axial[k] <= 0.0
     return peak, slack
 
 
@@ -110,18 +113,12 @@ def element_forces(ngp, axial):
 def peak_and_slack(ngp):
     """:func:`element_forces`' largest element force [N] and slack count without the
     forces themselves (the same arithmetic, no array: the runner's per-period probe)."""
-    n_el, n_gp = ngp.shape
     peak = -np.inf
     slack = 0
-    for k in range(n_el):
-        acc = 0.0
-        for j in range(n_gp):
-            acc += ngp[k, j]
-        axial = acc / n_gp
-        if axial > peak:
-            peak = axial
-        if axial <= 0.0:
-            slack += 1
+    for k in range(ngp.shape[0]):
+        axial = _mean_force(ngp, k)
+        peak = max(peak, axial)
+        slack += axial <= 0.0
     return peak, slack
 
 
