@@ -32,7 +32,7 @@ ARGUMENTS = {
     "scenario": ("default", "shipped scenario name or YAML file"),
     "bag": ("bags/mission", "new bag directory"),
     "objective": ("", "planner objective: optimal or improved (default: the scenario's)"),
-    "model": ("", "dynamics model: ancf or dumbbell (default: the scenario's)"),
+    "model": ("", "dynamics model: ancf, dumbbell or lumped (default: the scenario's)"),
     "namespace": ("", "ROS namespace of the mission's topics (default: none, /tss/... and /clock)"),
 }
 

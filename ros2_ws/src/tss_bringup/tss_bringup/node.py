@@ -7,13 +7,11 @@ The pip environment has no ``ros2 run``; this runs the same entry point that
 import importlib
 import sys
 
-NODES = {
-    "dynamics": ("tss_dynamics.dynamics_node", "ros2 run tss_dynamics dynamics_node"),
-    "winch": ("tss_dynamics.winch_node", "ros2 run tss_dynamics winch_controller_node"),
-    "planner": ("tss_planner.planner_node", "ros2 run tss_planner planner_node"),
-    "recorder": ("tss_bringup.recorder_node", "ros2 run tss_bringup recorder_node"),
-    "live": ("tss_bringup.live_view", "ros2 run tss_bringup live_view"),
-}
+from tss_bringup.mission import EXECUTABLES
+from tss_bringup.mission import NODES as MODULES
+
+NODES = {role: (MODULES[role], "ros2 run {} {}".format(*EXECUTABLES[role])) for role in MODULES}
+"""``role -> (module, its stock-install command)``, from the mission runner's tables."""
 USAGE = "usage: ./tss node dynamics|planner|winch|recorder|live [--ros-args -p name:=value ...]"
 
 
