@@ -99,7 +99,7 @@ def test_the_lumped_model_refines_its_tolerances_not_the_hht_step():
     runs = converge.refinements(sc, (1.0, 0.5), (1.0,))
     assert [r.tolerance_factor for r in runs] == [1.0, 0.25]
     assert {r.step_s for r in runs} == {sc.integrator.step_s}
-    assert runs[1].label == "tol x0.25 l=10m"
+    assert [r.label for r in runs] == ["tol x1 l=10m", "tol x0.25 l=10m"]
     doc = converge.overrides(sc, runs[1], 50.0)
     assert doc["lumped"]["rtol"] == pytest.approx(0.25 * sc.lumped.rtol)
     assert doc["lumped"]["strain_tolerance"] == pytest.approx(0.25 * sc.lumped.strain_tolerance)

@@ -68,15 +68,17 @@ LUMPED_TOLERANCES = ("rtol", "atol_position_m", "atol_velocity_m_s", "strain_tol
 @dataclass(frozen=True)
 class Refinement:
     """One run of the study: time step [s], nominal element length [m] and the factor
-    on the lumped model's error tolerances [-]."""
+    on the lumped model's error tolerances [-] (``by_tolerance``: a study that refines
+    the tolerances, not the step)."""
 
     step_s: float
     element_length_m: float
     tolerance_factor: float = 1.0
+    by_tolerance: bool = False
 
     @property
     def label(self) -> str:
-        if self.tolerance_factor != 1.0 or self.step_s == 0.0:
+        if self.by_tolerance:
             return f"tol x{self.tolerance_factor:g} l={self.element_length_m:g}m"
         return f"h={self.step_s:g}s l={self.element_length_m:g}m"
 
@@ -86,7 +88,7 @@ def refinements(scenario, step_factors=STEP_FACTORS, element_factors=ELEMENT_FAC
     lumped model the step factors refine its tolerances: module docstring)."""
     h, l = scenario.integrator.step_s, scenario.tether.element_length_m
     if scenario.model == "lumped":
-        runs = [Refinement(h, l * fl, fs * fs) for fl in sorted(element_factors, reverse=True)
+        runs = [Refinement(h, l * fl, fs * fs, by_tolerance=True) for fl in sorted(element_factors, reverse=True)
                 for fs in sorted(step_factors, reverse=True)]
     else:
         runs = [Refinement(h * fs, l * fl) for fl in sorted(element_factors, reverse=True)
@@ -191,7 +193,7 @@ def _figure(path: Path, runs: list, results: dict) -> None:
     keys = list(LABELS)
     fig, axes = new_figure(2, 4, (16, 7))
     lengths = sorted({r.element_length_m for r in runs}, reverse=True)
-    by_tolerance = any(r.tolerance_factor != 1.0 for r in runs)
+    by_tolerance = runs[0].by_tolerance
     for ax, key in zip(np.ravel(axes), keys):
         for l in lengths:
             sel = [r for r in runs if r.element_length_m == l]
