@@ -116,8 +116,9 @@ def test_no_import_cycle_between_the_packages(with_tests):
 
 def module_graph() -> dict[str, set[str]]:
     """Project module -> the project modules it imports (every import statement)."""
-    files = {f"{pkg}.{f.stem}": f for pkg in PACKAGES if pkg != "tss_msgs"
-             for f in sorted((SRC / pkg / pkg).glob("*.py"))}
+    files = {".".join((pkg,) + f.relative_to(SRC / pkg / pkg).with_suffix("").parts): f
+             for pkg in PACKAGES if pkg != "tss_msgs" for f in sorted((SRC / pkg / pkg).rglob("*.py"))
+             if f.name != "__init__.py"}
     graph = {}
     for name, f in files.items():
         deps = set()

@@ -2,7 +2,7 @@
 
 Bags come from ``tss_bringup.simulate.simulate`` (the offline pipeline of
 ``./tss simulate``) and, for the report check, from a ``./tss mission`` on the ROS graph;
-the metrics are those of ``tss_bringup.metrics`` as ``./tss report`` computes them.
+the metrics are those of ``tss_bringup.analysis.metrics`` as ``./tss report`` computes them.
 
 Shortened runs: the paper's scenarios run to 10 000 s; here the Sec. 5.2 scenarios end
 at ``END_S`` = 6500 s (the whole 3000 s deployment plus 3500 s of station keeping, more
@@ -39,12 +39,12 @@ import math
 import numpy as np
 import pytest
 
-from tss_bringup import metrics
+from tss_bringup.analysis import metrics
 from tss_bringup.bagio import read_messages
-from tss_bringup.report import bag_metrics, load_bag, report
-from tss_bringup.reproduce import NO_TENSION_N, libration_balance
+from tss_bringup.analysis.report import bag_metrics, load_bag, report
+from tss_bringup.analysis.reproduce import NO_TENSION_N, libration_balance
 from tss_bringup.simulate import simulate
-from tss_bringup.transients import attitude_angle_deg, rebound_height, slack_before
+from tss_bringup.analysis.transients import attitude_angle_deg, rebound_height, slack_before
 from tss_dynamics.analytic import orbital_rate
 from tss_dynamics.scenario import load_scenario
 

@@ -31,8 +31,8 @@ setup(
             "recorder_node=tss_bringup.recorder_node:main",
             "live_view=tss_bringup.live_view:main",
             "sweep=tss_bringup.sweep_cli:main",
-            "converge=tss_bringup.converge:main",
-            "compare=tss_bringup.model_compare:main",
+            "converge=tss_bringup.analysis.converge:main",
+            "compare=tss_bringup.analysis.model_compare:main",
         ],
     },
 )

@@ -5,8 +5,8 @@ import math
 
 import pytest
 
-from tss_bringup.calibration_study import PAPER_STATION_KEEPING, match_score
-from tss_bringup.transients import rebound_height
+from tss_bringup.analysis.calibration_study import PAPER_STATION_KEEPING, match_score
+from tss_bringup.analysis.transients import rebound_height
 
 
 def test_match_score_is_zero_on_the_paper_and_adds_squared_log_ratios():

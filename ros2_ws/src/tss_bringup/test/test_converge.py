@@ -6,8 +6,8 @@ import math
 import numpy as np
 import pytest
 
-from tss_bringup import converge
-from tss_bringup.slack_metrics import slack_episodes, snap_metrics
+from tss_bringup.analysis import converge
+from tss_bringup.analysis.slack_metrics import slack_episodes, snap_metrics
 from tss_dynamics.scenario import load_scenario
 
 

@@ -10,7 +10,7 @@ import math
 import numpy as np
 import pytest
 
-from tss_bringup import metrics
+from tss_bringup.analysis import metrics
 from tss_dynamics.interface import slack_count
 
 W_500KM = math.sqrt(3.986004418e14 / (6371e3 + 500e3) ** 3)  # orbital rate at 500 km [rad/s]

@@ -16,7 +16,7 @@ from geometry_msgs.msg import Point, Vector3
 from rclpy.serialization import serialize_message
 from tss_msgs.msg import SatelliteState, TetherState
 
-from tss_bringup import metrics, report
+from tss_bringup.analysis import metrics, report
 from tss_bringup.bagio import BagWriter, read_messages
 from tss_bringup.simulate import simulate
 from tss_dynamics import convert
@@ -237,7 +237,7 @@ def test_missing_and_damaged_bags_exit_1_with_a_sentence(smoke_bags, tmp_path, c
 
 
 def test_command_line_missing_bag_has_no_traceback(tmp_path):
-    proc = subprocess.run([sys.executable, "-m", "tss_bringup.report", str(tmp_path / "nope"), "--out",
+    proc = subprocess.run([sys.executable, "-m", "tss_bringup.analysis.report", str(tmp_path / "nope"), "--out",
                            str(tmp_path / "r")], capture_output=True, text=True, timeout=120)
     assert proc.returncode == 1
     assert "no bag at" in proc.stderr and "Traceback" not in proc.stderr

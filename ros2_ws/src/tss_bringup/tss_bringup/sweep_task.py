@@ -5,9 +5,9 @@ any worker that has this repository installed (``./tss shell``, see README "Swee
 A run never raises: whatever goes wrong becomes its row's ``status`` and ``error``, so
 one bad run cannot stop a campaign.
 
-The metrics are those of ``./tss report``: :func:`tss_bringup.metrics.compute_metrics`
+The metrics are those of ``./tss report``: :func:`tss_bringup.analysis.metrics.compute_metrics`
 of the same tether-state series, with the deployment end from the plan when there is
-one (:func:`tss_bringup.report.bag_metrics`); with a bag kept, they are read back from
+one (:func:`tss_bringup.analysis.report.bag_metrics`); with a bag kept, they are read back from
 the bag by ``report`` itself.
 """
 
@@ -23,7 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
-from tss_bringup import metrics
+from tss_bringup.analysis import metrics
 from tss_bringup.sweep_spec import NULL_NOMINALS, apply_draws, get_path
 
 SERIES = ("t", "in_plane_angle", "deployed_length", "distance", "tension_master")
@@ -95,7 +95,7 @@ def _fly(scenario, bag: Path | None, workdir: Path, window_s: float) -> tuple:
     from tss_bringup.simulate import record_states, summary_dict
 
     if bag is not None:
-        from tss_bringup.report import bag_metrics, load_bag
+        from tss_bringup.analysis.report import bag_metrics, load_bag
         from tss_bringup.simulate import simulate
 
         summary = simulate(scenario, bag)

@@ -1,7 +1,7 @@
 """Rebound metrics of a tethered-satellite run, from sampled time series (pure NumPy).
 
 Every metric takes plain arrays (as read from ``/tss/tether/state`` of a bag, see
-:mod:`tss_bringup.report`), so each one can be checked on synthetic signals with a
+:mod:`tss_bringup.analysis.report`), so each one can be checked on synthetic signals with a
 known answer.  Units are SI (s, m, m/s, N, rad) unless a name says ``_deg``.
 
 The phenomena measured are those of the paper (Zhang et al. 2022, Sec. 5.2;

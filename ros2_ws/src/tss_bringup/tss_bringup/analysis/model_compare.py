@@ -6,8 +6,8 @@ variable-length winch element against beads and tension-only springs with bead
 insertion), so where they agree on a slack case the agreement is evidence for both.
 Each model flies the scenario offline (:func:`tss_bringup.simulate.simulate`, one bag
 each, sampled at 10 Hz so that slack episodes are timed to 0.1 s); the bags are read
-back (:func:`tss_bringup.report.load_bag`) and the rebound metrics of
-:func:`tss_bringup.slack_metrics.snap_metrics` are compared (issue 12, item 4): the
+back (:func:`tss_bringup.analysis.report.load_bag`) and the rebound metrics of
+:func:`tss_bringup.analysis.slack_metrics.snap_metrics` are compared (issue 12, item 4): the
 first snap peak, the first slack episode after the stop, the largest shortfall
 ``L - d`` in the first 1000 s after the stop and the total slack time, within 10 %
 of the lumped model's values (or within the metric's floor, :data:`converge.FLOORS`).
@@ -29,12 +29,12 @@ from pathlib import Path
 
 import numpy as np
 
-from tss_bringup.converge import FLOORS, LABELS, compare, stop_time
+from tss_bringup.analysis.converge import FLOORS, LABELS, compare, stop_time
 from tss_bringup.progress import Progress
-from tss_bringup.report import load_bag, new_figure, save_figure
+from tss_bringup.analysis.report import load_bag, new_figure, save_figure
 from tss_bringup.simulate import simulate
-from tss_bringup.slack_metrics import snap_metrics
-from tss_bringup.text import fmt_quantity
+from tss_bringup.analysis.slack_metrics import snap_metrics
+from tss_bringup.analysis.text import fmt_quantity
 from tss_dynamics.scenario import load_scenario
 from tss_dynamics.settings import SettingsError
 

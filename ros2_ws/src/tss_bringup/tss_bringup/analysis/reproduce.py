@@ -28,11 +28,11 @@ from pathlib import Path
 
 import numpy as np
 
-from tss_bringup import metrics
+from tss_bringup.analysis import metrics
 from tss_bringup.progress import Progress
-from tss_bringup.report import bag_metrics, load_bag, report
-from tss_bringup.text import fmt_quantity
-from tss_bringup.transients import (SETTLE_FRACTION, SMALLER, attitude_angle_deg, first_exceedance,
+from tss_bringup.analysis.report import bag_metrics, load_bag, report
+from tss_bringup.analysis.text import fmt_quantity
+from tss_bringup.analysis.transients import (SETTLE_FRACTION, SMALLER, attitude_angle_deg, first_exceedance,
                                     settle_time, shortfalls, slack_before)
 
 SECTIONS = {
@@ -105,7 +105,7 @@ def on_grid(ref, other, key: str) -> np.ndarray:
     Parameters
     ----------
     ref, other : BagData
-        Loaded bags (:func:`tss_bringup.report.load_bag`).
+        Loaded bags (:func:`tss_bringup.analysis.report.load_bag`).
     key : str
         TetherState field, e.g. ``distance`` [m] or ``in_plane_angle`` [rad].
 
@@ -350,7 +350,7 @@ def libration_balance(ancf, scenario_name: str = "paper-5.2.1-optimal") -> dict:
 def fig_libration_balance(balance: dict, out: Path) -> str:
     """The rebound's effect on the libration (Sec. 5.2.1): the ANCF-ALE angle with the
     balance driven by d(t) over it, and the libration without the bounce."""
-    from tss_bringup.report import new_figure, save_figure
+    from tss_bringup.analysis.report import new_figure, save_figure
 
     fig, axes = new_figure()
     ax = axes[0, 0]
@@ -630,7 +630,7 @@ def write_table(rows: list[Row], runs: dict, out: Path, sections, end_time: floa
     lines = ["# Paper vs ours", "",
              "Zhang et al. 2022 (Defence Technology), Sec. 5, against this simulator. Written by `./tss reproduce` "
              "from the bags of the runs below; every number in the *ours* column is computed from those bags "
-             "(`tss_bringup/reproduce.py`, metrics of `tss_bringup/metrics.py`). The paper's values are quoted "
+             "(`tss_bringup/analysis/reproduce.py`, metrics of `tss_bringup/analysis/metrics.py`). The paper's values are quoted "
              "from its text (physics.md §6); its figures and Tables 1–2 are lost, so the verdict criterion of each "
              "row is stated beside it.", ""]
     if end_time is not None:
@@ -734,7 +734,7 @@ def main(argv=None) -> int:
                     help="run the parameter study of docs/calibration.md instead (calibration-study.md)")
     args = ap.parse_args(argv)
     if args.calibration_study:
-        from tss_bringup.calibration_study import calibration_study  # a long study, loaded when asked for
+        from tss_bringup.analysis.calibration_study import calibration_study  # a long study, loaded when asked for
 
         print(f"study: {calibration_study(_rel(args.out))}")
         return 0

@@ -1,6 +1,6 @@
 """Slack and snap metrics that can converge under refinement (pure NumPy).
 
-The counts that :mod:`tss_bringup.metrics` reports for the paper (slack -> taut
+The counts that :mod:`tss_bringup.analysis.metrics` reports for the paper (slack -> taut
 transitions) are ill-posed as convergence measures: a tether at the edge of slack
 flickers between slack and taut at the sampling rate, and the count of flickers grows
 as the time step shrinks (docs/calibration.md: 155 / 91 / 101 / 80 transitions at
@@ -9,7 +9,7 @@ that have a limit when the physics does: durations and amplitudes, and counts on
 slack episodes longer than a stated minimum.
 
 All inputs are sampled time series as in a bag's ``/tss/tether/state``; a sample is
-slack when ``slack_elements > 0`` (:func:`tss_bringup.metrics.slack_mask`, the
+slack when ``slack_elements > 0`` (:func:`tss_bringup.analysis.metrics.slack_mask`, the
 message's definition).
 """
 
@@ -19,7 +19,7 @@ import math
 
 import numpy as np
 
-from tss_bringup.metrics import angle_amplitude, slack_intervals, slack_mask
+from tss_bringup.analysis.metrics import angle_amplitude, slack_intervals, slack_mask
 
 MIN_EPISODE_S = 1.0
 """Slack episodes shorter than this are flickers, not counted as episodes [s]."""

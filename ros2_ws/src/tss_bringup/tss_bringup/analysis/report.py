@@ -2,7 +2,7 @@
 
 Reads ``/tss/tether/state``, ``/tss/master/state``, ``/tss/subsatellite/state`` and
 (when present) ``/tss/plan`` of each bag, computes the metrics of
-:mod:`tss_bringup.metrics` and writes into ``DIR``:
+:mod:`tss_bringup.analysis.metrics` and writes into ``DIR``:
 
 - PNG figures in the manner of the paper's Figs. 3-25 (Zhang et al. 2022), several
   bags overlaid with a legend from their model names: ``distance.png`` (relative
@@ -33,7 +33,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from tss_bringup import metrics
+from tss_bringup.analysis import metrics
 from tss_bringup.bagio import BagError, read_messages
 
 TETHER, MASTER, SUB, PLAN = "/tss/tether/state", "/tss/master/state", "/tss/subsatellite/state", "/tss/plan"
@@ -214,7 +214,7 @@ def load_bag(path) -> BagData:
 
 def bag_metrics(bag: BagData, deployment_end: float | None = None,
                 window_s: float = metrics.DEFAULT_WINDOW_S) -> dict:
-    """:func:`tss_bringup.metrics.compute_metrics` of a loaded bag.
+    """:func:`tss_bringup.analysis.metrics.compute_metrics` of a loaded bag.
 
     Parameters
     ----------

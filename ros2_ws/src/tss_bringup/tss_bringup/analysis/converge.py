@@ -3,7 +3,7 @@
 Runs one scenario offline at the time steps ``h, h/2, h/4`` and at element lengths
 ``l`` and ``l/2`` (``h``, ``l``: the scenario's ``integrator.step_s`` and
 ``tether.element_length_m``; the winch element's insertion length scales with ``l``),
-computes the metrics of :func:`tss_bringup.slack_metrics.snap_metrics` for each run,
+computes the metrics of :func:`tss_bringup.analysis.slack_metrics.snap_metrics` for each run,
 and writes a table (``convergence.md``), the numbers (``convergence.json``) and a
 figure (``convergence.png``) under the output folder.
 
@@ -33,11 +33,11 @@ from pathlib import Path
 
 import numpy as np
 
-from tss_bringup import metrics
-from tss_bringup.report import new_figure, save_figure
+from tss_bringup.analysis import metrics
+from tss_bringup.analysis.report import new_figure, save_figure
 from tss_bringup.simulate import record_states
-from tss_bringup.slack_metrics import snap_metrics
-from tss_bringup.text import fmt_quantity
+from tss_bringup.analysis.slack_metrics import snap_metrics
+from tss_bringup.analysis.text import fmt_quantity
 from tss_dynamics.scenario import load_scenario
 from tss_dynamics.settings import SettingsError
 

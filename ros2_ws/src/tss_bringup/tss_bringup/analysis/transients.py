@@ -1,7 +1,7 @@
 """Transient measures of sampled runs (pure NumPy): settling, first exceedance,
 rebound shortfalls, slack time before an instant, attitude angle, and the
 spring-mass estimate of the first bounce.  Shared by the reproduction
-(:mod:`tss_bringup.reproduce`), the calibration study and the tests.
+(:mod:`tss_bringup.analysis.reproduce`), the calibration study and the tests.
 """
 
 from __future__ import annotations

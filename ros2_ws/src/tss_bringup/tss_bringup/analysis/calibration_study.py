@@ -15,9 +15,9 @@ from pathlib import Path
 
 import numpy as np
 
-from tss_bringup import metrics
-from tss_bringup.text import fmt_quantity
-from tss_bringup.transients import SETTLE_FRACTION, SMALLER, rebound_height, settle_time, shortfalls, slack_before
+from tss_bringup.analysis import metrics
+from tss_bringup.analysis.text import fmt_quantity
+from tss_bringup.analysis.transients import SETTLE_FRACTION, SMALLER, rebound_height, settle_time, shortfalls, slack_before
 
 STUDY_TETHERS = ((1e11, 100.0), (1e11, 2000.0), (1e11, 10000.0), (3e10, 2000.0),
                  (1e10, 100.0), (1e10, 2000.0), (1e10, 10000.0))
@@ -99,7 +99,7 @@ def calibration_study(out: Path, log=sys.stderr) -> Path:
     lf = base.planner.final_length_m
     t_eq = 3.0 * m * w * w * lf
     lines = ["# Calibration study", "",
-             "Written by `./tss reproduce --calibration-study` (tss_bringup/calibration_study.py); "
+             "Written by `./tss reproduce --calibration-study` (tss_bringup/analysis/calibration_study.py); "
              "read with [docs/calibration.md](../calibration.md). Scenario `default` except where a column says "
              f"otherwise; reduced mass {m:.1f} kg, Lf = {lf:g} m, 3 m w² Lf = {t_eq:.4f} N.", "",
              "## Planner: final angle band", "",

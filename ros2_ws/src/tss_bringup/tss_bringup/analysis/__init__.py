@@ -1,0 +1,1 @@
+"""Analysis: what reads runs (bags, recorded states) and computes from them."""
