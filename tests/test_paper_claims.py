@@ -40,11 +40,12 @@ import numpy as np
 import pytest
 
 from tss_bringup.analysis import metrics
+from tss_bringup.analysis.bagdata import bag_metrics, load_bag
+from tss_bringup.analysis.libration import libration_balance
+from tss_bringup.analysis.report import report
+from tss_bringup.analysis.transients import NO_TENSION_N, attitude_angle_deg, rebound_height, slack_before
 from tss_bringup.bagio import read_messages
-from tss_bringup.analysis.report import bag_metrics, load_bag, report
-from tss_bringup.analysis.reproduce import NO_TENSION_N, libration_balance
 from tss_bringup.simulate import simulate
-from tss_bringup.analysis.transients import attitude_angle_deg, rebound_height, slack_before
 from tss_dynamics.analytic import orbital_rate
 from tss_dynamics.scenario import load_scenario
 

@@ -1,12 +1,11 @@
-"""The calibration study's closed-form pieces (the study itself runs in
-``./tss reproduce --calibration-study``)."""
+"""The calibration study's closed-form pieces, in :mod:`tss_bringup.analysis.transients`
+(the study itself runs in ``./tss reproduce --calibration-study``)."""
 
 import math
 
 import pytest
 
-from tss_bringup.analysis.calibration_study import PAPER_STATION_KEEPING, match_score
-from tss_bringup.analysis.transients import rebound_height
+from tss_bringup.analysis.transients import PAPER_STATION_KEEPING, match_score, rebound_height
 
 
 def test_match_score_is_zero_on_the_paper_and_adds_squared_log_ratios():

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from tss_bringup.analysis import converge
-from tss_bringup.analysis.slack_metrics import slack_episodes, snap_metrics
+from tss_bringup.analysis.slack_metrics import LABELS, compare, slack_episodes, snap_metrics
 from tss_dynamics.scenario import load_scenario
 
 
@@ -43,7 +43,7 @@ def test_snap_metrics_refuse_mismatched_series():
 
 
 def _result(**m):
-    base = {k: 1.0 for k in converge.LABELS}
+    base = {k: 1.0 for k in LABELS}
     base.update(m)
     return {"metrics": base}
 
@@ -52,7 +52,7 @@ def test_compare_applies_the_tolerance_and_the_floors():
     res = {"a": _result(shortfall_first_m=10.4, slack_time_s=100.0, first_snap_peak_n=0.0005),
            "b": _result(), "c": _result(shortfall_first_m=10.0, slack_time_s=120.0,
                                         first_snap_peak_n=0.0001)}
-    v = converge.compare(res, "a", "c")
+    v = compare(res, "a", "c", converge.TOLERANCE)
     assert v["shortfall_first_m"]["converged"]            # 4 % off
     assert not v["slack_time_s"]["converged"]             # 17 % off and 20 s > 1 s floor
     assert v["first_snap_peak_n"]["converged"]            # 0.4 mN: below the 1 mN floor

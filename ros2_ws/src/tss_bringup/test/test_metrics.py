@@ -10,7 +10,7 @@ import math
 import numpy as np
 import pytest
 
-from tss_bringup.analysis import metrics
+from tss_bringup.analysis import libration, metrics
 from tss_dynamics.interface import slack_count
 
 W_500KM = math.sqrt(3.986004418e14 / (6371e3 + 500e3) ** 3)  # orbital rate at 500 km [rad/s]
@@ -212,7 +212,7 @@ def test_libration_at_constant_distance_is_the_linear_libration():
     theta0 = 0.01
     omega = math.sqrt(3.0) * W_500KM
     sampled = theta0 * np.cos(omega * t)
-    theta = metrics.libration_from_distance(t, np.full(t.size, 600.0), sampled, 1000.0, W_500KM)
+    theta = libration.libration_from_distance(t, np.full(t.size, 600.0), sampled, 1000.0, W_500KM)
     assert theta.size == 5001
     assert np.max(np.abs(theta - sampled[1000:])) < 4e-6
 
@@ -239,11 +239,11 @@ def test_libration_driven_by_a_length_law_matches_the_dumbbell_equation():
     ref = solve_ivp(rhs, (0.0, t[-1]), [0.02, 0.0], t_eval=t, max_step=0.25, rtol=1e-10, atol=1e-13).y[0]
     sampled = np.where(t == 0.0, 0.02, ref)
     sampled[1] = 0.02  # a flat start: theta'(0) = 0 from the samples
-    theta = metrics.libration_from_distance(t, length(t), sampled, 0.0, w)
+    theta = libration.libration_from_distance(t, length(t), sampled, 0.0, w)
     # linear interpolation of the 0.25 s samples of the bounce: errors of ~1e-4 of its depth
     assert np.max(np.abs(theta - ref)) < 2e-5
     # ... and the bounce matters: without it the angle differs by far more
-    calm = metrics.libration_from_distance(t, 600.0 + 0.01 * t, sampled, 0.0, w)
+    calm = libration.libration_from_distance(t, 600.0 + 0.01 * t, sampled, 0.0, w)
     assert np.max(np.abs(calm - ref)) > 1e-3
 
 
@@ -262,6 +262,6 @@ def test_bad_input_is_refused_with_a_sentence():
     with pytest.raises(ValueError, match="finite"):
         metrics.compute_metrics(t, t, t, t, t, t, t, t, deployment_end=float("nan"))
     with pytest.raises(ValueError, match="distance must stay positive"):
-        metrics.libration_from_distance(t, t, t, 1.0, W_500KM)
+        libration.libration_from_distance(t, t, t, 1.0, W_500KM)
     with pytest.raises(ValueError, match="fewer than two samples"):
-        metrics.libration_from_distance(t, t + 1.0, t, 4.0, W_500KM)
+        libration.libration_from_distance(t, t + 1.0, t, 4.0, W_500KM)

@@ -15,9 +15,9 @@ import math
 import pytest
 import yaml
 
-from tss_bringup.analysis.converge import compare
+from tss_bringup.analysis.bagdata import load_bag
 from tss_bringup.analysis.model_compare import METRICS, TOLERANCE, compare_models, main
-from tss_bringup.analysis.report import load_bag
+from tss_bringup.analysis.slack_metrics import compare
 
 CASE = {"base": "default", "end_time_s": 100.0,
         "initial": {"length_m": 100.0, "separation_rate_m_s": 0.2},

@@ -16,8 +16,8 @@ import math
 import numpy as np
 
 from tss_bringup import closed_loop
+from tss_bringup.analysis.bagdata import bag_custom_data
 from tss_bringup.planning import make_law, replanner
-from tss_bringup.analysis.report import bag_custom_data
 from tss_bringup.simulate import simulate
 from tss_dynamics import runner
 from tss_dynamics.scenario import load_scenario

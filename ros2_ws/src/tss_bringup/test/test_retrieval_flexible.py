@@ -29,7 +29,7 @@ import numpy as np
 import pytest
 
 from tss_bringup import closed_loop
-from tss_bringup.analysis.report import load_bag
+from tss_bringup.analysis.bagdata import load_bag
 from tss_bringup.simulate import simulate
 from tss_dynamics.scenario import load_scenario
 

@@ -78,7 +78,7 @@ def test_four_runs_on_two_workers_match_the_report_metrics(tmp_path, client):
     for r in rows:
         assert r["subsatellite.mass_kg (flown)"] == pytest.approx(43.5 * r["subsatellite.mass_kg"], rel=1e-12)
     # the row's metrics are those ./tss report computes from a bag of the same run
-    from tss_bringup.analysis.report import bag_metrics, load_bag
+    from tss_bringup.analysis.bagdata import bag_metrics, load_bag
     from tss_bringup.simulate import simulate
     from tss_bringup.sweep_spec import apply_draws
     from tss_dynamics.scenario import scenario_from_dict

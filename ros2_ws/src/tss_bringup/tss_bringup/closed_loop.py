@@ -3,7 +3,7 @@
 For each bag that carries a plan on ``/tss/plan``: the final length error against the
 plan's end length, the final in-plane angle, the slack time and the largest rebound
 shortfall (:func:`tss_bringup.analysis.metrics.compute_metrics`, through the report's
-:func:`~tss_bringup.analysis.report.bag_metrics`), the peak tension, and the largest angle
+:func:`~tss_bringup.analysis.bagdata.bag_metrics`), the peak tension, and the largest angle
 error from the plan during it (wrapped to ±180°); the winch mode and dispersions come from the bag's
 ``custom_data``.  The figure overlays the planned and flown ``theta(t)``, ``L(t)`` and
 ``T(t)`` (the tension at the winch).
@@ -22,8 +22,9 @@ from pathlib import Path
 
 import numpy as np
 
+from tss_bringup.analysis.bagdata import bag_custom_data, bag_metrics, load_bag
+from tss_bringup.analysis.figures import line_style, save_figure
 from tss_bringup.bagio import BagError, read_messages
-from tss_bringup.analysis.report import bag_custom_data, bag_metrics, line_style, load_bag, save_figure
 
 
 def read_plan(path) -> dict | None:

@@ -12,7 +12,7 @@
 Without a ``plots`` list, a sweep with one grid axis gets a line of each metric, one
 with two axes a heat map of each, and any Monte Carlo sweep the distributions and bands
 (plus the probability of each yes/no metric).  Figures use the report's style
-(:func:`tss_bringup.analysis.report.new_figure`, :func:`~tss_bringup.analysis.report.save_figure`).
+(:func:`tss_bringup.analysis.figures.new_figure`, :func:`~tss_bringup.analysis.figures.save_figure`).
 """
 
 from __future__ import annotations
@@ -22,7 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
-from tss_bringup.analysis.report import COLORS, new_figure, save_figure
+from tss_bringup.analysis.figures import COLORS, new_figure, save_figure
 from tss_bringup.sweep_results import metrics_to_keep, point_label, wilson
 from tss_bringup.sweep_spec import BASE_AXIS
 

@@ -7,7 +7,7 @@ one bad run cannot stop a campaign.
 
 The metrics are those of ``./tss report``: :func:`tss_bringup.analysis.metrics.compute_metrics`
 of the same tether-state series, with the deployment end from the plan when there is
-one (:func:`tss_bringup.analysis.report.bag_metrics`); with a bag kept, they are read back from
+one (:func:`tss_bringup.analysis.bagdata.bag_metrics`); with a bag kept, they are read back from
 the bag by ``report`` itself.
 """
 
@@ -95,7 +95,7 @@ def _fly(scenario, bag: Path | None, workdir: Path, window_s: float) -> tuple:
     from tss_bringup.simulate import record_states, summary_dict
 
     if bag is not None:
-        from tss_bringup.analysis.report import bag_metrics, load_bag
+        from tss_bringup.analysis.bagdata import bag_metrics, load_bag
         from tss_bringup.simulate import simulate
 
         summary = simulate(scenario, bag)

@@ -9,15 +9,19 @@ computed by the runs here.
 
 from __future__ import annotations
 
+import argparse
 import math
+import os
 import sys
 from pathlib import Path
 
 import numpy as np
 
 from tss_bringup.analysis import metrics
+from tss_bringup.analysis.libration import libration_from_distance
 from tss_bringup.analysis.text import fmt_quantity
-from tss_bringup.analysis.transients import SETTLE_FRACTION, SMALLER, rebound_height, settle_time, shortfalls, slack_before
+from tss_bringup.analysis.transients import (SETTLE_FRACTION, SMALLER, match_score, rebound_height, settle_time,
+                                             shortfalls, slack_before)
 
 STUDY_TETHERS = ((1e11, 100.0), (1e11, 2000.0), (1e11, 10000.0), (3e10, 2000.0),
                  (1e10, 100.0), (1e10, 2000.0), (1e10, 10000.0))
@@ -224,28 +228,12 @@ def _step_study(log) -> list[str]:
     return lines
 
 
-PAPER_STATION_KEEPING = (("shortfall in the first 1000 s [m]", 28.0), ("shortfall in 7500-8500 s [m]", 15.0),
-                         ("ANCF-ALE station-keeping swing [deg]", 1.83))
-"""The paper's station-keeping numbers of Sec. 5.2.1 (Figs. 10, 13) that choose N."""
-
-
-def match_score(values) -> float:
-    """Distance of a run from :data:`PAPER_STATION_KEEPING`: the sum of squared natural
-    logarithms of ours / the paper's (0 is a perfect match; a factor 2 off in one number
-    adds 0.48) [-]; ``inf`` where a value is not positive."""
-    vals = [float(v) for v in values]
-    if len(vals) != len(PAPER_STATION_KEEPING):
-        raise ValueError(f"{len(PAPER_STATION_KEEPING)} values needed, got {len(vals)}")
-    if not all(v > 0.0 for v in vals):
-        return math.inf
-    return float(sum(math.log(v / ref) ** 2 for v, (_, ref) in zip(vals, PAPER_STATION_KEEPING)))
-
-
 def _classical_points_study(log) -> list[str]:
     """Rows of the classical-GPM study: ``paper-5.2.1-optimal`` planned on one interval
     of N LG points (bounds at the points only), flown by ANCF-ALE and the dumbbell to
     10 000 s, and the improved objective on the same transcription flown by ANCF-ALE to
-    :data:`STUDY_END_S`; each N scored against :data:`PAPER_STATION_KEEPING`."""
+    :data:`STUDY_END_S`; each N scored against
+    :data:`~tss_bringup.analysis.transients.PAPER_STATION_KEEPING`."""
     import dataclasses
     import tempfile
 
@@ -275,7 +263,7 @@ def _classical_points_study(log) -> list[str]:
             t, td = r["t"], mt["deployment_end_s"]
             first, late = shortfalls(t, r["deployed_length"], r["distance"], td)
             amp = mt["swing"]["station_keeping_in_plane_amplitude_deg"]
-            calm = metrics.libration_from_distance(t, r["deployed_length"], r["in_plane_angle"], td, w)
+            calm = libration_from_distance(t, r["deployed_length"], r["in_plane_angle"], td, w)
             before = slack_before(mt, td)
             scores[n] = match_score((first, late, amp))
             print(f"study: classical GPM, {n} points, improved, ANCF-ALE", file=log, flush=True)
@@ -298,7 +286,7 @@ def _classical_points_study(log) -> list[str]:
              "changed. Flown T: the dumbbell tension of the flown (interpolated) profile; slack: samples with a "
              "slack element or zero end tension; shortfall: largest L − d; swing: half peak-to-peak of θ after "
              "the stop, ANCF-ALE and dumbbell; no bounce: the angular-momentum balance "
-             "(`metrics.libration_from_distance`) from the ANCF-ALE state at the stop driven by L(t) instead of the "
+             "(`libration.libration_from_distance`) from the ANCF-ALE state at the stop driven by L(t) instead of the "
              f"measured distance; improved < optimal: the `paper-5.2.2-improved` ANCF-ALE swing ({imp_amp:.2f} deg) "
              f"is below {SMALLER:g} × this one; score: `match_score` against the paper's 28 m, 15 m and 1.83 deg (sum of "
              "squared log ratios); improved twin: the improved objective on the same transcription, its flown "
@@ -311,3 +299,20 @@ def _classical_points_study(log) -> list[str]:
     lines += ["", f"Best match: N = {best} (score {scores[best]:.2f}). The improved profile's swing is the "
               f"smaller at {held} of {len(rows)} N." if best is not None else "No plan succeeded."]
     return lines
+
+
+def main(argv=None) -> int:
+    """``./tss reproduce --calibration-study [--out DIR]`` (the ``./tss`` script sends any
+    ``reproduce`` command line with ``--calibration-study`` here)."""
+    root = Path(os.environ.get("TSS_ROOT", "."))
+    ap = argparse.ArgumentParser(prog="tss reproduce --calibration-study", description=__doc__.split("\n")[0])
+    ap.add_argument("--calibration-study", action="store_true", help="run this study (implied here)")
+    ap.add_argument("--out", type=Path, default=root / "docs" / "reproduction",
+                    help="directory of calibration-study.md (default docs/reproduction)")
+    args = ap.parse_args(argv)
+    print(f"study: {calibration_study(args.out)}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -17,8 +17,8 @@ The criterion (issue 12): the scenario's own settings come within 5 % of the fin
 run (smallest step, shortest elements) on every metric.  A metric that misses it is
 reported with its spread over all the runs, so that a quantity without a practical
 limit is shown as that spread, not as one number.  Differences below a metric's floor
-(:data:`FLOORS`: 1 cm, 1 s, 1 mN, 0.01 deg, one episode) count as agreement, since
-they are below what the sampling resolves.
+(:data:`~tss_bringup.analysis.slack_metrics.FLOORS`: 1 cm, 1 s, 1 mN, 0.01 deg, one
+episode) count as agreement, since they are below what the sampling resolves.
 """
 
 from __future__ import annotations
@@ -33,32 +33,20 @@ from pathlib import Path
 
 import numpy as np
 
-from tss_bringup.analysis import metrics
-from tss_bringup.analysis.report import new_figure, save_figure
-from tss_bringup.simulate import record_states
-from tss_bringup.analysis.slack_metrics import snap_metrics
+from tss_bringup.analysis.figures import new_figure, save_figure
+from tss_bringup.analysis.slack_metrics import FLOORS, LABELS, compare, snap_metrics, stop_time
 from tss_bringup.analysis.text import fmt_quantity
+from tss_bringup.simulate import record_states
 from tss_dynamics.scenario import load_scenario
 from tss_dynamics.settings import SettingsError
 
 STEP_FACTORS = (1.0, 0.5, 0.25)
 ELEMENT_FACTORS = (1.0, 0.5)
 TOLERANCE = 0.05
+"""The criterion: the scenario's own settings within this fraction of the finest run [-]."""
 RATE_HZ = 10.0
 """Output rate of the study runs [Hz]: one sample per default control period, so that
 slack episodes are timed to 0.1 s."""
-FLOORS = {"shortfall_first_m": 0.01, "slack_time_s": 1.0, "slack_time_after_stop_s": 1.0,
-          "episodes": 1.0, "first_slack_s": 1.0, "first_snap_peak_n": 1e-3,
-          "peak_tension_after_stop_n": 1e-3, "swing_deg": 0.01}
-"""Absolute differences treated as agreement, per metric (units of the metric)."""
-LABELS = {"shortfall_first_m": "largest L - d, first 1000 s after the stop [m]",
-          "slack_time_s": "slack time, whole run [s]",
-          "slack_time_after_stop_s": "slack time after the stop [s]",
-          "episodes": "slack episodes >= 1 s [-]",
-          "first_slack_s": "first slack episode after the stop [s]",
-          "first_snap_peak_n": "first snap peak [N]",
-          "peak_tension_after_stop_n": "peak tension after the stop [N]",
-          "swing_deg": "station-keeping swing [deg]"}
 
 
 LUMPED_TOLERANCES = ("rtol", "atol_position_m", "atol_velocity_m_s", "strain_tolerance")
@@ -122,39 +110,6 @@ def record_run(source: str, doc: dict, model: str | None, log=None) -> tuple[dic
             print(f"    {100 * fraction:5.1f} %  {text}", file=log, flush=True)
 
     return record_states(scenario, progress=progress)
-
-
-def stop_time(scenario, rec: dict) -> float:
-    """End of the deployment: the plan's duration, or the detected winch stop [s]."""
-    if scenario.deployment.kind == "plan":
-        return float(scenario.planner.duration_s)
-    return metrics.detect_deployment_end(rec["t"], rec["deployment_velocity"])
-
-
-def compare(results: dict, default: str, finest: str, tolerance: float = TOLERANCE,
-            keys=tuple(LABELS)) -> dict:
-    """Per metric of ``keys``: the value of run ``default`` and of run ``finest`` (the
-    reference), the relative deviation, whether it is within ``tolerance`` (or the
-    metric's floor) and the spread over all runs."""
-    out = {}
-    for key in keys:
-        vals = {lab: r["metrics"][key] for lab, r in results.items()}
-        a, b = vals[default], vals[finest]
-        finite = [v for v in vals.values() if v is not None and math.isfinite(v)]
-        if a is None or b is None or not (math.isfinite(a) and math.isfinite(b)):
-            # undefined in either run (e.g. no slack episode): converged only if in both
-            ok, rel = _undefined(a) and _undefined(b), math.nan
-        else:
-            diff = abs(a - b)
-            rel = diff / abs(b) if b != 0.0 else (0.0 if diff == 0.0 else math.inf)
-            ok = diff <= max(tolerance * abs(b), FLOORS[key])
-        out[key] = {"default": a, "finest": b, "relative": rel, "converged": bool(ok),
-                    "spread": [min(finite), max(finite)] if finite else None}
-    return out
-
-
-def _undefined(x) -> bool:
-    return x is None or math.isnan(x)
 
 
 def write_report(out: Path, source: str, model: str, runs: list, results: dict,
@@ -228,7 +183,7 @@ def converge(source: str, out: Path, model: str | None = None, end_time: float |
                               "tolerance_factor": ref.tolerance_factor,
                               "t_stop_s": t_stop, "metrics": m, "success": summary.success,
                               "message": summary.message, "wall_s": time.monotonic() - t0}
-    verdict = compare(results, runs[0].label, runs[-1].label)
+    verdict = compare(results, runs[0].label, runs[-1].label, TOLERANCE)
     report = write_report(out, source, model or scenario.model, runs, results, verdict)
     return {"results": results, "verdict": verdict, "report": report}
 

@@ -1,15 +1,15 @@
 """Rebound metrics of a tethered-satellite run, from sampled time series (pure NumPy).
 
 Every metric takes plain arrays (as read from ``/tss/tether/state`` of a bag, see
-:mod:`tss_bringup.analysis.report`), so each one can be checked on synthetic signals with a
+:mod:`tss_bringup.analysis.bagdata`), so each one can be checked on synthetic signals with a
 known answer.  Units are SI (s, m, m/s, N, rad) unless a name says ``_deg``.
 
 The phenomena measured are those of the paper (Zhang et al. 2022, Sec. 5.2;
 physics.md §6): the tether going slack, the *rebound* in station keeping (the tether
 alternating between slack and taut, so that the relative distance falls short of the
 deployed length and springs back), the tension extremes, the in-plane swing during the
-deployment and the libration amplitude in station keeping, and the reference that
-explains how a rebound moves that libration (:func:`libration_from_distance`).
+deployment and the libration amplitude in station keeping (the reference that explains
+how a rebound moves that libration is :mod:`tss_bringup.analysis.libration`).
 
 Phases
 ------
@@ -47,7 +47,9 @@ it by 5 mm), far below the paper's 15-28 m."""
 
 # ----------------------------------------------------------------------------- checks
 
-def _time(t) -> np.ndarray:
+def check_times(t) -> np.ndarray:
+    """Sample times as a float array; one sentence of ``ValueError`` unless they are a
+    non-empty 1-D array of finite, strictly increasing values [s]."""
     t = np.asarray(t, dtype=float)
     if t.ndim != 1 or t.size == 0:
         raise ValueError("the time array must be one-dimensional and non-empty")
@@ -58,7 +60,9 @@ def _time(t) -> np.ndarray:
     return t
 
 
-def _series(t: np.ndarray, x, name: str) -> np.ndarray:
+def check_series(t: np.ndarray, x, name: str) -> np.ndarray:
+    """Series ``x`` as a float array; ``ValueError`` naming it (``name``) unless it has
+    one sample per time of ``t``."""
     x = np.asarray(x, dtype=float)
     if x.shape != t.shape:
         raise ValueError(f"{name} has {x.size} samples but the time array has {t.size}")
@@ -117,7 +121,7 @@ def slack_intervals(t, mask) -> list[list[float]]:
     list of [t_start, t_end]
         In time order [s].
     """
-    t = _time(t)
+    t = check_times(t)
     m = np.asarray(mask, dtype=bool)
     if m.shape != t.shape:
         raise ValueError(f"the slack mask has {m.size} samples but the time array has {t.size}")
@@ -199,8 +203,8 @@ def detect_deployment_end(t, velocity, threshold: float = DEFAULT_VELOCITY_THRES
     float
         Deployment end [s].
     """
-    t = _time(t)
-    v = _series(t, velocity, "the deployment velocity")
+    t = check_times(t)
+    v = check_series(t, velocity, "the deployment velocity")
     if not threshold > 0.0:
         raise ValueError(f"the velocity threshold must be positive, got {threshold} m/s")
     moving = np.flatnonzero(np.abs(v) > threshold)
@@ -266,8 +270,8 @@ def window_amplitudes(t, signal, t_start: float, window_s: float = DEFAULT_WINDO
     amplitudes : ndarray, shape (n_windows,)
         Half peak-to-peak amplitude per window [unit of ``signal``].
     """
-    t = _time(t)
-    x = _series(t, signal, "the signal")
+    t = check_times(t)
+    x = check_series(t, signal, "the signal")
     if not window_s > 0.0:
         raise ValueError(f"the window length must be positive, got {window_s} s")
     sel = t >= t_start
@@ -349,9 +353,9 @@ def rebound_metrics(t, distance, deployed_length, t_start: float, window_s: floa
         The values above, ``window_s`` and ``windows`` (list of
         ``[t_start, t_end, amplitude]``); amplitudes ``None`` without station keeping.
     """
-    t = _time(t)
-    d = _series(t, distance, "the distance")
-    length = _series(t, deployed_length, "the deployed length")
+    t = check_times(t)
+    d = check_series(t, distance, "the distance")
+    length = check_series(t, deployed_length, "the deployed length")
     r = d - length
     edges, amps = window_amplitudes(t, r, t_start, window_s)
     out = {"window_s": float(window_s), "windows": [], "amplitude_first_m": None,
@@ -391,8 +395,8 @@ def extrema(t, x, t_end: float) -> dict:
         ``{"overall" | "deployment" | "station_keeping": {"min": float, "max": float}}``,
         ``None`` values for a phase without samples.
     """
-    t = _time(t)
-    x = _series(t, x, "the signal")
+    t = check_times(t)
+    x = check_series(t, x, "the signal")
     out = {}
     for name, sel in (("overall", np.ones(t.shape, bool)), ("deployment", _phase(t, t_end, "deployment")),
                       ("station_keeping", _phase(t, t_end, "station"))):
@@ -427,9 +431,9 @@ def in_plane_swing(t, distance, in_plane_angle, t_end: float) -> tuple[float | N
     (float or None, float or None)
         The swing [m] and when it occurs [s]; ``None`` without deployment samples.
     """
-    t = _time(t)
-    d = _series(t, distance, "the distance")
-    th = _series(t, in_plane_angle, "the in-plane angle")
+    t = check_times(t)
+    d = check_series(t, distance, "the distance")
+    th = check_series(t, in_plane_angle, "the in-plane angle")
     sel = _phase(t, t_end, "deployment")
     if not np.any(sel):
         return None, None
@@ -460,71 +464,13 @@ def angle_amplitude(t, angle, t_start: float) -> tuple[float | None, float | Non
     (float or None, float or None)
         ``(half_peak_to_peak_deg, max_abs_deg)`` [deg]; ``None`` without samples.
     """
-    t = _time(t)
-    a = _series(t, angle, "the angle")
+    t = check_times(t)
+    a = check_series(t, angle, "the angle")
     sel = _phase(t, t_start, "station")
     if not np.any(sel):
         return None, None
     a = np.degrees(a[sel])
     return float(0.5 * (np.max(a) - np.min(a))), float(np.max(np.abs(a)))
-
-
-def libration_from_distance(t, distance, in_plane_angle, t_start: float, orbit_rate: float) -> np.ndarray:
-    """In-plane angle of two point masses on a central force, driven by their distance.
-
-    The tether force acts along the line of the satellites, slack or taut, so it exerts
-    no torque about their centre of mass; only the gravity gradient does (physics.md
-    §2, the dumbbell with the measured distance ``d`` in place of ``L``)::
-
-        h = d^2 (theta' - w),     h' = -3 w^2 d^2 sin(theta) cos(theta)
-
-    Integrated from ``t_start`` with ``d(t)`` interpolated linearly between the samples
-    (no derivative of the sampled distance is needed) and ``theta'(t_start)`` from the
-    sampled angle.  Driven by a run's own distance it reproduces the run's libration up
-    to the tether's mass; driven by the deployed length instead, it gives the libration
-    the run would have had without its radial bounce.
-
-    Parameters
-    ----------
-    t : array_like, shape (n,)
-        Sample times, strictly increasing [s].
-    distance : array_like, shape (n,)
-        Distance between the satellites (or any length law to drive with) [m], > 0.
-    in_plane_angle : array_like, shape (n,)
-        Sampled in-plane angle theta [rad]: its value and slope at ``t_start`` start
-        the integration.
-    t_start : float
-        Start [s], within the samples.
-    orbit_rate : float
-        Orbital rate w [rad/s].
-
-    Returns
-    -------
-    numpy.ndarray, shape (m,)
-        theta [rad] at the samples ``t >= t_start`` (the first one at or after it).
-    """
-    from scipy.integrate import solve_ivp
-
-    t = _time(t)
-    d = _series(t, distance, "the distance")
-    th = _series(t, in_plane_angle, "the in-plane angle")
-    if not np.all(d > 0.0):
-        raise ValueError("the distance must stay positive")
-    i0 = int(np.searchsorted(t, t_start))
-    if i0 >= t.size - 1:
-        raise ValueError(f"t_start = {t_start:g} s leaves fewer than two samples")
-    w = float(orbit_rate)
-    theta_dot = float(np.gradient(th, t)[i0])
-
-    def rhs(tt, y):
-        dd = np.interp(tt, t, d)
-        return [y[1] / dd ** 2 + w, -3.0 * w * w * dd * dd * math.sin(y[0]) * math.cos(y[0])]
-
-    sol = solve_ivp(rhs, (t[i0], t[-1]), [th[i0], d[i0] ** 2 * (theta_dot - w)], t_eval=t[i0:],
-                    max_step=float(np.min(np.diff(t[i0:]))), rtol=1e-9, atol=1e-12)
-    if not sol.success:
-        raise RuntimeError(f"the libration integration failed: {sol.message}")
-    return sol.y[0]
 
 
 # ----------------------------------------------------------------------------- all
@@ -578,13 +524,13 @@ def compute_metrics(t, deployed_length, deployment_velocity, distance, in_plane_
         motion does not count), ``tension_n`` (:func:`extrema` per end),
         ``swing`` (:func:`in_plane_swing`, :func:`angle_amplitude`).
     """
-    t = _time(t)
-    length = _series(t, deployed_length, "the deployed length")
-    vel = _series(t, deployment_velocity, "the deployment velocity")
-    d = _series(t, distance, "the distance")
-    th = _series(t, in_plane_angle, "the in-plane angle")
-    tm = _series(t, tension_master, "the master-end tension")
-    ts = _series(t, tension_subsatellite, "the subsatellite-end tension")
+    t = check_times(t)
+    length = check_series(t, deployed_length, "the deployed length")
+    vel = check_series(t, deployment_velocity, "the deployment velocity")
+    d = check_series(t, distance, "the distance")
+    th = check_series(t, in_plane_angle, "the in-plane angle")
+    tm = check_series(t, tension_master, "the master-end tension")
+    ts = check_series(t, tension_subsatellite, "the subsatellite-end tension")
     if deployment_end is not None:
         if not math.isfinite(deployment_end):
             raise ValueError(f"the deployment end must be a finite time, got {deployment_end}")

@@ -6,11 +6,11 @@ variable-length winch element against beads and tension-only springs with bead
 insertion), so where they agree on a slack case the agreement is evidence for both.
 Each model flies the scenario offline (:func:`tss_bringup.simulate.simulate`, one bag
 each, sampled at 10 Hz so that slack episodes are timed to 0.1 s); the bags are read
-back (:func:`tss_bringup.analysis.report.load_bag`) and the rebound metrics of
+back (:func:`tss_bringup.analysis.bagdata.load_bag`) and the rebound metrics of
 :func:`tss_bringup.analysis.slack_metrics.snap_metrics` are compared (issue 12, item 4): the
 first snap peak, the first slack episode after the stop, the largest shortfall
 ``L - d`` in the first 1000 s after the stop and the total slack time, within 10 %
-of the lumped model's values (or within the metric's floor, :data:`converge.FLOORS`).
+of the lumped model's values (or within the metric's floor, :data:`~tss_bringup.analysis.slack_metrics.FLOORS`).
 Long snap sequences are chaotic, so statistics are compared, not late time histories.
 
 Writes ``compare.md`` (the table and verdict), ``compare.json`` and ``compare.png``
@@ -29,12 +29,12 @@ from pathlib import Path
 
 import numpy as np
 
-from tss_bringup.analysis.converge import FLOORS, LABELS, compare, stop_time
-from tss_bringup.progress import Progress
-from tss_bringup.analysis.report import load_bag, new_figure, save_figure
-from tss_bringup.simulate import simulate
-from tss_bringup.analysis.slack_metrics import snap_metrics
+from tss_bringup.analysis.bagdata import load_bag
+from tss_bringup.analysis.figures import new_figure, save_figure
+from tss_bringup.analysis.slack_metrics import FLOORS, LABELS, compare, snap_metrics, stop_time
 from tss_bringup.analysis.text import fmt_quantity
+from tss_bringup.progress import Progress
+from tss_bringup.simulate import simulate
 from tss_dynamics.scenario import load_scenario
 from tss_dynamics.settings import SettingsError
 
@@ -50,7 +50,7 @@ RATE_HZ = 10.0
 
 def bag_snap_metrics(bag_path: Path, scenario) -> dict:
     """:func:`snap_metrics` of one bag of ``scenario``; the stop is the plan's duration
-    or the winch stop detected in the bag (:func:`converge.stop_time`)."""
+    or the winch stop detected in the bag (:func:`~tss_bringup.analysis.slack_metrics.stop_time`)."""
     bag = load_bag(bag_path)
     s = bag.series
     t_stop = stop_time(scenario, {"t": bag.t, "deployment_velocity": s["deployment_velocity"]})

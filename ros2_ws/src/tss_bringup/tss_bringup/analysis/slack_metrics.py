@@ -11,6 +11,11 @@ slack episodes longer than a stated minimum.
 All inputs are sampled time series as in a bag's ``/tss/tether/state``; a sample is
 slack when ``slack_elements > 0`` (:func:`tss_bringup.analysis.metrics.slack_mask`, the
 message's definition).
+
+:func:`compare` sets two runs' metrics side by side against a tolerance, with the
+:data:`FLOORS` below which a difference is not resolved (the refinement study,
+:mod:`~tss_bringup.analysis.converge`, and the model comparison,
+:mod:`~tss_bringup.analysis.model_compare`, judge by it).
 """
 
 from __future__ import annotations
@@ -19,7 +24,7 @@ import math
 
 import numpy as np
 
-from tss_bringup.analysis.metrics import angle_amplitude, slack_intervals, slack_mask
+from tss_bringup.analysis.metrics import angle_amplitude, detect_deployment_end, slack_intervals, slack_mask
 
 MIN_EPISODE_S = 1.0
 """Slack episodes shorter than this are flickers, not counted as episodes [s]."""
@@ -112,3 +117,50 @@ def snap_metrics(t, deployed_length, distance, in_plane_angle, tension_master,
         "peak_tension_after_stop_n": float(np.max(tension[after])) if np.any(after) else math.nan,
         "swing_deg": angle_amplitude(t, th, t_stop)[0],
     }
+
+
+FLOORS = {"shortfall_first_m": 0.01, "slack_time_s": 1.0, "slack_time_after_stop_s": 1.0,
+          "episodes": 1.0, "first_slack_s": 1.0, "first_snap_peak_n": 1e-3,
+          "peak_tension_after_stop_n": 1e-3, "swing_deg": 0.01}
+"""Absolute differences treated as agreement, per metric (units of the metric)."""
+LABELS = {"shortfall_first_m": "largest L - d, first 1000 s after the stop [m]",
+          "slack_time_s": "slack time, whole run [s]",
+          "slack_time_after_stop_s": "slack time after the stop [s]",
+          "episodes": "slack episodes >= 1 s [-]",
+          "first_slack_s": "first slack episode after the stop [s]",
+          "first_snap_peak_n": "first snap peak [N]",
+          "peak_tension_after_stop_n": "peak tension after the stop [N]",
+          "swing_deg": "station-keeping swing [deg]"}
+"""What each metric of :func:`snap_metrics` measures, with its unit (tables and figures)."""
+
+
+def stop_time(scenario, rec: dict) -> float:
+    """End of the deployment: the plan's duration, or the detected winch stop [s]."""
+    if scenario.deployment.kind == "plan":
+        return float(scenario.planner.duration_s)
+    return detect_deployment_end(rec["t"], rec["deployment_velocity"])
+
+
+def compare(results: dict, default: str, finest: str, tolerance: float, keys=tuple(LABELS)) -> dict:
+    """Per metric of ``keys``: the value of run ``default`` and of run ``finest`` (the
+    reference), the relative deviation, whether it is within ``tolerance`` (or the
+    metric's floor) and the spread over all runs."""
+    out = {}
+    for key in keys:
+        vals = {lab: r["metrics"][key] for lab, r in results.items()}
+        a, b = vals[default], vals[finest]
+        finite = [v for v in vals.values() if v is not None and math.isfinite(v)]
+        if a is None or b is None or not (math.isfinite(a) and math.isfinite(b)):
+            # undefined in either run (e.g. no slack episode): converged only if in both
+            ok, rel = _undefined(a) and _undefined(b), math.nan
+        else:
+            diff = abs(a - b)
+            rel = diff / abs(b) if b != 0.0 else (0.0 if diff == 0.0 else math.inf)
+            ok = diff <= max(tolerance * abs(b), FLOORS[key])
+        out[key] = {"default": a, "finest": b, "relative": rel, "converged": bool(ok),
+                    "spread": [min(finite), max(finite)] if finite else None}
+    return out
+
+
+def _undefined(x) -> bool:
+    return x is None or math.isnan(x)

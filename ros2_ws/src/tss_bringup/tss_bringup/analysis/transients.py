@@ -1,6 +1,7 @@
 """Transient measures of sampled runs (pure NumPy): settling, first exceedance,
-rebound shortfalls, slack time before an instant, attitude angle, and the
-spring-mass estimate of the first bounce.  Shared by the reproduction
+rebound shortfalls, slack time before an instant, attitude angle, the
+spring-mass estimate of the first bounce, and the score of a run against the
+paper's station-keeping numbers.  Shared by the reproduction
 (:mod:`tss_bringup.analysis.reproduce`), the calibration study and the tests.
 """
 
@@ -15,6 +16,9 @@ SMALLER = 0.99
 equal values up to round-off do not count)."""
 SETTLE_FRACTION = 0.10
 """Settling: the ANCF-ALE tension stays within ±10 % of the dumbbell's."""
+NO_TENSION_N = 1e-3
+"""An element force below this carries no tension worth the name [N]: 0.25 % of the
+0.4 N bound, above the smoothing band's 0.3 mN."""
 
 
 def settle_time(t, x, reference, t_start: float, fraction: float = SETTLE_FRACTION,
@@ -106,3 +110,21 @@ def rebound_height(t_final: float, t_eq: float, length: float, ea: float) -> flo
     if not (t_eq > 0.0 and ea > 0.0 and length > 0.0):
         raise ValueError("the rebound height needs positive T_eq, EA and L")
     return max(0.0, t_final * (t_final - 2.0 * t_eq) * length / (2.0 * ea * t_eq))
+
+
+PAPER_STATION_KEEPING = (("shortfall in the first 1000 s [m]", 28.0), ("shortfall in 7500-8500 s [m]", 15.0),
+                         ("ANCF-ALE station-keeping swing [deg]", 1.83))
+"""The paper's station-keeping numbers of Sec. 5.2.1 (Figs. 10, 13): the calibration study
+chooses its number of LG points by :func:`match_score` against them."""
+
+
+def match_score(values) -> float:
+    """Distance of a run from :data:`PAPER_STATION_KEEPING`: the sum of squared natural
+    logarithms of ours / the paper's (0 is a perfect match; a factor 2 off in one number
+    adds 0.48) [-]; ``inf`` where a value is not positive."""
+    vals = [float(v) for v in values]
+    if len(vals) != len(PAPER_STATION_KEEPING):
+        raise ValueError(f"{len(PAPER_STATION_KEEPING)} values needed, got {len(vals)}")
+    if not all(v > 0.0 for v in vals):
+        return math.inf
+    return float(sum(math.log(v / ref) ** 2 for v, (_, ref) in zip(vals, PAPER_STATION_KEEPING)))
