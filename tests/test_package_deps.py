@@ -151,3 +151,55 @@ def test_nothing_imports_another_modules_private_names():
                 private += [f"{f.name}: {node.module}.{a.name}" for a in node.names
                             if a.name.startswith("_") and not a.name.startswith("__")]
     assert not private, private
+
+
+#: What analysis (tss_bringup.analysis) may import from the rest of tss_bringup: the
+#: libraries it reads bags with (bagio) and flies runs with (planning, simulate's
+#: functions, progress). The tools (mission, node, replay, recorder_node, live_view, bag,
+#: bench, sweep*, ...) are not among them: they use analysis, never the other way round.
+ANALYSIS = "tss_bringup.analysis"
+ANALYSIS_MAY_USE = {"tss_bringup.bagio", "tss_bringup.planning", "tss_bringup.progress", "tss_bringup.simulate"}
+#: The experiments: each runs simulations and judges them by the metric modules. A module
+#: ``<experiment>_<part>`` is a part of that experiment.
+EXPERIMENTS = ("reproduce", "calibration_study", "converge", "model_compare")
+
+
+def experiment_of(module: str) -> str | None:
+    stem = module.rsplit(".", 1)[-1]
+    return next((e for e in EXPERIMENTS if stem == e or stem.startswith(e + "_")), None)
+
+
+def analysis_violations(graph: dict[str, set[str]]) -> list[str]:
+    """Imports that break the analysis rule: an analysis module importing a tool (a
+    tss_bringup module outside analysis and :data:`ANALYSIS_MAY_USE`), or a module
+    importing an experiment other than its own (the metric modules import none)."""
+    bad = []
+    for mod in sorted(m for m in graph if m.startswith(ANALYSIS + ".")):
+        for dep in sorted(graph[mod]):
+            if dep.startswith("tss_bringup.") and not dep.startswith(ANALYSIS + ".") and dep not in ANALYSIS_MAY_USE:
+                bad.append(f"{mod} imports the tool {dep}")
+            elif dep.startswith(ANALYSIS + ".") and experiment_of(dep) not in (None, experiment_of(mod)):
+                bad.append(f"{mod} imports the experiment {dep}")
+    return bad
+
+
+def test_analysis_violations_are_found():
+    a = ANALYSIS
+    graph = {f"{a}.report": {f"{a}.metrics", "tss_bringup.bagio"}, f"{a}.metrics": set(),
+             f"{a}.converge": {f"{a}.metrics", "tss_bringup.mission"},
+             f"{a}.reproduce": {f"{a}.reproduce_claims", f"{a}.calibration_study"},
+             f"{a}.reproduce_claims": {f"{a}.metrics"}, f"{a}.calibration_study": set(),
+             "tss_bringup.sweep_task": {f"{a}.converge"}}
+    assert analysis_violations(graph) == [f"{a}.converge imports the tool tss_bringup.mission",
+                                          f"{a}.reproduce imports the experiment {a}.calibration_study"]
+
+
+def test_analysis_imports_no_tool_and_no_other_experiment():
+    """Analysis reads bags and computes; the tools' command lines stay out of it, and an
+    experiment (reproduce, calibration_study, converge, model_compare) shares nothing with
+    another except through the metric modules."""
+    graph = module_graph()
+    analysis = {m for m in graph if m.startswith(ANALYSIS + ".")}
+    assert {f"{ANALYSIS}.{e}" for e in EXPERIMENTS} <= analysis  # the rule names real modules
+    assert f"{ANALYSIS}.metrics" in graph[f"{ANALYSIS}.bagdata"]  # and the graph sees their imports
+    assert analysis_violations(graph) == []
