@@ -10,9 +10,12 @@ computed by the runs here.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import math
 import os
 import sys
+import tempfile
+import time
 from pathlib import Path
 
 import numpy as np
@@ -22,6 +25,13 @@ from tss_bringup.analysis.libration import libration_from_distance
 from tss_bringup.analysis.text import fmt_quantity
 from tss_bringup.analysis.transients import (SETTLE_FRACTION, SMALLER, match_score, rebound_height, settle_time,
                                              shortfalls, slack_before)
+from tss_bringup.planning import resolve_deployment
+from tss_bringup.simulate import record_states
+from tss_dynamics.analytic import orbital_rate
+from tss_dynamics.planar_dumbbell import reduced_mass
+from tss_dynamics.runner import run
+from tss_dynamics.scenario import load_scenario
+from tss_planner.planner import plan
 
 STUDY_TETHERS = ((1e11, 100.0), (1e11, 2000.0), (1e11, 10000.0), (3e10, 2000.0),
                  (1e10, 100.0), (1e10, 2000.0), (1e10, 10000.0))
@@ -45,8 +55,6 @@ STUDY_WEIGHTS = (0.01, 0.03, 0.1, 0.3)
 
 def _record(scenario, end_time: float) -> dict:
     """Tether-state arrays of one offline run without a bag (study runs)."""
-    from tss_bringup.simulate import record_states
-
     out, summary = record_states(scenario, end_time)
     if summary.failure:
         raise RuntimeError(f"{scenario.name}: {summary.failure}")
@@ -87,15 +95,6 @@ def calibration_study(out: Path, log=sys.stderr) -> Path:
     Path
         The markdown file.
     """
-    import dataclasses
-    import tempfile
-
-    from tss_bringup.planning import resolve_deployment
-    from tss_dynamics.analytic import orbital_rate
-    from tss_dynamics.planar_dumbbell import reduced_mass
-    from tss_dynamics.scenario import load_scenario
-    from tss_planner.planner import plan
-
     base = load_scenario("default")
     w = orbital_rate(base.orbit.altitude_m)
     m1, m2 = base.master.mass_kg, base.subsatellite.mass_kg
@@ -170,12 +169,6 @@ def _startup_study(log) -> list[str]:
     :data:`STUDY_STARTUP_MESHES`.  Physically they differ by the tether's mass times its
     acceleration plus the momentum flux at the exit, micro-newtons here; a larger
     difference is discretisation error, which must shrink as the elements do."""
-    import tempfile
-
-    from tss_bringup.planning import resolve_deployment
-    from tss_dynamics.runner import run
-    from tss_dynamics.scenario import load_scenario
-
     lines = ["", f"## Start-up: end tensions of the first {STUDY_STARTUP_END_S:g} s (ANCF-ALE, improved, 20 Hz)",
              "", "Half the largest difference of the two end tensions after 1 s; the 10 m start tether is one winch "
              "element at the default 30 m element length.", "",
@@ -203,13 +196,6 @@ def _step_study(log) -> list[str]:
     """Rows of the time-step study: ``paper-5.2.1-optimal`` flown by ANCF-ALE to its end
     with each HHT step of :data:`STUDY_STEPS_S` (the step limiter of the snaps active
     throughout): which rebound numbers the default step has converged."""
-    import dataclasses
-    import tempfile
-    import time
-
-    from tss_bringup.planning import resolve_deployment
-    from tss_dynamics.scenario import load_scenario
-
     lines = ["", "## Rebound against the time step (`paper-5.2.1-optimal`, ANCF-ALE, full runs)", "",
              "| HHT step [s] | shortfall first 1000 s [m] | shortfall 7500–8500 s [m] | swing [deg] | "
              "slack→taut after the stop | wall [s] |", "|---|---|---|---|---|---|"]
@@ -234,13 +220,6 @@ def _classical_points_study(log) -> list[str]:
     10 000 s, and the improved objective on the same transcription flown by ANCF-ALE to
     :data:`STUDY_END_S`; each N scored against
     :data:`~tss_bringup.analysis.transients.PAPER_STATION_KEEPING`."""
-    import dataclasses
-    import tempfile
-
-    from tss_bringup.planning import resolve_deployment
-    from tss_dynamics.analytic import orbital_rate
-    from tss_dynamics.scenario import load_scenario
-
     base = load_scenario("paper-5.2.1-optimal")
     end, w = base.end_time_s, orbital_rate(base.orbit.altitude_m)
     rows, scores = [], {}

@@ -35,6 +35,7 @@ from tss_bringup.analysis.slack_metrics import FLOORS, LABELS, compare, snap_met
 from tss_bringup.analysis.text import fmt_quantity
 from tss_bringup.progress import Progress
 from tss_bringup.simulate import simulate
+from tss_dynamics.models import MODELS as KNOWN_MODELS
 from tss_dynamics.scenario import load_scenario
 from tss_dynamics.settings import SettingsError
 
@@ -135,12 +136,10 @@ def _figure(out: Path, models: list, results: dict) -> None:
 
 
 def _models(text: str) -> tuple:
-    from tss_dynamics.models import MODELS as KNOWN
-
     names = tuple(x.strip() for x in text.split(",") if x.strip())
-    unknown = [n for n in names if n not in KNOWN]
+    unknown = [n for n in names if n not in KNOWN_MODELS]
     if len(names) < 2 or unknown:
-        raise argparse.ArgumentTypeError(f"expected two or more of {', '.join(KNOWN)}, got {text!r}")
+        raise argparse.ArgumentTypeError(f"expected two or more of {', '.join(KNOWN_MODELS)}, got {text!r}")
     return names
 
 

@@ -38,6 +38,10 @@ from tss_bringup.analysis.libration import libration_balance
 from tss_bringup.analysis.report import report
 from tss_bringup.analysis.reproduce_claims import Row, all_claims
 from tss_bringup.progress import Progress
+from tss_bringup.simulate import simulate
+from tss_dynamics.analytic import orbital_rate
+from tss_dynamics.planar_dumbbell import reduced_mass
+from tss_dynamics.scenario import load_scenario
 
 SECTIONS = {
     "5.1.1": [("paper-5.1.1", "ancf"), ("paper-5.1.1", "analytic"),
@@ -49,6 +53,7 @@ SECTIONS = {
     "5.3": [("paper-5.3-optimal", "ancf"), ("paper-5.3-improved", "ancf")],
 }
 """Runs per paper section: (shipped scenario, model)."""
+
 
 @dataclass
 class Run:
@@ -65,7 +70,7 @@ class Run:
     """Taut→slack transitions sampled at every winch control period (RunSummary)."""
 
 
-# ----------------------------------------------------------------------------- running
+# ----------------------------------------------------------------------------- figure
 
 def fig_libration_balance(balance: dict, out: Path) -> str:
     """The rebound's effect on the libration (Sec. 5.2.1): the ANCF-ALE angle with the
@@ -85,6 +90,8 @@ def fig_libration_balance(balance: dict, out: Path) -> str:
     return save_figure(fig, out, "libration_balance.png")
 
 
+
+# ----------------------------------------------------------------------------- running
 
 def run_all(sections, bags_dir: Path, reuse: bool = False, end_time: float | None = None,
             log=sys.stderr) -> dict:
@@ -108,9 +115,6 @@ def run_all(sections, bags_dir: Path, reuse: bool = False, end_time: float | Non
     dict
         ``{(scenario, model): Run}``.
     """
-    from tss_bringup.simulate import simulate
-    from tss_dynamics.scenario import load_scenario
-
     todo = [(s, sc, m) for s in sections for sc, m in SECTIONS[s]]
     out = {}
     bags_dir.mkdir(parents=True, exist_ok=True)
@@ -160,10 +164,6 @@ def load_bags(runs: dict) -> dict:
 
 
 def _parameter_lines() -> list[str]:
-    from tss_dynamics.analytic import orbital_rate
-    from tss_dynamics.planar_dumbbell import reduced_mass
-    from tss_dynamics.scenario import load_scenario
-
     s = load_scenario("default")
     m1, m2 = s.master.mass_kg, s.subsatellite.mass_kg
     t = s.tether

@@ -57,7 +57,6 @@ class Row:
 
 # ----------------------------------------------------------------------------- helpers
 
-
 def on_grid(ref, other, key: str) -> np.ndarray:
     """Series ``key`` of bag ``other`` linearly interpolated onto the times of ``ref``.
 
