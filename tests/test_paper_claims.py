@@ -1,13 +1,12 @@
-"""The paper's rebound claims (Zhang et al. 2022, Sec. 5.2, 5.3; physics.md §6) on bags.
+"""The paper's rebound claims (Zhang et al. 2022, Sec. 5.2; physics.md §6) on bags.
 
 Bags come from ``tss_bringup.simulate.simulate`` (the offline pipeline of
-``./tss simulate``) and, for the report check, from a ``./tss mission`` on the ROS graph;
-the metrics are those of ``tss_bringup.metrics`` as ``./tss report`` computes them.
+``./tss simulate``); the metrics are those of ``tss_bringup.metrics`` as ``./tss report`` computes them.
 
-Shortened runs: the paper's scenarios run to 10 000 s; here the Sec. 5.2 scenarios end
-at ``END_S`` = 6500 s (the whole 3000 s deployment plus 3500 s of station keeping, more
-than one in-plane libration period of 3272 s) and the Sec. 5.3 ones at ``END_53_S`` =
-4500 s (the tumbling under the optimal profile starts during the deployment).
+Shortened runs: the paper's scenarios run to 10 000 s; here they end at ``END_S`` =
+6500 s (the whole 3000 s deployment plus 3500 s of station keeping, more than one
+in-plane libration period of 3272 s).  Sec. 5.3 (attitude) is in ``test_paper_attitude``,
+the report of a mission bag in ``test_report_mission_bags``.
 
 The optimal profile is planned as the paper plans it (``paper-5.2.1-optimal``: one
 interval of 36 Legendre-Gauss points, tension bounds at those points only); the improved
@@ -34,24 +33,22 @@ ANCF-ALE code:
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import pytest
 
 from tss_bringup import metrics
 from tss_bringup.bagio import read_messages
-from tss_bringup.report import bag_metrics, load_bag, report
+from tss_bringup.report import bag_metrics, load_bag
 from tss_bringup.reproduce import NO_TENSION_N, libration_balance
 from tss_bringup.simulate import simulate
-from tss_bringup.transients import attitude_angle_deg, rebound_height, slack_before
+from tss_bringup.transients import rebound_height, slack_before
 from tss_dynamics.analytic import orbital_rate
 from tss_dynamics.scenario import load_scenario
 
+pytestmark = pytest.mark.long_fixture
+
 END_S = 6500.0
 """End of the shortened Sec. 5.2 runs [s] (scenarios: 10 000 s)."""
-END_53_S = 4500.0
-"""End of the shortened Sec. 5.3 runs [s] (scenarios: 10 000 s)."""
 
 
 def run_pair(tmp_path_factory, name: str) -> dict:
@@ -153,8 +150,7 @@ def test_optimal_profile_ancf_rebounds_dumbbell_never_slack(optimal):
     assert ma["slack"]["station_keeping_slack_to_taut"] >= 2
     sk, s = station_keeping(optimal, "ancf")
     shortfall = float(np.max((s["deployed_length"] - s["distance"])[sk]))
-    sc = load_scenario("paper-5.2.1-optimal")
-    ea = sc.tether.youngs_modulus_pa * math.pi * sc.tether.diameter_m ** 2 / 4.0
+    ea = load_scenario("paper-5.2.1-optimal").tether.axial_stiffness_n
     h = rebound_height(optimal["plan_final_tension_n"], optimal["t_eq_n"], 600.0, ea)
     assert shortfall > 1.0 and shortfall > 100.0 * h, (shortfall, h)
     assert md["slack"]["station_keeping_slack_to_taut"] == 0
@@ -235,95 +231,3 @@ def test_rebound_changes_the_libration_through_angular_momentum(optimal):
     measured, with_bounce, without = bal["measured"], bal["with_distance"], bal["with_length"]
     assert np.degrees(np.max(np.abs(with_bounce - measured))) < 0.3
     assert np.degrees(np.max(np.abs(without - measured))) > 1.0
-
-
-def attitude_pair(tmp_path_factory) -> dict:
-    out = {}
-    for name in ("paper-5.3-optimal", "paper-5.3-improved"):
-        path = tmp_path_factory.mktemp(name) / "ancf"
-        summary = simulate(load_scenario(name), path, "ancf", END_53_S)
-        assert not summary["failure"], summary["failure"]
-        out[name] = load_bag(path)
-    return out
-
-
-@pytest.fixture(scope="module")
-def attitude(tmp_path_factory):
-    return attitude_pair(tmp_path_factory)
-
-
-def test_attitude_tumbles_under_the_optimal_profile_only(attitude):
-    """Sec. 5.3 (rigid satellites, 0.2 m attachment offsets): under the optimal profile
-    the rebound's snap loads tumble the satellites (rotation from the orbital frame
-    beyond 90 deg, body rates 10x those of the improved run); under the improved profile
-    the attitudes only oscillate (below 30 deg in station keeping)."""
-    opt, imp = attitude["paper-5.3-optimal"], attitude["paper-5.3-improved"]
-
-    def rotation(bag, who, t_from=3000.0):
-        body = getattr(bag, who)
-        return float(np.max(attitude_angle_deg(body.quaternion[body.t >= t_from])))
-
-    def peak_rate(bag, who):
-        return float(np.max(np.linalg.norm(getattr(bag, who).angular_velocity, axis=1)))
-
-    assert max(rotation(opt, w) for w in ("master", "subsatellite")) > 90.0
-    assert max(rotation(imp, w) for w in ("master", "subsatellite")) < 30.0
-    for who in ("master", "subsatellite"):
-        assert peak_rate(opt, who) > 10.0 * peak_rate(imp, who), who
-
-
-@pytest.fixture(scope="module")
-def smoke_bags(tmp_path_factory):
-    """The same short scenario flown as a mission on the ROS graph and offline."""
-    import domain_coordinator
-
-    from tss_bringup.mission import run_mission
-
-    root = tmp_path_factory.mktemp("smoke")
-    with domain_coordinator.domain_id() as did:
-        out = run_mission("smoke", root / "mission", domain_id=int(did), show_progress=False)
-    assert not out["failure"], out
-    summary = simulate(load_scenario("smoke"), root / "simulate")
-    assert not summary["failure"]
-    return root
-
-
-def test_report_reads_mission_and_simulate_bags_alike(smoke_bags, tmp_path):
-    """``./tss report`` on a mission bag and a simulate bag of the same scenario: both
-    complete, and their metrics agree (the lockstep graph and the offline runner are
-    the same arithmetic, so the offline bag is the reference).
-
-    The report splits the phases at its default deployment end (the plan's, where a
-    bag has one: the winch node publishes a table law sampled to its last row), which
-    must agree with the end detected from the flown pay-out velocity of each bag."""
-    bags = [smoke_bags / "mission", smoke_bags / "simulate"]
-    ends = [metrics.detect_deployment_end(b.t, b.series["deployment_velocity"]) for b in map(load_bag, bags)]
-    assert ends[0] == ends[1] == pytest.approx(250.0, abs=0.5)  # smoke: table to 0 m/s at 250 s
-    result = report(bags, tmp_path / "report")
-    for b, end in zip(bags, ends):
-        assert result[str(b)]["deployment_end_s"] == pytest.approx(end, abs=0.5), result[str(b)]["deployment_end_source"]
-    for name in ("report.md", "distance.png", "in_plane_angle.png", "tension.png", "path_xz.png",
-                 "configuration.png", "deployment.png"):
-        assert (tmp_path / "report" / name).stat().st_size > 0, name
-    mission, offline = (result[str(b)] for b in bags)
-    assert mission["samples"] == offline["samples"] > 0
-    for key in ("final_length_m", "final_distance_m"):
-        assert mission[key] == pytest.approx(offline[key], rel=1e-9), key
-    for end in ("master", "subsatellite"):
-        for phase in ("overall", "deployment", "station_keeping"):
-            for k in ("min", "max"):
-                assert mission["tension_n"][end][phase][k] == pytest.approx(
-                    offline["tension_n"][end][phase][k], rel=1e-9, abs=1e-12), (end, phase, k)
-    for k in ("deployment_max_m", "station_keeping_in_plane_amplitude_deg"):
-        assert mission["swing"][k] == pytest.approx(offline["swing"][k], rel=1e-9, abs=1e-12), k
-    assert mission["slack"] == offline["slack"]
-    assert mission["rebound"]["amplitude_first_m"] == pytest.approx(offline["rebound"]["amplitude_first_m"],
-                                                                    rel=1e-6, abs=1e-12)
-    # the smoke profile brakes throughout the pay-out: taut until the stop, as its dumbbell
-    # tension of ~0.1 N says (after the stop the 0.13 N braking tension exceeds twice the
-    # 0.015 N rest tension at 100 m, so the tether may go slack: spring-mass picture above)
-    assert not [iv for iv in offline["slack"]["intervals"] if iv[0] < ends[1]]
-    assert offline["tension_n"]["master"]["deployment"]["min"] > 0.0
-    text = (tmp_path / "report" / "report.md").read_text()
-    assert "(mission)" in text and "(simulate)" in text
-    assert math.isfinite(mission["swing"]["deployment_max_m"])
