@@ -44,6 +44,13 @@ def test_graph_replans_as_the_offline_runner(tmp_path, ros_domain):
                          on_snapshot=snaps.append)
     assert [e[:2] for e in events] == [list(e[:2]) for e in offline.controller_events]
     assert [e[1] for e in events] == ["replan_requested", "replanned"]
+    # the re-plan is republished on /tss/plan (latched) and lands in the bag after the
+    # first plan, starting at the re-plan's time from the measured 3 deg
+    plans = [m.msg for m in read_messages(bag, ["/tss/plan"])]
+    assert len(plans) == 2
+    assert abs(plans[1].time[0] - events[1][0]) < 1e-9
+    assert abs(math.degrees(plans[1].in_plane_angle[0]) - 3.0) < 1e-6
+    assert abs(plans[0].in_plane_angle[0]) < 1e-9
     last = [m.msg for m in read_messages(bag, ["/tss/tether/state"])][-1]
     print("graph", last.deployed_length, last.in_plane_angle, "offline",
           snaps[-1].deployed_length, snaps[-1].in_plane_angle)

@@ -17,7 +17,8 @@ import numpy as np
 
 from tss_bringup import closed_loop
 from tss_bringup.planning import make_law, replanner
-from tss_bringup.report import bag_custom_data
+from tss_bringup.bagio import read_messages
+from tss_bringup.report import bag_custom_data, load_bag
 from tss_bringup.simulate import simulate
 from tss_dynamics import runner
 from tss_dynamics.scenario import load_scenario
@@ -72,6 +73,20 @@ def test_simulate_records_the_replan_in_the_bag(tmp_path):
     assert [e[1] for e in events] == ["replan_requested", "replanned"]
     row = closed_loop.row(tmp_path / "bag")
     assert abs(row["final_length_error_m"]) < 1.0
+    # the re-plan is on /tss/plan after the first plan, at its request time, starting
+    # from the measured 3 deg; the report compares against it (the plan flown), so the
+    # flight's largest angle error from the plan is the tracking error (< 0.5 deg as in
+    # the offline test), not the 3 deg from the first plan
+    plans = [(m.log_time_ns, m.msg) for m in read_messages(tmp_path / "bag", ["/tss/plan"])]
+    assert len(plans) == 2
+    (ns0, first), (ns1, second) = plans
+    t_replan = events[1][0]
+    assert ns1 == round(t_replan * 1e9) and second.time[0] == t_replan
+    assert abs(first.in_plane_angle[0]) < 1e-9
+    assert abs(math.degrees(second.in_plane_angle[0]) - 3.0) < 1e-6
+    assert load_bag(tmp_path / "bag").plan["plans"] == 2
+    assert row["max_angle_error_deg"] < 0.5
+    assert abs(math.degrees(closed_loop.read_plan(tmp_path / "bag")["theta"][0]) - 3.0) < 1e-6
 
 
 def test_a_negative_threshold_is_refused_with_the_entry_named():

@@ -23,20 +23,18 @@ from pathlib import Path
 import numpy as np
 
 from tss_bringup.bagio import BagError, read_messages
+from tss_bringup.planning import flown_plan
 from tss_bringup.report import bag_custom_data, bag_metrics, line_style, load_bag, save_figure
 
 
 def read_plan(path) -> dict | None:
-    """The last ``/tss/plan`` of a bag: ``time`` [s], ``length`` [m], ``tension`` [N],
-    ``theta`` [rad] arrays, or None when the bag has no plan with those."""
-    plan = None
-    for m in read_messages(path, ["/tss/plan"]):
-        msg = m.msg
-        if len(msg.time) and len(msg.in_plane_angle) == len(msg.time):
-            plan = {"time": np.asarray(msg.time, dtype=float),
-                    "length": np.asarray(msg.length, dtype=float),
-                    "tension": np.asarray(msg.tension, dtype=float),
-                    "theta": np.asarray(msg.in_plane_angle, dtype=float)}
+    """The plan a bag flew (:func:`tss_bringup.planning.flown_plan` of its ``/tss/plan``
+    messages: the first plan, replaced from each re-plan's start by that re-plan):
+    ``time`` [s], ``length`` [m], ``tension`` [N], ``theta`` [rad] arrays and ``plans``
+    (how many), or None when the bag has no plan with angles."""
+    plan = flown_plan(m.msg for m in read_messages(path, ["/tss/plan"]))
+    if plan is None or plan["theta"].size != plan["time"].size:
+        return None
     return plan
 
 

@@ -58,6 +58,22 @@ def replanner(scenario):
     return answer
 
 
+def plan_law_message(law, stamp: float):
+    """The ``DeploymentProfile`` of a planned law (:meth:`ProfileLaw.from_plan`, sample
+    times in mission time) stamped at ``stamp`` [s]: what the planner service answers a
+    re-plan request with, for ``/tss/plan``."""
+    c, meta = law.columns, law.metadata
+
+    def num(key):
+        v = meta.get(key)
+        return float("nan") if v is None else float(v)
+
+    return convert.profile_message(stamp, str(meta.get("objective", "")), c["t"], c["length"],
+                                   c["velocity"], c["acceleration"], c.get("tension", []),
+                                   c.get("theta", []), c.get("theta_dot", []), num("cost"),
+                                   num("final_state_error_m"))
+
+
 def make_law(scenario) -> deployment.DeploymentLaw:
     """:func:`tss_dynamics.deployment.make_law`, with ``kind: plan`` solved by the planner."""
     if scenario.deployment.kind == "plan":
@@ -108,3 +124,53 @@ def resolve_deployment(scenario, csv_path: Path):
         law = ProfileLaw.read_csv(scenario.resolve_path(scenario.deployment.profile_file))
         return scenario, convert.law_profile_message(law, scenario.initial.length_m)
     return scenario, None
+
+
+_PLAN_FIELDS = {"length": "length", "velocity": "velocity", "tension": "tension",
+                "theta": "in_plane_angle", "theta_dot": "in_plane_rate"}
+
+
+def flown_plan(messages) -> dict | None:
+    """The plan a run flew, from its ``/tss/plan`` messages in order of publication.
+
+    ``DeploymentProfile.time`` is mission time (a re-plan's starts at its request's
+    ``start_time``), so each later message replaces the earlier plan from its first
+    sample time on: the result is the first plan up to the first re-plan, then that
+    re-plan, and so on.
+
+    Parameters
+    ----------
+    messages : iterable of DeploymentProfile
+        Messages without samples are skipped.
+
+    Returns
+    -------
+    dict or None
+        ``stamp_s`` (of the first plan) [s], ``objective`` (of the last), ``plans`` (how
+        many were stitched), ``starts`` (each plan's first sample time [s]) and the
+        arrays ``time`` [s], ``length`` [m], ``velocity`` [m/s], ``tension`` [N],
+        ``theta`` [rad], ``theta_dot`` [rad/s]; a field some message leaves empty (a
+        constant or table law has no tension or angles) is empty.  None without a plan.
+    """
+    import numpy as np
+
+    out = None
+    for msg in messages:
+        t = np.asarray(msg.time, dtype=float)
+        if t.size == 0:
+            continue
+        cols = {k: np.asarray(getattr(msg, f), dtype=float) for k, f in _PLAN_FIELDS.items()}
+        if out is None:
+            out = {"stamp_s": msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec,
+                   "plans": 0, "starts": [], "time": np.empty(0),
+                   **{k: np.empty(0) for k in cols}}
+        keep = out["time"] < t[0] - 1e-9
+        out["time"] = np.concatenate([out["time"][keep], t])
+        for k, v in cols.items():
+            old = out[k]
+            ok = v.size == t.size and old.size == keep.size
+            out[k] = np.concatenate([old[keep], v]) if ok else np.empty(0)
+        out["objective"] = str(msg.objective)
+        out["plans"] += 1
+        out["starts"].append(float(t[0]))
+    return out

@@ -35,6 +35,7 @@ import yaml
 
 from tss_bringup import metrics
 from tss_bringup.bagio import BagError, read_messages
+from tss_bringup.planning import flown_plan
 
 TETHER, MASTER, SUB, PLAN = "/tss/tether/state", "/tss/master/state", "/tss/subsatellite/state", "/tss/plan"
 _STYLES = ("-", "--", ":", "-.")
@@ -100,8 +101,9 @@ class BagData:
     master, subsatellite : Body
         Satellite states.
     plan : dict or None
-        ``/tss/plan``: ``stamp_s`` [s], ``objective``, ``time`` [s], ``length`` [m],
-        ``velocity`` [m/s].
+        The plan flown (:func:`tss_bringup.planning.flown_plan` of ``/tss/plan``: a
+        feedback re-plan replaces the plan from its start): ``stamp_s`` [s],
+        ``objective``, ``time`` [s], ``length`` [m], ``velocity`` [m/s], ...
     label : str
         Legend label (:func:`assign_labels`).
     metrics : dict
@@ -184,7 +186,7 @@ def load_bag(path) -> BagData:
     path = Path(path)
     if not path.exists():
         raise BagError(f"no bag at {path}")
-    tether, bodies, plan = [], {MASTER: [], SUB: []}, None
+    tether, bodies, plans = [], {MASTER: [], SUB: []}, []
     model_seen = ""
     for m in read_messages(path, (TETHER, MASTER, SUB, PLAN)):
         msg = m.msg
@@ -195,10 +197,8 @@ def load_bag(path) -> BagData:
         elif m.topic in bodies:
             p, q, w = msg.pose.position, msg.pose.orientation, msg.twist.angular
             bodies[m.topic].append((_stamp_ns(msg), (p.x, p.y, p.z), (q.x, q.y, q.z, q.w), (w.x, w.y, w.z)))
-        elif m.topic == PLAN and len(msg.time):
-            plan = {"stamp_s": _stamp_ns(msg) / 1e9, "objective": str(msg.objective),
-                    "time": np.asarray(msg.time, dtype=float), "length": np.asarray(msg.length, dtype=float),
-                    "velocity": np.asarray(msg.velocity, dtype=float)}
+        elif m.topic == PLAN:
+            plans.append(msg)
     if not tether:
         raise BagError(f"bag {path} holds no {TETHER} messages: it is not a recording of a TSS run")
     tether = _unique_sorted(tether)
@@ -209,7 +209,7 @@ def load_bag(path) -> BagData:
     return BagData(path=path, model=str(meta.get("model") or model_seen or "unknown"),
                    scenario=str(meta.get("scenario") or ""), ns=ns, series=series,
                    nodes=[r[-1] for r in tether], master=_body(bodies[MASTER]),
-                   subsatellite=_body(bodies[SUB]), plan=plan)
+                   subsatellite=_body(bodies[SUB]), plan=flown_plan(plans))
 
 
 def bag_metrics(bag: BagData, deployment_end: float | None = None,

@@ -3,7 +3,8 @@
 The bag holds the same topics and types as a mission on the ROS graph:
 ``/clock``, ``/tss/tether/state``, ``/tss/tether/nodes``, ``/tss/tether/markers``,
 ``/tss/master/state``, ``/tss/subsatellite/state``, ``/tss/winch/command`` and, when
-the deployment comes from a plan, ``/tss/plan`` (latched).  The state messages are
+the deployment comes from a plan, ``/tss/plan`` (latched; a feedback re-plan adds its
+new plan there at the re-plan's time).  The state messages are
 encoded from the snapshot arrays by :mod:`tss_dynamics.cdr`, the bytes the dynamics
 node publishes; the winch commands go one message per horizon of
 ``winch.horizon_s`` of control periods and ``/clock`` at every horizon start and
@@ -24,7 +25,7 @@ import numpy as np
 from rclpy.serialization import serialize_message
 
 from tss_bringup.bagio import BagWriter
-from tss_bringup.planning import make_law, replanner, resolve_deployment
+from tss_bringup.planning import make_law, plan_law_message, replanner, resolve_deployment
 from tss_bringup.progress import Progress
 from tss_dynamics import cdr, convert, dispersion
 from tss_dynamics.runner import run
@@ -119,9 +120,12 @@ def simulate(scenario, bag_path: Path, model_name: str | None = None, end_time: 
                 writer.write(topic, ns, data)
             write_clock(ns)
 
+        def on_replan(t, new_law):  # published on /tss/plan as the winch node does
+            writer.write("/tss/plan", convert.time_ns(t), serialize_message(plan_law_message(new_law, t)))
+
         summary = run(scenario, on_snapshot=on_snapshot, on_horizon=on_horizon,
                       progress=progress, end_time=end_time, law=law,
-                      replanner=replanner(scenario))
+                      replanner=replanner(scenario), on_replan=on_replan)
         if summary.controller_events:
             writer.custom_data.update(dispersion.custom_data(scenario, law.velocity(0.0),
                                                              summary.controller_events))

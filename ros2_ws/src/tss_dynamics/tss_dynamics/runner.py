@@ -152,9 +152,10 @@ class _Outputs:
     grid) and the summary figures sampled at each, and at each period's end."""
 
     def __init__(self, model, summary, out_dt: float, tol: float, controller, on_snapshot,
-                 replanner):
+                 replanner, on_replan=None):
         self.model, self.summary, self.out_dt, self.tol = model, summary, out_dt, tol
         self.controller, self.on_snapshot, self.replanner = controller, on_snapshot, replanner
+        self.on_replan = on_replan
         self.observe = getattr(controller, "observe_snapshot", None)
         self.slack = None
         self.j = int(math.floor(model.t / out_dt + _TIME_TOL)) + 1  # next output index
@@ -192,6 +193,8 @@ class _Outputs:
                 answer = (self.replanner(request) if self.replanner is not None
                           else (None, "no planner in this run"))
                 self.controller.replan_answer(*answer)
+                if self.on_replan is not None and self.controller.events[-1][1] == "replanned":
+                    self.on_replan(request[0], self.controller.law)
         if self.on_snapshot is not None:
             self.on_snapshot(snap)
 
@@ -227,7 +230,7 @@ class _Outputs:
 
 
 def run(scenario, model=None, on_snapshot=None, on_command=None, progress=None, end_time=None,
-        on_reject=None, law=None, on_horizon=None, replanner=None) -> RunSummary:
+        on_reject=None, law=None, on_horizon=None, replanner=None, on_replan=None) -> RunSummary:
     """Simulate ``scenario`` from the model's current time to ``end_time``.
 
     Parameters
@@ -263,6 +266,9 @@ def run(scenario, model=None, on_snapshot=None, on_command=None, progress=None, 
         None and the reason (:func:`tss_bringup.planning.replanner`); asked right after
         the state that raised it, before the next command, as the winch node does.
         Without one a request is answered "no planner" (kept in the events).
+    on_replan : callable(t, law), optional
+        Called when the controller starts tracking a re-plan: the request time [s] and
+        the new law (``./tss simulate`` records it on ``/tss/plan``).
 
     Returns
     -------
@@ -290,7 +296,7 @@ def run(scenario, model=None, on_snapshot=None, on_command=None, progress=None, 
                          end_time=t_final)
     report = _Throttle(progress, PROGRESS_INTERVAL_S)
     outputs = _Outputs(model, summary, 1.0 / scenario.output.rate_hz, tol, controller,
-                       on_snapshot, replanner)
+                       on_snapshot, replanner, on_replan)
     horizon = periods_per_horizon(command_horizon_s(scenario.winch), period)
     ahead = {}
     outputs.emit()

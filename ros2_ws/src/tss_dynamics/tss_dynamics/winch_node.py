@@ -4,7 +4,7 @@ At start it obtains the deployment law: from the planner service (``source: plan
 objective and constraints from the scenario's ``planner`` section, the objective
 overridable by a parameter), from a profile CSV (``source: profile``) or from the
 scenario's own ``deployment`` section (``source: scenario``).  A profile is published
-latched on ``tss/plan``.  Then it streams the commands on ``tss/winch/command`` one
+latched on ``tss/plan`` (and so is a feedback re-plan, once the controller tracks it).  Then it streams the commands on ``tss/winch/command`` one
 horizon per message (``horizon_s`` of control periods stamped at the first one,
 ``tss_msgs/msg/WinchCommand.msg``), up to ``lead_horizons`` horizons ahead of the
 control period ``clock`` is in, so a lockstep dynamics node is deterministic and waits
@@ -270,6 +270,9 @@ class WinchNode(Node):
                 _law_of_profile(res.profile),
                 f"re-planned from t = {res.profile.time[0]:.6g} s: cost {res.cost:.6g}, "
                 f"final-state error {res.final_state_error:.3g} m")
+            if self.controller.events[-1][1] == "replanned":  # tracked: the plan flown from now on
+                self.plan_pub.publish(res.profile)
+                self.plans_published += 1
         self.get_logger().info(f"re-plan answered: {self.controller.events[-1][1]}")
         self.replan_future = None
         if self.pending_k is not None:
