@@ -4,7 +4,8 @@ For each bag that carries a plan on ``/tss/plan``: the final length error agains
 plan's end length, the final in-plane angle, the slack time and the largest rebound
 shortfall (:func:`tss_bringup.metrics.compute_metrics`, through the report's
 :func:`~tss_bringup.report.bag_metrics`), the peak tension, and the largest angle
-error from the plan during it (wrapped to ±180°); the winch mode and dispersions come from the bag's
+error from the plan during it (wrapped to ±180°), and the slack time and peak tension after the first
+2 s (:data:`START_S`); the winch mode and dispersions come from the bag's
 ``custom_data``.  The figure overlays the planned and flown ``theta(t)``, ``L(t)`` and
 ``T(t)`` (the tension at the winch).
 
@@ -23,8 +24,15 @@ from pathlib import Path
 import numpy as np
 
 from tss_bringup.bagio import BagError, read_messages
+from tss_bringup.metrics import slack_intervals, slack_mask
 from tss_bringup.planning import flown_plan
 from tss_bringup.report import bag_custom_data, bag_metrics, line_style, load_bag, save_figure
+
+
+START_S = 2.0
+"""The table's "after 2 s" columns leave out the start: an ejection that outruns the winch
+has snapped the tether at t = 0, before any command acts, and its rebound lasts about two
+axial periods of the 10 m tether (0.9 s each; docs/closed-loop.md)."""
 
 
 def read_plan(path) -> dict | None:
@@ -57,6 +65,10 @@ def row(path) -> dict:
             "max_angle_error_deg": math.degrees(float(np.max(np.abs(
                 np.angle(np.exp(1j * (s["in_plane_angle"][inside] - ref))))))),
             "slack_time_s": met["slack"]["total_duration_s"],
+            "slack_after_start_s": float(sum(
+                max(0.0, b - max(a, START_S)) for a, b in
+                slack_intervals(bag.t, slack_mask(s["slack_elements"])))),
+            "peak_tension_after_start_n": float(np.max(s["tension_master"][bag.t > START_S])),
             "max_shortfall_m": met["rebound"]["max_shortfall_m"],
             "peak_tension_n": tension,
             "dispersion": json.loads(meta["dispersion"]) if "dispersion" in meta else None}
@@ -65,7 +77,8 @@ def row(path) -> dict:
 def table(rows) -> str:
     """Markdown table of :func:`row` results."""
     head = ("| bag | winch | final L error [m] | final θ [deg] | largest θ error [deg] | "
-            "slack time [s] | largest shortfall [m] | peak tension [N] |\n|---|---|---|---|---|---|---|---|\n")
+            f"slack time [s] | slack after {START_S:g} s [s] | largest shortfall [m] | peak tension [N] | "
+            f"peak after {START_S:g} s [N] |\n|---|---|---|---|---|---|---|---|---|---|\n")
 
     def num(x, fmt):
         return "—" if x is None else format(x, fmt)
@@ -73,8 +86,9 @@ def table(rows) -> str:
     return head + "".join(
         f"| {r['scenario']} ({r['model']}) | {r['winch_mode']} | {num(r['final_length_error_m'], '.3f')} | "
         f"{num(r['final_angle_deg'], '.3f')} | {num(r['max_angle_error_deg'], '.2f')} | "
-        f"{num(r['slack_time_s'], '.1f')} | {num(r['max_shortfall_m'], '.3f')} | "
-        f"{num(r['peak_tension_n'], '.4g')} |\n" for r in rows)
+        f"{num(r['slack_time_s'], '.1f')} | {num(r['slack_after_start_s'], '.1f')} | "
+        f"{num(r['max_shortfall_m'], '.3f')} | {num(r['peak_tension_n'], '.4g')} | "
+        f"{num(r['peak_tension_after_start_n'], '.4g')} |\n" for r in rows)
 
 
 def figure(paths, out: Path, tension_limit: float | None = None) -> str:

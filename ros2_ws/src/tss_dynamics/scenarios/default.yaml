@@ -105,6 +105,8 @@ winch:                       # winch controller: one command per control period,
     acceleration_tolerance_m_s2: 0.001  # the control: acceleration correction weighted as 1 [m/s^2] (~0.04 N of tension at 40 kg)
     state_timeout_s: 5.0     # no state for longer than this: fall back to the open-loop plan (logged, recorded); must exceed 1 / output.rate_hz [s]
     replan_threshold_rad: 0.0  # an angle error from the plan above this asks the planner once for a plan from the measured state to the same end (logged, recorded); 0 = never [rad]
+    slack_guard_fraction: 0.5  # tension guard: while the measured tension at the winch is below this fraction of the planned tension and the tether no more stretched than that tension would stretch it, pay out no faster than the measured separation rate (minus the shortfall taken up at slack_gain_1_s); above planner.tension_max_n no slower than it; 0 = no lower guard [-]
+    slack_gain_1_s: 0.2        # rate at which the tension guard takes up a stretch shortfall or excess; below 2 rate_hz [1/s]
   horizon_s: 1.0             # time one command message covers (a horizon, tss_msgs/WinchCommand.msg), rounded to whole periods, at least one [s]
 
 integrator:                  # HHT-alpha for the index-3 DAE of the ANCF-ALE model (physics.md §4)

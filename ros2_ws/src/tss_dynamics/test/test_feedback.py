@@ -119,3 +119,47 @@ def test_the_linearisation_is_the_derivative_of_the_planar_dumbbell():
             expected = f[3].imag / h
             assert a[3, j] == pytest.approx(expected, rel=1e-9, abs=1e-18)
         assert list(a[2]) == [0.0, 0.0, 0.0, 1.0] and list(b) == [0.0, 1.0, 0.0, 0.0]
+
+
+def _guard_case(tension, span, span_rate, length=600.0):
+    """A station-keeping plan at 600 m whose dumbbell tension is 3 m w^2 L; one sample with the given tether measurement; the next command's end velocity."""
+    sc = load_scenario("smoke", {"winch": {"mode": "feedback", "control_period_s": 1.0,
+                                           "feedback": {"rate_hz": 1.0}}})
+    ctl = feedback.FeedbackController(station_keeping_law(length), sc)
+    ctl.observe(0.0, length, 0.0, 0.0, 0.0, (span, span_rate, tension))
+    cmd = ctl.command(0)
+    return cmd.velocity + cmd.acceleration * cmd.duration, ctl, sc
+
+
+def test_tension_guard_takes_up_slack_and_relieves_over_tension():
+    """References: the guard's own law (docs/closed-loop.md) on hand-made measurements.
+    A slack tether (no tension, span 0.1 m short of the paid-out 600 m, the subsatellite
+    closing at 0.02 m/s): the winch reels in at the closing rate plus the gain times the
+    shortfall, -0.02 - 0.2 (0.1 + floor stretch) m/s, where the LQR alone (on the 600 m
+    length it measures, exactly the plan) commands 0.  Over-tension (1 N > the 0.4 N
+    bound, the subsatellite separating at 0.05 m/s): the winch pays out at least at the
+    separation rate less the gain times the stretch above the bound's, in one period.  A
+    taut tether at the planned tension is left alone (the LQR's 0)."""
+    v, ctl, sc = _guard_case(0.0, 599.9, -0.02)
+    ea = sc.tether.axial_stiffness_n
+    floor = 0.5 * ctl._plan_tension[0]
+    from tss_dynamics.orbit import orbital_rate
+    from tss_dynamics.planar_dumbbell import reduced_mass
+    w = orbital_rate(sc.orbit.altitude_m)
+    m = reduced_mass(sc.master.mass_kg, sc.subsatellite.mass_kg)
+    assert abs(ctl._plan_tension[0] - 3.0 * m * w * w * 600.0) < 1e-9 * ctl._plan_tension[0]
+    expect = -0.02 + 0.2 * (-0.1 - floor * 600.0 / ea)
+    assert abs(v - expect) < 1e-12, (v, expect)
+    v, _, _ = _guard_case(1.0, 600.0 + 1.0 * 600.0 / ea, 0.05)
+    expect = 0.05 + 0.2 * (1.0 - sc.planner.tension_max_n) * 600.0 / ea
+    assert abs(v - expect) < 1e-12, (v, expect)
+    t_plan = float(ctl._plan_tension[0])
+    v, _, _ = _guard_case(t_plan, 600.0 + t_plan * 600.0 / ea, 0.0)
+    assert abs(v) < 1e-12
+
+
+def test_a_slack_gain_the_sampling_cannot_follow_is_refused():
+    with pytest.raises(SettingsError, match="slack_gain_1_s = 2.5 1/s is not below"):
+        load_scenario("smoke", {"winch": {"mode": "feedback", "feedback": {"slack_gain_1_s": 2.5}}})
+    with pytest.raises(SettingsError, match="slack_guard_fraction"):
+        load_scenario("smoke", {"winch": {"feedback": {"slack_guard_fraction": 1.5}}})

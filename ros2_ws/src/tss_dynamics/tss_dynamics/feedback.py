@@ -243,15 +243,19 @@ class FeedbackController(WinchController):
         self._mass = planar_dumbbell.reduced_mass(m1, m2)
         self._tension = (scenario.planner.tension_min_n, scenario.planner.tension_max_n)
         self._scenario = scenario
+        self._ea = scenario.tether.axial_stiffness_n
+        self._plan_tension = _planned_tension(law, self.design.times, self._mass, self._w)
+        self._guard = None
         self.replan_request = None
         """``(t, L, L', theta, theta')`` of a re-plan asked for and not yet answered, else
         None (``winch.feedback.replan_threshold_rad``; at most one per run)."""
         self._replan_asked = False
 
     def observe(self, t: float, length: float, velocity: float, theta: float,
-                theta_dot: float) -> None:
+                theta_dot: float, tether=None) -> None:
         """Take a measured state at time ``t`` [s, m, m/s, rad, rad/s]; used when a sample
-        is due."""
+        is due.  ``tether``: the measured ``(span, span_rate, tension)`` of the tether
+        (:func:`tether_measurement`) for the tension guard, None without one."""
         self._last_state_t = float(t)
         if self.mode != "feedback":
             self._switch(t, "feedback", "state input restored")
@@ -259,6 +263,11 @@ class FeedbackController(WinchController):
             return
         self._next_sample = t + self.sample_period
         self._state = (float(length), float(theta), float(theta_dot))
+        self._guard = None
+        if tether is not None:   # the window in command terms: less the winch's measured error
+            last = self.limiter.last
+            offset = (last.end_velocity if last is not None else float(self.law.velocity(t))) - velocity
+            self._guard = tuple(v + offset for v in self._guard_window(t, length, *tether))
         x_ref, k = self.design.at(t)
         dx = np.array([length, velocity, theta, theta_dot]) - x_ref
         self.correction = float(-k @ dx)
@@ -287,6 +296,7 @@ class FeedbackController(WinchController):
             self._record(t, "replan_refused", reason or "no plan")
             return
         self.law, self.design = law, gains
+        self._plan_tension = _planned_tension(law, gains.times, self._mass, self._w)
         if self._state is not None:
             length, theta, theta_dot = self._state
             x_ref, k = self.design.at(t)
@@ -301,9 +311,28 @@ class FeedbackController(WinchController):
 
     def observe_snapshot(self, snap) -> None:
         """:meth:`observe` of a model snapshot (deployed length, winch velocity, in-plane
-        angle and its rate)."""
+        angle and its rate, and the tether's span, span rate and tension at the winch)."""
         self.observe(snap.t, snap.deployed_length, snap.deployment_velocity, snap.in_plane_angle,
-                     in_plane_angle_rate(snap))
+                     in_plane_angle_rate(snap),
+                     tether_measurement(snap.node_positions, snap.node_velocities,
+                                        snap.tension_master))
+
+    def _guard_window(self, t, length, span, span_rate, tension):
+        """``(lowest, highest)`` pay-out velocity the tension guard allows until the next
+        sample [m/s] (module docstring); infinite where it does not act."""
+        plan_t = float(np.interp(t, self.design.times, self._plan_tension)) if t < self.design.times[-1] \
+            else float(self._plan_tension[-1])
+        compliance = length / self._ea
+        stretch = span - length
+        lo, hi = -math.inf, math.inf
+        gain = self.settings.slack_gain_1_s
+        floor = self.settings.slack_guard_fraction * plan_t
+        if floor > 0.0 and tension < floor and stretch < floor * compliance:
+            hi = span_rate + gain * (stretch - floor * compliance)
+        t_max = self._tension[1]
+        if tension > t_max:
+            lo = span_rate + gain * (stretch - t_max * compliance)
+        return lo, hi
 
     def _switch(self, t, mode, reason):
         self.mode = mode
@@ -332,7 +361,12 @@ class FeedbackController(WinchController):
         v0 = min(max(v0, w.velocity_min_m_s), w.velocity_max_m_s)
         a = (float(self.law.velocity(t1)) - float(self.law.velocity(t0))) / self.period
         a = self._within_tension(a + self.correction)
-        a = min(max(a, -w.acceleration_max_m_s2), w.acceleration_max_m_s2)
+        v1 = v0 + a * self.period
+        if self.mode == "feedback" and self._guard is not None:
+            lo, hi = self._guard
+            v1 = min(max(v1, lo), hi)
+            self._guard = (-math.inf, hi)   # the over-tension match is one period's jump
+        a = min(max((v1 - v0) / self.period, -w.acceleration_max_m_s2), w.acceleration_max_m_s2)
         v1 = min(max(v0 + a * self.period, w.velocity_min_m_s), w.velocity_max_m_s)
         return v0, (v1 - v0) / self.period
 
@@ -357,6 +391,39 @@ def tension_acceleration_bounds(mass, w, length, theta, theta_dot, t_min, t_max)
     return radial - t_max / mass, radial - t_min / mass
 
 
+def _planned_tension(law, times, mass, w):
+    """The plan's tension at ``times`` [N]: its ``tension`` column, else the dumbbell's
+    (:func:`planar_dumbbell.radial_acceleration`) along the planned state."""
+    cols = getattr(law, "columns", None) or {}
+    for name in ("tension", "tension_n"):
+        if name in cols and len(cols[name]) == len(times):
+            return np.asarray(cols[name], dtype=float)
+    c = plan_columns(law)
+    acc = np.asarray(law.acceleration(c["t"]), dtype=float)
+    radial = planar_dumbbell.radial_acceleration(c["length"], c["theta_dot"], np.cos(c["theta"]), w)
+    return mass * (radial - acc)
+
+
+def tether_measurement(node_positions, node_velocities, tension: float):
+    """``(span, span_rate, tension)`` of the tether for the tension guard: the distance
+    between its end nodes (winch exit, subsatellite attachment) [m], its rate [m/s], and
+    the tension at the winch [N].
+
+    Parameters
+    ----------
+    node_positions, node_velocities : array_like, shape (n, 3)
+        Tether nodes from the winch exit, orbital frame [m], [m/s] (a snapshot's, or
+        ``TetherState``'s).
+    tension : float
+        Tension at the winch [N].
+    """
+    p = np.asarray(node_positions, dtype=float)
+    v = np.asarray(node_velocities, dtype=float)
+    rel, vel = p[-1] - p[0], v[-1] - v[0]
+    span = float(np.linalg.norm(rel))
+    return span, (float(rel @ vel) / span if span > 0.0 else 0.0), float(tension)
+
+
 def make_controller(law, scenario) -> WinchController:
     """The winch controller of ``scenario.winch.mode`` for ``law``.
 
@@ -371,4 +438,5 @@ def make_controller(law, scenario) -> WinchController:
 
 
 __all__ = ["Design", "FeedbackController", "FeedbackDesignError", "design",
-           "linearisation", "make_controller", "plan_columns", "tension_acceleration_bounds"]
+           "linearisation", "make_controller", "plan_columns", "tension_acceleration_bounds",
+           "tether_measurement"]

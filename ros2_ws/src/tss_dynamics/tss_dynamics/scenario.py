@@ -286,6 +286,13 @@ class FeedbackSettings:
     replan_threshold_rad: float = field(default=0.0, metadata={"min": 0.0})
     """An angle error from the plan above this asks the planner once for a new plan from
     the measured state to the same end state and time [rad]; 0: never."""
+    slack_guard_fraction: float = field(default=0.5, metadata={"min": 0.0, "max": 1.0})
+    """Tension guard (docs/closed-loop.md): below this fraction of the planned tension, with
+    the tether no more stretched than that tension would stretch it, the pay-out is held
+    at the measured separation rate or below; 0 switches the lower guard off [-]."""
+    slack_gain_1_s: float = field(default=0.2, metadata={"min": 0.0})
+    """Rate at which the tension guard takes up a stretch shortfall (slack) or excess
+    [1/s]; its loop factor per feedback sample, slack_gain_1_s / rate_hz, must be below 2."""
 
 
 @dataclass
@@ -308,6 +315,10 @@ class WinchSettings:
         if self.mode == "feedback" and self.feedback.rate_hz * self.control_period_s > 1.0 + 1e-9:
             raise ValueError(f"feedback.rate_hz = {self.feedback.rate_hz:g} Hz exceeds the control "
                              f"rate 1 / control_period_s = {1.0 / self.control_period_s:g} Hz")
+        if self.mode == "feedback" and self.feedback.slack_gain_1_s >= 2.0 * self.feedback.rate_hz:
+            raise ValueError(f"feedback.slack_gain_1_s = {self.feedback.slack_gain_1_s:g} 1/s is not "
+                             f"below 2 rate_hz = {2.0 * self.feedback.rate_hz:g} 1/s: the tension "
+                             f"guard's sampled slack take-up would diverge")
         if self.velocity_min_m_s > self.velocity_max_m_s:
             raise ValueError(f"velocity_min_m_s = {self.velocity_min_m_s:g} exceeds "
                              f"velocity_max_m_s = {self.velocity_max_m_s:g}")

@@ -53,7 +53,7 @@ from tss_msgs.srv import PlanDeployment
 
 from tss_dynamics import cdr, convert, horizon
 from tss_dynamics.deployment import DeploymentError, ProfileLaw, WinchController, make_law
-from tss_dynamics.feedback import FeedbackDesignError, make_controller
+from tss_dynamics.feedback import FeedbackDesignError, make_controller, tether_measurement
 from tss_dynamics.guard import guard_node
 from tss_dynamics.scenario import load_scenario
 from tss_dynamics.spin import run_node
@@ -322,8 +322,12 @@ class WinchNode(Node):
         t = msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec
         self.state_t = t
         if self.controller is not None and hasattr(self.controller, "observe"):
+            nodes = [(p.x, p.y, p.z) for p in msg.node_positions]
+            rates = [(v.x, v.y, v.z) for v in msg.node_velocities]
             self.controller.observe(t, msg.deployed_length, msg.deployment_velocity,
-                                    msg.in_plane_angle, msg.in_plane_angle_rate)
+                                    msg.in_plane_angle, msg.in_plane_angle_rate,
+                                    tether_measurement(nodes, rates, msg.tension_master)
+                                    if len(nodes) >= 2 and len(rates) == len(nodes) else None)
             if self.controller.replan_request is not None:
                 self._ask_replan()
         if self.pending_k is not None and self.controller is not None:
