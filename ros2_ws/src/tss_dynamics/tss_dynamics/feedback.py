@@ -36,7 +36,10 @@ sampled at ``winch.feedback.rate_hz`` and fed through the winch limits with a
 continuous velocity (:class:`FeedbackController`); the acceleration is also kept where
 the nominal dumbbell's tension at the sampled state stays within the plan's tension
 bounds (:func:`tension_acceleration_bounds`), so the correction never slackens the
-tether on the model it was designed on.  The design refuses a Riccati
+tether on the model it was designed on.  On a deployment, a tension guard from the
+measured tether (span, span rate, tension at the winch) bounds the pay-out velocity so
+that a flexible tether is neither paid out slack nor snatched above the plan's bound
+(:meth:`FeedbackController._guard_window`, docs/closed-loop.md).  The design refuses a Riccati
 solve that fails or leaves P not positive semi-definite, and an end-state loop
 ``A - B K`` that is not asymptotically stable.
 
@@ -255,7 +258,8 @@ class FeedbackController(WinchController):
                 theta_dot: float, tether=None) -> None:
         """Take a measured state at time ``t`` [s, m, m/s, rad, rad/s]; used when a sample
         is due.  ``tether``: the measured ``(span, span_rate, tension)`` of the tether
-        (:func:`tether_measurement`) for the tension guard, None without one."""
+        (:func:`tether_measurement`) for the tension guard (on a plan that deploys, not
+        on a retrieval), None without one."""
         self._last_state_t = float(t)
         if self.mode != "feedback":
             self._switch(t, "feedback", "state input restored")
@@ -264,7 +268,10 @@ class FeedbackController(WinchController):
         self._next_sample = t + self.sample_period
         self._state = (float(length), float(theta), float(theta_dot))
         self._guard = None
-        if tether is not None:   # the window in command terms: less the winch's measured error
+        ref = self.design.reference
+        if tether is not None and ref[-1, 0] >= ref[0, 0]:
+            # deployment only (docs/closed-loop.md); the window in command terms, less the
+            # winch's measured error
             last = self.limiter.last
             offset = (last.end_velocity if last is not None else float(self.law.velocity(t))) - velocity
             self._guard = tuple(v + offset for v in self._guard_window(t, length, *tether))
