@@ -95,3 +95,24 @@ def test_a_negative_threshold_is_refused_with_the_entry_named():
 
     with pytest.raises(SettingsError, match="winch.feedback.replan_threshold_rad"):
         load_scenario("default", {"winch": {"feedback": {"replan_threshold_rad": -0.1}}})
+
+
+def test_the_plan_flown_is_the_first_plan_up_to_the_replan_then_the_replan():
+    """planning.flown_plan on two hand-made profiles (mission-time samples): the first
+    plan's samples before the re-plan's first time, then the re-plan's; a field one of
+    them leaves empty is empty in the result."""
+    from tss_bringup.planning import flown_plan
+    from tss_dynamics import convert
+
+    t1, t2 = np.arange(0.0, 11.0), np.arange(4.5, 12.0)
+    first = convert.profile_message(0.0, "improved", t1, 10 + t1, t1 * 0 + 1, t1 * 0, t1 * 0 + 0.1,
+                                    t1 * 0.01, t1 * 0, 1.0, 0.0)
+    second = convert.profile_message(4.5, "improved", t2, 20 + t2, t2 * 0 + 2, t2 * 0, [],
+                                     t2 * 0.02, t2 * 0, 2.0, 0.0)
+    plan = flown_plan([first, second])
+    assert plan["plans"] == 2 and plan["starts"] == [0.0, 4.5] and plan["stamp_s"] == 0.0
+    np.testing.assert_array_equal(plan["time"], np.concatenate([t1[:5], t2]))
+    np.testing.assert_array_equal(plan["length"], np.concatenate([10 + t1[:5], 20 + t2]))
+    np.testing.assert_allclose(plan["theta"], np.concatenate([t1[:5] * 0.01, t2 * 0.02]))
+    assert plan["tension"].size == 0
+    assert flown_plan([]) is None

@@ -258,8 +258,8 @@ class FeedbackController(WinchController):
                 theta_dot: float, tether=None) -> None:
         """Take a measured state at time ``t`` [s, m, m/s, rad, rad/s]; used when a sample
         is due.  ``tether``: the measured ``(span, span_rate, tension)`` of the tether
-        (:func:`tether_measurement`) for the tension guard (on a plan that deploys, not
-        on a retrieval), None without one."""
+        (:func:`tether_measurement`) for the tension guard (on a retrieval only its
+        over-tension bound), None without one."""
         self._last_state_t = float(t)
         if self.mode != "feedback":
             self._switch(t, "feedback", "state input restored")
@@ -268,13 +268,14 @@ class FeedbackController(WinchController):
         self._next_sample = t + self.sample_period
         self._state = (float(length), float(theta), float(theta_dot))
         self._guard = None
-        ref = self.design.reference
-        if tether is not None and ref[-1, 0] >= ref[0, 0]:
-            # deployment only (docs/closed-loop.md); the window in command terms, less the
-            # winch's measured error
+        if tether is not None:   # the window in command terms, less the winch's measured error
             last = self.limiter.last
             offset = (last.end_velocity if last is not None else float(self.law.velocity(t))) - velocity
-            self._guard = tuple(v + offset for v in self._guard_window(t, length, *tether))
+            lo, hi = self._guard_window(t, length, *tether)
+            ref = self.design.reference
+            if ref[-1, 0] < ref[0, 0]:
+                hi = math.inf    # a retrieval: no slack take-up (docs/closed-loop.md)
+            self._guard = (lo + offset, hi + offset)
         x_ref, k = self.design.at(t)
         dx = np.array([length, velocity, theta, theta_dot]) - x_ref
         self.correction = float(-k @ dx)
