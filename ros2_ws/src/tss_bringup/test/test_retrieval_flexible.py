@@ -13,12 +13,12 @@ the plan is more than twice the initial 3 deg (Coriolis pumping on retrieval; me
 stays below 1.5 x 3 deg (measured 3.8 deg) and its end state is within 1 m and 0.5 deg
 of the plan's.  The open loop also ends 5 m short (the 1 % winch error on the 500 m
 reeled in, to 0.1 m) and over the plan's last 500 s its winch tension is below half
-the plan's 1 mN floor more than 90 % of the time (measured 100 % on both models; the
-feedback: less than 50 %, measured 30 %), and an element is slack for more than 150 s
-(measured 218 s ANCF-ALE, 412 s lumped; a count that moves by tens of percent with
-small changes, as a tether hovering at zero tension does), the feedback's for less than
-a quarter of that (6 s, 71 s: the lumped chain counts a segment slack more readily at
-the plan's 1 mN floor).  Retrieval through the
+the plan's 1 mN floor more than 90 % of the time (measured 99 % and 100 %; the
+feedback: less than 50 %, measured 18 % and 27 %), and an element is slack for more
+than 150 s (measured 449 s ANCF-ALE, 408 s lumped; a count that moves by tens of
+percent with small changes, as a tether hovering at zero tension does), the feedback's
+for less than a quarter of that (4 s, 82 s: the lumped chain counts a segment slack
+more readily at the plan's 1 mN floor).  Retrieval through the
 winch: the mesh ends with fewer nodes than it started (elements merged).
 """
 
