@@ -16,7 +16,8 @@ import math
 import numpy as np
 
 from tss_bringup import closed_loop
-from tss_bringup.analysis.bagdata import bag_custom_data
+from tss_bringup.analysis.bagdata import bag_custom_data, load_bag
+from tss_bringup.bagio import read_messages
 from tss_bringup.planning import make_law, replanner
 from tss_bringup.simulate import simulate
 from tss_dynamics import runner
@@ -72,6 +73,20 @@ def test_simulate_records_the_replan_in_the_bag(tmp_path):
     assert [e[1] for e in events] == ["replan_requested", "replanned"]
     row = closed_loop.row(tmp_path / "bag")
     assert abs(row["final_length_error_m"]) < 1.0
+    # the re-plan is on /tss/plan after the first plan, at its request time, starting
+    # from the measured 3 deg; the report compares against it (the plan flown), so the
+    # flight's largest angle error from the plan is the tracking error (< 0.5 deg as in
+    # the offline test), not the 3 deg from the first plan
+    plans = [(m.log_time_ns, m.msg) for m in read_messages(tmp_path / "bag", ["/tss/plan"])]
+    assert len(plans) == 2
+    (ns0, first), (ns1, second) = plans
+    t_replan = events[1][0]
+    assert ns1 == round(t_replan * 1e9) and second.time[0] == t_replan
+    assert abs(first.in_plane_angle[0]) < 1e-9
+    assert abs(math.degrees(second.in_plane_angle[0]) - 3.0) < 1e-6
+    assert load_bag(tmp_path / "bag").plan["plans"] == 2
+    assert row["max_angle_error_deg"] < 0.5
+    assert abs(math.degrees(closed_loop.read_plan(tmp_path / "bag")["theta"][0]) - 3.0) < 1e-6
 
 
 def test_a_negative_threshold_is_refused_with_the_entry_named():
@@ -80,3 +95,24 @@ def test_a_negative_threshold_is_refused_with_the_entry_named():
 
     with pytest.raises(SettingsError, match="winch.feedback.replan_threshold_rad"):
         load_scenario("default", {"winch": {"feedback": {"replan_threshold_rad": -0.1}}})
+
+
+def test_the_plan_flown_is_the_first_plan_up_to_the_replan_then_the_replan():
+    """planning.flown_plan on two hand-made profiles (mission-time samples): the first
+    plan's samples before the re-plan's first time, then the re-plan's; a field one of
+    them leaves empty is empty in the result."""
+    from tss_bringup.planning import flown_plan
+    from tss_dynamics import convert
+
+    t1, t2 = np.arange(0.0, 11.0), np.arange(4.5, 12.0)
+    first = convert.profile_message(0.0, "improved", t1, 10 + t1, t1 * 0 + 1, t1 * 0, t1 * 0 + 0.1,
+                                    t1 * 0.01, t1 * 0, 1.0, 0.0)
+    second = convert.profile_message(4.5, "improved", t2, 20 + t2, t2 * 0 + 2, t2 * 0, [],
+                                     t2 * 0.02, t2 * 0, 2.0, 0.0)
+    plan = flown_plan([first, second])
+    assert plan["plans"] == 2 and plan["starts"] == [0.0, 4.5] and plan["stamp_s"] == 0.0
+    np.testing.assert_array_equal(plan["time"], np.concatenate([t1[:5], t2]))
+    np.testing.assert_array_equal(plan["length"], np.concatenate([10 + t1[:5], 20 + t2]))
+    np.testing.assert_allclose(plan["theta"], np.concatenate([t1[:5] * 0.01, t2 * 0.02]))
+    assert plan["tension"].size == 0
+    assert flown_plan([]) is None
