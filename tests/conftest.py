@@ -9,10 +9,10 @@ from rosproc import NodeProcess
 
 
 def pytest_collection_modifyitems(config, items):
-    """Modules marked ``long_fixture`` first, each kept whole and in order: ``./tss test``
+    """Modules marked ``long_module`` first, each kept whole and in order: ``./tss test``
     hands whole modules to its workers (``--dist loadfile``) in collection order, so a
     long module collected last would run alone at the end of the suite."""
-    items.sort(key=lambda item: item.get_closest_marker("long_fixture") is None)
+    items.sort(key=lambda item: item.get_closest_marker("long_module") is None)
 
 
 @pytest.fixture

@@ -18,7 +18,7 @@ from tss_bringup.analysis.transients import attitude_angle_deg
 from tss_bringup.simulate import simulate
 from tss_dynamics.scenario import load_scenario
 
-pytestmark = pytest.mark.long_fixture
+pytestmark = pytest.mark.long_module
 
 END_53_S = 4500.0
 """End of the shortened Sec. 5.3 runs [s] (scenarios: 10 000 s)."""

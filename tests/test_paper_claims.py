@@ -45,7 +45,7 @@ from tss_bringup.simulate import simulate
 from tss_dynamics.analytic import orbital_rate
 from tss_dynamics.scenario import load_scenario
 
-pytestmark = pytest.mark.long_fixture
+pytestmark = pytest.mark.long_module
 
 END_S = 6500.0
 """End of the shortened Sec. 5.2 runs [s] (scenarios: 10 000 s)."""

@@ -19,11 +19,14 @@ slack for more than 10 s after the first 2 s (the ejection's rebound, measured 1
 """
 
 import numpy as np
+import pytest
 
 from tss_bringup import closed_loop
 from tss_bringup.analysis.bagdata import load_bag
 from tss_bringup.simulate import simulate
 from tss_dynamics.scenario import load_scenario
+
+pytestmark = pytest.mark.long_module
 
 END_S = 3200.0
 
