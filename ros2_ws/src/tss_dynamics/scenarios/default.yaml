@@ -42,7 +42,7 @@ tether:
   density_kg_m3: 970.0       # material density [kg/m^3] (UHMWPE); 0.76 g/m
   youngs_modulus_pa: 3.0e+10 # Young's modulus E [Pa]; effective modulus of a braided UHMWPE tether (~30 % of the fibre's), EA = 2.4e4 N
   damping_n_s: 2000.0        # Kelvin-Voigt coefficient c of N = EA eps + c eps_dot [N s]; ~4 % of critical on the 600 m axial mode
-  bending: true              # include the bending term EJ kappa (J of the solid section)
+  bending: true              # include the bending term EJ kappa (J of the solid section); ancf: in the elements; lumped: a bending spring at every interior bead (physics.md §8)
   material_law: tension_only_gated  # tension_only_gated: N = max(0, EA eps + c eps_dot) and N = 0 while eps <= 0: a slack tether carries no force, damping included (physics.md) | tension_only: N = max(0, EA eps + c eps_dot) | symmetric: the tether may push
   slack_smoothing_strain: 1.0e-07   # half-width of the strain band smoothing the tension-only kink [-]
   tension_ignored: false     # switch the tether forces off (paper Sec. 5.1.1 verification)

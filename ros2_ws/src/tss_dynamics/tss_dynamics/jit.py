@@ -20,7 +20,7 @@ from pathlib import Path
 import numba
 
 KERNEL_MODULES = ("jit.py", "orbit.py", "element.py", "tether.py", "satellite.py",
-                  "banded.py", "integrator.py")
+                  "banded.py", "integrator.py", "lumped_bending.py")
 """Source files whose Numba functions call each other (the cache key)."""
 
 

@@ -25,8 +25,14 @@ segments j >= 1 put ``rhoA l_j / 2`` on each end; the master has ``m1 - rhoA P(t
 (``P = int v dt``, m1 includes the stored tether), the subsatellite ``m2`` plus its
 share.  Material leaves the winch at ``v_exit = v_0 + v e_0``: the master feels
 ``-rhoA v^2 e_0``, bead 1 ``rhoA v (v_exit - v_1)``, so the total momentum is conserved
-and the master sees ``N_0 - rhoA v^2``, the continuum result.  The bending stiffness
-(``tether.bending``) is not modelled: a bead chain has none.
+and the master sees ``N_0 - rhoA v^2``, the continuum result.
+
+Bending (``tether.bending``, on by default as in the ANCF model, with the same
+``EJ = E pi d^4 / 64``): a hinge at every interior bead with the discrete curvature
+``kappa_i = 2 sin(phi_i / 2) / lbar_i`` (MoorDyn v2), energy
+``E_b = sum EJ kappa_i^2 lbar_i / 2`` and forces ``-grad E_b``
+(:mod:`tss_dynamics.lumped_bending`); ``lbar_i`` is the mean unstretched length of the
+two segments, the winch segment's current one included.  Zero for a straight chain.
 
 Insertion: when ``l_0`` exceeds ``tether.insert_length_m`` a bead is put on the chord at
 material distance ``tether.element_length_m`` from bead 1 (both new segments keep the
@@ -70,6 +76,7 @@ import numpy as np
 
 from tss_dynamics import lumped_kernels as lk
 from tss_dynamics.dispersion import disturbance_spans
+from tss_dynamics.lumped_bending import bending_forces
 from tss_dynamics.interface import (BodyState, Snapshot, SolverFailure, TetherModel,
                                     check_advance, relative_angles, slack_count)
 from tss_dynamics.orbit import Orbit
@@ -105,7 +112,7 @@ class LumpedModel(TetherModel):
     ----------
     scenario : tss_dynamics.scenario.Scenario
         Uses ``orbit``, the masses, ``tether`` (diameter, density, E, damping,
-        ``tension_ignored``, element / insert / merge lengths), ``initial`` and
+        ``bending``, ``tension_ignored``, element / insert / merge lengths), ``initial`` and
         ``lumped``.
     initial_velocity : float, optional
         Pay-out velocity at t = 0 [m/s], the default separation rate; by default the
@@ -147,6 +154,8 @@ class LumpedModel(TetherModel):
         p[lk.P_INSERT], p[lk.P_MERGE] = ts.insert_length_m, ts.merge_length_m
         p[lk.P_UX:lk.P_UZ + 1] = u
         p[lk.P_MINLEN], p[lk.P_MAXEV] = 0.5 * MIN_WINCH_LENGTH_M, ls.max_events_per_advance
+        self.EJ = ts.bending_stiffness_n_m2 if ts.bending else 0.0
+        p[lk.P_EJ] = self.EJ
         self._p = p
         self._t = 0.0
         self._v = v0
@@ -240,13 +249,17 @@ class LumpedModel(TetherModel):
 
     def integrals(self) -> dict:
         """``mass`` [kg], ``momentum`` (3) [kg m/s], ``kinetic`` [J] (relative to the
-        orbital frame) and ``strain`` energy ``sum EA l eps^2 / 2`` over taut segments [J]."""
+        orbital frame), ``strain`` energy ``sum EA l eps^2 / 2`` over taut segments [J]
+        and ``bending`` energy ``E_b`` (:mod:`tss_dynamics.lumped_bending`) [J]."""
         m = self.masses()
         d = np.linalg.norm(np.diff(self.X, axis=0), axis=1)
         eps = np.maximum(d / self.lengths - 1.0, 0.0)
+        ej = 0.0 if self.scenario.tether.tension_ignored else self.EJ
+        bend = bending_forces(self.X, self.lengths, self.lengths[0], ej, np.zeros_like(self.X),
+                              False, np.zeros((2, 1, 3, 3)), np.empty(3), np.empty(3))
         return {"mass": float(m.sum()), "momentum": m @ self.V,
                 "kinetic": 0.5 * float(m @ np.einsum("ij,ij->i", self.V, self.V)),
-                "strain": 0.5 * self.EA * float(self.lengths @ eps ** 2)}
+                "strain": 0.5 * self.EA * float(self.lengths @ eps ** 2), "bending": float(bend)}
 
     # ------------------------------------------------------------------ stepping
     def advance(self, t_end: float, velocity: float, acceleration: float = 0.0) -> None:

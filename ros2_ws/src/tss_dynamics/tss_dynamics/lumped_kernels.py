@@ -9,22 +9,14 @@ system of 3 x 3 blocks (size 3 (n + 1)), with the error estimate filtered throug
 same matrix, and with event location of every segment's ``eps = 0`` crossing (see
 :func:`advance_chain`).
 
-Segment j (beads j, j + 1), unstretched length ``l_j`` (``l_0(t)`` grows with the
-pay-out ``v(t)``): ``d = x_{j+1} - x_j``, ``e = d / |d|``, ``eps = (|d| - l) / l``,
-``eps_dot = e . (v_{j+1} - v_j) / l - |d| l_dot / l^2``; axial force
-
-    N = max(0, EA eps + c eps_dot)   while eps > 0,        N = 0   while eps <= 0.
-
-Bead masses: segments j >= 1 put ``rhoA l_j / 2`` on each end bead, the winch segment
-puts ``rhoA l_0`` on bead 1; the master has ``m1 - rhoA P(t)`` (``P = int v dt``) and
-the subsatellite ``m2`` on top.  Pay-out momentum: material leaves the winch at
-``v_exit = v_0 + v e_0``; with ``mdot = rhoA v`` the master feels ``-mdot v e_0`` and
-bead 1 ``mdot (v_exit - v_1)``, so the total momentum is conserved.
+The equations (segment strain and the tension-only law, bead masses, the momentum of
+the pay-out) are those of :mod:`tss_dynamics.lumped`; the bending springs at the
+interior beads are in :mod:`tss_dynamics.lumped_bending`.
 
 The Numba cache of these kernels is the one of :mod:`tss_dynamics.jit` (keyed on the
-ANCF kernel sources, which include :mod:`tss_dynamics.orbit` whose
-:func:`~tss_dynamics.orbit.field_rows` is called here); Numba itself invalidates them
-when this file changes.
+kernel sources, which include :mod:`tss_dynamics.orbit` and
+:mod:`tss_dynamics.lumped_bending` called here); Numba itself invalidates them when
+this file changes.
 """
 
 from __future__ import annotations
@@ -34,12 +26,13 @@ import math
 import numpy as np
 
 from tss_dynamics.jit import njit
+from tss_dynamics.lumped_bending import KB_DIAG, KB_UPPER, add_stiffness_product, bending_forces
 from tss_dynamics.orbit import field_rows
 
 # parameter vector p
 (P_EA, P_C, P_RHOA, P_M1, P_M2, P_TI, P_RTOL, P_ATOLX, P_ATOLV, P_STRAIN, P_HMAX, P_HMIN,
- P_INSERT, P_MERGE, P_UX, P_UY, P_UZ, P_MINLEN, P_MAXEV, P_FX, P_FY, P_FZ) = range(22)
-N_PARAMS = 22       # P_FX..P_FZ: external force on the subsatellite bead, orbital frame [N]
+ P_INSERT, P_MERGE, P_UX, P_UY, P_UZ, P_MINLEN, P_MAXEV, P_FX, P_FY, P_FZ, P_EJ) = range(23)
+N_PARAMS = 23       # P_FX..P_FZ: force on the subsatellite bead, orbital frame [N]; P_EJ [N m^2]
 # pay-out law tl: v(t) = tl[1] + tl[2] (t - tl[0]); tl[3] = time of (l0, P) = (tl[4], tl[5])
 TL_TREF, TL_VREF, TL_AREF, TL_TCUR, TL_L0, TL_P = range(6)
 # statistics
@@ -112,7 +105,8 @@ def axial_forces(X, V, lengths, l0, vpay, p, N):
 
 
 @njit(cache=True)
-def chain_forces(X, V, lengths, l0, vpay, mode, m, p, fcode, fpar, F, jac, G, H, AR, AV, sx, sj):
+def chain_forces(X, V, lengths, l0, vpay, mode, m, p, fcode, fpar, F, jac, G, H, AR, AV, KB, sx,
+                 sj):
     """Forces on the beads [N] into ``F``; with ``jac`` also their Jacobian blocks.
 
     Segment j uses the frozen ``mode[j]`` (1, taut: ``N = max(0, EA eps + c eps_dot)``
@@ -121,7 +115,8 @@ def chain_forces(X, V, lengths, l0, vpay, mode, m, p, fcode, fpar, F, jac, G, H,
     ``max(0, .)`` is left to Newton (a crossing of ``EA eps + c eps_dot = 0`` at
     ``eps > 0`` is continuous in N, and a segment relaxing faster than ``EA / c``
     slides along it).  ``G[j] = d(N e)/d d`` [N/m], ``H[j] = d(N e)/d(dv)`` [N s/m];
-    ``AR[i]``, ``AV[i]`` the field's ``da/dr`` [1/s^2] and ``da/dv`` [1/s] of bead i.
+    ``AR[i]``, ``AV[i]`` the field's ``da/dr`` [1/s^2] and ``da/dv`` [1/s] of bead i;
+    ``KB`` the bending stiffness of :func:`tss_dynamics.lumped_bending.bending_forces`.
     """
     nb = X.shape[0]
     e = np.empty(3)
@@ -167,6 +162,7 @@ def chain_forces(X, V, lengths, l0, vpay, mode, m, p, fcode, fpar, F, jac, G, H,
                     H[j, k, q] = p[P_C] / l * e[k] * e[q]
     for k in range(3):
         F[nb - 1, k] += p[P_FX + k]
+    bending_forces(X, lengths, l0, p[P_EJ] if p[P_TI] == 0.0 else 0.0, F, jac, KB, e, sx[0])
     # momentum of the paid-out material
     mdot = p[P_RHOA] * vpay
     if mdot != 0.0:
@@ -197,7 +193,7 @@ def _inv3(A, out):
 
 
 @njit(cache=True)
-def factor_matrix(m, G, H, AR, AV, hd, D, Lo, Up, Dinv, C):
+def factor_matrix(m, G, H, AR, AV, KB, hd, D, Lo, Up, Dinv, C):
     """Assemble ``S = M - hd dF/dv - hd^2 dF/dx`` (block tridiagonal) and factor it.
 
     Block Thomas algorithm without pivoting (``S`` is the mass matrix plus
@@ -209,9 +205,10 @@ def factor_matrix(m, G, H, AR, AV, hd, D, Lo, Up, Dinv, C):
     for i in range(nb):
         for k in range(3):
             for q in range(3):
-                D[i, k, q] = (m[i] if k == q else 0.0) - m[i] * (hd * AV[i, k, q] + h2 * AR[i, k, q])
-                Lo[i, k, q] = 0.0
-                Up[i, k, q] = 0.0
+                D[i, k, q] = ((m[i] if k == q else 0.0) - m[i] * (hd * AV[i, k, q] + h2 * AR[i, k, q])
+                              + h2 * KB[KB_DIAG, i, k, q])
+                Up[i, k, q] = h2 * KB[KB_UPPER, i, k, q]
+                Lo[i, k, q] = h2 * KB[KB_UPPER, i - 1, q, k] if i > 0 else 0.0
     for j in range(nb - 1):
         for k in range(3):
             for q in range(3):
@@ -259,7 +256,7 @@ def block_solve(Dinv, C, Lo, r, out):
 
 @njit(cache=True)
 def _newton(ti, hd, Xt, Vt, V, Xs, lengths, mode, m, p, fcode, fpar, tl, F, R, dV, Dinv, C, Lo,
-            G, H, AR, AV, sx, sj, stats):
+            G, H, AR, AV, KB, sx, sj, stats):
     """Solve the stage equation ``m (V - Vt) = hd F(Xt + hd V, V)`` for V (in place).
 
     Simplified Newton with the factored matrix; converged when the scaled RMS
@@ -274,7 +271,8 @@ def _newton(ti, hd, Xt, Vt, V, Xs, lengths, mode, m, p, fcode, fpar, tl, F, R, d
         for i in range(nb):
             for k in range(3):
                 Xs[i, k] = Xt[i, k] + hd * V[i, k]
-        chain_forces(Xs, V, lengths, l0, vpay, mode, m, p, fcode, fpar, F, False, G, H, AR, AV, sx, sj)
+        chain_forces(Xs, V, lengths, l0, vpay, mode, m, p, fcode, fpar, F, False, G, H, AR, AV, KB,
+                     sx, sj)
         for i in range(nb):
             for k in range(3):
                 R[i, k] = hd * F[i, k] - m[i] * (V[i, k] - Vt[i, k])
@@ -307,17 +305,17 @@ def _newton(ti, hd, Xt, Vt, V, Xs, lengths, mode, m, p, fcode, fpar, tl, F, R, d
 
 
 @njit(cache=True)
-def _jacobian(t, X, V, lengths, mode, m, p, fcode, fpar, tl, hd, F, G, H, AR, AV, D, Lo, Up, Dinv,
-              C, sx, sj, stats):
+def _jacobian(t, X, V, lengths, mode, m, p, fcode, fpar, tl, hd, F, G, H, AR, AV, KB, D, Lo, Up,
+              Dinv, C, sx, sj, stats):
     vpay, l0, paid = payout(t, tl)
     bead_masses(lengths, l0, paid, p, m)
-    chain_forces(X, V, lengths, l0, vpay, mode, m, p, fcode, fpar, F, True, G, H, AR, AV, sx, sj)
+    chain_forces(X, V, lengths, l0, vpay, mode, m, p, fcode, fpar, F, True, G, H, AR, AV, KB, sx, sj)
     stats[ST_JACOBIANS] += 1
-    return factor_matrix(m, G, H, AR, AV, hd, D, Lo, Up, Dinv, C)
+    return factor_matrix(m, G, H, AR, AV, KB, hd, D, Lo, Up, Dinv, C)
 
 
 @njit(cache=True)
-def _error_norm(X, X3, V3, EX, EV, lengths, l0, p, m, G, AR, Dinv, C, Lo, hd, R, FX, FV, e):
+def _error_norm(X, X3, V3, EX, EV, lengths, l0, p, m, G, AR, KB, Dinv, C, Lo, hd, R, FX, FV, e):
     """Filtered error estimate ``(I - hd J)^-1 est`` in the scaled RMS norm.
 
     Second-order form: ``S ev~ = M ev + hd dF/dx ex``, ``ex~ = ex + hd ev~``; scales:
@@ -338,6 +336,7 @@ def _error_norm(X, X3, V3, EX, EV, lengths, l0, p, m, G, AR, Dinv, C, Lo, hd, R,
                 s += G[j, k, q] * (EX[j + 1, q] - EX[j, q])
             R[j, k] += hd * s
             R[j + 1, k] -= hd * s
+    add_stiffness_product(KB, EX, hd, R)
     block_solve(Dinv, C, Lo, R, FV)
     err = 0.0
     for i in range(nb):
@@ -362,18 +361,18 @@ def _error_norm(X, X3, V3, EX, EV, lengths, l0, p, m, G, AR, Dinv, C, Lo, hd, R,
 (W_F, W_R, W_DV, W_XT, W_VT, W_X2, W_V2, W_A2, W_X3, W_V3, W_A3, W_A1, W_XS, W_EX, W_EV, W_FX,
  W_FV) = range(17)
 N_SLOTS = 17
-B_G, B_H, B_AR, B_AV, B_D, B_LO, B_UP, B_DINV, B_C = range(9)
-N_BLOCKS = 9
+B_G, B_H, B_AR, B_AV, B_D, B_LO, B_UP, B_DINV, B_C, B_KB = range(10)
+N_BLOCKS = 11       # B[B_KB:B_KB + 2]: the bending stiffness (lumped_bending.KB_DIAG, KB_UPPER)
 
 
 @njit(cache=True)
 def _stage(ti, hd, Xt, Vt, V0, V, Xs, lengths, mode, m, p, fcode, fpar, tl, W, B, sx, sj, stats):
     """Newton for one stage from the guess ``V``; if it fails, once more from ``V0`` with
     the Jacobian refreshed at the failed iterate (a segment's ``max(0, .)`` kink)."""
-    G, H, AR, AV = B[B_G], B[B_H], B[B_AR], B[B_AV]
+    G, H, AR, AV, KB = B[B_G], B[B_H], B[B_AR], B[B_AV], B[B_KB:B_KB + 2]
     Dinv, C, Lo = B[B_DINV], B[B_C], B[B_LO]
     if _newton(ti, hd, Xt, Vt, V, Xs, lengths, mode, m, p, fcode, fpar, tl, W[W_F], W[W_R],
-               W[W_DV], Dinv, C, Lo, G, H, AR, AV, sx, sj, stats):
+               W[W_DV], Dinv, C, Lo, G, H, AR, AV, KB, sx, sj, stats):
         return True
     for i in range(m.size):
         for k in range(3):
@@ -381,11 +380,11 @@ def _stage(ti, hd, Xt, Vt, V0, V, Xs, lengths, mode, m, p, fcode, fpar, tl, W, B
             if not math.isfinite(Xs[i, k] + V[i, k]):
                 return False
     if not _jacobian(ti, Xs, V, lengths, mode, m, p, fcode, fpar, tl, hd, W[W_F], G, H, AR, AV,
-                     B[B_D], Lo, B[B_UP], Dinv, C, sx, sj, stats):
+                     KB, B[B_D], Lo, B[B_UP], Dinv, C, sx, sj, stats):
         return False
     V[:, :] = V0
     return _newton(ti, hd, Xt, Vt, V, Xs, lengths, mode, m, p, fcode, fpar, tl, W[W_F], W[W_R],
-                   W[W_DV], Dinv, C, Lo, G, H, AR, AV, sx, sj, stats)
+                   W[W_DV], Dinv, C, Lo, G, H, AR, AV, KB, sx, sj, stats)
 
 
 @njit(cache=True)
@@ -396,10 +395,10 @@ def _step(t, h, X, V, lengths, mode, m, p, fcode, fpar, tl, W, B, sx, sj, e, sta
     """
     nb = m.size
     hd = D_TR * h
-    G, H, AR, AV = B[B_G], B[B_H], B[B_AR], B[B_AV]
+    G, H, AR, AV, KB = B[B_G], B[B_H], B[B_AR], B[B_AV], B[B_KB:B_KB + 2]
     Dinv, C, Lo = B[B_DINV], B[B_C], B[B_LO]
     F, A1 = W[W_F], W[W_A1]
-    if not _jacobian(t, X, V, lengths, mode, m, p, fcode, fpar, tl, hd, F, G, H, AR, AV, B[B_D],
+    if not _jacobian(t, X, V, lengths, mode, m, p, fcode, fpar, tl, hd, F, G, H, AR, AV, KB, B[B_D],
                      Lo, B[B_UP], Dinv, C, sx, sj, stats):
         return False, 1e300
     for i in range(nb):
@@ -436,7 +435,7 @@ def _step(t, h, X, V, lengths, mode, m, p, fcode, fpar, tl, W, B, sx, sj, e, sta
             EX[i, k] = h * (EB1 * V[i, k] + EB2 * V2[i, k] + EB3 * V3[i, k])
             EV[i, k] = h * (EB1 * A1[i, k] + EB2 * A2[i, k] + EB3 * A3[i, k])
     _, l0, _ = payout(t + h, tl)
-    err = _error_norm(X, X3, V3, EX, EV, lengths, l0, p, m, G, AR, Dinv, C, Lo, hd, W[W_R],
+    err = _error_norm(X, X3, V3, EX, EV, lengths, l0, p, m, G, AR, KB, Dinv, C, Lo, hd, W[W_R],
                       W[W_FX], W[W_FV], e)
     return True, err
 

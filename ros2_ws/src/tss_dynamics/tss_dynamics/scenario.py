@@ -146,6 +146,11 @@ class TetherSettings:
         return self.youngs_modulus_pa * self.area_m2
 
     @property
+    def bending_stiffness_n_m2(self) -> float:
+        """``EJ`` with ``J = pi d^4 / 64`` of the solid circular section [N m^2]."""
+        return self.youngs_modulus_pa * math.pi * self.diameter_m ** 4 / 64.0
+
+    @property
     def mass_per_length_kg_m(self) -> float:
         """``rho A`` [kg/m]."""
         return self.density_kg_m3 * self.area_m2
