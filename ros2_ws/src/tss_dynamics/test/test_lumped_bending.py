@@ -88,6 +88,33 @@ def test_stiffness_is_the_hessian_at_a_straight_chain_and_a_straight_chain_is_fr
                 np.testing.assert_allclose(blk[:, q], col[r], rtol=0, atol=1e-6 * scale)
 
 
+
+def test_stiffness_of_a_bent_hinge_is_the_gauss_newton_hessian():
+    """One hinge (three beads) at 40 deg: the blocks against ``k J^T J`` with J the
+    finite-difference Jacobian of ``r = bh - ah`` (E_b = k |r|^2 / 2)."""
+    lengths = np.array([6.0, 9.0])
+    X = np.array([[0.0, 0.0, 0.0], [0.3, 0.1, 6.0], [0.3 + 9.0 * np.sin(0.7), 0.4, 6.0 + 9.0 * np.cos(0.7)]])
+    _, _, K = _forces(X, lengths, lengths[0], jac=True)
+
+    def residual(Y):
+        a, b = Y[1] - Y[0], Y[2] - Y[1]
+        return b / np.linalg.norm(b) - a / np.linalg.norm(a)
+
+    J = np.zeros((3, 9))
+    for c in range(9):
+        Yp, Ym = X.copy().ravel(), X.copy().ravel()
+        Yp[c] += 1e-6
+        Ym[c] -= 1e-6
+        J[:, c] = (residual(Yp.reshape(3, 3)) - residual(Ym.reshape(3, 3))) / 2e-6
+    H = EJ / 7.5 * J.T @ J
+    blk = lambda r, c: H[3 * r:3 * r + 3, 3 * c:3 * c + 3]
+    tol = 1e-6 * np.abs(H).max()
+    for i in range(3):
+        np.testing.assert_allclose(K[KB_DIAG, i], blk(i, i), rtol=0, atol=tol)
+    for i in range(2):
+        np.testing.assert_allclose(K[KB_UPPER, i], blk(i, i + 1), rtol=0, atol=tol)
+
+
 def _chain_scenario(**tether):
     return load_scenario("default", {**FREE, "model": "lumped", "lumped": TIGHT,
                                      "deployment": {"kind": "constant", "velocity_m_s": 0.0},

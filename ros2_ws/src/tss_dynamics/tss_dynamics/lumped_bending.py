@@ -34,8 +34,6 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-
 from tss_dynamics.jit import njit
 
 KB_DIAG, KB_UPPER = 0, 1
@@ -114,30 +112,26 @@ def bending_forces(X, lengths, l0, ej, F, jac, K, ua, ub):
 def _add_stiffness(K, i, kh, ua, la, ub, lb):
     """Gauss-Newton blocks ``kh J^T J`` of hinge i (module docstring), within the band:
     (i-1, i-1) ``AA``, (i-1, i) ``-A (A + B)``, (i, i) ``(A + B)^2``, (i, i+1)
-    ``-(A + B) B``, (i+1, i+1) ``BB``, all times ``kh``."""
-    A = np.empty((3, 3))
-    B = np.empty((3, 3))
+    ``-(A + B) B``, (i+1, i+1) ``BB``, all times ``kh``; in closed form, since
+    ``A A = (I - ah ah^T) / |a|^2`` and
+    ``A B = (I - ah ah^T - bh bh^T + c ah bh^T) / (|a| |b|)`` (``c = ah . bh``)."""
+    c = ua[0] * ub[0] + ua[1] * ub[1] + ua[2] * ub[2]
+    raa, rbb, rab = kh / (la * la), kh / (lb * lb), kh / (la * lb)
     for k in range(3):
         for q in range(3):
             eye = 1.0 if k == q else 0.0
-            A[k, q] = (eye - ua[k] * ua[q]) / la
-            B[k, q] = (eye - ub[k] * ub[q]) / lb
-    for k in range(3):
-        for q in range(3):
-            aa = 0.0
-            ab = 0.0
-            ba = 0.0
-            bb = 0.0
-            for r in range(3):
-                aa += A[k, r] * A[r, q]
-                ab += A[k, r] * B[r, q]
-                ba += B[k, r] * A[r, q]
-                bb += B[k, r] * B[r, q]
-            K[KB_DIAG, i - 1, k, q] += kh * aa
-            K[KB_DIAG, i, k, q] += kh * (aa + ab + ba + bb)
-            K[KB_DIAG, i + 1, k, q] += kh * bb
-            K[KB_UPPER, i - 1, k, q] -= kh * (aa + ab)
-            K[KB_UPPER, i, k, q] -= kh * (ab + bb)
+            pa = eye - ua[k] * ua[q]
+            pb = eye - ub[k] * ub[q]
+            cross = eye - ua[k] * ua[q] - ub[k] * ub[q]
+            aa = raa * pa
+            bb = rbb * pb
+            ab = rab * (cross + c * ua[k] * ub[q])
+            ba = rab * (cross + c * ub[k] * ua[q])
+            K[KB_DIAG, i - 1, k, q] += aa
+            K[KB_DIAG, i, k, q] += aa + ab + ba + bb
+            K[KB_DIAG, i + 1, k, q] += bb
+            K[KB_UPPER, i - 1, k, q] -= aa + ab
+            K[KB_UPPER, i, k, q] -= ab + bb
 
 
 @njit(cache=True)
