@@ -55,6 +55,20 @@ def run_case(scenario_name: str, end_time):
     return out, summary.wall_time_s
 
 
+def prefix(ref: dict, new: dict) -> dict:
+    """The part of ``ref`` covering the snapshots of the (shorter) run ``new``."""
+    count = len(new["t"])
+    out = {}
+    for key, value in ref.items():
+        name, _, index = key.partition("/")
+        if index:
+            if int(index) < count:
+                out[key] = value
+        else:
+            out[key] = value[:count]
+    return out
+
+
 def compare(ref: dict, new: dict, rtol: float):
     """Largest absolute and relative (to the field's scale) difference per field."""
     worst = []
@@ -84,20 +98,24 @@ def main(argv=None) -> int:
     g.add_argument("--compare", type=Path)
     p.add_argument("--rtol", type=float, default=1e-9)
     p.add_argument("--case", action="append", help="run only these case names")
+    p.add_argument("--until", type=float, default=None,
+                   help="--compare: end the runs at this time [s] and compare the saved "
+                        "snapshots up to it (the runs are deterministic, so a shorter run "
+                        "repeats the start of a longer one)")
     args = p.parse_args(argv)
     bad = False
     for name, scenario, end in CASES:
         if args.case and name not in args.case:
             continue
         t0 = time.perf_counter()
-        data, wall = run_case(scenario, end)
+        data, wall = run_case(scenario, args.until if args.compare and args.until else end)
         if args.save:
             args.save.mkdir(parents=True, exist_ok=True)
             np.savez(args.save / f"{name}.npz", **data)
             print(f"{name}: saved {len(data)} arrays ({wall:.1f} s run, "
                   f"{time.perf_counter() - t0:.1f} s in all)", flush=True)
             continue
-        ref = dict(np.load(args.compare / f"{name}.npz"))
+        ref = prefix(dict(np.load(args.compare / f"{name}.npz")), data)
         rows = compare(ref, data, args.rtol)
         top = max(rows, key=lambda r: r[2])
         print(f"{name}: largest relative difference {top[2]:.3g} ({top[0]}), run {wall:.1f} s")

@@ -100,15 +100,15 @@ def force_reference(dyn, out):
     """Largest inertial, force or Gauss-point axial-force magnitude of an assembly [N]
     (the scale of the relative Newton residual)."""
     ref = 0.0
+    fin, fout, _, _, ngp = out     # unpacked once: no reference counting in the loop
     for i in range(dyn.shape[0]):
         if dyn[i]:
-            a = abs(out.fin[i])
-            b = abs(out.fout[i])
+            a = abs(fin[i])
+            b = abs(fout[i])
             if a > ref:
                 ref = a
             if b > ref:
                 ref = b
-    ngp = out.ngp
     for k in range(ngp.shape[0]):
         for j in range(ngp.shape[1]):
             a = abs(ngp[k, j])
@@ -175,15 +175,16 @@ def consistent_accelerations(sys, st, v, vd):
     assemble_system(sys, vec, lengths, v, vd, wts, True, out, ws)
     prescribe_rows(out.ab, dyn, n)
     rhs = np.empty(n)
+    fin, fout, _, ab, _ = out
     for i in range(n):
         coord = dyn[i] == DOF_COORDINATE or dyn[i] == DOF_ROTATION
-        rhs[i] = -(out.fin[i] + out.fout[i]) if coord else 0.0
+        rhs[i] = -(fin[i] + fout[i]) if coord else 0.0
     body_gamma(sys.kinds[0], sys.bpar[0], q, qd, lay.master, lay.lam_master, rhs)
     body_gamma(sys.kinds[1], sys.bpar[1], q, qd, lay.sub, lay.lam_sub, rhs)
-    info = band_lu(out.ab, n, KL, KU, ipiv)
+    info = band_lu(ab, n, KL, KU, ipiv)
     if info != 0:
         return info
-    band_solve(out.ab, n, KL, KU, ipiv, rhs)
+    band_solve(ab, n, KL, KU, ipiv, rhs)
     for i in range(n):
         if dyn[i]:
             qdd[i] = rhs[i]
@@ -191,5 +192,5 @@ def consistent_accelerations(sys, st, v, vd):
             q[i] = rhs[i]
     assemble_system(sys, vec, lengths, v, vd, wts, False, out, ws)
     for i in range(n):
-        fn[i] = out.fout[i] if dyn[i] else 0.0
+        fn[i] = fout[i] if dyn[i] else 0.0
     return 0

@@ -235,8 +235,9 @@ def _point_kernel(bp, slots, vec, field, wts, want_jac, out):
     Ar = np.empty((3, 3))
     Av = np.empty((3, 3))
     _translation_residual(m, slots, vec, field, out, Ar, Av, bp[BP_FORCE:BP_FORCE + 3])
+    phi = out.phi
     for i in range(3):
-        out.phi[il + i] = q[ia + i] - q[ib + i] - bp[BP_OFFSET + i]
+        phi[il + i] = q[ia + i] - q[ib + i] - bp[BP_OFFSET + i]
     if not want_jac:
         return
     _translation_jacobian(m, slots, wts, Ar, Av, out.ab)
@@ -331,21 +332,21 @@ def _rotation_residual(bp, t, slots, q, out):
     imu = ib + 7
     lam = q[il:il + 3]
     mu = q[imu]
-    p = t.p
-    G = t.G
+    p, G, Jar, y, DAd, Ad, px = t.p, t.G, t.Jar, t.y, t.DAd, t.Ad, t.px
+    fin, fout, phi, _, _ = out
     for j in range(4):
         gin = 0.0
         gout = 0.0
         gl = 0.0
         for i in range(3):
-            gin += G[i, j] * t.Jar[i]
-            gout += G[i, j] * t.y[i]
-            gl += t.DAd[i, j] * lam[i]
-        out.fin[ip + j] += 2.0 * gin + kaug * p[j] * t.px
-        out.fout[ip + j] += 2.0 * gout + p[j] * mu - gl
-    out.phi[imu] = 0.5 * (p[0] * p[0] + p[1] * p[1] + p[2] * p[2] + p[3] * p[3] - 1.0)
+            gin += G[i, j] * Jar[i]
+            gout += G[i, j] * y[i]
+            gl += DAd[i, j] * lam[i]
+        fin[ip + j] += 2.0 * gin + kaug * p[j] * px
+        fout[ip + j] += 2.0 * gout + p[j] * mu - gl
+    phi[imu] = 0.5 * (p[0] * p[0] + p[1] * p[1] + p[2] * p[2] + p[3] * p[3] - 1.0)
     for i in range(3):
-        out.phi[il + i] = q[ia + i] - q[ib + i] - t.Ad[i]
+        phi[il + i] = q[ia + i] - q[ib + i] - Ad[i]
 
 
 @njit(cache=True)
@@ -382,6 +383,7 @@ def _torque_rates(bp, t):
     # dy/dp = J (SW dwr - Swr dWb) + Gm (dwr + dWb) - Hn Du ;  dy/dpd = (J SW + Gm) 2 G
     dyp = np.zeros((3, 4))
     dyv = np.zeros((3, 4))
+    G = t.G
     for i in range(3):
         for j in range(4):
             acc_p = 0.0
@@ -391,7 +393,7 @@ def _torque_rates(bp, t):
                 dwb = DWb[k, j]
                 acc_p += (Jd[i] * (SW[i, k] * dwr - Swr[i, k] * dwb) + Gm[i, k] * (dwr + dwb)
                           - Hn[i, k] * Du[k, j])
-                acc_v += (Jd[i] * SW[i, k] + Gm[i, k]) * 2.0 * t.G[k, j]
+                acc_v += (Jd[i] * SW[i, k] + Gm[i, k]) * 2.0 * G[k, j]
             dyp[i, j] = acc_p
             dyv[i, j] = acc_v
     return dyp, dyv, Hn
@@ -412,6 +414,8 @@ def _rotation_jacobian(bp, t, dyp, dyv, slots, q, wts, ab):
     p = t.p
     x = t.x
     G = t.G
+    DAd = t.DAd
+    px = t.px
     cKin = cK / lamc   # fin is not weighted by 1 + alpha
     Gpa = np.empty((3, 4))
     _gmat(x, Gpa)
@@ -439,16 +443,16 @@ def _rotation_jacobian(bp, t, dyp, dyv, slots, q, wts, ab):
                    + cK * (2.0 * Ky[a_, b_] + 2.0 * gdp - 2.0 * Qm[a_, b_])
                    + cC * 2.0 * gdv)
             if a_ == b_:
-                val += cK * mu + cKin * kaug * t.px
+                val += cK * mu + cKin * kaug * px
             ab[KV + a_ - b_, ip + b_] += val
         # multiplier columns: mu and lambda (Phi_p^T = -DA(p, d)^T)
         ab[KV + ip + a_ - imu, imu] += lamc * p[a_]
         for j in range(3):
-            ab[KV + ip + a_ - (il + j), il + j] += -lamc * t.DAd[j, a_]
+            ab[KV + ip + a_ - (il + j), il + j] += -lamc * DAd[j, a_]
         # constraint rows: norm p^T, attachment -DA(p, d)
         ab[KV + imu - (ip + a_), ip + a_] += p[a_]
         for i in range(3):
-            ab[KV + il + i - (ip + a_), ip + a_] += -t.DAd[i, a_]
+            ab[KV + il + i - (ip + a_), ip + a_] += -DAd[i, a_]
 
 
 @njit(cache=True)
@@ -456,16 +460,17 @@ def _torque_position_jacobian(t, Hn, ib, cK, ab):
     """``two_body`` field: the torque depends on ``r``, ``dn/dr = (u x J u) 5 s rho^T /
     |rho|^2 - Hn A^T``; its band entries in the Euler-parameter rows."""
     ip = ib + 3
+    A, G, uJu, rho, s, rn2 = t.A, t.G, t.uJu, t.rho, t.s, t.rn2
     dyr = np.empty((3, 3))
     for i in range(3):
         for j in range(3):
-            hat = Hn[i, 0] * t.A[j, 0] + Hn[i, 1] * t.A[j, 1] + Hn[i, 2] * t.A[j, 2]
-            dyr[i, j] = -(t.s * t.uJu[i] * 5.0 * t.rho[j] / t.rn2 - hat)
+            hat = Hn[i, 0] * A[j, 0] + Hn[i, 1] * A[j, 1] + Hn[i, 2] * A[j, 2]
+            dyr[i, j] = -(s * uJu[i] * 5.0 * rho[j] / rn2 - hat)
     for a_ in range(4):
         for j in range(3):
             val = 0.0
             for k in range(3):
-                val += t.G[k, a_] * dyr[k, j]
+                val += G[k, a_] * dyr[k, j]
             ab[KV + ip + a_ - (ib + j), ib + j] += cK * 2.0 * val
 
 

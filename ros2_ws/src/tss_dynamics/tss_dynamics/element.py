@@ -165,12 +165,12 @@ def element_kernel(vec, b, l, v, vd, tether, field, wts, want_jac, scr, out):
         Gauss points [N].
     """
     q, qd, qdd = vec
-    gx = tether.gx
-    gw = tether.gw
+    tp, ti, gx, gw = tether
+    fcode, fpar = field
     cM, cK, cC, _ = wts
     w4, v3, m3, h6, x6 = scr
     fin, fout, jac, ngp = out
-    rhoA = tether.tp[TP_RHOA]
+    rhoA = tp[TP_RHOA]
     ale = v != 0.0 or vd != 0.0
     for i in range(12):
         fin[i] = 0.0
@@ -204,14 +204,15 @@ def element_kernel(vec, b, l, v, vd, tether, field, wts, want_jac, scr, out):
                 v3[V_A1, i] += g * ek
                 v3[V_A1D, i] += g * edk + gd * ek
                 v3[V_B1, i] += p * ek
-        field_rows(field.code, field.par, v3, V_R, V_RD, V_FA, m3, M_AR, M_AV)
+        field_rows(fcode, fpar, v3, V_R, V_RD, V_FA, m3, M_AR, M_AV)
         m = rhoA * dx
         for k in range(4):
             ms = m * w4[W_S, k]
             for i in range(3):
                 fin[3 * k + i] += ms * v3[V_ACC, i]
                 fout[3 * k + i] += ms * (v3[V_ACCM, i] - v3[V_FA, i])
-        ngp[gq] = elastic_point(scr, dx, tether, wts, want_jac, ale, fout, jac)
+        ngp[gq] = elastic_point(w4, v3, m3, h6, x6, dx, tp, ti, cK, cC, want_jac, ale, fout,
+                                jac)
         if not want_jac:
             continue
         # inertia (mass, mass flow) and field terms: rhoA S_k [ ... ] S_m
@@ -250,12 +251,13 @@ def element_integrals(e, ed, l, v, tether, field, out):
         material velocity ``S e_dot + S_dot e``.
     """
     tp, ti, gx, gw = tether
+    fcode, fpar = field
     w4 = np.zeros((10, 4))
     v3 = np.zeros((12, 3))
     m3 = np.zeros((7, 3, 3))
     for i in range(8):
         out[i] = 0.0
-    w2 = field.par[0] * field.par[0]
+    w2 = fpar[0] * fpar[0]
     for gq in range(gx.shape[0]):
         dx = l * gw[gq]
         shape_rows(gx[gq], l, w4)
@@ -277,7 +279,7 @@ def element_integrals(e, ed, l, v, tether, field, out):
             out[1 + i] += m * v3[V_RD, i]
             vv += v3[V_RD, i] * v3[V_RD, i]
         out[4] += 0.5 * m * vv
-        if field.code == 0:
+        if fcode == 0:
             out[7] += m * (-1.5 * w2 * v3[V_R, 2] ** 2 + 0.5 * w2 * v3[V_R, 1] ** 2)
         if ti[TI_AXIAL] != 0:
             an = math.sqrt(v3[V_A1, 0] ** 2 + v3[V_A1, 1] ** 2 + v3[V_A1, 2] ** 2)

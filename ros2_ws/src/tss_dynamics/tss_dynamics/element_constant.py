@@ -130,16 +130,15 @@ def constant_element_kernel(vec, b, l, tether, field, tables, wts, want_jac, scr
         for i in range(12):
             for j in range(12):
                 jac[i, j] = j0[i, j]
-    _elastic_terms(vec, b, l, tether, tables, wts, want_jac, scr, out)
+    tp, ti, _, gw = tether
+    _elastic_terms(q, qd, b, l, tp, ti, gw, tables.tab, wts.cK, wts.cC, want_jac, scr, out)
 
 
 @njit(cache=True, inline="always")
-def _elastic_terms(vec, b, l, tether, tables, wts, want_jac, scr, out):
-    """The visco-elastic part of :func:`constant_element_kernel`, added to ``out``."""
-    q, qd, _ = vec
-    tp, ti, _, gw = tether
-    tab = tables.tab
-    w4, v3, _, _, _ = scr
+def _elastic_terms(q, qd, b, l, tp, ti, gw, tab, cK, cC, want_jac, scr, out):
+    """The visco-elastic part of :func:`constant_element_kernel`, added to ``out`` (the
+    arrays passed one by one: unpacked once by the caller)."""
+    w4, v3, m3, h6, x6 = scr
     _, fout, jac, ngp = out
     for gq in range(gw.shape[0]):
         dx = l * gw[gq]
@@ -189,5 +188,6 @@ def _elastic_terms(vec, b, l, tether, tables, wts, want_jac, scr, out):
         v3[V_B1, 0] = bx
         v3[V_B1, 1] = by
         v3[V_B1, 2] = bz
-        ngp[gq] = elastic_point(scr, dx, tether, wts, want_jac, False, fout, jac)
+        ngp[gq] = elastic_point(w4, v3, m3, h6, x6, dx, tp, ti, cK, cC, want_jac, False, fout,
+                                jac)
 

@@ -226,7 +226,7 @@ def elastic_scalar(a, ad, b, tp, ti):
 
 
 @njit(cache=True, inline="always")
-def elastic_point(scr, dx, tether, wts, want_jac, ale, fe, je):
+def elastic_point(w4, v3, m3, h6, x6, dx, tp, ti, cK, cC, want_jac, ale, fe, je):
     """Visco-elastic force (axial and bending) of one Gauss point and its Jacobian.
 
     Uses rows ``W_G``, ``W_GD``, ``W_P`` of ``w4`` and ``V_A1 = r'``, ``V_A1D = d(r')/dt``,
@@ -234,16 +234,12 @@ def elastic_point(scr, dx, tether, wts, want_jac, ale, fe, je):
     ``fe`` and, if ``want_jac``, ``cK d/de + cC d/de_dot`` of it to ``je`` through the
     6 x 6 Hessian ``h6`` in ``(r', r'')`` (``je += dx G^T h6 G``, ``G = [g I; p I]``).
     ``ale`` adds the term of the ALE strain rate ``g_dot e`` (winch element only).
-    ``scr``: :class:`~tss_dynamics.kernel_inputs.ElementScratch`; ``tether``:
-    :class:`~tss_dynamics.kernel_inputs.TetherParams`; ``wts``:
-    :class:`~tss_dynamics.kernel_inputs.Weights` (``cK``, ``cC`` used).
-    Returns the axial force ``N`` [N].
+    ``w4 .. x6``: the rows of :class:`~tss_dynamics.kernel_inputs.ElementScratch`,
+    ``tp, ti``: the tether parameters and flags, ``cK, cC``: Jacobian weights (arrays
+    rather than the named tuples: this runs at every Gauss point, where each extraction
+    of an array from a tuple would be reference-counted).  Returns the axial force
+    ``N`` [N].
     """
-    w4, v3, m3, h6, x6 = scr
-    tp = tether.tp
-    ti = tether.ti
-    cK = wts.cK
-    cC = wts.cC
     EA = tp[TP_EA]
     cd = tp[TP_C]
     EJ = tp[TP_EJ]

@@ -73,12 +73,16 @@ def predict(dyn, cur, coef, new):
     q, qd, qdd = cur
     qn, qdn, qddn = new
     h = coef.h
+    beta = coef.beta
+    gamma = coef.gamma
+    bh2 = coef.bh2
+    gh = coef.gh
     for i in range(dyn.shape[0]):
         if dyn[i]:
             a = qdd[i]
             qddn[i] = a
-            qn[i] = q[i] + h * qd[i] + h * h * (0.5 - coef.beta) * qdd[i] + coef.bh2 * a
-            qdn[i] = qd[i] + h * (1.0 - coef.gamma) * qdd[i] + coef.gh * a
+            qn[i] = q[i] + h * qd[i] + h * h * (0.5 - beta) * qdd[i] + bh2 * a
+            qdn[i] = qd[i] + h * (1.0 - gamma) * qdd[i] + gh * a
         else:
             qn[i] = q[i]
             qdn[i] = 0.0
@@ -99,6 +103,8 @@ def hht_residual(dyn, qn, out, fn, coef, rhs):
         ``max |R_q|`` [N], ``max |Phi|`` [m] and ``max |q|`` over the coordinates.
     """
     alpha = coef.alpha
+    cphi = coef.cphi
+    fin, fout, phi, _, _ = out     # unpacked once: no reference counting in the loop
     res = 0.0
     con = 0.0
     qscale = 0.0
@@ -106,7 +112,7 @@ def hht_residual(dyn, qn, out, fn, coef, rhs):
         if dyn[i] != DOF_MULTIPLIER and abs(qn[i]) > qscale:
             qscale = abs(qn[i])
         if dyn[i] == DOF_COORDINATE or dyn[i] == DOF_ROTATION:
-            r = out.fin[i] + (1.0 + alpha) * out.fout[i]
+            r = fin[i] + (1.0 + alpha) * fout[i]
             if dyn[i] == DOF_COORDINATE:
                 r -= alpha * fn[i]
             rhs[i] = -r
@@ -115,9 +121,9 @@ def hht_residual(dyn, qn, out, fn, coef, rhs):
         elif dyn[i] == DOF_PRESCRIBED:
             rhs[i] = 0.0
         else:
-            rhs[i] = -out.phi[i] * coef.cphi
-            if abs(out.phi[i]) > con:
-                con = abs(out.phi[i])
+            rhs[i] = -phi[i] * cphi
+            if abs(phi[i]) > con:
+                con = abs(phi[i])
     return res, con, qscale
 
 
@@ -127,16 +133,18 @@ def apply_correction(dyn, new, d, scale, coef):
     the iterate ``new``, moving ``q`` and ``v`` by ``beta h^2`` and ``gamma h`` times it.
     Returns the largest position change and ``max |q|`` of the coordinates [m]."""
     qn, qdn, qddn = new
+    bh2 = coef.bh2
+    gh = coef.gh
     dqmax = 0.0
     qmax = 0.0
     for i in range(dyn.shape[0]):
         di = scale * d[i]
         if dyn[i]:
             qddn[i] += di
-            qn[i] += coef.bh2 * di
-            qdn[i] += coef.gh * di
-            if abs(coef.bh2 * di) > dqmax:
-                dqmax = abs(coef.bh2 * di)
+            qn[i] += bh2 * di
+            qdn[i] += gh * di
+            if abs(bh2 * di) > dqmax:
+                dqmax = abs(bh2 * di)
             if abs(qn[i]) > qmax:
                 qmax = abs(qn[i])
         else:
@@ -147,8 +155,9 @@ def apply_correction(dyn, new, d, scale, coef):
 @njit(cache=True)
 def keep_attitudes(sys, q, jinfo):
     """Store the rigid bodies' Euler parameters of a new factorisation in ``jinfo``."""
+    kinds = sys.kinds
     for body in range(2):
-        if sys.kinds[body] != BODY_RIGID:
+        if kinds[body] != BODY_RIGID:
             continue
         ip = (sys.lay.master if body == 0 else sys.lay.sub) + 3
         for j in range(4):
@@ -160,8 +169,9 @@ def turned(sys, q, jinfo):
     """Largest rotation of a rigid body since the kept factorisation, ``2 |p - p_J|``
     (the angle to first order) [rad]; 0 without rigid bodies."""
     out = 0.0
+    kinds = sys.kinds
     for body in range(2):
-        if sys.kinds[body] != BODY_RIGID:
+        if kinds[body] != BODY_RIGID:
             continue
         ip = (sys.lay.master if body == 0 else sys.lay.sub) + 3
         d2 = 0.0
@@ -223,9 +233,9 @@ def newton_solve(sys, fn, wk, coef, wts, ctl, fac, kref, v1, stats):
         whether a kept (stale) Jacobian was used.
     """
     dyn = sys.dyn
-    out = wk.out
-    rhs = wk.rhs
-    dlast = wk.dlast
+    new, out, rhs, dlast, ws, lengths = wk
+    ab, ipiv, jinfo = fac
+    a_cmd = ctl.a_cmd
     n = dyn.shape[0]
     stale_used = False
     converged = False
@@ -238,12 +248,12 @@ def newton_solve(sys, fn, wk, coef, wts, ctl, fac, kref, v1, stats):
     backtracks = 0
     last_fresh = False  # dlast was computed with a fresh Jacobian
     for it in range(ctl.max_iterations + 1):
-        need = fac.jinfo[0] == 0.0 or ctl.max_age == 0
-        assemble_system(sys, wk.new, wk.lengths, v1, ctl.a_cmd, wts, need, out, wk.ws)
+        need = jinfo[0] == 0.0 or ctl.max_age == 0
+        assemble_system(sys, new, lengths, v1, a_cmd, wts, need, out, ws)
         fref = force_reference(dyn, out)
         if fref < 1e-300:
             fref = 1e-300
-        res, con, qscale = hht_residual(dyn, wk.new.q, out, fn, coef, rhs)
+        res, con, qscale = hht_residual(dyn, new.q, out, fn, coef, rhs)
         if not (math.isfinite(res) and math.isfinite(con)):
             finite = False
             break
@@ -259,32 +269,32 @@ def newton_solve(sys, fn, wk, coef, wts, ctl, fac, kref, v1, stats):
             back = 0.5 * frac
             frac -= back
             backtracks += 1
-            apply_correction(dyn, wk.new, dlast, -back, coef)
+            apply_correction(dyn, new, dlast, -back, coef)
             continue
         frac = 1.0
         backtracks = 0
         if not need and it >= 1 and res > JACOBIAN_RATE * res_prev:
             # slow with the kept Jacobian: evaluate it at this iterate
-            assemble_system(sys, wk.new, wk.lengths, v1, ctl.a_cmd, wts, True, out, wk.ws)
+            assemble_system(sys, new, lengths, v1, a_cmd, wts, True, out, ws)
             need = True
         if need:
-            if not _refactor(sys, wk, wts, v1, ctl.a_cmd, fac, stats):
+            if not _refactor(sys, wk, wts, v1, a_cmd, fac, stats):
                 finite = False
                 break
         else:
             stale_used = True
-        if fac.jinfo[3] != 0.0:
-            band_solve(fac.ab, n, KL, KU, fac.ipiv, rhs)
+        if jinfo[3] != 0.0:
+            band_solve(ab, n, KL, KU, ipiv, rhs)
         else:
-            band_solve_nopivot(fac.ab, n, KL, KU, rhs)
+            band_solve_nopivot(ab, n, KL, KU, rhs)
         iters += 1
         res_prev = res
         for i in range(n):
             dlast[i] = rhs[i]
         last_fresh = need
-        dqmax, qmax = apply_correction(dyn, wk.new, rhs, 1.0, coef)
+        dqmax, qmax = apply_correction(dyn, new, rhs, 1.0, coef)
         if dqmax <= 1e-13 * (1.0 + qmax):
-            assemble_system(sys, wk.new, wk.lengths, v1, ctl.a_cmd, wts, False, out, wk.ws)
+            assemble_system(sys, new, lengths, v1, a_cmd, wts, False, out, ws)
             converged = True
             break
     return converged, finite, iters, res, con, stale_used
@@ -376,29 +386,35 @@ def commit_step(sys, st, new, out, winch_length, alpha):
     accelerations ``p_ddot_{n+1} = (a_{n+1} + s_n) / (1 + alpha)`` (from ``a_{n+1} = (1 +
     alpha) p_ddot_{n+1} - alpha p_ddot_n``, Arnold & Bruls 2007)."""
     dyn = sys.dyn
+    q, qd, qdd, fn, lengths, ngp = st
+    qn, qdn, qddn = new
+    fout = out.fout
+    ngw = out.ngp
     for i in range(dyn.shape[0]):
-        st.q[i] = new.q[i]
-        st.qd[i] = new.qd[i]
-        st.qdd[i] = new.qdd[i]
-        st.fn[i] = out.fout[i] if dyn[i] else 0.0
-    st.lengths[0] = winch_length
-    update_memory(sys, st.qdd, alpha)
-    for k in range(out.ngp.shape[0]):
-        for j in range(out.ngp.shape[1]):
-            st.ngp[k, j] = out.ngp[k, j]
+        q[i] = qn[i]
+        qd[i] = qdn[i]
+        qdd[i] = qddn[i]
+        fn[i] = fout[i] if dyn[i] else 0.0
+    lengths[0] = winch_length
+    update_memory(sys, qdd, alpha)
+    for k in range(ngw.shape[0]):
+        for j in range(ngw.shape[1]):
+            ngp[k, j] = ngw[k, j]
 
 
 @njit(cache=True)
 def update_memory(sys, qdd, alpha):
     """After a committed step: ``s_{n+1} = alpha p_ddot_{n+1}`` of every rigid body (see
     :func:`commit_step`)."""
+    kinds = sys.kinds
+    bpar = sys.bpar
     for body in range(2):
-        if sys.kinds[body] != BODY_RIGID:
+        if kinds[body] != BODY_RIGID:
             continue
         ip = (sys.lay.master if body == 0 else sys.lay.sub) + 3
         for j in range(4):
             s = BP_MEMORY + j
-            sys.bpar[body, s] = alpha * (qdd[ip + j] + sys.bpar[body, s]) / (1.0 + alpha)
+            bpar[body, s] = alpha * (qdd[ip + j] + bpar[body, s]) / (1.0 + alpha)
 
 
 @njit(cache=True)

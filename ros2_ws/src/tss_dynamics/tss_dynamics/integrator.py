@@ -173,6 +173,7 @@ def hht_steps(sys, st, t0, h, nsteps, ctl, fac, stats):
     stats[ST_STEPS] = 0.0
     status = STATUS_DONE
     lengths = st.lengths
+    ln = wk.lengths
     for step in range(nsteps):
         tn = t0 + step * h
         t1 = t0 + (step + 1) * h
@@ -183,8 +184,8 @@ def hht_steps(sys, st, t0, h, nsteps, ctl, fac, stats):
             status = STATUS_RETRIEVED
             break
         for k in range(lengths.shape[0]):
-            wk.lengths[k] = lengths[k]
-        wk.lengths[0] = l_new
+            ln[k] = lengths[k]
+        ln[0] = l_new
         if jinfo[0] != 0.0 and (jinfo[2] >= ctl.max_age
                                 or turned(sys, st.q, jinfo) > JACOBIAN_TURN_RAD):
             jinfo[0] = 0.0

@@ -142,21 +142,24 @@ def assemble_chain(lay, vec, lengths, v, vd, tether, field, wts, want_jac, out, 
         :func:`chain_workspace`, with tables from :func:`prepare_tables` for the same
         weights (else every element takes the general kernel).
     """
+    # every structure is unpacked once here, none in the loop (each extraction of an
+    # array from a tuple is reference-counted)
     fin, fout, _, ab, ngp = out
-    fe_in, fe_out, je, ng = ws.out
+    scr, eout, tables, tinfo = ws
+    fe_in, fe_out, je, ng = eout
     nq = tether.gx.shape[0]
-    fast_ok = ws.tinfo[0] != 0.0
-    l_c = ws.tinfo[1]
+    fast_ok = tinfo[0] != 0.0
+    l_c = tinfo[1]
     for k in range(lay.n_nodes - 1):
         b = lay.node0 + 6 * k
         if k > 0 and fast_ok and abs(lengths[k] - l_c) <= 1e-9 * l_c:
-            constant_element_kernel(vec, b, l_c, tether, field, ws.tables, wts, want_jac,
-                                    ws.scr, ws.out)
+            constant_element_kernel(vec, b, l_c, tether, field, tables, wts, want_jac, scr,
+                                    eout)
         else:
             vk = v if k == 0 else 0.0
             vdk = vd if k == 0 else 0.0
-            element_kernel(vec, b, lengths[k], vk, vdk, tether, field, wts, want_jac, ws.scr,
-                           ws.out)
+            element_kernel(vec, b, lengths[k], vk, vdk, tether, field, wts, want_jac, scr,
+                           eout)
         for i in range(12):
             fin[b + i] += fe_in[i]
             fout[b + i] += fe_out[i]
