@@ -35,7 +35,7 @@ services:
               "--ros-args", "--params-file", "/tss/ros2_ws/install/tss_dynamics/share/tss_dynamics/config/winch.yaml"]
   recorder:
     <<: *tss
-    stop_signal: SIGINT      # the recorder closes its bag on SIGINT (tss_dynamics.spin)
+    stop_signal: SIGINT      # the recorder closes its bag on SIGINT (tss_common.ros)
     stop_grace_period: 60s
     command: ["ros2", "run", "tss_bringup", "recorder_node",
               "--ros-args", "--params-file", "/tss/ros2_ws/install/tss_bringup/share/tss_bringup/config/recorder.yaml",

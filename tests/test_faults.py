@@ -266,7 +266,7 @@ def test_refused_commands_fail_the_run_and_no_command_breaks_a_limit(tmp_path):
 
 def test_a_tether_short_of_its_planned_length_is_a_failure():
     from tss_bringup.outcome import judge
-    from tss_dynamics.scenario import scenario_from_dict
+    from tss_common.scenario import scenario_from_dict
 
     sc = scenario_from_dict(SHORT)
     ok = {"nodes": {"dynamics": {"t_end": 20.0}}, "messages": {}, "final_length_m": SHORT_FINAL_M,
@@ -305,8 +305,8 @@ def test_mission_on_a_bad_scenario_is_one_line_and_starts_nothing(tmp_path, case
 
 
 def test_limits_are_validated_at_load_time():
-    from tss_dynamics.scenario import scenario_from_dict
-    from tss_dynamics.settings import SettingsError
+    from tss_common.scenario import scenario_from_dict
+    from tss_common.settings import SettingsError
 
     with pytest.raises(SettingsError, match="min_step_s = 0.1 s exceeds step_s = 0.05 s"):
         scenario_from_dict({"integrator": {"min_step_s": 0.1, "step_s": 0.05}})
@@ -446,7 +446,7 @@ def test_every_dds_socket_of_a_running_mission_is_on_loopback(tmp_path):
 # -- 9: minor ------------------------------------------------------------------------------
 
 def test_a_relative_base_is_resolved_against_the_scenario_file(tmp_path, monkeypatch):
-    from tss_dynamics.scenario import load_scenario
+    from tss_common.scenario import load_scenario
 
     (tmp_path / "sub").mkdir()
     write_scenario(tmp_path / "sub" / "parent.yaml", {"base": "smoke", "end_time_s": 42.0})
@@ -457,8 +457,8 @@ def test_a_relative_base_is_resolved_against_the_scenario_file(tmp_path, monkeyp
 
 
 def test_an_empty_scenario_file_is_an_error(tmp_path):
-    from tss_dynamics.scenario import load_scenario
-    from tss_dynamics.settings import SettingsError
+    from tss_common.scenario import load_scenario
+    from tss_common.settings import SettingsError
 
     (tmp_path / "empty.yaml").write_text("# nothing yet\n")
     with pytest.raises(SettingsError, match="the scenario file is empty"):
@@ -468,7 +468,7 @@ def test_an_empty_scenario_file_is_an_error(tmp_path):
 def test_simulate_and_mission_apply_one_rule_to_a_profile_csv(tmp_path):
     from tss_bringup.outcome import preflight
     from tss_bringup.simulate import simulate
-    from tss_dynamics.scenario import load_scenario
+    from tss_common.scenario import load_scenario
 
     (tmp_path / "p.csv").write_text("t_s,velocity_m_s,acceleration_m_s2\n0,0.5,0\n10,0.5,0\n")
     (tmp_path / "bad.csv").write_text("t_s,acceleration_m_s2\n0,0\n10,0\n")

@@ -17,8 +17,8 @@ import pytest
 
 from tss_bringup.mission import NODES, START_ORDER, mission_setup, node_identity
 from tss_bringup.outcome import MissionError
-from tss_dynamics.scenario import available_scenarios
-from tss_dynamics.settings import SettingsError
+from tss_common.scenario import available_scenarios
+from tss_common.settings import SettingsError
 
 SRC = Path(__file__).resolve().parents[1] / "ros2_ws" / "src"
 LAUNCH_FILE = SRC / "tss_bringup" / "launch" / "mission.launch.py"

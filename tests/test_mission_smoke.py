@@ -16,7 +16,7 @@ import yaml
 from tss_bringup.bagio import bag_topics, read_messages, read_messages_mcap
 from tss_bringup.mission import run_mission
 from tss_bringup.simulate import simulate
-from tss_dynamics.scenario import load_scenario
+from tss_common.scenario import load_scenario
 
 STATE_TOPICS = ["/tss/tether/state", "/tss/tether/nodes", "/tss/tether/markers",
                 "/tss/master/state", "/tss/subsatellite/state"]

@@ -12,7 +12,7 @@ from pathlib import Path
 import pytest
 
 SRC = Path(__file__).resolve().parents[1] / "ros2_ws" / "src"
-PACKAGES = ("tss_msgs", "tss_dynamics", "tss_planner", "tss_bringup")
+PACKAGES = ("tss_msgs", "tss_common", "tss_dynamics", "tss_planner", "tss_bringup")
 
 #: Python module -> rosdep key (keys from rosdistro's rosdep/python.yaml; ROS packages by name).
 KEYS = {
@@ -25,7 +25,7 @@ KEYS = {
 }
 ROS_PACKAGES = {"rclpy", "rcl_interfaces", "launch", "launch_ros", "ament_index_python",
                 "builtin_interfaces", "std_msgs", "geometry_msgs", "visualization_msgs", "rosgraph_msgs", "tf2_msgs",
-                "domain_coordinator", "tss_msgs", "tss_dynamics", "tss_planner", "tss_bringup"}
+                "domain_coordinator", "tss_msgs", "tss_common", "tss_dynamics", "tss_planner", "tss_bringup"}
 #: Imported by name at run time (importlib), not by an import statement.
 DYNAMIC = {"tss_bringup": {"geometry_msgs", "visualization_msgs"}}
 #: No rosdep key exists: optional, installed by pip by hand (README, "Viewers" for the

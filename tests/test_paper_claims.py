@@ -46,7 +46,7 @@ from tss_bringup.reproduce import NO_TENSION_N, libration_balance
 from tss_bringup.simulate import simulate
 from tss_bringup.transients import attitude_angle_deg, rebound_height, slack_before
 from tss_dynamics.analytic import orbital_rate
-from tss_dynamics.scenario import load_scenario
+from tss_common.scenario import load_scenario
 
 END_S = 6500.0
 """End of the shortened Sec. 5.2 runs [s] (scenarios: 10 000 s)."""

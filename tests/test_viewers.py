@@ -85,7 +85,7 @@ def test_plotjuggler_layout_plots_existing_fields():
 @pytest.fixture(scope="module")
 def smoke_bag(tmp_path_factory):
     from tss_bringup.simulate import simulate
-    from tss_dynamics.scenario import load_scenario
+    from tss_common.scenario import load_scenario
 
     bag = tmp_path_factory.mktemp("viewers") / "smoke"
     simulate(load_scenario("smoke", {"model": "analytic"}), bag, "analytic", end_time=20.0)

@@ -21,7 +21,7 @@ def test_executables_and_share_files_are_installed():
             path = INSTALL / pkg / "lib" / pkg / exe
             assert path.is_file() and path.stat().st_mode & 0o111, path
     share = lambda pkg: INSTALL / pkg / "share" / pkg  # noqa: E731
-    assert (share("tss_dynamics") / "scenarios" / "default.yaml").is_file()
+    assert (share("tss_common") / "scenarios" / "default.yaml").is_file()
     assert (share("tss_dynamics") / "config" / "dynamics.yaml").is_file()
     assert (share("tss_dynamics") / "config" / "winch.yaml").is_file()
     assert (share("tss_planner") / "config" / "planner.yaml").is_file()
@@ -31,7 +31,7 @@ def test_executables_and_share_files_are_installed():
 
 
 def test_manifests_are_format_3_with_the_right_build_type():
-    build_types = {"tss_msgs": "ament_cmake", "tss_dynamics": "ament_python",
+    build_types = {"tss_msgs": "ament_cmake", "tss_common": "ament_python", "tss_dynamics": "ament_python",
                    "tss_planner": "ament_python", "tss_bringup": "ament_python"}
     for pkg, build in build_types.items():
         root = ET.parse(ROOT / "ros2_ws" / "src" / pkg / "package.xml").getroot()

@@ -7,8 +7,8 @@
 #
 # Environment: TSS_STOCK_VENV (default <repo>/.venv-stock), TSS_STOCK_PYTHON (default
 # python3.11: matplotlib 3.6.3 has no CPython 3.12 wheel on PyPI).
-# The selection is by path: the unit tests of tss_dynamics and tss_planner and the
-# bag-free metrics of tss_bringup. A ROS import in any of them fails here, loudly.
+# The selection is by path: the unit tests of tss_common (but those of its ROS module,
+# tss_common.ros), tss_dynamics and tss_planner and the bag-free metrics of tss_bringup. A ROS import in any of them fails here, loudly.
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 VENV="${TSS_STOCK_VENV:-$ROOT/.venv-stock}"
@@ -24,7 +24,7 @@ if [[ "$(cat "$STAMP" 2>/dev/null)" != "$hash" ]]; then
   echo "$hash" > "$STAMP"
 fi
 SRC="$ROOT/ros2_ws/src"
-export PYTHONPATH="$SRC/tss_dynamics:$SRC/tss_planner:$SRC/tss_bringup"
+export PYTHONPATH="$SRC/tss_common:$SRC/tss_dynamics:$SRC/tss_planner:$SRC/tss_bringup"
 export NUMBA_CACHE_DIR="$ROOT/.cache/numba-stock" MPLBACKEND=Agg
 "$VENV/bin/python" -c 'import numpy, scipy, matplotlib, numba, casadi, yaml
 print("[stock] numpy", numpy.__version__, "scipy", scipy.__version__, "matplotlib",
@@ -37,4 +37,4 @@ for ros in ("rclpy", "tss_msgs"):
     raise SystemExit(f"[stock] {ros} is importable: the stock core venv must have no ROS")'
 cd "$ROOT"
 exec "$VENV/bin/python" -m pytest -p no:cacheprovider \
-  "$SRC/tss_dynamics/test" "$SRC/tss_planner/test" "$SRC/tss_bringup/test/test_metrics.py" "$@"
+  "$SRC/tss_common/test" --ignore="$SRC/tss_common/test/test_ros.py" "$SRC/tss_dynamics/test" "$SRC/tss_planner/test" "$SRC/tss_bringup/test/test_metrics.py" "$@"

@@ -23,6 +23,7 @@
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>visualization_msgs</exec_depend>
   <exec_depend>tss_msgs</exec_depend>
+  <exec_depend>tss_common</exec_depend>
   <exec_depend>tss_dynamics</exec_depend>
   <exec_depend>tss_planner</exec_depend>
   <exec_depend>python3-numpy</exec_depend>

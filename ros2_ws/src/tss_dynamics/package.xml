@@ -13,8 +13,6 @@
   <buildtool_depend>python3-setuptools</buildtool_depend>
 
   <exec_depend>rclpy</exec_depend>
-  <exec_depend>rcl_interfaces</exec_depend>
-  <exec_depend>ament_index_python</exec_depend>
   <exec_depend>builtin_interfaces</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
@@ -23,10 +21,10 @@
   <!-- /tf_static for RViz (convert.view_frame_tf; optional where the wheels lack it) -->
   <exec_depend>tf2_msgs</exec_depend>
   <exec_depend>tss_msgs</exec_depend>
+  <exec_depend>tss_common</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-numba</exec_depend>
-  <exec_depend>python3-yaml</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
 

@@ -9,7 +9,7 @@ data_files = [
     ("share/ament_index/resource_index/packages", ["resource/" + PACKAGE]),
     ("share/" + PACKAGE, ["package.xml"]),
 ]
-for folder in ("scenarios", "config"):
+for folder in ("config",):
     files = sorted(glob(folder + "/*.*"))
     if files:
         data_files.append(("share/" + PACKAGE + "/" + folder, files))

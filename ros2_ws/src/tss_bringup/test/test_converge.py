@@ -8,7 +8,7 @@ import pytest
 
 from tss_bringup import converge
 from tss_bringup.slack_metrics import slack_episodes, snap_metrics
-from tss_dynamics.scenario import load_scenario
+from tss_common.scenario import load_scenario
 
 
 def synthetic(dt=0.1):

@@ -13,7 +13,7 @@ import pytest
 
 from tss_bringup.bagio import bag_topics, read_messages
 from tss_bringup.simulate import simulate
-from tss_dynamics.scenario import load_scenario
+from tss_common.scenario import load_scenario
 
 
 def test_lumped_model_bag(tmp_path):

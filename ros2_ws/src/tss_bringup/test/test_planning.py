@@ -9,7 +9,7 @@ import pytest
 
 from tss_bringup import planning
 from tss_dynamics.deployment import ConstantLaw, DeploymentError, ProfileLaw, TableLaw
-from tss_dynamics.scenario import load_scenario
+from tss_common.scenario import load_scenario
 
 
 def fake_planner(monkeypatch, result):

@@ -20,7 +20,7 @@ from tss_bringup.planning import make_law, replanner
 from tss_bringup.report import bag_custom_data
 from tss_bringup.simulate import simulate
 from tss_dynamics import runner
-from tss_dynamics.scenario import load_scenario
+from tss_common.scenario import load_scenario
 
 OVER = {"model": "dumbbell", "end_time_s": 3200.0, "initial": {"length_m": 600.0},
         "planner": {"final_length_m": 100.0, "duration_s": 3000.0, "tension_min_n": 0.001},
@@ -76,7 +76,7 @@ def test_simulate_records_the_replan_in_the_bag(tmp_path):
 
 def test_a_negative_threshold_is_refused_with_the_entry_named():
     import pytest
-    from tss_dynamics.settings import SettingsError
+    from tss_common.settings import SettingsError
 
     with pytest.raises(SettingsError, match="winch.feedback.replan_threshold_rad"):
         load_scenario("default", {"winch": {"feedback": {"replan_threshold_rad": -0.1}}})

@@ -20,7 +20,7 @@ from tss_bringup import metrics, report
 from tss_bringup.bagio import BagWriter, read_messages
 from tss_bringup.simulate import simulate
 from tss_dynamics import convert
-from tss_dynamics.scenario import load_scenario
+from tss_common.scenario import load_scenario
 
 FIGURES = ("distance.png", "in_plane_angle.png", "tension.png", "path_xz.png", "configuration.png",
            "deployment.png")

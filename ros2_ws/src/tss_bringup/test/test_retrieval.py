@@ -11,7 +11,7 @@ import numpy as np
 
 from tss_bringup.planning import make_law
 from tss_dynamics import runner
-from tss_dynamics.scenario import load_scenario
+from tss_common.scenario import load_scenario
 
 
 def retrieval(mode, **dispersion):

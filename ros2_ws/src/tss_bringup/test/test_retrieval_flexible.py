@@ -31,7 +31,7 @@ import pytest
 from tss_bringup import closed_loop
 from tss_bringup.report import load_bag
 from tss_bringup.simulate import simulate
-from tss_dynamics.scenario import load_scenario
+from tss_common.scenario import load_scenario
 
 INITIAL_ERROR_DEG = 3.0
 

@@ -81,7 +81,7 @@ def test_four_runs_on_two_workers_match_the_report_metrics(tmp_path, client):
     from tss_bringup.report import bag_metrics, load_bag
     from tss_bringup.simulate import simulate
     from tss_bringup.sweep_spec import apply_draws
-    from tss_dynamics.scenario import scenario_from_dict
+    from tss_common.scenario import scenario_from_dict
 
     task = res["tasks"][3]
     simulate(scenario_from_dict(apply_draws(task.doc, task.draws)), tmp_path / "bag")

@@ -88,8 +88,8 @@ def calibration_study(out: Path, log=sys.stderr) -> Path:
 
     from tss_bringup.planning import resolve_deployment
     from tss_dynamics.analytic import orbital_rate
-    from tss_dynamics.planar_dumbbell import reduced_mass
-    from tss_dynamics.scenario import load_scenario
+    from tss_common.planar_dumbbell import reduced_mass
+    from tss_common.scenario import load_scenario
     from tss_planner.planner import plan
 
     base = load_scenario("default")
@@ -170,7 +170,7 @@ def _startup_study(log) -> list[str]:
 
     from tss_bringup.planning import resolve_deployment
     from tss_dynamics.runner import run
-    from tss_dynamics.scenario import load_scenario
+    from tss_common.scenario import load_scenario
 
     lines = ["", f"## Start-up: end tensions of the first {STUDY_STARTUP_END_S:g} s (ANCF-ALE, improved, 20 Hz)",
              "", "Half the largest difference of the two end tensions after 1 s; the 10 m start tether is one winch "
@@ -204,7 +204,7 @@ def _step_study(log) -> list[str]:
     import time
 
     from tss_bringup.planning import resolve_deployment
-    from tss_dynamics.scenario import load_scenario
+    from tss_common.scenario import load_scenario
 
     lines = ["", "## Rebound against the time step (`paper-5.2.1-optimal`, ANCF-ALE, full runs)", "",
              "| HHT step [s] | shortfall first 1000 s [m] | shortfall 7500–8500 s [m] | swing [deg] | "
@@ -251,7 +251,7 @@ def _classical_points_study(log) -> list[str]:
 
     from tss_bringup.planning import resolve_deployment
     from tss_dynamics.analytic import orbital_rate
-    from tss_dynamics.scenario import load_scenario
+    from tss_common.scenario import load_scenario
 
     base = load_scenario("paper-5.2.1-optimal")
     end, w = base.end_time_s, orbital_rate(base.orbit.altitude_m)

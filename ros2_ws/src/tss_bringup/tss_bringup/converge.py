@@ -38,8 +38,8 @@ from tss_bringup.report import new_figure, save_figure
 from tss_bringup.simulate import record_states
 from tss_bringup.slack_metrics import snap_metrics
 from tss_bringup.text import fmt_quantity
-from tss_dynamics.scenario import load_scenario
-from tss_dynamics.settings import SettingsError
+from tss_common.scenario import load_scenario
+from tss_common.settings import SettingsError
 
 STEP_FACTORS = (1.0, 0.5, 0.25)
 ELEMENT_FACTORS = (1.0, 0.5)

@@ -182,7 +182,7 @@ def _node_class():
 
         def __init__(self):
             super().__init__("live_view")
-            from tss_dynamics.params import declare
+            from tss_common.params import declare
 
             host = declare(self, "host", "127.0.0.1", "address the Foxglove WebSocket server listens on")
             port = declare(self, "port", 8765, "TCP port of the Foxglove WebSocket server; 0 = any free port",
@@ -204,7 +204,7 @@ def _node_class():
 
 
 def main(args=None) -> int:
-    from tss_dynamics.spin import run_node
+    from tss_common.ros import run_node
 
     return run_node(_node_class(), args, name="live_view")
 

@@ -13,7 +13,7 @@ Guarantees (README, "Guarantees"):
 * Every run has a ROS domain of its own (a free ``ROS_DOMAIN_ID`` from
   ``domain_coordinator`` unless ``--domain-id`` is given) and a run id: its nodes are
   named ``<role>_run_<id>`` and stop the run when a node of another run publishes on
-  one of its topics (:mod:`tss_dynamics.guard`).
+  one of its topics (:mod:`tss_common.guard`).
 * The nodes' topic names are relative: ``--namespace NS`` puts a run's topics under
   ``/NS`` (``/NS/tss/...``, ``/NS/clock``), so runs in different namespaces can share a
   domain; the recorder strips the namespace, so every bag has ``/tss/...`` and ``/clock``.
@@ -76,7 +76,7 @@ def node_identity(name: str, run_id: str = "", namespace: str = "") -> dict:
     """The ROS node name, namespace and remappings the ``name`` node of run ``run_id`` in
     ``namespace`` (:func:`check_namespace`) starts with: the runner's command line and the
     launch file's ``Node`` both take them from here."""
-    from tss_dynamics.guard import run_node_name
+    from tss_common.guard import run_node_name
 
     return {"name": run_node_name(NODE_NAMES[name], run_id) if run_id else NODE_NAMES[name],
             "namespace": namespace or "/", "remappings": [CLOCK_REMAP]}
@@ -262,7 +262,7 @@ class Mission:
         """Why the run failed, read from the exit codes of its stopped nodes: a node that
         stopped the run for foreign traffic says so in its log, even when it went only
         after the dynamics ended (before the count of recorded messages is judged)."""
-        from tss_dynamics.spin import FOREIGN_TRAFFIC_EXIT
+        from tss_common.ros import FOREIGN_TRAFFIC_EXIT
 
         for name in ("recorder", "winch", "planner", "dynamics"):
             code = codes.get(name, 0)
@@ -298,7 +298,7 @@ class Mission:
     def stop_all(self) -> dict:
         codes = {}
         for name in ("winch", "planner", "dynamics", "recorder", "live"):
-            # the recorder first takes what is queued for it (tss_dynamics.spin.spin_then_drain)
+            # the recorder first takes what is queued for it (tss_common.ros.spin_then_drain)
             codes[name] = self.stop(name, RECORDER_STOP_S if name == "recorder" else NODE_STOP_S)
         return codes
 
@@ -315,7 +315,7 @@ class Monitor:
         from tss_msgs.msg import DeploymentProfile, TetherState
 
         from tss_bringup.progress import Progress
-        from tss_dynamics.guard import RunGuard, run_node_name
+        from tss_common.guard import RunGuard, run_node_name
 
         self.end_time = end_time
         self.prog = Progress(label) if show else None
@@ -427,7 +427,7 @@ def _domain(domain_id: int | None):
 def _fly(m: Mission, monitor: Monitor, caught: list) -> str:
     """Start the nodes and supervise them until the dynamics ends, a node fails or a
     signal came; the failure or ''."""
-    from tss_dynamics.guard import ForeignTraffic
+    from tss_common.guard import ForeignTraffic
 
     first = ("live",) if "live" in m.params else ()
     for name in first + ("recorder", "planner", "dynamics", "winch"):
@@ -534,7 +534,7 @@ def _dispersion_data(scenario, bag, out) -> dict:
 
 
 def main(argv=None) -> int:
-    from tss_dynamics.settings import SettingsError
+    from tss_common.settings import SettingsError
 
     ap = argparse.ArgumentParser(prog="tss mission", description=__doc__.split("\n")[0])
     ap.add_argument("--scenario", default="default", help="shipped scenario name or YAML file")

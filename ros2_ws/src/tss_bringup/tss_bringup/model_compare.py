@@ -35,8 +35,8 @@ from tss_bringup.report import load_bag, new_figure, save_figure
 from tss_bringup.simulate import simulate
 from tss_bringup.slack_metrics import snap_metrics
 from tss_bringup.text import fmt_quantity
-from tss_dynamics.scenario import load_scenario
-from tss_dynamics.settings import SettingsError
+from tss_common.scenario import load_scenario
+from tss_common.settings import SettingsError
 
 MODELS = ("ancf", "lumped")
 """The compared models; the last is the reference of the relative deviations."""

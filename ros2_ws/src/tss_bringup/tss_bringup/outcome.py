@@ -42,14 +42,14 @@ def preflight(scenario_name: str, bag: Path, stats: Path, model: str = ""):
 
     Raises
     ------
-    tss_dynamics.settings.SettingsError
+    tss_common.settings.SettingsError
         A bad scenario (one line).
     MissionError
         A deployment that cannot be flown, or a bag path already in use.
     """
     from tss_dynamics.deployment import DeploymentError, make_law
     from tss_dynamics.models import MISSION_MODELS
-    from tss_dynamics.scenario import load_scenario
+    from tss_common.scenario import load_scenario
 
     scenario = load_scenario(scenario_name)
     if model and model not in MISSION_MODELS:

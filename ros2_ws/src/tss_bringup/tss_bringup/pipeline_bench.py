@@ -37,7 +37,7 @@ import yaml
 from tss_bringup.planning import make_law, resolve_deployment
 from tss_dynamics.deployment import WinchController
 from tss_dynamics.models import make_model
-from tss_dynamics.scenario import SettingsError, load_scenario
+from tss_common.scenario import SettingsError, load_scenario
 
 WARMUP_PERIODS = 20
 """Control periods of the warm-up run that compiles (or loads) the kernels."""

@@ -87,7 +87,7 @@ def resolve_deployment(scenario, csv_path: Path):
         The scenario to fly (``kind: profile`` when a plan was involved) and the
         profile message for ``/tss/plan``.
     """
-    from tss_planner.profile import write_profile_csv
+    from tss_common.profile import write_profile_csv
 
     kind = scenario.deployment.kind
     if kind == "plan":

@@ -163,7 +163,7 @@ def cw_reference(bag, scenario_name: str) -> tuple[np.ndarray, np.ndarray]:
     """
     from tss_dynamics.analytic import (cw_state, initial_relative_state, initial_separation_rate,
                                        orbital_rate)
-    from tss_dynamics.scenario import load_scenario
+    from tss_common.scenario import load_scenario
 
     sc = load_scenario(scenario_name)
     r0, v0 = initial_relative_state(sc, initial_separation_rate(sc))
@@ -337,7 +337,7 @@ def libration_balance(ancf, scenario_name: str = "paper-5.2.1-optimal") -> dict:
         ``t >= t_d``.
     """
     from tss_dynamics.analytic import orbital_rate
-    from tss_dynamics.scenario import load_scenario
+    from tss_common.scenario import load_scenario
 
     w = orbital_rate(load_scenario(scenario_name).orbit.altitude_m)
     s, t, td = ancf.series, ancf.t, ancf.metrics["deployment_end_s"]
@@ -541,7 +541,7 @@ def run_all(sections, bags_dir: Path, reuse: bool = False, end_time: float | Non
         ``{(scenario, model): Run}``.
     """
     from tss_bringup.simulate import simulate
-    from tss_dynamics.scenario import load_scenario
+    from tss_common.scenario import load_scenario
 
     todo = [(s, sc, m) for s in sections for sc, m in SECTIONS[s]]
     out = {}
@@ -603,8 +603,8 @@ def all_claims(bags: dict, runs: dict, sections) -> list[Row]:
 
 def _parameter_lines() -> list[str]:
     from tss_dynamics.analytic import orbital_rate
-    from tss_dynamics.planar_dumbbell import reduced_mass
-    from tss_dynamics.scenario import load_scenario
+    from tss_common.planar_dumbbell import reduced_mass
+    from tss_common.scenario import load_scenario
 
     s = load_scenario("default")
     m1, m2 = s.master.mass_kg, s.subsatellite.mass_kg

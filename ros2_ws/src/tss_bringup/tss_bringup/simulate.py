@@ -28,7 +28,7 @@ from tss_bringup.planning import make_law, replanner, resolve_deployment
 from tss_bringup.progress import Progress
 from tss_dynamics import cdr, convert, dispersion
 from tss_dynamics.runner import run
-from tss_dynamics.scenario import SettingsError, load_scenario
+from tss_common.scenario import SettingsError, load_scenario
 
 
 STATE_KEYS = ("t", "deployed_length", "deployment_velocity", "distance", "in_plane_angle",

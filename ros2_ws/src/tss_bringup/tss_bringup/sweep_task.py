@@ -68,7 +68,7 @@ def plan_task(doc: dict) -> str:
         The planner found no verified profile (every run of the grid point fails).
     """
     from tss_bringup.planning import resolve_deployment
-    from tss_dynamics.scenario import scenario_from_dict
+    from tss_common.scenario import scenario_from_dict
 
     with tempfile.TemporaryDirectory(prefix="tss-sweep-plan-") as tmp:
         csv = Path(tmp) / "plan.csv"
@@ -142,7 +142,7 @@ def run_task(doc: dict, draws: dict, plan_csv: str | None = None, bag: str | Non
         machine), ``worker``, ``metrics`` (flattened, :func:`flatten`), ``applied`` (value of
         each drawn key as flown), ``series`` (:data:`SERIES`) and ``bag``.
     """
-    from tss_dynamics.scenario import scenario_from_dict
+    from tss_common.scenario import scenario_from_dict
 
     wall0, cpu0 = time.perf_counter(), time.process_time()
     row = {"status": "error", "error": "", "metrics": {}, "applied": {}, "series": None, "bag": bag or "",

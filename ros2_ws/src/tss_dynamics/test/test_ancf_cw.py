@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 from tss_dynamics.ancf import AncfModel
-from tss_dynamics.scenario import load_scenario
+from tss_common.scenario import load_scenario
 
 V0 = 0.2
 

@@ -17,7 +17,7 @@ import math
 import numpy as np
 
 from tss_dynamics.ancf import AncfModel
-from tss_dynamics.scenario import load_scenario
+from tss_common.scenario import load_scenario
 
 
 def jacobi_drift(step):

@@ -16,7 +16,7 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from tss_dynamics.ancf import AncfModel
-from tss_dynamics.scenario import load_scenario
+from tss_common.scenario import load_scenario
 
 END = 6900.0
 DT = 5.0

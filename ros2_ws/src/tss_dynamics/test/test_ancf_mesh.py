@@ -15,7 +15,7 @@ import pytest
 
 from tss_dynamics.ancf import AncfModel
 from tss_dynamics.interface import SolverFailure
-from tss_dynamics.scenario import load_scenario
+from tss_common.scenario import load_scenario
 from tss_dynamics.tether import (MIN_WINCH_LENGTH_M, chain_integrals, initial_lengths,
                                  merge_winch_element, split_winch_element)
 

@@ -22,7 +22,7 @@ from tss_dynamics.banded import (KL, KU, band_lu, band_lu_nopivot, band_solve, b
                                  dense_to_band)
 from tss_dynamics.integrator import HHTAlpha
 from tss_dynamics.interface import TetherModel
-from tss_dynamics.scenario import IntegratorSettings, load_scenario
+from tss_common.scenario import IntegratorSettings, load_scenario
 
 
 def station(**over):

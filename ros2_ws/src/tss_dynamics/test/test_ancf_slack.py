@@ -20,7 +20,7 @@ import pytest
 from scipy.optimize import brentq
 
 from tss_dynamics.ancf import AncfModel
-from tss_dynamics.scenario import load_scenario
+from tss_common.scenario import load_scenario
 
 L0, SEP, PAYOUT, T_STOP = 100.0, 0.2, 0.5, 20.0
 

@@ -15,7 +15,7 @@ from scipy.integrate import quad
 
 from tss_dynamics.deployment import (ConstantLaw, DeploymentError, ProfileLaw, TableLaw,
                                      WinchController, WinchLimiter, make_law)
-from tss_dynamics.scenario import load_scenario
+from tss_common.scenario import load_scenario
 
 
 def test_constant_law():

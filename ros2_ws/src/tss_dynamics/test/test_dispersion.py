@@ -15,8 +15,8 @@ import pytest
 from tss_dynamics import dispersion, runner
 from tss_dynamics.models import make_model
 from tss_dynamics.orbit import orbital_rate
-from tss_dynamics.scenario import load_scenario
-from tss_dynamics.settings import SettingsError
+from tss_common.scenario import load_scenario
+from tss_common.settings import SettingsError
 
 
 def station_keeping(length=600.0, **dispersion_over):

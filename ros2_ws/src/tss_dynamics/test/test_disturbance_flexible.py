@@ -22,7 +22,7 @@ import pytest
 from tss_dynamics.dispersion import DisturbanceSettings, disturbance_spans
 from tss_dynamics.models import make_model
 from tss_dynamics.orbit import orbital_rate
-from tss_dynamics.scenario import load_scenario
+from tss_common.scenario import load_scenario
 
 FORCE = [2e-3, 0.0, 1e-2]
 T_END = 600.0

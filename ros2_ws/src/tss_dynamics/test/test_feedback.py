@@ -13,8 +13,8 @@ import pytest
 
 from tss_dynamics import feedback, runner
 from tss_dynamics.deployment import ConstantLaw, ProfileLaw
-from tss_dynamics.scenario import load_scenario
-from tss_dynamics.settings import SettingsError
+from tss_common.scenario import load_scenario
+from tss_common.settings import SettingsError
 
 
 def station_keeping_law(length=600.0, duration=20000.0):
@@ -105,7 +105,7 @@ def test_the_linearisation_is_the_derivative_of_the_planar_dumbbell():
     round-off, so 1e-9 relative is a real check)."""
     import cmath
 
-    from tss_dynamics import planar_dumbbell
+    from tss_common import planar_dumbbell
     from tss_dynamics.feedback import linearisation
 
     w = 1.1e-3

@@ -12,7 +12,7 @@ import pytest
 from tss_dynamics import horizon, runner
 from tss_dynamics.interface import probe_of
 from tss_dynamics.models import make_model
-from tss_dynamics.scenario import load_scenario
+from tss_common.scenario import load_scenario
 
 
 def test_unpack_single_command_and_horizon():

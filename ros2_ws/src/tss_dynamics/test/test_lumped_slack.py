@@ -14,7 +14,7 @@ import pytest
 
 from tss_dynamics.lumped import LumpedModel
 from tss_dynamics.runner import run
-from tss_dynamics.scenario import load_scenario
+from tss_common.scenario import load_scenario
 
 FREE = {"orbit": {"field": "uniform", "uniform_acceleration_m_s2": [0.0, 0.0, 0.0]}}
 

@@ -13,7 +13,7 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from tss_dynamics.orbit import MU_EARTH, R_EARTH, Orbit
-from tss_dynamics.scenario import OrbitSettings
+from tss_common.scenario import OrbitSettings
 
 
 def orbit(field="hill", altitude=500e3, g=(0.0, 0.0, 9.81)):

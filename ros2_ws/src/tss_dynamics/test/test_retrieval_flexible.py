@@ -21,7 +21,7 @@ import numpy as np
 import pytest
 
 from tss_dynamics.models import make_model
-from tss_dynamics.scenario import load_scenario
+from tss_common.scenario import load_scenario
 
 V = -0.05
 ELEMENT = 10.0

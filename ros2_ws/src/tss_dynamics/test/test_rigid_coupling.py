@@ -29,7 +29,7 @@ import pytest
 
 from tss_dynamics.ancf import AncfModel
 from tss_dynamics.satellite import rotation_matrix, xyzw_to_p
-from tss_dynamics.scenario import load_scenario
+from tss_common.scenario import load_scenario
 
 
 def quat(axis, angle):

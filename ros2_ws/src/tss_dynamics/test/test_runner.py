@@ -17,7 +17,7 @@ from tss_dynamics.ancf import AncfModel
 from tss_dynamics.deployment import TableLaw, make_law
 from tss_dynamics.interface import SolverFailure, TetherModel
 from tss_dynamics.models import make_model, model_class
-from tss_dynamics.scenario import load_scenario
+from tss_common.scenario import load_scenario
 
 
 class FakeModel(TetherModel):

@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 
 from tss_dynamics.models import make_model
-from tss_dynamics.scenario import load_scenario
+from tss_common.scenario import load_scenario
 
 PAYOUT, T_STOP, T_END = 0.5, 20.0, 80.0
 

@@ -3,7 +3,7 @@
 :class:`AncfModel` assembles the orbit (:mod:`tss_dynamics.orbit`), the chain of
 ANCF-ALE elements (:mod:`tss_dynamics.element`, :mod:`tss_dynamics.tether`), the end
 bodies (:mod:`tss_dynamics.satellite`) and the HHT-alpha integrator
-(:mod:`tss_dynamics.integrator`) from a :class:`~tss_dynamics.scenario.Scenario` and
+(:mod:`tss_dynamics.integrator`) from a :class:`~tss_common.scenario.Scenario` and
 implements :class:`~tss_dynamics.interface.TetherModel`.
 
 Initial state (``scenario.initial``): the tether straight from the master's attachment
@@ -67,7 +67,7 @@ from tss_dynamics.jit import njit
 from tss_dynamics.interface import (BodyState, Probe, Snapshot, SolverFailure, TetherModel,
                                     check_advance, relative_angles)
 from tss_dynamics.orbit import Orbit
-from tss_dynamics.planar_dumbbell import reduced_mass
+from tss_common.planar_dumbbell import reduced_mass
 from tss_dynamics.satellite import BP_FORCE, make_body
 from tss_dynamics.tether import (MIN_WINCH_LENGTH_M, Layout, chain_integrals, chain_workspace,
                                  gauss_point_strains, initial_lengths, merge_winch_element,
@@ -172,7 +172,7 @@ class AncfModel(TetherModel):
 
     Parameters
     ----------
-    scenario : tss_dynamics.scenario.Scenario
+    scenario : tss_common.scenario.Scenario
         Every section but ``planner``, ``winch`` and ``output`` is used.
     initial_velocity : float, optional
         Pay-out velocity at t = 0 [m/s], the default separation rate; by default the

@@ -60,11 +60,11 @@ from visualization_msgs.msg import MarkerArray
 from tss_dynamics import cdr, convert, horizon
 from tss_dynamics.interface import SolverFailure
 from tss_dynamics.models import make_model
-from tss_dynamics.scenario import load_scenario
+from tss_common.scenario import load_scenario
 from tss_dynamics.deployment import WinchLimiter
-from tss_dynamics.params import declare
-from tss_dynamics.guard import guard_node
-from tss_dynamics.spin import run_node
+from tss_common.params import declare
+from tss_common.guard import guard_node
+from tss_common.ros import run_node
 
 TICK_BUDGET_S = 0.02
 """Wall time one timer callback may spend integrating before the executor runs again [s]."""

@@ -99,7 +99,7 @@ def tether_parameters(settings) -> tuple[np.ndarray, np.ndarray]:
 
     Parameters
     ----------
-    settings : tss_dynamics.scenario.TetherSettings
+    settings : tss_common.scenario.TetherSettings
         Diameter d [m], density rho [kg/m^3], Young's modulus E [Pa], damping c [N s],
         ``bending``, ``material_law``, ``slack_smoothing_strain`` and ``tension_ignored``.
 

@@ -55,7 +55,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from tss_dynamics import planar_dumbbell
+from tss_common import planar_dumbbell
 from tss_dynamics.deployment import WinchController
 from tss_dynamics.interface import in_plane_angle_rate
 from tss_dynamics.orbit import orbital_rate

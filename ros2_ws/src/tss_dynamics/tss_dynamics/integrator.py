@@ -109,7 +109,7 @@ class HHTAlpha:
 
     Parameters
     ----------
-    settings : tss_dynamics.scenario.IntegratorSettings
+    settings : tss_common.scenario.IntegratorSettings
         ``step_s`` [s], ``alpha`` in [-1/3, 0], ``newton_tolerance``,
         ``max_newton_iterations``, ``min_step_s`` [s], ``jacobian_reuse_steps`` and
         ``max_tension_change_n`` [N].

@@ -73,7 +73,7 @@ from tss_dynamics.dispersion import disturbance_spans
 from tss_dynamics.interface import (BodyState, Snapshot, SolverFailure, TetherModel,
                                     check_advance, relative_angles, slack_count)
 from tss_dynamics.orbit import Orbit
-from tss_dynamics.planar_dumbbell import reduced_mass
+from tss_common.planar_dumbbell import reduced_mass
 from tss_dynamics.tether import MIN_WINCH_LENGTH_M, initial_lengths
 
 _TIME_EPS = 1e-9
@@ -103,7 +103,7 @@ class LumpedModel(TetherModel):
 
     Parameters
     ----------
-    scenario : tss_dynamics.scenario.Scenario
+    scenario : tss_common.scenario.Scenario
         Uses ``orbit``, the masses, ``tether`` (diameter, density, E, damping,
         ``tension_ignored``, element / insert / merge lengths), ``initial`` and
         ``lumped``.

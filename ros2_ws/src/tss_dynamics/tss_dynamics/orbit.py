@@ -162,7 +162,7 @@ class Orbit:
 
     Parameters
     ----------
-    settings : tss_dynamics.scenario.OrbitSettings
+    settings : tss_common.scenario.OrbitSettings
         ``altitude_m`` [m], ``field`` (``hill``, ``two_body`` or ``uniform``) and
         ``uniform_acceleration_m_s2`` [m/s^2].
 

@@ -208,7 +208,7 @@ class PointMass:
     ----------
     name : str
         ``master`` or ``subsatellite``.
-    settings : tss_dynamics.scenario.BodySettings
+    settings : tss_common.scenario.BodySettings
         ``mass_kg`` [kg] and ``attachment_offset_m`` [m] are used; the offset is held
         fixed in the orbital frame (no attitude).
 
@@ -281,7 +281,7 @@ class RigidBody(PointMass):
     ----------
     name : str
         ``master`` or ``subsatellite``.
-    settings : tss_dynamics.scenario.BodySettings
+    settings : tss_common.scenario.BodySettings
         ``mass_kg`` [kg], ``inertia_kg_m2`` (principal moments about body x, y, z,
         positive and satisfying the triangle inequality) [kg m^2],
         ``attachment_offset_m`` (body axes) [m], ``attitude_xyzw`` (body axes relative

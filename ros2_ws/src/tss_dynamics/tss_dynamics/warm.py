@@ -14,7 +14,7 @@ import time
 
 from tss_dynamics.jit import cache_dir, is_cached, mark_cached
 from tss_dynamics.models import make_model
-from tss_dynamics.scenario import load_scenario
+from tss_common.scenario import load_scenario
 
 PATHS = (
     ("ancf, point-mass bodies", "ancf", {}),

@@ -54,10 +54,10 @@ from tss_msgs.srv import PlanDeployment
 from tss_dynamics import cdr, convert, horizon
 from tss_dynamics.deployment import DeploymentError, ProfileLaw, WinchController, make_law
 from tss_dynamics.feedback import FeedbackDesignError, make_controller
-from tss_dynamics.guard import guard_node
-from tss_dynamics.scenario import load_scenario
-from tss_dynamics.spin import run_node
-from tss_dynamics.params import declare
+from tss_common.guard import guard_node
+from tss_common.scenario import load_scenario
+from tss_common.ros import run_node
+from tss_common.params import declare
 
 COMMAND_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=5000,
                          reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import pytest
 
-from tss_dynamics.scenario import Scenario
+from tss_common.scenario import Scenario
 from tss_planner.planner import plan
 from tss_planner.problem import DeploymentProblem, MeshOptions
 

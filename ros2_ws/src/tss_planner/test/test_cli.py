@@ -3,7 +3,7 @@
 import json
 
 from tss_planner import bench, cli
-from tss_planner.profile import read_profile_csv
+from tss_common.profile import read_profile_csv
 
 JSON_KEYS = {"success", "message", "objective", "cost", "final_state_error_m", "solve_time_s",
              "build_time_s",

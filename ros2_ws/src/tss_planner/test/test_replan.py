@@ -10,7 +10,7 @@ import pytest
 from tss_dynamics import runner
 from tss_dynamics.deployment import ProfileLaw
 from tss_dynamics.models import make_model
-from tss_dynamics.scenario import load_scenario
+from tss_common.scenario import load_scenario
 from tss_planner.planner import plan, plan_request
 from tss_planner.problem import DeploymentProblem
 from tss_planner.verify import dumbbell_rhs

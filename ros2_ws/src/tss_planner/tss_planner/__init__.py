@@ -9,14 +9,14 @@ Plain Python (NumPy, SciPy, CasADi/IPOPT); no ROS imports.  Modules, one per job
 ``transcription`` Base :class:`~tss_planner.transcription.Transcription`, Program, Solution.
 ``gpm``           :class:`~tss_planner.gpm.GaussPseudospectral` transcription.
 ``verify``        Forward integration of the SI dumbbell, final-state error.
-``profile``       Sampled :class:`~tss_planner.profile.Profile`, CSV I/O, §7 metrics.
+``profile``       Sampled :class:`~tss_common.profile.Profile`, CSV I/O, §7 metrics.
 ``planner``       ``plan(...) -> PlanResult`` and ``plan_request(...)`` for the service.
 ``cli``, ``bench``, ``plot``  Entry points (``python -m tss_planner.cli``, ``.bench``).
 
 Example::
 
     from tss_planner.planner import plan
-    from tss_planner.profile import write_profile_csv
+    from tss_common.profile import write_profile_csv
     result = plan("default", objective="improved")
     if result.success:
         write_profile_csv("plan.csv", result)

@@ -77,7 +77,7 @@ def main(argv=None) -> int:
     written = []
     if args.out is not None and result.profile is not None and result.success:
         from tss_planner.plot import plot_profile
-        from tss_planner.profile import write_profile_csv
+        from tss_common.profile import write_profile_csv
         written.append(write_profile_csv(args.out, result))
         written.append(plot_profile(result, args.out.with_suffix(".png")))
     if args.json:

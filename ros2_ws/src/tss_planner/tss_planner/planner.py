@@ -22,7 +22,7 @@ from tss_planner import switches, verify
 from tss_planner.gpm import GaussPseudospectral
 from tss_planner.mesh import Mesh, geometric_mesh, ph_refinement
 from tss_planner.problem import OBJECTIVES, DeploymentProblem
-from tss_planner.profile import Profile, profile_metrics, sample_times
+from tss_common.profile import Profile, profile_metrics, sample_times
 
 INFEASIBLE_STATUSES = {"Infeasible_Problem_Detected", "Restoration_Failed",
                        "Error_In_Step_Computation", "Not_Enough_Degrees_Of_Freedom",
@@ -67,7 +67,7 @@ class PlanResult:
     verify_time_s : float
         Time spent in forward integration [s].
     metrics : dict
-        :func:`tss_planner.profile.profile_metrics` of the profile.
+        :func:`tss_common.profile.profile_metrics` of the profile.
     problem : DeploymentProblem or None
     solution : tss_planner.transcription.Solution or None
     mesh : Mesh or None
@@ -146,9 +146,9 @@ def resolve_scenario(name_or_path: str = "default"):
 
     Returns
     -------
-    tss_dynamics.scenario.Scenario
+    tss_common.scenario.Scenario
     """
-    from tss_dynamics.scenario import Scenario, SettingsError, find_scenario, load_scenario
+    from tss_common.scenario import Scenario, SettingsError, find_scenario, load_scenario
     if name_or_path in ("", "default"):
         try:
             find_scenario("default")

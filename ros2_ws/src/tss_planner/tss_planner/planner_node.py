@@ -21,10 +21,10 @@ from rclpy.node import Node
 from tss_msgs.srv import PlanDeployment
 
 from tss_dynamics import convert
-from tss_dynamics.scenario import load_scenario
+from tss_common.scenario import load_scenario
 from tss_planner.planner import plan_request
-from tss_dynamics.params import declare
-from tss_dynamics.spin import run_node
+from tss_common.params import declare
+from tss_common.ros import run_node
 
 
 class PlannerNode(Node):

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-from tss_planner.profile import Profile
+from tss_common.profile import Profile
 
 
 def plot_profile(result_or_profile, path, title: str | None = None) -> Path:

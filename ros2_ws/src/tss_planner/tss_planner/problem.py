@@ -1,7 +1,7 @@
 """The optimal deployment problem: what the planner is asked to do (physics.md §2, §5, §7).
 
 :class:`DeploymentProblem` holds the request in SI units, builds itself from a
-:class:`tss_dynamics.scenario.Scenario` (:meth:`DeploymentProblem.from_scenario`) or
+:class:`tss_common.scenario.Scenario` (:meth:`DeploymentProblem.from_scenario`) or
 from explicit arguments, says in plain sentences what is wrong with a request
 (:meth:`DeploymentProblem.problems`) and provides the scaled planar dumbbell that the
 transcriptions collocate.
@@ -23,8 +23,8 @@ import math
 from dataclasses import dataclass, field, replace
 from typing import Any
 
-from tss_dynamics import planar_dumbbell
-from tss_dynamics.planar_dumbbell import reduced_mass
+from tss_common import planar_dumbbell
+from tss_common.planar_dumbbell import reduced_mass
 from tss_dynamics.orbit import orbital_rate as orbit_rate  # the one orbit-rate formula
 
 OBJECTIVES = ("optimal", "improved")
@@ -133,7 +133,7 @@ class DeploymentProblem:
 
         Parameters
         ----------
-        scenario : tss_dynamics.scenario.Scenario
+        scenario : tss_common.scenario.Scenario
             Uses ``planner``, ``initial`` (``length_m`` L0, ``in_plane_angle_rad``
             theta0, ``in_plane_rate_rad_s`` theta0', ``separation_rate_m_s`` L'(0) if
             not null), ``orbit.altitude_m`` (w) and
@@ -414,7 +414,7 @@ class DeploymentProblem:
 
 def scaled_dynamics(x, u, sin, cos):
     """Right-hand side of the scaled planar dumbbell (physics.md §2, module docstring):
-    :func:`tss_dynamics.planar_dumbbell.rhs` with ``w = 1``.
+    :func:`tss_common.planar_dumbbell.rhs` with ``w = 1``.
 
     Works on CasADi symbols and on NumPy arrays alike: the caller passes the
     matching ``sin`` and ``cos``.

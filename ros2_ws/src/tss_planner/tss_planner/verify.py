@@ -25,7 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from tss_dynamics import planar_dumbbell
+from tss_common import planar_dumbbell
 from tss_planner.problem import DeploymentProblem
 from tss_planner.transcription import Solution
 
@@ -34,7 +34,7 @@ RTOL = 1e-10
 
 
 def dumbbell_rhs(y, tension: float, mass: float, w: float) -> list:
-    """Planar dumbbell in SI units (physics.md §2): :func:`tss_dynamics.planar_dumbbell.rhs`.
+    """Planar dumbbell in SI units (physics.md §2): :func:`tss_common.planar_dumbbell.rhs`.
 
     ``L'' = L [(theta' - w)^2 - w^2 + 3 w^2 cos^2 theta] - T / m``,
     ``theta'' = -2 (L' / L)(theta' - w) - 3 w^2 sin theta cos theta``.

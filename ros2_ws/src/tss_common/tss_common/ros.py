@@ -5,14 +5,14 @@ wakes the executor even while it blocks in ``rcl_wait``; the node's ``on_shutdow
 (if it has one: the recorder closes its bag, the winch writes its statistics) runs on
 the way out in every case.  A bad scenario or parameter is one line on stderr and exit
 code 2; a node that ends its run with ``SystemExit(code)`` exits with that code; a node
-that finds another run's traffic (:class:`~tss_dynamics.guard.ForeignTraffic`) says so
+that finds another run's traffic (:class:`~tss_common.guard.ForeignTraffic`) says so
 and exits with code 3.  A node with a ``drain_count()`` method (the recorder) handles
 SIGINT and SIGTERM itself: it first takes every message still queued for it
 (:func:`spin_then_drain`), so that a recorder stopped after the last publisher went
 loses nothing.
 
 A node started by the mission runner (environment ``TSS_RUNNER_PID``) gets SIGTERM from
-the kernel when the runner dies (:func:`~tss_dynamics.guard.die_with_parent`), so no
+the kernel when the runner dies (:func:`~tss_common.guard.die_with_parent`), so no
 node outlives its mission.
 """
 
@@ -27,8 +27,8 @@ import rclpy
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.signals import SignalHandlerOptions
 
-from tss_dynamics.guard import ForeignTraffic, die_with_parent
-from tss_dynamics.settings import SettingsError
+from tss_common.guard import ForeignTraffic, die_with_parent
+from tss_common.settings import SettingsError
 
 FOREIGN_TRAFFIC_EXIT = 3
 """Exit code of a node that stopped its run because of another run's traffic."""

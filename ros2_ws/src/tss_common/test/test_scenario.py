@@ -11,9 +11,12 @@ import re
 import pytest
 import yaml
 
-from tss_dynamics.scenario import (Scenario, SettingsError, available_scenarios, find_scenario,
-                                   load_scenario)
-from tss_dynamics.settings import as_dict
+from tss_common.scenario import (Scenario,
+    SettingsError,
+    available_scenarios,
+    find_scenario,
+    load_scenario)
+from tss_common.settings import as_dict
 
 SHIPPED = ["default", "smoke", "paper-5.1.1", "paper-5.1.1-dumbbell-L0-0.01",
            "paper-5.1.1-dumbbell-L0-1", "paper-5.1.2", "paper-5.2.1-optimal",

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from tss_planner.profile import HEADER, Profile, read_profile_csv, sample_times, write_profile_csv
+from tss_common.profile import HEADER, Profile, read_profile_csv, sample_times, write_profile_csv
 
 
 def test_round_trip_of_a_plan(default_plans, tmp_path):

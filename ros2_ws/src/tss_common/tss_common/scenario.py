@@ -3,7 +3,7 @@
 A scenario is one YAML document (see ``scenarios/default.yaml`` in this package for a
 copy with every key commented).  It may start with ``base: NAME`` to inherit another
 shipped scenario and override only what differs.  :func:`load_scenario` finds shipped
-scenarios by name (``share/tss_dynamics/scenarios/NAME.yaml`` of the install, or the
+scenarios by name (``share/tss_common/scenarios/NAME.yaml`` of the install, or the
 source tree) or reads a file path, merges the ``base`` chain and validates the result
 into a :class:`Scenario`.
 
@@ -23,7 +23,7 @@ from typing import List, Optional
 import yaml
 
 from tss_dynamics.dispersion import DispersionSettings
-from tss_dynamics.settings import SettingsError, as_dict, build, deep_merge
+from tss_common.settings import SettingsError, as_dict, build, deep_merge
 
 
 class ScenarioLoader(yaml.SafeLoader):
@@ -40,7 +40,7 @@ ScenarioLoader.add_implicit_resolver(
     re.compile(r"^[-+]?(?:[0-9][0-9_]*(?:\.[0-9_]*)?|\.[0-9_]+)[eE][-+]?[0-9]+$"),
     list("-+0123456789."))
 
-PACKAGE = "tss_dynamics"
+PACKAGE = "tss_common"
 
 
 def _vec(default, **meta):
