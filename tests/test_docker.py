@@ -102,7 +102,7 @@ def entry_points(pkg: str) -> dict:
 
 def declared_parameters(module: str) -> set:
     path = SRC / module.split(".")[0] / Path(*module.split(".")).with_suffix(".py")
-    # declare_parameter("name", ...) or tss_common.params.declare(self, "name", ...)
+    # declare_parameter("name", ...) or tss_common.ros.declare(self, "name", ...)
     return set(re.findall(r'declare(?:_parameter)?\((?:self, )?"(\w+)"', path.read_text()))
 
 

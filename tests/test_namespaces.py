@@ -18,7 +18,7 @@ import pytest
 from rosproc import wait_until
 from test_faults import SHORT, finish, node_logs, period_commands, start_mission, write_scenario
 from tss_bringup.bagio import bag_topics, custom_data, read_messages
-from tss_dynamics.convert import TOPICS
+from tss_common.ros import TOPICS
 
 
 def lengths(bag) -> list[tuple[float, float]]:

@@ -114,6 +114,32 @@ def test_no_import_cycle_between_the_packages(with_tests):
     assert find_cycle(graph) is None, f"import cycle: {' -> '.join(find_cycle(graph))}"
 
 
+def test_the_dynamics_and_the_planner_share_only_tss_common():
+    """tss_dynamics and tss_planner never import each other, tests included, nor declare
+    each other; both import tss_common, which imports no project package but tss_msgs."""
+    run, test = package_graph(tests=False), package_graph(tests=True)
+    for a, b in (("tss_dynamics", "tss_planner"), ("tss_planner", "tss_dynamics")):
+        assert b not in run[a] | test[a], f"{a} imports {b}"
+        assert b not in declared(a, "exec_depend", "depend", "test_depend"), f"{a} declares {b}"
+        assert "tss_common" in run[a]
+    assert run["tss_common"] | test["tss_common"] <= {"tss_msgs"}
+
+
+def test_ros_is_imported_by_the_named_modules_only():
+    """The ROS-aware modules are the ones the README names: tss_common.ros (and the
+    scenario search path, which asks the optional ament index inside a function),
+    tss_dynamics' convert and its two nodes, the planner node; the rest is ROS-free."""
+    ros = {}
+    for pkg in ("tss_common", "tss_dynamics", "tss_planner"):
+        for f in sorted((SRC / pkg / pkg).glob("*.py")):
+            if imported_modules([f]) & ROS_PACKAGES - set(PACKAGES[1:]):
+                ros.setdefault(pkg, set()).add(f.stem)
+    assert ros == {"tss_common": {"ros", "scenario"}, "tss_dynamics": {"convert", "dynamics_node", "winch_node"},
+                   "tss_planner": {"planner_node"}}, ros
+    scenario = SRC / "tss_common" / "tss_common" / "scenario.py"
+    assert imported_modules([scenario]) & ROS_PACKAGES - set(PACKAGES[1:]) == {"ament_index_python"}
+
+
 def module_graph() -> dict[str, set[str]]:
     """Project module -> the project modules it imports (every import statement)."""
     files = {f"{pkg}.{f.stem}": f for pkg in PACKAGES if pkg != "tss_msgs"

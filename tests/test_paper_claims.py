@@ -45,7 +45,7 @@ from tss_bringup.report import bag_metrics, load_bag, report
 from tss_bringup.reproduce import NO_TENSION_N, libration_balance
 from tss_bringup.simulate import simulate
 from tss_bringup.transients import attitude_angle_deg, rebound_height, slack_before
-from tss_dynamics.analytic import orbital_rate
+from tss_common.physics import orbital_rate
 from tss_common.scenario import load_scenario
 
 END_S = 6500.0

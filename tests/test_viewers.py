@@ -8,7 +8,7 @@ import xml.etree.ElementTree as ET
 import numpy as np
 import pytest
 import yaml
-from tss_dynamics import convert
+from tss_common import ros
 
 from rosproc import ROOT
 from tss_bringup import live_view
@@ -22,8 +22,8 @@ RVIZ_TYPES = {"rviz_default_plugins/MarkerArray": "visualization_msgs/msg/Marker
 
 def check_field(topic: str, field: str) -> None:
     """``topic`` is a recorded topic and ``field`` a field of its message type."""
-    assert topic in convert.TOPICS, topic
-    fields = import_message_type(convert.TOPICS[topic]).get_fields_and_field_types()
+    assert topic in ros.TOPICS, topic
+    fields = import_message_type(ros.TOPICS[topic]).get_fields_and_field_types()
     assert field in fields, f"{topic} has no field {field!r}"
 
 
@@ -46,20 +46,20 @@ def test_viewer_files_are_installed():
 
 def test_rviz_config_uses_the_view_frame_and_recorded_topics():
     cfg = yaml.safe_load((SHARE / "tss.rviz").read_text())["Visualization Manager"]
-    assert cfg["Global Options"]["Fixed Frame"] == convert.VIEW_FRAME
-    assert cfg["Views"]["Current"]["Target Frame"] == convert.VIEW_FRAME
+    assert cfg["Global Options"]["Fixed Frame"] == ros.VIEW_FRAME
+    assert cfg["Views"]["Current"]["Target Frame"] == ros.VIEW_FRAME
     topics = {d["Topic"]["Value"]: d["Class"] for d in cfg["Displays"] if "Topic" in d}
     assert set(topics) == {"/tss/tether/markers", "/tss/tether/nodes"}
     for topic, cls in topics.items():
-        assert convert.TOPICS[topic] == RVIZ_TYPES[cls], topic
+        assert ros.TOPICS[topic] == RVIZ_TYPES[cls], topic
 
 
 def test_foxglove_bag_layout_plots_existing_fields():
     layout = json.loads((SHARE / "tss-foxglove.json").read_text())
     three_d = layout["configById"]["3D!tss"]
-    assert three_d["followTf"] == convert.VIEW_FRAME
+    assert three_d["followTf"] == ros.VIEW_FRAME
     for topic in three_d["topics"]:
-        assert topic in convert.TOPICS, topic
+        assert topic in ros.TOPICS, topic
     paths = list(plot_paths(layout))
     assert {"/tss/tether/state.tension_master", "/tss/tether/state.in_plane_angle"} <= set(paths)
     for path in paths:
@@ -95,10 +95,10 @@ def smoke_bag(tmp_path_factory):
 def test_bags_carry_the_latched_view_frame_and_it_puts_nadir_down(smoke_bag):
     from tss_bringup.bagio import bag_topics, read_messages
 
-    info = bag_topics(smoke_bag)[convert.VIEW_FRAME_TOPIC]
+    info = bag_topics(smoke_bag)[ros.VIEW_FRAME_TOPIC]
     assert info.latched and info.count == 1 and info.msgtype == "geometry_msgs/msg/TransformStamped"
-    (tf,) = [m.msg for m in read_messages(smoke_bag, [convert.VIEW_FRAME_TOPIC])]
-    assert (tf.header.frame_id, tf.child_frame_id) == (convert.VIEW_FRAME, convert.FRAME)
+    (tf,) = [m.msg for m in read_messages(smoke_bag, [ros.VIEW_FRAME_TOPIC])]
+    assert (tf.header.frame_id, tf.child_frame_id) == (ros.VIEW_FRAME, ros.FRAME)
     r = tf.transform.rotation
     rot = quaternion_matrix(r.x, r.y, r.z, r.w)
     np.testing.assert_allclose(rot @ rot.T, np.eye(3), atol=1e-15)

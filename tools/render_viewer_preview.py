@@ -21,7 +21,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from tss_bringup.bagio import read_messages  # noqa: E402
-from tss_dynamics import convert  # noqa: E402
+from tss_common import ros
 
 SNAPSHOTS = 9  # tether shapes drawn across the run
 
@@ -35,7 +35,7 @@ def rotation(q) -> np.ndarray:
 
 def read(bag):
     """View rotation, tether states (t, nodes) and the series of the bag."""
-    (tf,) = [m.msg for m in read_messages(bag, [convert.VIEW_FRAME_TOPIC])]
+    (tf,) = [m.msg for m in read_messages(bag, [ros.VIEW_FRAME_TOPIC])]
     r = tf.transform.rotation
     rot = rotation((r.x, r.y, r.z, r.w))
     t, shapes, series = [], [], {k: [] for k in ("tm", "ts", "th", "phi")}
@@ -74,7 +74,7 @@ def render(bag, out, title: str) -> None:
     ax3.set_ylim(-span / 2, span / 2)
     ax3.set_zlim(allp[:, 2].max() - span, allp[:, 2].max())
     ax3.view_init(elev=8, azim=-90)
-    ax3.set_title(f"3-D: tether in frame {convert.VIEW_FRAME}", color="w")
+    ax3.set_title(f"3-D: tether in frame {ros.VIEW_FRAME}", color="w")
     ax3.legend(loc="upper right", fontsize=8)
     axt = fig.add_subplot(2, 2, 2)
     axt.plot(t, s["tm"], lw=0.8, label="master end")

@@ -19,7 +19,7 @@
   <exec_depend>launch_ros</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>domain_coordinator</exec_depend>
-  <!-- imported by name by the recorder and replay (the types of tss_dynamics.convert.TOPICS) -->
+  <!-- imported by name by the recorder and replay (the types of tss_common.ros.TOPICS) -->
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>visualization_msgs</exec_depend>
   <exec_depend>tss_msgs</exec_depend>

@@ -8,12 +8,16 @@
   <license>Apache-2.0</license>
 
   <!-- Every key is what the package's modules import (tests/test_package_deps.py checks
-       it). Only tss_common.ros imports ROS packages. -->
+       it). Only tss_common.ros imports ROS packages (ament_index_python: the scenario
+       search path of tss_common.scenario, optional). -->
   <buildtool_depend>python3-setuptools</buildtool_depend>
 
   <exec_depend>rclpy</exec_depend>
   <exec_depend>rcl_interfaces</exec_depend>
   <exec_depend>ament_index_python</exec_depend>
+  <exec_depend>builtin_interfaces</exec_depend>
+  <exec_depend>std_msgs</exec_depend>
+  <exec_depend>tss_msgs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
 

@@ -15,7 +15,6 @@
   <exec_depend>rclpy</exec_depend>
   <exec_depend>tss_msgs</exec_depend>
   <exec_depend>tss_common</exec_depend>
-  <exec_depend>tss_dynamics</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>casadi-pip</exec_depend>

@@ -19,8 +19,9 @@ from tss_msgs.msg import SatelliteState, TetherState
 from tss_bringup import metrics, report
 from tss_bringup.bagio import BagWriter, read_messages
 from tss_bringup.simulate import simulate
-from tss_dynamics import convert
+from tss_common import ros
 from tss_common.scenario import load_scenario
+from tss_dynamics import convert
 
 FIGURES = ("distance.png", "in_plane_angle.png", "tension.png", "path_xz.png", "configuration.png",
            "deployment.png")
@@ -165,7 +166,7 @@ def write_synthetic_bag(path):
     """
     w = BagWriter(path, custom_data={"scenario": "synthetic", "model": "ancf"})
     for topic in ("/tss/tether/state", "/tss/master/state", "/tss/subsatellite/state"):
-        w.add_topic(topic, convert.TOPICS[topic])
+        w.add_topic(topic, ros.TOPICS[topic])
     for k in range(201):
         t = float(k)
         v = 0.5 if t < 100 else 0.0
@@ -175,7 +176,7 @@ def write_synthetic_bag(path):
         theta = 0.05 * math.sin(t / 30.0)
         n = 2 + k // 50
         m = TetherState()
-        m.header = convert.header(t)
+        m.header = ros.header(t)
         m.model = "ancf"
         m.deployed_length, m.deployment_velocity, m.distance = length, v, d
         m.in_plane_angle = theta
@@ -191,7 +192,7 @@ def write_synthetic_bag(path):
         for name, pos, angle in (("master", (0.0, 0.0, 0.0), 0.0),
                                  ("subsatellite", (d * math.sin(theta), 0.0, d * math.cos(theta)), 0.01 * t)):
             b = SatelliteState()
-            b.header = convert.header(t)
+            b.header = ros.header(t)
             b.name = name
             b.pose.position = Point(x=pos[0], y=pos[1], z=pos[2])
             b.pose.orientation.y, b.pose.orientation.w = math.sin(angle / 2), math.cos(angle / 2)

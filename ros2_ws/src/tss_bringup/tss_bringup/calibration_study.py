@@ -87,7 +87,7 @@ def calibration_study(out: Path, log=sys.stderr) -> Path:
     import tempfile
 
     from tss_bringup.planning import resolve_deployment
-    from tss_dynamics.analytic import orbital_rate
+    from tss_common.physics import orbital_rate
     from tss_common.planar_dumbbell import reduced_mass
     from tss_common.scenario import load_scenario
     from tss_planner.planner import plan
@@ -169,8 +169,8 @@ def _startup_study(log) -> list[str]:
     import tempfile
 
     from tss_bringup.planning import resolve_deployment
-    from tss_dynamics.runner import run
     from tss_common.scenario import load_scenario
+    from tss_dynamics.runner import run
 
     lines = ["", f"## Start-up: end tensions of the first {STUDY_STARTUP_END_S:g} s (ANCF-ALE, improved, 20 Hz)",
              "", "Half the largest difference of the two end tensions after 1 s; the 10 m start tether is one winch "
@@ -250,7 +250,7 @@ def _classical_points_study(log) -> list[str]:
     import tempfile
 
     from tss_bringup.planning import resolve_deployment
-    from tss_dynamics.analytic import orbital_rate
+    from tss_common.physics import orbital_rate
     from tss_common.scenario import load_scenario
 
     base = load_scenario("paper-5.2.1-optimal")

@@ -31,6 +31,7 @@ from __future__ import annotations
 import math
 import time
 
+from tss_common import ros
 from tss_dynamics import convert
 
 SCENE_TOPIC = "/tss/live/scene"
@@ -106,14 +107,14 @@ def scene_update(tether, bodies: dict):
                          scale_invariant=True, pose=Pose(orientation=Quaternion(w=1.0)),
                          points=[Point3(x=p.x, y=p.y, z=p.z) for p in tether.node_positions],
                          color=_color(SLACK_RGBA if tether.slack_elements > 0 else TAUT_RGBA))
-    entities = [SceneEntity(timestamp=ts, frame_id=convert.FRAME, id="tether", lines=[line])]
+    entities = [SceneEntity(timestamp=ts, frame_id=ros.FRAME, id="tether", lines=[line])]
     for name, body in sorted(bodies.items()):
         p, q = body.pose.position, body.pose.orientation
         edge = convert.SATELLITE_MARKER_SIZE_M.get(name, 1.0)
         cube = CubePrimitive(pose=Pose(position=Vector3(x=p.x, y=p.y, z=p.z),
                                        orientation=Quaternion(x=q.x, y=q.y, z=q.z, w=q.w)),
                              size=Vector3(x=edge, y=edge, z=edge), color=_color(SATELLITE_RGBA))
-        entities.append(SceneEntity(timestamp=ts, frame_id=convert.FRAME, id=name, cubes=[cube]))
+        entities.append(SceneEntity(timestamp=ts, frame_id=ros.FRAME, id=name, cubes=[cube]))
     return SceneUpdate(entities=entities)
 
 
@@ -182,7 +183,7 @@ def _node_class():
 
         def __init__(self):
             super().__init__("live_view")
-            from tss_common.params import declare
+            from tss_common.ros import declare
 
             host = declare(self, "host", "127.0.0.1", "address the Foxglove WebSocket server listens on")
             port = declare(self, "port", 8765, "TCP port of the Foxglove WebSocket server; 0 = any free port",

@@ -13,7 +13,7 @@ Guarantees (README, "Guarantees"):
 * Every run has a ROS domain of its own (a free ``ROS_DOMAIN_ID`` from
   ``domain_coordinator`` unless ``--domain-id`` is given) and a run id: its nodes are
   named ``<role>_run_<id>`` and stop the run when a node of another run publishes on
-  one of its topics (:mod:`tss_common.guard`).
+  one of its topics (:mod:`tss_common.ros`).
 * The nodes' topic names are relative: ``--namespace NS`` puts a run's topics under
   ``/NS`` (``/NS/tss/...``, ``/NS/clock``), so runs in different namespaces can share a
   domain; the recorder strips the namespace, so every bag has ``/tss/...`` and ``/clock``.
@@ -76,7 +76,7 @@ def node_identity(name: str, run_id: str = "", namespace: str = "") -> dict:
     """The ROS node name, namespace and remappings the ``name`` node of run ``run_id`` in
     ``namespace`` (:func:`check_namespace`) starts with: the runner's command line and the
     launch file's ``Node`` both take them from here."""
-    from tss_common.guard import run_node_name
+    from tss_common.ros import run_node_name
 
     return {"name": run_node_name(NODE_NAMES[name], run_id) if run_id else NODE_NAMES[name],
             "namespace": namespace or "/", "remappings": [CLOCK_REMAP]}
@@ -315,7 +315,7 @@ class Monitor:
         from tss_msgs.msg import DeploymentProfile, TetherState
 
         from tss_bringup.progress import Progress
-        from tss_common.guard import RunGuard, run_node_name
+        from tss_common.ros import RunGuard, run_node_name
 
         self.end_time = end_time
         self.prog = Progress(label) if show else None
@@ -427,7 +427,7 @@ def _domain(domain_id: int | None):
 def _fly(m: Mission, monitor: Monitor, caught: list) -> str:
     """Start the nodes and supervise them until the dynamics ends, a node fails or a
     signal came; the failure or ''."""
-    from tss_common.guard import ForeignTraffic
+    from tss_common.ros import ForeignTraffic
 
     first = ("live",) if "live" in m.params else ()
     for name in first + ("recorder", "planner", "dynamics", "winch"):

@@ -13,8 +13,8 @@ from __future__ import annotations
 import dataclasses
 from pathlib import Path
 
-from tss_dynamics import convert
-from tss_dynamics import deployment
+from tss_common import ros
+from tss_dynamics import convert, deployment
 
 
 class PlanFailed(RuntimeError):
@@ -67,9 +67,9 @@ def make_law(scenario) -> deployment.DeploymentLaw:
 
 def profile_to_message(profile, objective: str, cost: float, error: float):
     """DeploymentProfile message of a sampled planner profile."""
-    return convert.profile_message(0.0, objective, profile.t, profile.length, profile.velocity,
-                                   profile.acceleration, profile.tension, profile.theta,
-                                   profile.theta_dot, cost, error)
+    return ros.profile_message(0.0, objective, profile.t, profile.length, profile.velocity,
+                               profile.acceleration, profile.tension, profile.theta,
+                               profile.theta_dot, cost, error)
 
 
 def resolve_deployment(scenario, csv_path: Path):

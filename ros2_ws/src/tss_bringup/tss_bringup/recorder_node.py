@@ -36,7 +36,7 @@ scenario, model, scenario_file, run_id : str
 A recorder that cannot write (disk full, file-size limit) stops recording, closes what
 it can, says so on stderr and in ``custom_data`` (``outcome: failed``, ``failure``) and
 exits with code 4.  One stopped because its mission runner died (SIGTERM from the
-kernel, see ``tss_common.guard``) closes the bag with ``outcome: failed`` too.
+kernel, see ``tss_common.ros``) closes the bag with ``outcome: failed`` too.
 
 The log time of each message is the receive time on the simulation clock (the node
 runs with ``use_sim_time``), so replay follows simulation time.
@@ -57,11 +57,7 @@ import importlib
 
 from tss_bringup.bagio import BagError, BagWriter, qos_from_profile
 
-from tss_dynamics.convert import LATCHED_TOPICS as LATCHED
-from tss_dynamics.convert import TOPICS
-from tss_common.guard import guard_node
-from tss_common.params import declare
-from tss_common.ros import run_node
+from tss_common.ros import LATCHED_TOPICS as LATCHED, TOPICS, guard_node, declare, run_node
 
 WRITE_FAILURE_EXIT = 4
 """Exit code of a recorder that could not write its bag."""

@@ -113,6 +113,7 @@ def resimulate(bag, domain_id: int | None = None, timeout_s: float = 60.0, progr
     from tss_msgs.msg import TetherState, WinchCommand
 
     from tss_bringup.mission import node_command
+    from tss_common import ros
     from tss_dynamics import convert
 
     bag = Path(bag)
@@ -159,7 +160,7 @@ def resimulate(bag, domain_id: int | None = None, timeout_s: float = 60.0, progr
     from tss_bringup.recorder_node import import_message_type
     for topic in ("/tss/tether/nodes", "/tss/tether/markers", "/tss/master/state", "/tss/subsatellite/state"):
         # the node starts once each state topic has a subscriber (min_subscribers)
-        node.create_subscription(import_message_type(convert.TOPICS[topic]), topic, lambda _: None, qos, raw=True)
+        node.create_subscription(import_message_type(ros.TOPICS[topic]), topic, lambda _: None, qos, raw=True)
     executor = SingleThreadedExecutor(context=ctx)
     executor.add_node(node)
     try:

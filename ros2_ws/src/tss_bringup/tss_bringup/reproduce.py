@@ -161,9 +161,9 @@ def cw_reference(bag, scenario_name: str) -> tuple[np.ndarray, np.ndarray]:
     (ndarray, ndarray)
         Distance [m] and in-plane angle ``atan2(x, z)`` [rad], shape (n,).
     """
-    from tss_dynamics.analytic import (cw_state, initial_relative_state, initial_separation_rate,
-                                       orbital_rate)
+    from tss_common.physics import orbital_rate
     from tss_common.scenario import load_scenario
+    from tss_dynamics.analytic import cw_state, initial_relative_state, initial_separation_rate
 
     sc = load_scenario(scenario_name)
     r0, v0 = initial_relative_state(sc, initial_separation_rate(sc))
@@ -336,7 +336,7 @@ def libration_balance(ancf, scenario_name: str = "paper-5.2.1-optimal") -> dict:
         ``t`` [s], ``measured``, ``with_distance``, ``with_length`` [rad], over
         ``t >= t_d``.
     """
-    from tss_dynamics.analytic import orbital_rate
+    from tss_common.physics import orbital_rate
     from tss_common.scenario import load_scenario
 
     w = orbital_rate(load_scenario(scenario_name).orbit.altitude_m)
@@ -602,7 +602,7 @@ def all_claims(bags: dict, runs: dict, sections) -> list[Row]:
 
 
 def _parameter_lines() -> list[str]:
-    from tss_dynamics.analytic import orbital_rate
+    from tss_common.physics import orbital_rate
     from tss_common.planar_dumbbell import reduced_mass
     from tss_common.scenario import load_scenario
 

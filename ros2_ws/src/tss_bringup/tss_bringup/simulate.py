@@ -26,9 +26,10 @@ from rclpy.serialization import serialize_message
 from tss_bringup.bagio import BagWriter
 from tss_bringup.planning import make_law, replanner, resolve_deployment
 from tss_bringup.progress import Progress
+from tss_common import ros
+from tss_common.scenario import SettingsError, load_scenario
 from tss_dynamics import cdr, convert, dispersion
 from tss_dynamics.runner import run
-from tss_common.scenario import SettingsError, load_scenario
 
 
 STATE_KEYS = ("t", "deployed_length", "deployment_velocity", "distance", "in_plane_angle",
@@ -92,13 +93,13 @@ def simulate(scenario, bag_path: Path, model_name: str | None = None, end_time: 
                                               "producer": "tss simulate",
                                               **dispersion.custom_data(scenario, law.velocity(0.0))})
     try:
-        for topic, msgtype in convert.TOPICS.items():
+        for topic, msgtype in ros.TOPICS.items():
             if topic == "/tss/plan" and plan_msg is None:
                 continue
-            writer.add_topic(topic, msgtype, latched=topic in convert.LATCHED_TOPICS)
+            writer.add_topic(topic, msgtype, latched=topic in ros.LATCHED_TOPICS)
         if plan_msg is not None:
             writer.write("/tss/plan", 0, serialize_message(plan_msg))
-        writer.write(convert.VIEW_FRAME_TOPIC, 0, serialize_message(convert.view_frame_transform()))
+        writer.write(ros.VIEW_FRAME_TOPIC, 0, serialize_message(convert.view_frame_transform()))
 
         sizes, period = convert.SATELLITE_MARKER_SIZE_M, scenario.winch.control_period_s
         last_clock = [-1]

@@ -7,7 +7,7 @@ from types import SimpleNamespace
 
 import pytest
 
-from tss_common.guard import UNKNOWN_NODE, ForeignTraffic, RunGuard, node_run_id, run_node_name
+from tss_common.ros import UNKNOWN_NODE, ForeignTraffic, RunGuard, node_run_id, run_node_name
 
 RUN, OTHER = "0123456789ab", "fedcba987654"
 

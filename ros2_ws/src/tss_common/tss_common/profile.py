@@ -1,7 +1,8 @@
-"""The sampled deployment profile and its CSV file (read by the dynamics).
+"""The sampled deployment profile and its CSV file: the one reader
+(:func:`read_profile_table`, wrapped by :func:`read_profile_csv` and by the dynamics for
+``deployment.kind: profile``) and the one writer (:func:`write_profile_csv`).
 
-CSV format (one parser for both packages, ``tss_dynamics.deployment.read_profile_table``,
-which also reads it for ``deployment.kind: profile``): lines starting with ``# `` hold
+CSV format: lines starting with ``# `` hold
 ``key: value`` metadata (objective, cost, final_state_error_m, scenario, ...), then the
 header line
 
@@ -13,19 +14,91 @@ L' (positive deploys).
 
 from __future__ import annotations
 
+import csv
+import io
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
-from tss_dynamics.deployment import PROFILE_COLUMNS, read_profile_table
-
+PROFILE_COLUMNS = ("t_s", "length_m", "velocity_m_s", "acceleration_m_s2", "tension_n",
+                   "theta_rad", "theta_dot_rad_s")
+"""Header of a planner profile CSV, in order."""
 COLUMNS = PROFILE_COLUMNS
 HEADER = ",".join(COLUMNS)
 _ATTRS = ("t", "length", "velocity", "acceleration", "tension", "theta", "theta_dot")
 _TEXT_KEYS = {"objective", "scenario", "message", "solver_status", "solver_statuses", "created_by",
               "model"}
+
+
+class ProfileFormatError(ValueError):
+    """A profile CSV cannot be read (missing file or column, bad row, no rows)."""
+
+
+def read_profile_table(path, required=PROFILE_COLUMNS) -> tuple[dict, dict]:
+    """Read a profile CSV into text metadata and columns: the one parser of the format
+    (:func:`read_profile_csv` and the dynamics' ``ProfileLaw.read_csv`` wrap it).
+
+    Format: lines starting with ``#`` are comments, ``# key: value`` ones before the
+    header become metadata; then the header (the names of :data:`PROFILE_COLUMNS`, in
+    any order) and one row per sample, SI units.
+
+    Parameters
+    ----------
+    path : str or Path
+    required : sequence of str
+        Columns the file must have.
+
+    Returns
+    -------
+    (dict, dict)
+        The metadata as text ``{key: value}``, and the columns ``{name: ndarray}``.
+
+    Raises
+    ------
+    ProfileFormatError
+        Missing file, missing column, a row of the wrong width, a non-numeric value or
+        no rows, with the file and line in the message.
+    """
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except OSError as exc:
+        raise ProfileFormatError(f"cannot read deployment profile {path}: {exc.strerror}") from None
+    metadata, body = {}, []
+    for lineno, line in enumerate(text.splitlines(), start=1):
+        stripped = line.strip()
+        if not stripped:
+            continue
+        if stripped.startswith("#"):
+            item = stripped[1:].strip()
+            if ":" in item and not body:
+                key, value = item.split(":", 1)
+                metadata[key.strip()] = value.strip()
+            continue
+        body.append((lineno, line))
+    if not body:
+        raise ProfileFormatError(f"{path}: no header line and no rows; not a profile CSV")
+    head_no, head = body[0]
+    header = [h.strip() for h in next(csv.reader(io.StringIO(head)))]
+    for need in required:
+        if need not in header:
+            raise ProfileFormatError(f"{path}:{head_no}: header lacks column {need!r} "
+                                  f"(expected {','.join(PROFILE_COLUMNS)})")
+    rows = []
+    for lineno, line in body[1:]:
+        cells = next(csv.reader(io.StringIO(line)))
+        if len(cells) != len(header):
+            raise ProfileFormatError(f"{path}:{lineno}: {len(cells)} values for {len(header)} columns")
+        try:
+            rows.append([float(c) for c in cells])
+        except ValueError:
+            raise ProfileFormatError(f"{path}:{lineno}: not a number in {line.strip()!r}") from None
+    if not rows:
+        raise ProfileFormatError(f"{path}: the profile has a header but no rows")
+    data = np.array(rows)
+    return metadata, {name: data[:, j] for j, name in enumerate(header)}
 
 
 @dataclass
@@ -175,7 +248,7 @@ def _parse_value(key: str, text: str):
 
 def read_profile_csv(path) -> Profile:
     """Read a profile CSV written by :func:`write_profile_csv` (the parser is
-    ``tss_dynamics.deployment.read_profile_table``; every column is required).
+    :func:`read_profile_table`; every column is required).
 
     Parameters
     ----------

@@ -1,34 +1,328 @@
-"""The one ``main()`` of every node: init, spin, clean shutdown, exit code.
+"""The one ROS-aware module of tss_common: what every node of the project shares.
 
-rclpy's own signal handlers turn SIGINT and SIGTERM into a context shutdown, which
-wakes the executor even while it blocks in ``rcl_wait``; the node's ``on_shutdown()``
-(if it has one: the recorder closes its bag, the winch writes its statistics) runs on
-the way out in every case.  A bad scenario or parameter is one line on stderr and exit
-code 2; a node that ends its run with ``SystemExit(code)`` exits with that code; a node
-that finds another run's traffic (:class:`~tss_common.guard.ForeignTraffic`) says so
-and exits with code 3.  A node with a ``drain_count()`` method (the recorder) handles
-SIGINT and SIGTERM itself: it first takes every message still queued for it
+**Names.**  The topics and their types (:data:`TOPICS`, :data:`LATCHED_TOPICS`; nodes
+name them :func:`relative`), the frames (:data:`FRAME`, :data:`VIEW_FRAME`), the QoS
+profiles (:func:`qos`), headers, and the ``DeploymentProfile`` message of a sampled
+profile (:func:`profile_message`, built here for the planner node, the winch node and
+the offline simulator alike).
+
+**Parameters.**  :func:`declare` declares a node parameter with a ParameterDescriptor,
+so ``ros2 param describe`` says what it is: a description with its SI unit, its range
+where it has one, and whether it is read-only.  Every parameter of the project's nodes
+is read once, when the node starts, so they are read-only unless a caller says
+otherwise: setting one on a running node is refused instead of silently doing nothing.
+
+**Node main.**  :func:`run_node` is the one ``main()`` of every node: init, spin, clean
+shutdown, exit code.  rclpy's own signal handlers turn SIGINT and SIGTERM into a context
+shutdown, which wakes the executor even while it blocks in ``rcl_wait``; the node's
+``on_shutdown()`` (if it has one: the recorder closes its bag, the winch writes its
+statistics) runs on the way out in every case.  A bad scenario or parameter is one line
+on stderr and exit code 2; a node that ends its run with ``SystemExit(code)`` exits with
+that code; a node that finds another run's traffic (:class:`ForeignTraffic`) says so and
+exits with code 3.  A node with a ``drain_count()`` method (the recorder) handles SIGINT
+and SIGTERM itself: it first takes every message still queued for it
 (:func:`spin_then_drain`), so that a recorder stopped after the last publisher went
 loses nothing.
 
-A node started by the mission runner (environment ``TSS_RUNNER_PID``) gets SIGTERM from
-the kernel when the runner dies (:func:`~tss_common.guard.die_with_parent`), so no
-node outlives its mission.
+**Run isolation.**  A mission runner starts every node of one run on a ROS domain of
+its own (normally), in the run's namespace (``--namespace``, the root one by default:
+the nodes' topic names are relative, ``tss/...`` and ``clock``), with the run id in its
+node name (:func:`run_node_name`: ``dynamics_run_<id>``).  :class:`RunGuard` is the
+second line of defence, for runs that share a domain anyway (``--domain-id`` given
+twice): every node of a run checks the ROS graph, on a timer and whenever the number of
+publishers of a topic it listens to changes, and stops its run with an error as soon as
+a node outside its run (another namespace, or another run id) publishes on one of its
+topics.  Two runs in different namespaces share no topic, so they may share a domain.
+(Publishers, not mere nodes: the participant of a runner killed a moment ago lingers on
+the graph until its lease expires, but publishes nothing.)  A node started by the
+mission runner (environment ``TSS_RUNNER_PID``) gets SIGTERM from the kernel when the
+runner dies, however it dies (SIGKILL included: :func:`die_with_parent`); rclpy turns
+SIGTERM into a clean shutdown, so the recorder still closes its bag and no node outlives
+its mission.
+
+Everything else in tss_common is free of ROS (tools/stock-core-tests.sh runs its tests
+without ROS, but this module's).
 """
 
 from __future__ import annotations
 
+import ctypes
 import os
+import re
 import signal
 import sys
+import threading
 import time
 
 import rclpy
+from builtin_interfaces.msg import Time
+from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
+from rclpy.clock import Clock, ClockType
+from rclpy.exceptions import InvalidParameterValueException
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
+from std_msgs.msg import Header
+from tss_msgs.msg import DeploymentProfile
 
-from tss_common.guard import ForeignTraffic, die_with_parent
 from tss_common.settings import SettingsError
+
+# ---- names, QoS, messages -----------------------------------------------------------
+
+FRAME = "orbital"
+"""The frame of every message: orbital, x flight direction, z nadir, y = z x x."""
+VIEW_FRAME = "orbital_zup"
+"""The viewers' frame: the orbital frame turned by 180 deg about x (z zenith;
+:func:`tss_dynamics.convert.view_frame_transform`)."""
+VIEW_FRAME_TOPIC = "/tss/view_frame"
+
+#: Topic names and types shared by the dynamics node, the simulator and the recorder.
+TOPICS = {
+    "/clock": "rosgraph_msgs/msg/Clock",
+    "/tss/tether/state": "tss_msgs/msg/TetherState",
+    "/tss/tether/nodes": "geometry_msgs/msg/PoseArray",
+    "/tss/tether/markers": "visualization_msgs/msg/MarkerArray",
+    "/tss/master/state": "tss_msgs/msg/SatelliteState",
+    "/tss/subsatellite/state": "tss_msgs/msg/SatelliteState",
+    "/tss/winch/command": "tss_msgs/msg/WinchCommand",
+    "/tss/plan": "tss_msgs/msg/DeploymentProfile",
+    VIEW_FRAME_TOPIC: "geometry_msgs/msg/TransformStamped",
+}
+LATCHED_TOPICS = ("/tss/plan", VIEW_FRAME_TOPIC)
+
+
+def relative(topic: str) -> str:
+    """The name a node gives the topic :data:`TOPICS` names ``topic``: relative
+    (``tss/tether/state``, ``clock``), so that it resolves in the node's namespace:
+    ``/tss/tether/state`` and ``/clock`` in the root namespace (the names bags keep),
+    ``/<ns>/tss/tether/state`` and ``/<ns>/clock`` in ``/<ns>`` (README, "Topics")."""
+    return topic.lstrip("/")
+
+
+def qos(depth: int, latched: bool = False) -> QoSProfile:
+    """The QoS of every publisher and subscription of the project: keep the last
+    ``depth`` messages, reliable; latched topics (:data:`LATCHED_TOPICS`) are
+    transient-local (a late subscriber gets the last message), the others volatile.
+
+    Parameters
+    ----------
+    depth : int
+        History depth [messages].
+    latched : bool
+        Transient-local durability.
+    """
+    return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=int(depth), reliability=ReliabilityPolicy.RELIABLE,
+                      durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)
+
+
+STREAM_DEPTH = 5000
+"""History depth of the state and command streams [messages]: a slow subscriber (the
+recorder on a loaded machine) loses nothing for minutes of simulated time."""
+LATCHED_QOS = qos(1, latched=True)
+"""QoS of the latched topics (:data:`LATCHED_TOPICS`)."""
+
+
+def to_time(t: float) -> Time:
+    """Simulation time [s] -> builtin_interfaces/Time (non-negative)."""
+    ns = int(round(max(0.0, t) * 1e9))
+    return Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
+
+
+def header(t: float) -> Header:
+    """Header stamped ``t`` [s] in :data:`FRAME`."""
+    return Header(stamp=to_time(t), frame_id=FRAME)
+
+
+def profile_message(t_stamp: float, objective: str, time, length, velocity, acceleration,
+                    tension, theta, theta_dot, cost: float, final_state_error: float):
+    """DeploymentProfile from sampled arrays (SI: s, m, m/s, m/s^2, N, rad, rad/s)."""
+    m = DeploymentProfile()
+    m.header = header(t_stamp)
+    m.objective = objective
+    for name, values in (("time", time), ("length", length), ("velocity", velocity),
+                         ("acceleration", acceleration), ("tension", tension),
+                         ("in_plane_angle", theta), ("in_plane_rate", theta_dot)):
+        setattr(m, name, [float(v) for v in values])
+    m.cost = float(cost)
+    m.final_state_error = float(final_state_error)
+    return m
+
+
+# ---- node parameters --------------------------------------------------------------
+
+INT64_MAX = 2**63 - 1
+
+
+def descriptor(name: str, default, description: str, *, unit: str = "", low=None, high=None,
+               read_only: bool = True) -> ParameterDescriptor:
+    """The descriptor of parameter ``name``.
+
+    Parameters
+    ----------
+    default : bool, int, float or str
+        The default value (its type selects the kind of range).
+    description : str
+        What the parameter does; ``unit`` is appended as `` [unit]``.
+    unit : str
+        SI unit of a physical quantity (``m``, ``s``, ``m/s``, ``N``, ``Hz``, ``bytes``).
+    low, high : int or float, optional
+        Inclusive bounds; one given alone leaves the other side open.
+    read_only : bool
+        The node reads the value at start only.
+    """
+    if not description:
+        raise ValueError(f"parameter {name} needs a description")
+    d = ParameterDescriptor(name=name, description=f"{description} [{unit}]" if unit else description,
+                            read_only=read_only)
+    if low is not None or high is not None:
+        if isinstance(default, bool) or not isinstance(default, (int, float)):
+            raise ValueError(f"parameter {name}: a range needs a numeric default")
+        if isinstance(default, int):
+            d.integer_range = [IntegerRange(from_value=int(-INT64_MAX if low is None else low),
+                                            to_value=int(INT64_MAX if high is None else high), step=0)]
+        else:
+            d.floating_point_range = [FloatingPointRange(
+                from_value=float("-inf") if low is None else float(low),
+                to_value=float("inf") if high is None else float(high), step=0.0)]
+    return d
+
+
+def declare(node, name: str, default, description: str, **kw):
+    """Declare ``name`` on ``node`` with its :func:`descriptor`; returns its value.
+
+    Raises
+    ------
+    ValueError
+        A value given for it is outside its range (one sentence naming the range).
+    """
+    d = descriptor(name, default, description, **kw)
+    try:
+        return node.declare_parameter(name, default, d).value
+    except InvalidParameterValueException:
+        rng = (d.integer_range or d.floating_point_range)[0]
+        raise ValueError(f"parameter {name} must lie in [{rng.from_value}, {rng.to_value}] "
+                         f"({d.description})") from None
+
+
+# ---- run isolation ------------------------------------------------------------------
+
+RUN_INFIX = "_run_"
+"""Between a node's role and its run id in the node name of a mission run's node."""
+_RUN_NAME = re.compile(r"_run_([0-9a-f]{12})$")
+_PR_SET_PDEATHSIG = 1
+UNKNOWN_NODE = "_NODE_NAME_UNKNOWN_"
+"""What the graph names the node of an endpoint whose node information has not arrived
+(checked again at the next look)."""
+
+
+def run_node_name(role: str, run_id: str) -> str:
+    """The node name of the ``role`` node (``dynamics``, ...) of run ``run_id`` (12 hex digits)."""
+    if not _RUN_NAME.search(f"{RUN_INFIX}{run_id}"):
+        raise ValueError(f"a run id is 12 lowercase hex digits, not {run_id!r}")
+    return f"{role}{RUN_INFIX}{run_id}"
+
+
+def node_run_id(node_name: str) -> str:
+    """The run id in a node name of :func:`run_node_name`; ``''`` for any other node."""
+    m = _RUN_NAME.search(node_name)
+    return m.group(1) if m else ""
+
+
+def die_with_parent(parent_pid: int, sig: int = signal.SIGTERM) -> bool:
+    """Ask the kernel for ``sig`` when the parent process dies (Linux ``prctl``).
+
+    Parameters
+    ----------
+    parent_pid : int
+        The pid the caller expects as its parent (the runner's).  If the parent is
+        already gone (re-parented before the call), ``sig`` is raised at once.
+
+    Returns
+    -------
+    bool
+        Whether the request was registered (``False`` off Linux).
+    """
+    try:
+        libc = ctypes.CDLL(None, use_errno=True)
+        ok = libc.prctl(_PR_SET_PDEATHSIG, int(sig), 0, 0, 0) == 0
+    except (OSError, AttributeError):
+        return False
+    if ok and os.getppid() != parent_pid:
+        os.kill(os.getpid(), sig)
+    return ok
+
+
+class ForeignTraffic(RuntimeError):
+    """Another run's node is on the graph, or a foreign node publishes on a run topic."""
+
+
+class RunGuard:
+    """Checks that a node's run has the ROS graph to itself.
+
+    Parameters
+    ----------
+    node : rclpy.node.Node
+        A node of a run (named by :func:`run_node_name`).
+    topics : iterable of str
+        Topics whose every publisher must belong to the run, as the node names them
+        (relative names resolve in its namespace).
+    """
+
+    def __init__(self, node, topics):
+        self.node = node
+        self.namespace = node.get_namespace()
+        self.run_id = node_run_id(node.get_name())
+        self.topics: list[str] = []
+        self._counts: dict[str, int] = {}
+        for topic in topics:
+            self.add(topic)
+
+    def add(self, topic: str) -> None:
+        """Check ``topic`` too (its fully qualified name, remappings applied)."""
+        self.topics.append(self.node.resolve_topic_name(topic))
+
+    def belongs(self, info) -> bool:
+        """Whether the endpoint ``info`` is of a node of this run."""
+        return info.node_namespace == self.namespace and node_run_id(info.node_name) == self.run_id
+
+    def check(self) -> None:
+        """Raise :class:`ForeignTraffic` naming the intruder, if there is one."""
+        for topic in self.topics:
+            known = True
+            for info in self.node.get_publishers_info_by_topic(topic):
+                if info.node_name == UNKNOWN_NODE:  # its node's name is not discovered yet
+                    known = False
+                elif not self.belongs(info):
+                    where = f"{info.node_namespace.rstrip('/')}/{info.node_name}"
+                    other = ("of another mission run" if node_run_id(info.node_name) not in ("", self.run_id)
+                             else "not of this run")
+                    raise ForeignTraffic(f"node {where}, {other}, publishes on {topic} (ROS domain "
+                                         f"{self.domain()}); two runs on one domain need two namespaces (--namespace)")
+            self._counts[topic] = self.node.count_publishers(topic) if known else None
+
+    def check_topic(self, topic: str) -> None:
+        """Cheap per-message check: the full graph check when ``topic``'s publisher count
+        changed (``topic`` as :meth:`add` resolved it, or as the node names it)."""
+        if not topic.startswith("/"):
+            topic = self.node.resolve_topic_name(topic)
+        if self.node.count_publishers(topic) != self._counts.get(topic):
+            self.check()
+
+    def domain(self) -> int:
+        return self.node.context.get_domain_id()
+
+
+def guard_node(node, topics, period_s: float = 0.2) -> RunGuard | None:
+    """A :class:`RunGuard` checking ``topics`` every ``period_s`` of wall time, when
+    ``node`` is a mission run's (:func:`run_node_name`); ``None`` for a node run by hand."""
+    if not node_run_id(node.get_name()):
+        return None
+    guard = RunGuard(node, topics)
+    node.create_timer(period_s, guard.check, clock=Clock(clock_type=ClockType.STEADY_TIME))
+    return guard
+
+
+# ---- node main ----------------------------------------------------------------------
 
 FOREIGN_TRAFFIC_EXIT = 3
 """Exit code of a node that stopped its run because of another run's traffic."""
@@ -118,8 +412,6 @@ def _exit_if_stuck(code: int, after_s: float = DESTROY_TIMEOUT_S) -> None:
     2.14 can spin forever in ``DomainParticipant::set_listener`` while destroying a
     participant after a peer vanished (seen when a runner was SIGKILLed).  Everything
     that matters (bag, statistics) is written by ``on_shutdown`` before this point."""
-    import threading
-
     timer = threading.Timer(after_s, os._exit, args=(code,))
     timer.daemon = True
     timer.start()

@@ -22,7 +22,7 @@ from typing import List, Optional
 
 import yaml
 
-from tss_dynamics.dispersion import DispersionSettings
+from tss_common.dispersion_settings import DispersionSettings
 from tss_common.settings import SettingsError, as_dict, build, deep_merge
 
 

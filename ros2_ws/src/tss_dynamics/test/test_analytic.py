@@ -11,9 +11,10 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from tss_dynamics.analytic import AnalyticModel, cw_state, orbital_rate
+from tss_common.physics import orbital_rate
 from tss_common.scenario import load_scenario, scenario_from_dict
 from tss_common.settings import SettingsError
+from tss_dynamics.analytic import AnalyticModel, cw_state
 
 W = orbital_rate(500e3)
 PERIOD = 2.0 * math.pi / W

@@ -12,11 +12,11 @@ import math
 import numpy as np
 import pytest
 
-from tss_dynamics import dispersion, runner
-from tss_dynamics.models import make_model
-from tss_dynamics.orbit import orbital_rate
+from tss_common.physics import orbital_rate
 from tss_common.scenario import load_scenario
 from tss_common.settings import SettingsError
+from tss_dynamics import dispersion, runner
+from tss_dynamics.models import make_model
 
 
 def station_keeping(length=600.0, **dispersion_over):

@@ -19,10 +19,11 @@ import math
 import numpy as np
 import pytest
 
-from tss_dynamics.dispersion import DisturbanceSettings, disturbance_spans
-from tss_dynamics.models import make_model
-from tss_dynamics.orbit import orbital_rate
+from tss_common.dispersion_settings import DisturbanceSettings
+from tss_common.physics import orbital_rate
 from tss_common.scenario import load_scenario
+from tss_dynamics.dispersion import disturbance_spans
+from tss_dynamics.models import make_model
 
 FORCE = [2e-3, 0.0, 1e-2]
 T_END = 600.0

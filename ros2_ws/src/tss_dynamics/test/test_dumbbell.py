@@ -14,10 +14,11 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from tss_dynamics.analytic import cw_state, orbital_rate, relative_from_angles
+from tss_common.physics import orbital_rate
+from tss_common.scenario import load_scenario, scenario_from_dict
+from tss_dynamics.analytic import cw_state, relative_from_angles
 from tss_dynamics.dumbbell import DumbbellModel
 from tss_dynamics.interface import SolverFailure
-from tss_common.scenario import load_scenario, scenario_from_dict
 
 W = orbital_rate(500e3)
 PERIOD = 2.0 * math.pi / W

@@ -11,10 +11,10 @@ import math
 import numpy as np
 import pytest
 
-from tss_dynamics import feedback, runner
-from tss_dynamics.deployment import ConstantLaw, ProfileLaw
 from tss_common.scenario import load_scenario
 from tss_common.settings import SettingsError
+from tss_dynamics import feedback, runner
+from tss_dynamics.deployment import ConstantLaw, ProfileLaw
 
 
 def station_keeping_law(length=600.0, duration=20000.0):
@@ -84,8 +84,8 @@ def test_measured_angle_rate_is_the_dumbbell_state_rate():
 def test_tension_bound_of_the_correction_against_the_dumbbell_model():
     """At the upper acceleration bound for t_min the dumbbell model's own tension is
     t_min (1e-9 N), mid-libration at 50 m; at station keeping the bound is 3 w^2 L - t_min/m."""
+    from tss_common.physics import orbital_rate
     from tss_dynamics.models import make_model
-    from tss_dynamics.orbit import orbital_rate
 
     sc = load_scenario("smoke", {"model": "dumbbell", "initial": {
         "length_m": 50.0, "in_plane_angle_rad": 0.2, "in_plane_rate_rad_s": -3e-4}})

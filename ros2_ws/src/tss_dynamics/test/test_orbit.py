@@ -12,8 +12,9 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from tss_dynamics.orbit import MU_EARTH, R_EARTH, Orbit
+from tss_common.physics import MU_EARTH, R_EARTH
 from tss_common.scenario import OrbitSettings
+from tss_dynamics.orbit import Orbit
 
 
 def orbit(field="hill", altitude=500e3, g=(0.0, 0.0, 9.81)):

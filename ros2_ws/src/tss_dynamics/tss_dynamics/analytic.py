@@ -24,10 +24,9 @@ import math
 
 import numpy as np
 
+from tss_common.physics import orbital_rate
 from tss_dynamics.deployment import make_law
 from tss_dynamics.interface import BodyState, Snapshot, TetherModel, relative_angles, slack_count
-# the orbit constants and rate live in orbit.py; re-exported for the models built here
-from tss_dynamics.orbit import MU_EARTH, R_EARTH, orbital_rate  # noqa: F401
 
 
 def field_parameters(orbit, model: str) -> tuple[float, np.ndarray]:

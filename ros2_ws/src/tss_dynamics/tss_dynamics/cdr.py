@@ -119,7 +119,7 @@ class Writer:
 
 
 def time_ns(t: float) -> int:
-    """Simulation time [s] -> non-negative integer nanoseconds, as :func:`convert.to_time`."""
+    """Simulation time [s] -> non-negative integer nanoseconds, as :func:`tss_common.ros.to_time`."""
     return int(round(max(0.0, t) * 1e9))
 
 

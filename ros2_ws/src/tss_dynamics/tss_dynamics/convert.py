@@ -4,68 +4,34 @@ Used by the dynamics node (publishing) and by the offline simulator (serializing
 bag), so both produce the same messages on the same topics.  All frames are
 ``orbital`` (x flight direction, z nadir, y = z × x).
 
-Viewers draw +z up, which would put the Earth above the tether.  :data:`VIEW_FRAME`
+Viewers draw +z up, which would put the Earth above the tether.  :data:`~tss_common.ros.VIEW_FRAME`
 (``orbital_zup``: x flight direction, z zenith, y = z × x, the negative orbit normal) is
 the orbital frame turned by 180 deg about its x axis; the static transform
 ``orbital_zup -> orbital`` (:func:`view_frame_transform`, quaternion x=1, w=0, no
-translation) is published latched on :data:`VIEW_FRAME_TOPIC`, recorded in every bag,
+translation) is published latched on :data:`~tss_common.ros.VIEW_FRAME_TOPIC`, recorded in every bag,
 and on a stock install also on ``/tf_static`` (:func:`view_frame_tf`, for RViz).
 """
 
 from __future__ import annotations
 
 import numpy as np
-from builtin_interfaces.msg import Duration, Time
+from builtin_interfaces.msg import Duration
 from geometry_msgs.msg import Point, Pose, PoseArray, Quaternion, Transform, TransformStamped, Vector3
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import ColorRGBA, Header
 from tss_msgs.msg import SatelliteState, TetherState, WinchCommand
 from visualization_msgs.msg import Marker, MarkerArray
 
+from tss_common.ros import FRAME, VIEW_FRAME, header, profile_message, to_time
 from tss_dynamics.interface import BodyState, Snapshot, in_plane_angle_rate
 
-FRAME = "orbital"
-VIEW_FRAME = "orbital_zup"
-VIEW_FRAME_TOPIC = "/tss/view_frame"
 #: Edge of the cube drawn for each satellite in the viewers [m] (not its physical size).
 SATELLITE_MARKER_SIZE_M = {"master": 4.0, "subsatellite": 2.0}
-
-#: Topic names and types shared by the dynamics node, the simulator and the recorder.
-TOPICS = {
-    "/clock": "rosgraph_msgs/msg/Clock",
-    "/tss/tether/state": "tss_msgs/msg/TetherState",
-    "/tss/tether/nodes": "geometry_msgs/msg/PoseArray",
-    "/tss/tether/markers": "visualization_msgs/msg/MarkerArray",
-    "/tss/master/state": "tss_msgs/msg/SatelliteState",
-    "/tss/subsatellite/state": "tss_msgs/msg/SatelliteState",
-    "/tss/winch/command": "tss_msgs/msg/WinchCommand",
-    "/tss/plan": "tss_msgs/msg/DeploymentProfile",
-    VIEW_FRAME_TOPIC: "geometry_msgs/msg/TransformStamped",
-}
-LATCHED_TOPICS = ("/tss/plan", VIEW_FRAME_TOPIC)
-
-
-def relative(topic: str) -> str:
-    """The name a node gives the topic :data:`TOPICS` names ``topic``: relative
-    (``tss/tether/state``, ``clock``), so that it resolves in the node's namespace:
-    ``/tss/tether/state`` and ``/clock`` in the root namespace (the names bags keep),
-    ``/<ns>/tss/tether/state`` and ``/<ns>/clock`` in ``/<ns>`` (README, "Topics")."""
-    return topic.lstrip("/")
-
-
-def to_time(t: float) -> Time:
-    """Simulation time [s] -> builtin_interfaces/Time (non-negative)."""
-    ns = int(round(max(0.0, t) * 1e9))
-    return Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
 
 
 def time_ns(t: float) -> int:
     """Simulation time [s] -> integer nanoseconds (bag log time)."""
     return int(round(max(0.0, t) * 1e9))
-
-
-def header(t: float) -> Header:
-    return Header(stamp=to_time(t), frame_id=FRAME)
 
 
 def clock(t: float) -> Clock:
@@ -201,30 +167,11 @@ def snapshot_messages(s: Snapshot) -> list[tuple[str, object]]:
     ]
 
 
-def profile_message(t_stamp: float, objective: str, time, length, velocity, acceleration,
-                    tension, theta, theta_dot, cost: float, final_state_error: float):
-    """DeploymentProfile from sampled arrays (SI: s, m, m/s, m/s^2, N, rad, rad/s)."""
-    from tss_msgs.msg import DeploymentProfile
-
-    m = DeploymentProfile()
-    m.header = header(t_stamp)
-    m.objective = objective
-    for name, values in (("time", time), ("length", length), ("velocity", velocity),
-                         ("acceleration", acceleration), ("tension", tension),
-                         ("in_plane_angle", theta), ("in_plane_rate", theta_dot)):
-        setattr(m, name, [float(v) for v in values])
-    m.cost = float(cost)
-    m.final_state_error = float(final_state_error)
-    return m
-
-
 def law_profile_message(law, initial_length: float):
     """DeploymentProfile of a profile law read from CSV (``ProfileLaw``): its rows, the
     ``length_m`` column or, where the file has none, ``initial_length`` plus the law's
     displacement [m]; tension and angles only where the file has them.  The one
     conversion of a profile file, for the winch node and ``simulate`` alike."""
-    import numpy as np
-
     c = law.columns
     t = np.asarray(law.times, dtype=float)
     length = c.get("length_m")

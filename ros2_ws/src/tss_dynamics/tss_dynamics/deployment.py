@@ -10,7 +10,7 @@ built from ``scenario.deployment`` by :func:`make_law`:
     piecewise linear through the rows ``[t_s, v_m_s]``; the first velocity holds
     before the first row, the last one after the last row.
 ``profile``
-    a planner profile CSV (format in :func:`read_profile_table`): velocity by cubic
+    a planner profile CSV (format: :mod:`tss_common.profile`): velocity by cubic
     Hermite interpolation of the velocity and acceleration columns (so the velocity is
     C1 and the acceleration continuous and equal to the planned L'' at the rows); the
     last velocity holds after the last row (zero for a finished deployment).
@@ -33,89 +33,18 @@ from __future__ import annotations
 
 import abc
 import bisect
-import csv
-import io
 import logging
 import math
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 
+from tss_common.profile import ProfileFormatError, read_profile_table
+
 LOG = logging.getLogger(__name__)
-
-PROFILE_COLUMNS = ("t_s", "length_m", "velocity_m_s", "acceleration_m_s2", "tension_n",
-                   "theta_rad", "theta_dot_rad_s")
-"""Header of a planner profile CSV, in order."""
-
 
 class DeploymentError(ValueError):
     """A deployment law cannot be built (bad profile file, failed plan, ...)."""
-
-
-def read_profile_table(path, required=PROFILE_COLUMNS) -> tuple[dict, dict]:
-    """Read a planner profile CSV: the one parser of the format (the planner's
-    ``read_profile_csv`` wraps it too).
-
-    Format: lines starting with ``#`` are comments, ``# key: value`` ones before the
-    header become metadata; then the header (the names of :data:`PROFILE_COLUMNS`, in
-    any order) and one row per sample, SI units.
-
-    Parameters
-    ----------
-    path : str or Path
-    required : sequence of str
-        Columns the file must have.
-
-    Returns
-    -------
-    (dict, dict)
-        The metadata as text ``{key: value}``, and the columns ``{name: ndarray}``.
-
-    Raises
-    ------
-    DeploymentError
-        Missing file, missing column, a row of the wrong width, a non-numeric value or
-        no rows, with the file and line in the message.
-    """
-    path = Path(path)
-    try:
-        text = path.read_text()
-    except OSError as exc:
-        raise DeploymentError(f"cannot read deployment profile {path}: {exc.strerror}") from None
-    metadata, body = {}, []
-    for lineno, line in enumerate(text.splitlines(), start=1):
-        stripped = line.strip()
-        if not stripped:
-            continue
-        if stripped.startswith("#"):
-            item = stripped[1:].strip()
-            if ":" in item and not body:
-                key, value = item.split(":", 1)
-                metadata[key.strip()] = value.strip()
-            continue
-        body.append((lineno, line))
-    if not body:
-        raise DeploymentError(f"{path}: no header line and no rows; not a profile CSV")
-    head_no, head = body[0]
-    header = [h.strip() for h in next(csv.reader(io.StringIO(head)))]
-    for need in required:
-        if need not in header:
-            raise DeploymentError(f"{path}:{head_no}: header lacks column {need!r} "
-                                  f"(expected {','.join(PROFILE_COLUMNS)})")
-    rows = []
-    for lineno, line in body[1:]:
-        cells = next(csv.reader(io.StringIO(line)))
-        if len(cells) != len(header):
-            raise DeploymentError(f"{path}:{lineno}: {len(cells)} values for {len(header)} columns")
-        try:
-            rows.append([float(c) for c in cells])
-        except ValueError:
-            raise DeploymentError(f"{path}:{lineno}: not a number in {line.strip()!r}") from None
-    if not rows:
-        raise DeploymentError(f"{path}: the profile has a header but no rows")
-    data = np.array(rows)
-    return metadata, {name: data[:, j] for j, name in enumerate(header)}
 
 
 class DeploymentLaw(abc.ABC):
@@ -324,7 +253,7 @@ class ProfileLaw(_PiecewiseLaw):
 
     @classmethod
     def read_csv(cls, path) -> "ProfileLaw":
-        """Read a planner profile CSV (format: :func:`read_profile_table`; ``t_s``,
+        """Read a planner profile CSV (format: :mod:`tss_common.profile`; ``t_s``,
         ``velocity_m_s`` and ``acceleration_m_s2`` are required).
 
         Parameters
@@ -338,9 +267,12 @@ class ProfileLaw(_PiecewiseLaw):
         Raises
         ------
         DeploymentError
-            As :func:`read_profile_table`, or times that do not increase.
+            As :func:`tss_common.profile.read_profile_table`, or times that do not increase.
         """
-        metadata, columns = read_profile_table(path, ("t_s", "velocity_m_s", "acceleration_m_s2"))
+        try:
+            metadata, columns = read_profile_table(path, ("t_s", "velocity_m_s", "acceleration_m_s2"))
+        except ProfileFormatError as exc:
+            raise DeploymentError(str(exc)) from None
         return cls(columns["t_s"], columns["velocity_m_s"], columns["acceleration_m_s2"],
                    metadata=metadata, columns=columns, source=str(path))
 

@@ -6,7 +6,8 @@ flies; :func:`flown_scenario` applies them, and :func:`tss_dynamics.models.make_
 builds every model (offline runner and dynamics node alike) from the flown scenario,
 wrapped in a :class:`WinchActuator` when the winch has a velocity error or a delay.
 
-Flown values (nominal value ``x``, dispersion settings of :class:`DispersionSettings`):
+Flown values (nominal value ``x``, dispersion settings of
+:class:`~tss_common.dispersion_settings.DispersionSettings`):
 
 * subsatellite mass ``m2 = subsatellite_mass_scale * m2_nominal`` [kg];
 * tether ``EA`` and Kelvin-Voigt ``c`` scaled by ``tether_stiffness_scale`` and
@@ -36,13 +37,12 @@ from __future__ import annotations
 import bisect
 import copy
 import math
-from dataclasses import dataclass, field
-from typing import List
 
 import numpy as np
 
+from tss_common.dispersion_settings import DispersionSettings, DisturbanceSettings, WinchErrorSettings
+from tss_common.physics import R_EARTH, orbital_rate
 from tss_dynamics.interface import TetherModel
-from tss_dynamics.orbit import R_EARTH, orbital_rate
 
 EXPONENTIAL_ATMOSPHERE = (
     # base altitude [m], density at the base [kg/m^3], scale height [m]
@@ -78,66 +78,6 @@ def atmospheric_density(altitude_m: float) -> float:
     i = bisect.bisect_right([b[0] for b in EXPONENTIAL_ATMOSPHERE], h) - 1
     h0, rho0, scale = EXPONENTIAL_ATMOSPHERE[i]
     return rho0 * math.exp(-(h - h0) / scale)
-
-
-@dataclass
-class DisturbanceSettings:
-    """Disturbance force on the subsatellite, orbital frame, the sum of three terms."""
-
-    constant_force_n: List[float] = field(default_factory=lambda: [0.0, 0.0, 0.0],
-                                          metadata={"length": 3})
-    """Constant force [N] (x flight direction, y, z nadir)."""
-    periodic_force_n: List[float] = field(default_factory=lambda: [0.0, 0.0, 0.0],
-                                          metadata={"length": 3})
-    """Amplitude ``A`` of the orbit-periodic force ``A cos(w t + phase)`` [N]."""
-    periodic_phase_rad: float = 0.0
-    """Phase of the periodic force at t = 0 [rad]."""
-    drag: bool = False
-    """Add aerodynamic drag at the orbit altitude (module docstring)."""
-    drag_coefficient: float = field(default=2.2, metadata={"min": 0.0})
-    """C_D [-] (2.2: the usual value for a compact satellite in free-molecular flow)."""
-    drag_area_m2: float = field(default=0.144, metadata={"min": 0.0})
-    """Cross-section facing the flow [m^2] (0.36 x 0.40 m face of the default subsatellite)."""
-
-    @property
-    def active(self) -> bool:
-        return bool(self.drag or any(self.constant_force_n) or any(self.periodic_force_n))
-
-
-@dataclass
-class WinchErrorSettings:
-    """Winch actuator error: ``v = velocity_scale v_cmd(t - delay_s) + velocity_bias_m_s``."""
-
-    velocity_bias_m_s: float = 0.0
-    """Velocity bias [m/s]."""
-    velocity_scale: float = field(default=1.0, metadata={"min": 0.0})
-    """Velocity scale factor [-]."""
-    delay_s: float = field(default=0.0, metadata={"min": 0.0})
-    """Delay between a command and the winch's response [s]."""
-
-    @property
-    def active(self) -> bool:
-        return self.velocity_bias_m_s != 0.0 or self.velocity_scale != 1.0 or self.delay_s > 0.0
-
-
-@dataclass
-class DispersionSettings:
-    """Errors of the flown system against the nominal one (module docstring)."""
-
-    subsatellite_mass_scale: float = field(default=1.0, metadata={"gt": 0.0})
-    tether_stiffness_scale: float = field(default=1.0, metadata={"gt": 0.0})
-    tether_damping_scale: float = field(default=1.0, metadata={"min": 0.0})
-    ejection_velocity_error_m_s: float = 0.0
-    ejection_direction_rad: float = field(default=0.0, metadata={"min": -math.pi / 2,
-                                                                  "max": math.pi / 2})
-    initial_angle_error_rad: float = 0.0
-    initial_rate_error_rad_s: float = 0.0
-    disturbance: DisturbanceSettings = field(default_factory=DisturbanceSettings)
-    winch: WinchErrorSettings = field(default_factory=WinchErrorSettings)
-
-    @property
-    def ejection_active(self) -> bool:
-        return self.ejection_velocity_error_m_s != 0.0 or self.ejection_direction_rad != 0.0
 
 
 def disturbance_force(settings: DisturbanceSettings, altitude_m: float, t: float) -> np.ndarray:

@@ -57,14 +57,13 @@ from geometry_msgs.msg import PoseArray, TransformStamped
 from tss_msgs.msg import SatelliteState, TetherState, WinchCommand
 from visualization_msgs.msg import MarkerArray
 
+from tss_common import ros
+from tss_common.ros import declare, guard_node, run_node
+from tss_common.scenario import load_scenario
 from tss_dynamics import cdr, convert, horizon
+from tss_dynamics.deployment import WinchLimiter
 from tss_dynamics.interface import SolverFailure
 from tss_dynamics.models import make_model
-from tss_common.scenario import load_scenario
-from tss_dynamics.deployment import WinchLimiter
-from tss_common.params import declare
-from tss_common.guard import guard_node
-from tss_common.ros import run_node
 
 TICK_BUDGET_S = 0.02
 """Wall time one timer callback may spend integrating before the executor runs again [s]."""
@@ -114,10 +113,10 @@ class DynamicsNode(Node):
         types = {"/clock": Clock, "/tss/tether/state": TetherState, "/tss/tether/nodes": PoseArray,
                  "/tss/tether/markers": MarkerArray, "/tss/master/state": SatelliteState,
                  "/tss/subsatellite/state": SatelliteState}
-        # keyed by the bag's names; relative on the wire (convert.relative: in the node's namespace)
-        self.pub = {topic: self.create_publisher(cls, convert.relative(topic), qos) for topic, cls in types.items()}
-        self.create_subscription(WinchCommand, convert.relative("/tss/winch/command"), self.on_command, qos)
-        self.guard = guard_node(self, [convert.relative(t) for t in ("/tss/winch/command", *self.pub)])
+        # keyed by the bag's names; relative on the wire (ros.relative: in the node's namespace)
+        self.pub = {topic: self.create_publisher(cls, ros.relative(topic), qos) for topic, cls in types.items()}
+        self.create_subscription(WinchCommand, ros.relative("/tss/winch/command"), self.on_command, qos)
+        self.guard = guard_node(self, [ros.relative(t) for t in ("/tss/winch/command", *self.pub)])
         self.stats_written = False
         self.counts: Counter = Counter()
         self._publish_view_frame()
@@ -252,9 +251,9 @@ class DynamicsNode(Node):
         """Latch the z-up view frame (:func:`tss_dynamics.convert.view_frame_transform`)."""
         latched = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1, reliability=ReliabilityPolicy.RELIABLE,
                              durability=DurabilityPolicy.TRANSIENT_LOCAL)
-        self.view_pub = self.create_publisher(TransformStamped, convert.relative(convert.VIEW_FRAME_TOPIC), latched)
+        self.view_pub = self.create_publisher(TransformStamped, ros.relative(ros.VIEW_FRAME_TOPIC), latched)
         self.view_pub.publish(convert.view_frame_transform())
-        self.counts[convert.VIEW_FRAME_TOPIC] += 1
+        self.counts[ros.VIEW_FRAME_TOPIC] += 1
         try:  # /tf_static for RViz where tf2_msgs exists (a stock install; not the pip wheels)
             tf = convert.view_frame_tf()
         except ImportError:

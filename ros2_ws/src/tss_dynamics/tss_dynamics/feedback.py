@@ -56,9 +56,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from tss_common import planar_dumbbell
+from tss_common.physics import orbital_rate
 from tss_dynamics.deployment import WinchController
 from tss_dynamics.interface import in_plane_angle_rate
-from tss_dynamics.orbit import orbital_rate
 
 LOG = logging.getLogger(__name__)
 

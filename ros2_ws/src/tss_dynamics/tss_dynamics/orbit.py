@@ -25,34 +25,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
+
+from tss_common.physics import MU_EARTH, R_EARTH, orbital_rate
 from tss_dynamics.jit import njit
-
-MU_EARTH = 3.986004418e14
-"""Earth's gravitational parameter [m^3/s^2]."""
-R_EARTH = 6371e3
-"""Mean Earth radius used for the altitude of the reference orbit [m]."""
-
-
-
-def orbital_rate(altitude_m: float) -> float:
-    """Rate of the circular reference orbit, ``w = sqrt(mu / R0^3)`` (physics.md §1).
-
-    Parameters
-    ----------
-    altitude_m : float
-        Altitude of the reference orbit above the mean Earth radius [m].
-
-    Returns
-    -------
-    float
-        Orbit rate w [rad/s].
-    """
-    r0 = R_EARTH + float(altitude_m)
-    if not r0 > 0.0:
-        raise ValueError(f"the orbit radius must be positive; altitude {altitude_m!r} m is below "
-                         f"the Earth's centre")
-    return math.sqrt(MU_EARTH / r0 ** 3)
-
 
 FIELD_CODES = {"hill": 0, "two_body": 1, "uniform": 2}
 """Integer code of each field in the Numba kernels."""

@@ -51,13 +51,12 @@ from rosgraph_msgs.msg import Clock
 from tss_msgs.msg import DeploymentProfile, TetherState, WinchCommand
 from tss_msgs.srv import PlanDeployment
 
+from tss_common import ros
+from tss_common.ros import guard_node, run_node, declare
+from tss_common.scenario import load_scenario
 from tss_dynamics import cdr, convert, horizon
 from tss_dynamics.deployment import DeploymentError, ProfileLaw, WinchController, make_law
 from tss_dynamics.feedback import FeedbackDesignError, make_controller
-from tss_common.guard import guard_node
-from tss_common.scenario import load_scenario
-from tss_common.ros import run_node
-from tss_common.params import declare
 
 COMMAND_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=5000,
                          reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
@@ -288,8 +287,8 @@ class WinchNode(Node):
         t_end = law.end_time if law.end_time > 0.0 else self.scenario.end_time_s
         t = np.arange(0.0, np.floor(t_end) + 1.0, 1.0)
         length = self.scenario.initial.length_m + np.asarray(law.displacement(t), dtype=float)
-        return convert.profile_message(0.0, law.kind, t, length, law.velocity(t), law.acceleration(t),
-                                       [], [], [], float("nan"), float("nan"))
+        return ros.profile_message(0.0, law.kind, t, length, law.velocity(t), law.acceleration(t),
+                                   [], [], [], float("nan"), float("nan"))
 
     def _use(self, law, profile_msg) -> None:
         try:

@@ -20,11 +20,10 @@ from __future__ import annotations
 from rclpy.node import Node
 from tss_msgs.srv import PlanDeployment
 
-from tss_dynamics import convert
+from tss_common import ros
+from tss_common.ros import declare, run_node
 from tss_common.scenario import load_scenario
 from tss_planner.planner import plan_request
-from tss_common.params import declare
-from tss_common.ros import run_node
 
 
 class PlannerNode(Node):
@@ -85,7 +84,7 @@ def fill_response(response: PlanDeployment.Response, result) -> None:
     if result.success and result.profile is not None:
         p = result.profile
         start = result.problem.start_time_s if result.problem is not None else 0.0
-        response.profile = convert.profile_message(
+        response.profile = ros.profile_message(
             start, result.objective, p.t, p.length, p.velocity, p.acceleration, p.tension,
             p.theta, p.theta_dot, result.cost, result.final_state_error_m)
 

@@ -24,8 +24,9 @@ from dataclasses import dataclass, field, replace
 from typing import Any
 
 from tss_common import planar_dumbbell
+from tss_common.physics import orbital_rate as orbit_rate  # the one orbit-rate formula
+from tss_common.physics import station_keeping_tension
 from tss_common.planar_dumbbell import reduced_mass
-from tss_dynamics.orbit import orbital_rate as orbit_rate  # the one orbit-rate formula
 
 OBJECTIVES = ("optimal", "improved")
 CONTROL_BOUNDS = ("bernstein", "dense", "lg")
@@ -383,7 +384,7 @@ class DeploymentProblem:
     @property
     def station_keeping_tension_n(self) -> float:
         """``3 m w^2 Lf``, the tension holding the final length on the vertical [N] (§2)."""
-        return 3.0 * self.tension_scale_n
+        return station_keeping_tension(self.reduced_mass_kg, self.orbit_rate_rad_s, self.final_length_m)
 
     def initial_velocity_bounds(self) -> tuple[float, float]:
         """Bounds of the scaled initial pay-out velocity ``d Lambda / d tau (0)`` [-]."""
