@@ -175,7 +175,6 @@ class FoxgloveStream:
 
 def _node_class():
     from rclpy.node import Node
-    from rclpy.qos import QoSProfile, ReliabilityPolicy
     from tss_msgs.msg import SatelliteState, TetherState
 
     class LiveViewNode(Node):
@@ -183,7 +182,7 @@ def _node_class():
 
         def __init__(self):
             super().__init__("live_view")
-            from tss_common.ros import declare
+            from tss_common.ros import declare, qos as qos_profile
 
             host = declare(self, "host", "127.0.0.1", "address the Foxglove WebSocket server listens on")
             port = declare(self, "port", 8765, "TCP port of the Foxglove WebSocket server; 0 = any free port",
@@ -191,7 +190,7 @@ def _node_class():
             rate = declare(self, "scene_rate_hz", 30.0, "most 3-D scene updates sent per wall second",
                            unit="Hz", low=0.0)
             self.stream = FoxgloveStream(host, int(port), float(rate))
-            qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
+            qos = qos_profile(1000)
             # relative names: the mission of the node's namespace (/tss/... in the root one)
             self.create_subscription(TetherState, "tss/tether/state", self.stream.on_tether, qos)
             for topic in ("tss/master/state", "tss/subsatellite/state"):

@@ -310,12 +310,11 @@ class Monitor:
     def __init__(self, env: dict, run_id: str, namespace: str, end_time: float, label: str, show: bool,
                  planning: bool = False):
         import rclpy
-        from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
         from rclpy.signals import SignalHandlerOptions
         from tss_msgs.msg import DeploymentProfile, TetherState
 
         from tss_bringup.progress import Progress
-        from tss_common.ros import RunGuard, run_node_name
+        from tss_common.ros import LATCHED_QOS, RunGuard, qos, run_node_name
 
         self.end_time = end_time
         self.prog = Progress(label) if show else None
@@ -328,10 +327,8 @@ class Monitor:
         self.plan_received = False
         self.planning = planning
         self.started = time.monotonic()
-        latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
-                             durability=DurabilityPolicy.TRANSIENT_LOCAL)
-        self.node.create_subscription(TetherState, "tss/tether/state", self.on_state, QoSProfile(depth=100))
-        self.node.create_subscription(DeploymentProfile, "tss/plan", self.on_plan, latched)
+        self.node.create_subscription(TetherState, "tss/tether/state", self.on_state, qos(100))
+        self.node.create_subscription(DeploymentProfile, "tss/plan", self.on_plan, LATCHED_QOS)
         self.guard = RunGuard(self.node, ["tss/winch/command", "tss/tether/state", "clock"]) if run_id else None
         self.executor = rclpy.executors.SingleThreadedExecutor(context=self.ctx)
         self.executor.add_node(self.node)

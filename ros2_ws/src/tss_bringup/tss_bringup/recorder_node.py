@@ -52,12 +52,12 @@ import time
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.parameter import Parameter
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.qos import QoSProfile
 import importlib
 
 from tss_bringup.bagio import BagError, BagWriter, qos_from_profile
 
-from tss_common.ros import LATCHED_TOPICS as LATCHED, TOPICS, guard_node, declare, run_node
+from tss_common.ros import LATCHED_TOPICS as LATCHED, TOPICS, declare, guard_node, qos, run_node
 
 WRITE_FAILURE_EXIT = 4
 """Exit code of a recorder that could not write its bag."""
@@ -71,9 +71,7 @@ def import_message_type(msgtype: str):
 
 def qos_for(topic: str) -> QoSProfile:
     latched = topic in LATCHED
-    return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1 if latched else 10000,
-                      reliability=ReliabilityPolicy.RELIABLE,
-                      durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)
+    return qos(1 if latched else 10000, latched=latched)
 
 
 def runner_died(pid: int, wait_s: float = 0.5) -> bool:

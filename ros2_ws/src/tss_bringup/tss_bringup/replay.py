@@ -42,9 +42,9 @@ def replay(bag, rate: float = 1.0, context=None, wait_for_subscribers: int = 0,
         Before the first message, wait until every topic has this many subscribers.
     """
     import rclpy
-    from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
     from tss_bringup.recorder_node import import_message_type
+    from tss_common.ros import qos as qos_profile
 
     bag = Path(bag)
     topics = bag_topics(bag)
@@ -54,9 +54,7 @@ def replay(bag, rate: float = 1.0, context=None, wait_for_subscribers: int = 0,
     node = rclpy.create_node("tss_replay", context=context)
     pubs = {}
     for name, info in topics.items():
-        qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1 if info.latched else 10000,
-                         reliability=ReliabilityPolicy.RELIABLE,
-                         durability=DurabilityPolicy.TRANSIENT_LOCAL if info.latched else DurabilityPolicy.VOLATILE)
+        qos = qos_profile(1 if info.latched else 10000, latched=info.latched)
         pubs[name] = node.create_publisher(import_message_type(info.msgtype), name, qos)
     end = time.monotonic() + wait_timeout
     while wait_for_subscribers and time.monotonic() < end:
@@ -108,7 +106,6 @@ def resimulate(bag, domain_id: int | None = None, timeout_s: float = 60.0, progr
     import numpy as np
     import rclpy
     from rclpy.executors import SingleThreadedExecutor
-    from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
     from rosgraph_msgs.msg import Clock
     from tss_msgs.msg import TetherState, WinchCommand
 
@@ -143,8 +140,7 @@ def resimulate(bag, domain_id: int | None = None, timeout_s: float = 60.0, progr
     ctx = rclpy.Context()
     rclpy.init(context=ctx, domain_id=domain_id)
     node = rclpy.create_node("tss_resimulate", context=ctx)
-    qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10000, reliability=ReliabilityPolicy.RELIABLE,
-                     durability=DurabilityPolicy.VOLATILE)
+    qos = ros.qos(10000)
     pub = node.create_publisher(WinchCommand, "/tss/winch/command", qos)
     fresh = {}
     node.create_subscription(TetherState, "/tss/tether/state",

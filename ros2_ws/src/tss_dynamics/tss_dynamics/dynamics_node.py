@@ -51,7 +51,7 @@ from collections import Counter
 
 from rclpy.duration import Duration
 from rclpy.node import Node
-from rclpy.qos import QoSProfile, ReliabilityPolicy, HistoryPolicy, DurabilityPolicy
+from rclpy.qos import QoSProfile
 from rosgraph_msgs.msg import Clock
 from geometry_msgs.msg import PoseArray, TransformStamped
 from tss_msgs.msg import SatelliteState, TetherState, WinchCommand
@@ -67,8 +67,7 @@ from tss_dynamics.models import make_model
 
 TICK_BUDGET_S = 0.02
 """Wall time one timer callback may spend integrating before the executor runs again [s]."""
-STATE_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=5000,
-                       reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
+STATE_QOS = ros.qos(ros.STREAM_DEPTH)
 
 
 class DynamicsNode(Node):
@@ -249,16 +248,14 @@ class DynamicsNode(Node):
 
     def _publish_view_frame(self) -> None:
         """Latch the z-up view frame (:func:`tss_dynamics.convert.view_frame_transform`)."""
-        latched = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1, reliability=ReliabilityPolicy.RELIABLE,
-                             durability=DurabilityPolicy.TRANSIENT_LOCAL)
-        self.view_pub = self.create_publisher(TransformStamped, ros.relative(ros.VIEW_FRAME_TOPIC), latched)
+        self.view_pub = self.create_publisher(TransformStamped, ros.relative(ros.VIEW_FRAME_TOPIC), ros.LATCHED_QOS)
         self.view_pub.publish(convert.view_frame_transform())
         self.counts[ros.VIEW_FRAME_TOPIC] += 1
         try:  # /tf_static for RViz where tf2_msgs exists (a stock install; not the pip wheels)
             tf = convert.view_frame_tf()
         except ImportError:
             return
-        self.tf_pub = self.create_publisher(type(tf), "tf_static", latched)  # /tf_static in the root namespace
+        self.tf_pub = self.create_publisher(type(tf), "tf_static", ros.LATCHED_QOS)  # /tf_static in the root namespace
         self.tf_pub.publish(tf)
 
     def _publish(self, topic: str, msg) -> None:

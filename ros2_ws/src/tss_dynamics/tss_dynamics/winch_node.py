@@ -46,26 +46,21 @@ import time
 
 from rclpy.duration import Duration
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
 from tss_msgs.msg import DeploymentProfile, TetherState, WinchCommand
 from tss_msgs.srv import PlanDeployment
 
 from tss_common import ros
-from tss_common.ros import guard_node, run_node, declare
+from tss_common.ros import declare, guard_node, run_node
 from tss_common.scenario import load_scenario
 from tss_dynamics import cdr, convert, horizon
 from tss_dynamics.deployment import DeploymentError, ProfileLaw, WinchController, make_law
 from tss_dynamics.feedback import FeedbackDesignError, make_controller
 
-COMMAND_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=5000,
-                         reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
-CLOCK_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
-                       reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
+COMMAND_QOS = ros.qos(ros.STREAM_DEPTH)
+CLOCK_QOS = ros.qos(1)
 """Only the latest /clock matters to the stream: a backlog of older ones would make the
 winch send one horizon per clock it works through and fall behind the dynamics."""
-LATCHED_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
-                         reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 
 def _law_of_profile(prof) -> ProfileLaw:
@@ -138,7 +133,7 @@ class WinchNode(Node):
         self._check_winch()
 
         self.cmd_pub = self.create_publisher(WinchCommand, "tss/winch/command", COMMAND_QOS)
-        self.plan_pub = self.create_publisher(DeploymentProfile, "tss/plan", LATCHED_QOS)
+        self.plan_pub = self.create_publisher(DeploymentProfile, "tss/plan", ros.LATCHED_QOS)
         self.create_subscription(Clock, "clock", self.on_clock, CLOCK_QOS)
         self.state_t = -1.0
         self.state_wait_since = None
