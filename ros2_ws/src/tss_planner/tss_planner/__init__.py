@@ -1,6 +1,8 @@
 """Gauss pseudospectral deployment planner for tethered satellites (physics.md §2, §5, §7).
 
-Plain Python (NumPy, SciPy, CasADi/IPOPT); no ROS imports.  Modules, one per job:
+Plain Python (NumPy, SciPy, CasADi/IPOPT); no ROS imports but the node's, and it never
+imports tss_dynamics (the profile format and the dumbbell equations are tss_common's).
+Modules, one per job:
 
 ``problem``       :class:`~tss_planner.problem.DeploymentProblem` from a Scenario or
                   explicit SI values; scaled dumbbell and objective.
@@ -9,7 +11,6 @@ Plain Python (NumPy, SciPy, CasADi/IPOPT); no ROS imports.  Modules, one per job
 ``transcription`` Base :class:`~tss_planner.transcription.Transcription`, Program, Solution.
 ``gpm``           :class:`~tss_planner.gpm.GaussPseudospectral` transcription.
 ``verify``        Forward integration of the SI dumbbell, final-state error.
-``profile``       Sampled :class:`~tss_common.profile.Profile`, CSV I/O, §7 metrics.
 ``planner``       ``plan(...) -> PlanResult`` and ``plan_request(...)`` for the service.
 ``cli``, ``bench``, ``plot``  Entry points (``python -m tss_planner.cli``, ``.bench``).
 
