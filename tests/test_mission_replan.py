@@ -16,8 +16,8 @@ import yaml
 from tss_bringup.bagio import custom_data, read_messages
 from tss_bringup.mission import run_mission
 from tss_bringup.planning import make_law, replanner
-from tss_dynamics import runner
 from tss_common.scenario import load_scenario
+from tss_dynamics import runner
 
 DOC = {"base": "smoke", "model": "dumbbell", "end_time_s": 3100.0,
        "initial": {"length_m": 600.0},

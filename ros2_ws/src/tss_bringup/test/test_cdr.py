@@ -13,10 +13,10 @@ from rclpy.serialization import deserialize_message, serialize_message
 
 from tss_msgs.msg import WinchCommand
 
+from tss_common.scenario import load_scenario
 from tss_dynamics import cdr, convert
 from tss_dynamics.interface import BodyState, Snapshot
 from tss_dynamics.models import make_model
-from tss_common.scenario import load_scenario
 
 
 def synthetic(points: np.ndarray, t: float = 12.3456789, slack: int = 0) -> Snapshot:

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from tss_bringup import planning
-from tss_dynamics.deployment import ConstantLaw, DeploymentError, ProfileLaw, TableLaw
 from tss_common.scenario import load_scenario
+from tss_dynamics.deployment import ConstantLaw, DeploymentError, ProfileLaw, TableLaw
 
 
 def fake_planner(monkeypatch, result):

@@ -19,8 +19,8 @@ from tss_bringup import closed_loop
 from tss_bringup.planning import make_law, replanner
 from tss_bringup.report import bag_custom_data
 from tss_bringup.simulate import simulate
-from tss_dynamics import runner
 from tss_common.scenario import load_scenario
+from tss_dynamics import runner
 
 OVER = {"model": "dumbbell", "end_time_s": 3200.0, "initial": {"length_m": 600.0},
         "planner": {"final_length_m": 100.0, "duration_s": 3000.0, "tension_min_n": 0.001},

@@ -10,8 +10,8 @@ import math
 import numpy as np
 
 from tss_bringup.planning import make_law
-from tss_dynamics import runner
 from tss_common.scenario import load_scenario
+from tss_dynamics import runner
 
 
 def retrieval(mode, **dispersion):

@@ -38,9 +38,9 @@ def test_body_rates_follow_the_tether_torque_recorded_in_the_bag(tmp_path):
     from tss_bringup.bagio import read_messages
     from tss_bringup.simulate import simulate
 
+    from tss_common.scenario import load_scenario
     from tss_dynamics.orbit import Orbit
     from tss_dynamics.satellite import rotation_matrix, xyzw_to_p
-    from tss_common.scenario import load_scenario
 
     sc = load_scenario("paper-5.1.2", {
         "end_time_s": 60.0, "output": {"rate_hz": 20.0},

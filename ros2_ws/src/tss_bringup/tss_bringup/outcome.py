@@ -47,9 +47,9 @@ def preflight(scenario_name: str, bag: Path, stats: Path, model: str = ""):
     MissionError
         A deployment that cannot be flown, or a bag path already in use.
     """
+    from tss_common.scenario import load_scenario
     from tss_dynamics.deployment import DeploymentError, make_law
     from tss_dynamics.models import MISSION_MODELS
-    from tss_common.scenario import load_scenario
 
     scenario = load_scenario(scenario_name)
     if model and model not in MISSION_MODELS:

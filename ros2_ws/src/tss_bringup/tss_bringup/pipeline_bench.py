@@ -35,9 +35,9 @@ from pathlib import Path
 import yaml
 
 from tss_bringup.planning import make_law, resolve_deployment
+from tss_common.scenario import SettingsError, load_scenario
 from tss_dynamics.deployment import WinchController
 from tss_dynamics.models import make_model
-from tss_common.scenario import SettingsError, load_scenario
 
 WARMUP_PERIODS = 20
 """Control periods of the warm-up run that compiles (or loads) the kernels."""

@@ -35,8 +35,8 @@ metrics: [tension_n.master.overall.max, run.final_time]
 
 def _warm() -> float:
     """One 5 s ANCF run of ``smoke`` in this worker (imports, Numba cache); its wall time [s]."""
-    from tss_dynamics.runner import run
     from tss_common.scenario import load_scenario
+    from tss_dynamics.runner import run
 
     t0 = time.perf_counter()
     run(load_scenario("smoke", {"model": "ancf"}), end_time=5.0)

@@ -27,9 +27,9 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from tss_dynamics.models import MODELS
 from tss_common.scenario import Scenario, ScenarioLoader, load_scenario  # ScenarioLoader: YAML 1.2 floats (1e9)
 from tss_common.settings import SettingsError, build, deep_merge
+from tss_dynamics.models import MODELS
 
 DISTRIBUTIONS = ("normal", "uniform", "lognormal")
 MODES = ("value", "offset", "factor")

@@ -15,8 +15,8 @@ import math
 import numpy as np
 import pytest
 
-from tss_dynamics.ancf import AncfModel
 from tss_common.scenario import load_scenario
+from tss_dynamics.ancf import AncfModel
 
 V0 = 0.2
 

@@ -16,8 +16,8 @@ import math
 
 import numpy as np
 
-from tss_dynamics.ancf import AncfModel
 from tss_common.scenario import load_scenario
+from tss_dynamics.ancf import AncfModel
 
 
 def jacobi_drift(step):

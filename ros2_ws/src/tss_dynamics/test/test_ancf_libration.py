@@ -15,8 +15,8 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from tss_dynamics.ancf import AncfModel
 from tss_common.scenario import load_scenario
+from tss_dynamics.ancf import AncfModel
 
 END = 6900.0
 DT = 5.0

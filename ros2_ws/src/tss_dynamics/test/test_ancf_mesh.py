@@ -13,9 +13,9 @@ the mass exact, and the momentum to rounding once the exit-slope rate is correct
 import numpy as np
 import pytest
 
+from tss_common.scenario import load_scenario
 from tss_dynamics.ancf import AncfModel
 from tss_dynamics.interface import SolverFailure
-from tss_common.scenario import load_scenario
 from tss_dynamics.tether import (MIN_WINCH_LENGTH_M, chain_integrals, initial_lengths,
                                  merge_winch_element, split_winch_element)
 

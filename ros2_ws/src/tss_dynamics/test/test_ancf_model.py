@@ -16,13 +16,13 @@ from contextlib import redirect_stdout
 import numpy as np
 import pytest
 
+from tss_common.scenario import IntegratorSettings, load_scenario
 from tss_dynamics import bench
 from tss_dynamics.ancf import AncfModel
 from tss_dynamics.banded import (KL, KU, band_lu, band_lu_nopivot, band_solve, band_solve_nopivot,
                                  dense_to_band)
 from tss_dynamics.integrator import HHTAlpha
 from tss_dynamics.interface import TetherModel
-from tss_common.scenario import IntegratorSettings, load_scenario
 
 
 def station(**over):

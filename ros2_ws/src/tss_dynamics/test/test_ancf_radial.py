@@ -15,9 +15,9 @@ point.
 
 import numpy as np
 
+from tss_common.scenario import load_scenario
 from tss_dynamics.ancf import AncfModel
 from tss_dynamics.element import gauss_legendre_01
-from tss_common.scenario import load_scenario
 
 
 def test_axial_force_profile_of_a_hanging_tether():

@@ -19,8 +19,8 @@ import math
 import pytest
 from scipy.optimize import brentq
 
-from tss_dynamics.ancf import AncfModel
 from tss_common.scenario import load_scenario
+from tss_dynamics.ancf import AncfModel
 
 L0, SEP, PAYOUT, T_STOP = 100.0, 0.2, 0.5, 20.0
 

@@ -20,10 +20,10 @@ import math
 import numpy as np
 import pytest
 
+from tss_common.scenario import load_scenario
 from tss_dynamics.ancf import AncfModel
 from tss_dynamics.deployment import make_law
 from tss_dynamics.element import bending_measure
-from tss_common.scenario import load_scenario
 
 T_OLD_FAILURE = 133.9
 

@@ -13,9 +13,9 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
+from tss_common.scenario import load_scenario
 from tss_dynamics.deployment import (ConstantLaw, DeploymentError, ProfileLaw, TableLaw,
                                      WinchController, WinchLimiter, make_law)
-from tss_common.scenario import load_scenario
 
 
 def test_constant_law():

@@ -12,11 +12,11 @@ mass-flow force.
 import numpy as np
 import pytest
 
+from tss_common.scenario import OrbitSettings, TetherSettings
 from tss_dynamics.element import (LAW_SYMMETRIC, LAW_TENSION_ONLY, LAW_TENSION_ONLY_GATED, axial_law, element_forces,
                                   element_integrals, gauss_legendre_01, interpolate_node,
                                   mass_matrix, shape_functions, tether_parameters)
 from tss_dynamics.orbit import Orbit
-from tss_common.scenario import OrbitSettings, TetherSettings
 
 # the tether these element checks were written for (the pre-calibration defaults:
 # E = 100 GPa, c = 100 N s); the calibrated 2000 N s puts the 'winch' case's damping

@@ -9,10 +9,10 @@ import math
 import numpy as np
 import pytest
 
+from tss_common.scenario import load_scenario
 from tss_dynamics import horizon, runner
 from tss_dynamics.interface import probe_of
 from tss_dynamics.models import make_model
-from tss_common.scenario import load_scenario
 
 
 def test_unpack_single_command_and_horizon():

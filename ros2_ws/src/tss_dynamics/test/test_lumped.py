@@ -20,10 +20,10 @@ import numpy as np
 import pytest
 from scipy.special import ellipk
 
+from tss_common.scenario import load_scenario
 from tss_dynamics.analytic import cw_state
 from tss_dynamics.lumped import LumpedModel
 from tss_dynamics.models import make_model
-from tss_common.scenario import load_scenario
 
 TIGHT = {"rtol": 1e-10, "atol_position_m": 1e-9, "atol_velocity_m_s": 1e-11}
 

@@ -12,9 +12,9 @@ slack deployment from rest (``slack-ramp-from-rest``, shortened) running to its 
 import numpy as np
 import pytest
 
+from tss_common.scenario import load_scenario
 from tss_dynamics.lumped import LumpedModel
 from tss_dynamics.runner import run
-from tss_common.scenario import load_scenario
 
 FREE = {"orbit": {"field": "uniform", "uniform_acceleration_m_s2": [0.0, 0.0, 0.0]}}
 

@@ -20,8 +20,8 @@ References:
 import numpy as np
 import pytest
 
-from tss_dynamics.models import make_model
 from tss_common.scenario import load_scenario
+from tss_dynamics.models import make_model
 
 V = -0.05
 ELEMENT = 10.0

@@ -27,9 +27,9 @@ import math
 import numpy as np
 import pytest
 
+from tss_common.scenario import load_scenario
 from tss_dynamics.ancf import AncfModel
 from tss_dynamics.satellite import rotation_matrix, xyzw_to_p
-from tss_common.scenario import load_scenario
 
 
 def quat(axis, angle):

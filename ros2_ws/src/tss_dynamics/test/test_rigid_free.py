@@ -31,9 +31,9 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
+from tss_common.scenario import load_scenario
 from tss_dynamics.ancf import AncfModel
 from tss_dynamics.satellite import rotation_matrix, xyzw_to_p
-from tss_common.scenario import load_scenario
 
 J_MASTER = [100.0, 200.0, 300.0]
 J_SUB = [1.0, 2.0, 3.0]

@@ -11,13 +11,13 @@ import math
 import numpy as np
 import pytest
 
+from tss_common.scenario import load_scenario
 from tss_dynamics import runner
 from tss_dynamics.analytic import point_mass_snapshot
 from tss_dynamics.ancf import AncfModel
 from tss_dynamics.deployment import TableLaw, make_law
 from tss_dynamics.interface import SolverFailure, TetherModel
 from tss_dynamics.models import make_model, model_class
-from tss_common.scenario import load_scenario
 
 
 class FakeModel(TetherModel):

@@ -56,9 +56,9 @@ def test_a_uniformly_stretched_taut_element_is_split_exactly():
 
 
 def test_no_spurious_snap_at_the_first_insertion_of_a_slack_deployment():
+    from tss_common.scenario import load_scenario
     from tss_dynamics.deployment import make_law
     from tss_dynamics.models import make_model
-    from tss_common.scenario import load_scenario
 
     sc = load_scenario("slack-ramp-from-rest", {"end_time_s": 330.0})
     law = make_law(sc)

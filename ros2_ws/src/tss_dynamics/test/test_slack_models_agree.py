@@ -16,8 +16,8 @@ ANCF-ALE cable elements.  At two meshes each (25 m and 12.5 m elements / segment
 import numpy as np
 import pytest
 
-from tss_dynamics.models import make_model
 from tss_common.scenario import load_scenario
+from tss_dynamics.models import make_model
 
 PAYOUT, T_STOP, T_END = 0.5, 20.0, 80.0
 

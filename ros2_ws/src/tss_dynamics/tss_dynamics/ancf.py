@@ -56,6 +56,7 @@ import math
 import numpy as np
 from scipy.integrate import trapezoid
 
+from tss_common.planar_dumbbell import reduced_mass
 from tss_dynamics.banded import LDAB
 from tss_dynamics.dispersion import disturbance_spans
 from tss_dynamics.element import gauss_legendre_01, tether_parameters
@@ -63,11 +64,10 @@ from tss_dynamics.integrator import (SNAP_FLOOR_FRACTION, DOF_COORDINATE, DOF_MU
                                      STATUS_MERGE, STATUS_RETRIEVED, ST_ITERS, ST_JACOBIANS, ST_PHI, ST_PIVOTED, ST_REJECTED,
                                      ST_STEPS, HHTAlpha, assemble_system,
                                      consistent_accelerations, hht_steps)
-from tss_dynamics.jit import njit
 from tss_dynamics.interface import (BodyState, Probe, Snapshot, SolverFailure, TetherModel,
                                     check_advance, relative_angles)
+from tss_dynamics.jit import njit
 from tss_dynamics.orbit import Orbit
-from tss_common.planar_dumbbell import reduced_mass
 from tss_dynamics.satellite import BP_FORCE, make_body
 from tss_dynamics.tether import (MIN_WINCH_LENGTH_M, Layout, chain_integrals, chain_workspace,
                                  gauss_point_strains, initial_lengths, merge_winch_element,

@@ -37,9 +37,9 @@ import math
 import sys
 import time
 
+from tss_common.scenario import load_scenario
 from tss_dynamics.interface import SolverFailure
 from tss_dynamics.models import make_model
-from tss_common.scenario import load_scenario
 
 CASES = ("station_keeping_600m", "deployment_mission", "abrupt_stop_1000m")
 BENCH_MODELS = ("ancf", "lumped")

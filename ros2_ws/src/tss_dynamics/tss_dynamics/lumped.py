@@ -68,12 +68,12 @@ import math
 
 import numpy as np
 
+from tss_common.planar_dumbbell import reduced_mass
 from tss_dynamics import lumped_kernels as lk
 from tss_dynamics.dispersion import disturbance_spans
 from tss_dynamics.interface import (BodyState, Snapshot, SolverFailure, TetherModel,
                                     check_advance, relative_angles, slack_count)
 from tss_dynamics.orbit import Orbit
-from tss_common.planar_dumbbell import reduced_mass
 from tss_dynamics.tether import MIN_WINCH_LENGTH_M, initial_lengths
 
 _TIME_EPS = 1e-9

@@ -16,9 +16,9 @@ import json
 import sys
 import time
 
+from tss_common.scenario import load_scenario
 from tss_dynamics.bench import drive
 from tss_dynamics.models import make_model
-from tss_common.scenario import load_scenario
 
 ELEMENT_LENGTH_M = 30.0
 COUNTS = (20, 40, 80, 160, 320, 640)

@@ -23,8 +23,8 @@ import time
 
 import numpy as np
 
-from tss_dynamics.ancf import AncfModel
 from tss_common.scenario import load_scenario
+from tss_dynamics.ancf import AncfModel
 
 LENGTH_M = 600.0
 NEWTON_TOLERANCE = 1e-10

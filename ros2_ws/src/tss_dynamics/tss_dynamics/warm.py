@@ -12,9 +12,9 @@ from __future__ import annotations
 import sys
 import time
 
+from tss_common.scenario import load_scenario
 from tss_dynamics.jit import cache_dir, is_cached, mark_cached
 from tss_dynamics.models import make_model
-from tss_common.scenario import load_scenario
 
 PATHS = (
     ("ancf, point-mass bodies", "ancf", {}),

@@ -2,8 +2,8 @@
 
 import json
 
-from tss_planner import bench, cli
 from tss_common.profile import read_profile_csv
+from tss_planner import bench, cli
 
 JSON_KEYS = {"success", "message", "objective", "cost", "final_state_error_m", "solve_time_s",
              "build_time_s",

@@ -4,8 +4,8 @@ limits and infeasibility are failures that say so."""
 
 import pytest
 
-from tss_planner.planner import ACCEPTABLE, plan
 from tss_common.profile import read_profile_csv, write_profile_csv
+from tss_planner.planner import ACCEPTABLE, plan
 
 
 #: IPOPT made to stop at its acceptable level whatever the platform's round-off: a

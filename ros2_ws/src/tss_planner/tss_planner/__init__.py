@@ -16,8 +16,8 @@ Modules, one per job:
 
 Example::
 
-    from tss_planner.planner import plan
     from tss_common.profile import write_profile_csv
+    from tss_planner.planner import plan
     result = plan("default", objective="improved")
     if result.success:
         write_profile_csv("plan.csv", result)

@@ -76,8 +76,8 @@ def main(argv=None) -> int:
     result = plan(scenario, objective=args.objective, **extra)
     written = []
     if args.out is not None and result.profile is not None and result.success:
-        from tss_planner.plot import plot_profile
         from tss_common.profile import write_profile_csv
+        from tss_planner.plot import plot_profile
         written.append(write_profile_csv(args.out, result))
         written.append(plot_profile(result, args.out.with_suffix(".png")))
     if args.json:

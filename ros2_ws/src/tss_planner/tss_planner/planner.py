@@ -18,11 +18,11 @@ from typing import Any
 
 import numpy as np
 
+from tss_common.profile import Profile, profile_metrics, sample_times
 from tss_planner import switches, verify
 from tss_planner.gpm import GaussPseudospectral
 from tss_planner.mesh import Mesh, geometric_mesh, ph_refinement
 from tss_planner.problem import OBJECTIVES, DeploymentProblem
-from tss_common.profile import Profile, profile_metrics, sample_times
 
 INFEASIBLE_STATUSES = {"Infeasible_Problem_Detected", "Restoration_Failed",
                        "Error_In_Step_Computation", "Not_Enough_Degrees_Of_Freedom",

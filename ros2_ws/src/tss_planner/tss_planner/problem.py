@@ -24,8 +24,7 @@ from dataclasses import dataclass, field, replace
 from typing import Any
 
 from tss_common import planar_dumbbell
-from tss_common.physics import orbital_rate as orbit_rate  # the one orbit-rate formula
-from tss_common.physics import station_keeping_tension
+from tss_common.physics import orbital_rate as orbit_rate, station_keeping_tension  # the one orbit-rate formula
 from tss_common.planar_dumbbell import reduced_mass
 
 OBJECTIVES = ("optimal", "improved")
