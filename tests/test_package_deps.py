@@ -12,7 +12,7 @@ from pathlib import Path
 import pytest
 
 SRC = Path(__file__).resolve().parents[1] / "ros2_ws" / "src"
-PACKAGES = ("tss_msgs", "tss_dynamics", "tss_planner", "tss_bringup")
+PACKAGES = ("tss_msgs", "tss_common", "tss_dynamics", "tss_planner", "tss_bringup")
 
 #: Python module -> rosdep key (keys from rosdistro's rosdep/python.yaml; ROS packages by name).
 KEYS = {
@@ -25,7 +25,7 @@ KEYS = {
 }
 ROS_PACKAGES = {"rclpy", "rcl_interfaces", "launch", "launch_ros", "ament_index_python",
                 "builtin_interfaces", "std_msgs", "geometry_msgs", "visualization_msgs", "rosgraph_msgs", "tf2_msgs",
-                "domain_coordinator", "tss_msgs", "tss_dynamics", "tss_planner", "tss_bringup"}
+                "domain_coordinator", "tss_msgs", "tss_common", "tss_dynamics", "tss_planner", "tss_bringup"}
 #: Imported by name at run time (importlib), not by an import statement.
 DYNAMIC = {"tss_bringup": {"geometry_msgs", "visualization_msgs"}}
 #: No rosdep key exists: optional, installed by pip by hand (README, "Viewers" for the
@@ -112,6 +112,32 @@ def test_no_import_cycle_between_the_packages(with_tests):
         for pkg, deps in package_graph(tests=True).items():
             graph[pkg] |= deps
     assert find_cycle(graph) is None, f"import cycle: {' -> '.join(find_cycle(graph))}"
+
+
+def test_the_dynamics_and_the_planner_share_only_tss_common():
+    """tss_dynamics and tss_planner never import each other, tests included, nor declare
+    each other; both import tss_common, which imports no project package but tss_msgs."""
+    run, test = package_graph(tests=False), package_graph(tests=True)
+    for a, b in (("tss_dynamics", "tss_planner"), ("tss_planner", "tss_dynamics")):
+        assert b not in run[a] | test[a], f"{a} imports {b}"
+        assert b not in declared(a, "exec_depend", "depend", "test_depend"), f"{a} declares {b}"
+        assert "tss_common" in run[a]
+    assert run["tss_common"] | test["tss_common"] <= {"tss_msgs"}
+
+
+def test_ros_is_imported_by_the_named_modules_only():
+    """The ROS-aware modules are the ones the README names: tss_common.ros (and the
+    scenario search path, which asks the optional ament index inside a function),
+    tss_dynamics' convert and its two nodes, the planner node; the rest is ROS-free."""
+    ros = {}
+    for pkg in ("tss_common", "tss_dynamics", "tss_planner"):
+        for f in sorted((SRC / pkg / pkg).glob("*.py")):
+            if imported_modules([f]) & ROS_PACKAGES - set(PACKAGES[1:]):
+                ros.setdefault(pkg, set()).add(f.stem)
+    assert ros == {"tss_common": {"ros", "scenario"}, "tss_dynamics": {"convert", "dynamics_node", "winch_node"},
+                   "tss_planner": {"planner_node"}}, ros
+    scenario = SRC / "tss_common" / "tss_common" / "scenario.py"
+    assert imported_modules([scenario]) & ROS_PACKAGES - set(PACKAGES[1:]) == {"ament_index_python"}
 
 
 def module_graph() -> dict[str, set[str]]:

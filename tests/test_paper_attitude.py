@@ -16,7 +16,7 @@ import pytest
 from tss_bringup.analysis.bagdata import load_bag
 from tss_bringup.analysis.transients import attitude_angle_deg
 from tss_bringup.simulate import simulate
-from tss_dynamics.scenario import load_scenario
+from tss_common.scenario import load_scenario
 
 pytestmark = pytest.mark.long_module
 

@@ -42,8 +42,8 @@ from tss_bringup.analysis.libration import libration_balance
 from tss_bringup.analysis.transients import NO_TENSION_N, rebound_height, slack_before
 from tss_bringup.bagio import read_messages
 from tss_bringup.simulate import simulate
-from tss_dynamics.analytic import orbital_rate
-from tss_dynamics.scenario import load_scenario
+from tss_common.physics import orbital_rate
+from tss_common.scenario import load_scenario
 
 pytestmark = pytest.mark.long_module
 

@@ -12,7 +12,7 @@ from tss_bringup.analysis import metrics
 from tss_bringup.analysis.bagdata import load_bag
 from tss_bringup.analysis.report import report
 from tss_bringup.simulate import simulate
-from tss_dynamics.scenario import load_scenario
+from tss_common.scenario import load_scenario
 
 
 @pytest.fixture(scope="module")

@@ -32,8 +32,8 @@ CASES = (("smoke", "smoke", None),
 
 def run_case(scenario_name: str, end_time):
     """Snapshots of one offline run as a dict of stacked arrays (ragged ones per sample)."""
+    from tss_common.scenario import load_scenario
     from tss_dynamics.runner import run
-    from tss_dynamics.scenario import load_scenario
 
     scenario = load_scenario(scenario_name)
     law = None

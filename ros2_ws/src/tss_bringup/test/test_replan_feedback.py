@@ -20,8 +20,8 @@ from tss_bringup.analysis.bagdata import bag_custom_data, load_bag
 from tss_bringup.bagio import read_messages
 from tss_bringup.planning import make_law, replanner
 from tss_bringup.simulate import simulate
+from tss_common.scenario import load_scenario
 from tss_dynamics import runner
-from tss_dynamics.scenario import load_scenario
 
 OVER = {"model": "dumbbell", "end_time_s": 3200.0, "initial": {"length_m": 600.0},
         "planner": {"final_length_m": 100.0, "duration_s": 3000.0, "tension_min_n": 0.001},
@@ -91,7 +91,7 @@ def test_simulate_records_the_replan_in_the_bag(tmp_path):
 
 def test_a_negative_threshold_is_refused_with_the_entry_named():
     import pytest
-    from tss_dynamics.settings import SettingsError
+    from tss_common.settings import SettingsError
 
     with pytest.raises(SettingsError, match="winch.feedback.replan_threshold_rad"):
         load_scenario("default", {"winch": {"feedback": {"replan_threshold_rad": -0.1}}})
@@ -102,12 +102,12 @@ def test_the_plan_flown_is_the_first_plan_up_to_the_replan_then_the_replan():
     plan's samples before the re-plan's first time, then the re-plan's; a field one of
     them leaves empty is empty in the result."""
     from tss_bringup.planning import flown_plan
-    from tss_dynamics import convert
+    from tss_common import ros
 
     t1, t2 = np.arange(0.0, 11.0), np.arange(4.5, 12.0)
-    first = convert.profile_message(0.0, "improved", t1, 10 + t1, t1 * 0 + 1, t1 * 0, t1 * 0 + 0.1,
+    first = ros.profile_message(0.0, "improved", t1, 10 + t1, t1 * 0 + 1, t1 * 0, t1 * 0 + 0.1,
                                     t1 * 0.01, t1 * 0, 1.0, 0.0)
-    second = convert.profile_message(4.5, "improved", t2, 20 + t2, t2 * 0 + 2, t2 * 0, [],
+    second = ros.profile_message(4.5, "improved", t2, 20 + t2, t2 * 0 + 2, t2 * 0, [],
                                      t2 * 0.02, t2 * 0, 2.0, 0.0)
     plan = flown_plan([first, second])
     assert plan["plans"] == 2 and plan["starts"] == [0.0, 4.5] and plan["stamp_s"] == 0.0

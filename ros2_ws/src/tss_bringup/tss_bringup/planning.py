@@ -13,8 +13,8 @@ from __future__ import annotations
 import dataclasses
 from pathlib import Path
 
-from tss_dynamics import convert
-from tss_dynamics import deployment
+from tss_common import ros
+from tss_dynamics import convert, deployment
 
 
 class PlanFailed(RuntimeError):
@@ -68,7 +68,7 @@ def plan_law_message(law, stamp: float):
         v = meta.get(key)
         return float("nan") if v is None else float(v)
 
-    return convert.profile_message(stamp, str(meta.get("objective", "")), c["t"], c["length"],
+    return ros.profile_message(stamp, str(meta.get("objective", "")), c["t"], c["length"],
                                    c["velocity"], c["acceleration"], c.get("tension", []),
                                    c.get("theta", []), c.get("theta_dot", []), num("cost"),
                                    num("final_state_error_m"))
@@ -83,9 +83,9 @@ def make_law(scenario) -> deployment.DeploymentLaw:
 
 def profile_to_message(profile, objective: str, cost: float, error: float):
     """DeploymentProfile message of a sampled planner profile."""
-    return convert.profile_message(0.0, objective, profile.t, profile.length, profile.velocity,
-                                   profile.acceleration, profile.tension, profile.theta,
-                                   profile.theta_dot, cost, error)
+    return ros.profile_message(0.0, objective, profile.t, profile.length, profile.velocity,
+                               profile.acceleration, profile.tension, profile.theta,
+                               profile.theta_dot, cost, error)
 
 
 def resolve_deployment(scenario, csv_path: Path):
@@ -103,7 +103,7 @@ def resolve_deployment(scenario, csv_path: Path):
         The scenario to fly (``kind: profile`` when a plan was involved) and the
         profile message for ``/tss/plan``.
     """
-    from tss_planner.profile import write_profile_csv
+    from tss_common.profile import write_profile_csv
 
     kind = scenario.deployment.kind
     if kind == "plan":

@@ -42,9 +42,9 @@ def replay(bag, rate: float = 1.0, context=None, wait_for_subscribers: int = 0,
         Before the first message, wait until every topic has this many subscribers.
     """
     import rclpy
-    from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
     from tss_bringup.recorder_node import import_message_type
+    from tss_common.ros import qos as qos_profile
 
     bag = Path(bag)
     topics = bag_topics(bag)
@@ -54,9 +54,7 @@ def replay(bag, rate: float = 1.0, context=None, wait_for_subscribers: int = 0,
     node = rclpy.create_node("tss_replay", context=context)
     pubs = {}
     for name, info in topics.items():
-        qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1 if info.latched else 10000,
-                         reliability=ReliabilityPolicy.RELIABLE,
-                         durability=DurabilityPolicy.TRANSIENT_LOCAL if info.latched else DurabilityPolicy.VOLATILE)
+        qos = qos_profile(1 if info.latched else 10000, latched=info.latched)
         pubs[name] = node.create_publisher(import_message_type(info.msgtype), name, qos)
     end = time.monotonic() + wait_timeout
     while wait_for_subscribers and time.monotonic() < end:
@@ -108,11 +106,11 @@ def resimulate(bag, domain_id: int | None = None, timeout_s: float = 60.0, progr
     import numpy as np
     import rclpy
     from rclpy.executors import SingleThreadedExecutor
-    from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
     from rosgraph_msgs.msg import Clock
     from tss_msgs.msg import TetherState, WinchCommand
 
     from tss_bringup.mission import node_command
+    from tss_common import ros
     from tss_dynamics import convert
 
     bag = Path(bag)
@@ -142,8 +140,7 @@ def resimulate(bag, domain_id: int | None = None, timeout_s: float = 60.0, progr
     ctx = rclpy.Context()
     rclpy.init(context=ctx, domain_id=domain_id)
     node = rclpy.create_node("tss_resimulate", context=ctx)
-    qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10000, reliability=ReliabilityPolicy.RELIABLE,
-                     durability=DurabilityPolicy.VOLATILE)
+    qos = ros.qos(10000)
     pub = node.create_publisher(WinchCommand, "/tss/winch/command", qos)
     fresh = {}
     node.create_subscription(TetherState, "/tss/tether/state",
@@ -159,7 +156,7 @@ def resimulate(bag, domain_id: int | None = None, timeout_s: float = 60.0, progr
     from tss_bringup.recorder_node import import_message_type
     for topic in ("/tss/tether/nodes", "/tss/tether/markers", "/tss/master/state", "/tss/subsatellite/state"):
         # the node starts once each state topic has a subscriber (min_subscribers)
-        node.create_subscription(import_message_type(convert.TOPICS[topic]), topic, lambda _: None, qos, raw=True)
+        node.create_subscription(import_message_type(ros.TOPICS[topic]), topic, lambda _: None, qos, raw=True)
     executor = SingleThreadedExecutor(context=ctx)
     executor.add_node(node)
     try:

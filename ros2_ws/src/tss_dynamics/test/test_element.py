@@ -19,7 +19,6 @@ from tss_dynamics.element_elastic import (LAW_SYMMETRIC, LAW_TENSION_ONLY, LAW_T
 from tss_dynamics.element_shape import shape_functions
 from tss_dynamics.kernel_inputs import Field, TetherParams, Vectors
 from tss_dynamics.orbit import Orbit
-from tss_dynamics.scenario import OrbitSettings, TetherSettings
 
 # the tether these element checks were written for (the pre-calibration defaults:
 # E = 100 GPa, c = 100 N s); the calibrated 2000 N s puts the 'winch' case's damping

@@ -5,6 +5,7 @@ one whole step of tss_dynamics.integrator.hht_steps against a plain NumPy HHT st
 import numpy as np
 import pytest
 
+from tss_common.scenario import load_scenario
 from tss_dynamics.ancf import AncfModel
 from tss_dynamics.assembly import DOF_COORDINATE, DOF_MULTIPLIER, assemble_system
 from tss_dynamics.banded import LDAB, band_to_dense
@@ -14,7 +15,6 @@ from tss_dynamics.hht_step import (MAX_SLOPE_CHANGE, TENSION_STEP_FRACTION, acce
 from tss_dynamics.integrator import controls, hht_steps, step_workspace
 from tss_dynamics.kernel_inputs import (STATUS_DONE, STATUS_INSERT, STATUS_MERGE, ST_STEPS,
                                         Factorisation, State, SystemOut, Vectors, Weights)
-from tss_dynamics.scenario import load_scenario
 from tss_dynamics.tether import chain_workspace, prepare_tables
 
 V0 = 0.72          # pay-out velocity of the step [m/s]

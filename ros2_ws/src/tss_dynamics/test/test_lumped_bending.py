@@ -14,9 +14,9 @@ tolerances); and ``tether.bending: false`` switches it off.
 import numpy as np
 import pytest
 
+from tss_common.scenario import load_scenario
 from tss_dynamics.lumped import LumpedModel
 from tss_dynamics.lumped_bending import KB_DIAG, KB_UPPER, bending_forces
-from tss_dynamics.scenario import load_scenario
 
 EJ = 1.5e-3
 FREE = {"orbit": {"field": "uniform", "uniform_acceleration_m_s2": [0.0, 0.0, 0.0]}}

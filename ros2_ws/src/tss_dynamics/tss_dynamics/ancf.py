@@ -3,7 +3,7 @@
 :class:`AncfModel` assembles the orbit (:mod:`tss_dynamics.orbit`), the chain of
 ANCF-ALE elements (:mod:`tss_dynamics.element`, :mod:`tss_dynamics.tether`), the end
 bodies (:mod:`tss_dynamics.satellite`) and the HHT-alpha integrator
-(:mod:`tss_dynamics.integrator`) from a :class:`~tss_dynamics.scenario.Scenario` and
+(:mod:`tss_dynamics.integrator`) from a :class:`~tss_common.scenario.Scenario` and
 implements :class:`~tss_dynamics.interface.TetherModel`.
 
 Initial state (``scenario.initial``): the tether straight from the master's attachment
@@ -56,22 +56,22 @@ import math
 import numpy as np
 from scipy.integrate import trapezoid
 
-from tss_dynamics.banded import LDAB
-from tss_dynamics.dispersion import disturbance_spans
-from tss_dynamics.element import gauss_legendre_01, tether_parameters
+from tss_common.planar_dumbbell import reduced_mass
 from tss_dynamics.assembly import (DOF_COORDINATE, DOF_MULTIPLIER, DOF_PRESCRIBED, DOF_ROTATION,
                                    assemble_system, consistent_accelerations)
+from tss_dynamics.banded import LDAB
 from tss_dynamics.body_kernels import BP_FORCE, BP_MEMORY
+from tss_dynamics.dispersion import disturbance_spans
+from tss_dynamics.element import gauss_legendre_01, tether_parameters
 from tss_dynamics.integrator import HHTAlpha, controls, hht_steps
-from tss_dynamics.jit import njit
 from tss_dynamics.interface import (BodyState, Probe, Snapshot, SolverFailure, TetherModel,
                                     check_advance, relative_angles)
-from tss_dynamics.orbit import Orbit
-from tss_dynamics.planar_dumbbell import reduced_mass
+from tss_dynamics.jit import njit
 from tss_dynamics.kernel_inputs import (ST_ITERS, ST_JACOBIANS, ST_PHI, ST_PIVOTED, ST_REJECTED,
                                         ST_STEPS, STATUS_FAILED, STATUS_INSERT, STATUS_MERGE,
                                         STATUS_RETRIEVED, Factorisation, Field, State, System,
                                         SystemOut, TetherParams, Vectors, Weights)
+from tss_dynamics.orbit import Orbit
 from tss_dynamics.satellite import make_body
 from tss_dynamics.tether import (MIN_WINCH_LENGTH_M, Layout, chain_integrals, chain_workspace,
                                  gauss_point_strains, initial_lengths, merge_winch_element,
@@ -176,7 +176,7 @@ class AncfModel(TetherModel):
 
     Parameters
     ----------
-    scenario : tss_dynamics.scenario.Scenario
+    scenario : tss_common.scenario.Scenario
         Every section but ``planner``, ``winch`` and ``output`` is used.
     initial_velocity : float, optional
         Pay-out velocity at t = 0 [m/s], the default separation rate; by default the

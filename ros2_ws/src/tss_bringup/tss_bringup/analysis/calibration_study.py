@@ -27,10 +27,10 @@ from tss_bringup.analysis.transients import (SETTLE_FRACTION, SMALLER, match_sco
                                              shortfalls, slack_before)
 from tss_bringup.planning import resolve_deployment
 from tss_bringup.simulate import record_states
-from tss_dynamics.analytic import orbital_rate
-from tss_dynamics.planar_dumbbell import reduced_mass
+from tss_common.physics import orbital_rate
+from tss_common.planar_dumbbell import reduced_mass
+from tss_common.scenario import load_scenario
 from tss_dynamics.runner import run
-from tss_dynamics.scenario import load_scenario
 from tss_planner.planner import plan
 
 STUDY_TETHERS = ((1e11, 100.0), (1e11, 2000.0), (1e11, 10000.0), (3e10, 2000.0),

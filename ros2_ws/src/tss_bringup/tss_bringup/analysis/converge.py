@@ -37,8 +37,8 @@ from tss_bringup.analysis.figures import new_figure, save_figure
 from tss_bringup.analysis.slack_metrics import FLOORS, LABELS, compare, snap_metrics, stop_time
 from tss_bringup.analysis.text import fmt_quantity
 from tss_bringup.simulate import record_states
-from tss_dynamics.scenario import load_scenario
-from tss_dynamics.settings import SettingsError
+from tss_common.scenario import load_scenario
+from tss_common.settings import SettingsError
 
 STEP_FACTORS = (1.0, 0.5, 0.25)
 ELEMENT_FACTORS = (1.0, 0.5)

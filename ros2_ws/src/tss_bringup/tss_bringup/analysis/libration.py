@@ -16,8 +16,8 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from tss_bringup.analysis.metrics import check_series, check_times
-from tss_dynamics.analytic import orbital_rate
-from tss_dynamics.scenario import load_scenario
+from tss_common.physics import orbital_rate
+from tss_common.scenario import load_scenario
 
 
 def libration_from_distance(t, distance, in_plane_angle, t_start: float, orbit_rate: float) -> np.ndarray:

@@ -35,9 +35,9 @@ from tss_bringup.analysis.slack_metrics import FLOORS, LABELS, compare, snap_met
 from tss_bringup.analysis.text import fmt_quantity
 from tss_bringup.progress import Progress
 from tss_bringup.simulate import simulate
+from tss_common.scenario import load_scenario
+from tss_common.settings import SettingsError
 from tss_dynamics.models import MODELS as KNOWN_MODELS
-from tss_dynamics.scenario import load_scenario
-from tss_dynamics.settings import SettingsError
 
 MODELS = ("ancf", "lumped")
 """The compared models; the last is the reference of the relative deviations."""

@@ -39,9 +39,9 @@ from tss_bringup.analysis.report import report
 from tss_bringup.analysis.reproduce_claims import Row, all_claims
 from tss_bringup.progress import Progress
 from tss_bringup.simulate import simulate
-from tss_dynamics.analytic import orbital_rate
-from tss_dynamics.planar_dumbbell import reduced_mass
-from tss_dynamics.scenario import load_scenario
+from tss_common.physics import orbital_rate
+from tss_common.planar_dumbbell import reduced_mass
+from tss_common.scenario import load_scenario
 
 SECTIONS = {
     "5.1.1": [("paper-5.1.1", "ancf"), ("paper-5.1.1", "analytic"),

@@ -20,8 +20,9 @@ from tss_bringup.analysis.libration import libration_balance
 from tss_bringup.analysis.text import fmt_quantity
 from tss_bringup.analysis.transients import (NO_TENSION_N, SETTLE_FRACTION, SMALLER, attitude_angle_deg,
                                              first_exceedance, settle_time, shortfalls, slack_before)
-from tss_dynamics.analytic import cw_state, initial_relative_state, initial_separation_rate, orbital_rate
-from tss_dynamics.scenario import load_scenario
+from tss_common.physics import orbital_rate
+from tss_common.scenario import load_scenario
+from tss_dynamics.analytic import cw_state, initial_relative_state, initial_separation_rate
 
 AGREE_FRACTION = 0.01
 """Two distance curves "agree" when they differ by at most this fraction of the larger
