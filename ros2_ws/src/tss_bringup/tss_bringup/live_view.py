@@ -192,8 +192,8 @@ def _node_class():
             self.stream = FoxgloveStream(host, int(port), float(rate))
             qos = qos_profile(1000)
             # relative names: the mission of the node's namespace (/tss/... in the root one)
-            self.create_subscription(TetherState, "tss/tether/state", self.stream.on_tether, qos)
-            for topic in ("tss/master/state", "tss/subsatellite/state"):
+            self.create_subscription(TetherState, ros.relative(ros.TETHER_STATE), self.stream.on_tether, qos)
+            for topic in (ros.relative(ros.MASTER_STATE), ros.relative(ros.SUBSATELLITE_STATE)):
                 self.create_subscription(SatelliteState, topic, self.stream.on_body, qos)
             self.get_logger().info(f"Foxglove live view on ws://{host}:{self.stream.port}")
 

@@ -57,6 +57,7 @@ import importlib
 
 from tss_bringup.bagio import BagError, BagWriter, qos_from_profile
 
+from tss_common import ros
 from tss_common.ros import LATCHED_TOPICS as LATCHED, TOPICS, declare, guard_node, qos, run_node
 
 WRITE_FAILURE_EXIT = 4
@@ -107,7 +108,7 @@ class RecorderNode(Node):
         ns = self.get_namespace().rstrip("/")
         self.strip = ns  # wire name = self.strip + bag name, for the topics of the node's namespace
         self.prefix = self.resolve_topic_name(p("topics_prefix").value.rstrip("/") or "tss", only_expand=True) + "/"
-        self.clock_topic = self.resolve_topic_name("clock", only_expand=True)
+        self.clock_topic = self.resolve_topic_name(ros.relative(ros.CLOCK), only_expand=True)
         self.parent = os.getppid()
         self.failure = ""
         self.writer = BagWriter(p("bag").value, chunk_size=int(p("chunk_size").value),

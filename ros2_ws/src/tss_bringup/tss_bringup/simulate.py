@@ -95,11 +95,11 @@ def simulate(scenario, bag_path: Path, model_name: str | None = None, end_time: 
                                               **dispersion.custom_data(scenario, law.velocity(0.0))})
     try:
         for topic, msgtype in ros.TOPICS.items():
-            if topic == "/tss/plan" and plan_msg is None:
+            if topic == ros.PLAN and plan_msg is None:
                 continue
             writer.add_topic(topic, msgtype, latched=topic in ros.LATCHED_TOPICS)
         if plan_msg is not None:
-            writer.write("/tss/plan", 0, serialize_message(plan_msg))
+            writer.write(ros.PLAN, 0, serialize_message(plan_msg))
         writer.write(ros.VIEW_FRAME_TOPIC, 0, serialize_message(convert.view_frame_transform()))
 
         sizes, period = convert.SATELLITE_MARKER_SIZE_M, scenario.winch.control_period_s
@@ -107,13 +107,13 @@ def simulate(scenario, bag_path: Path, model_name: str | None = None, end_time: 
 
         def write_clock(ns):
             if ns != last_clock[0]:
-                writer.write("/clock", ns, cdr.clock_ns(ns))
+                writer.write(ros.CLOCK, ns, cdr.clock_ns(ns))
                 last_clock[0] = ns
 
         def on_horizon(cmds):
             ns = convert.time_ns(cmds[0].t)
             write_clock(ns)
-            writer.write("/tss/winch/command", ns, cdr.horizon_command(cmds, period))
+            writer.write(ros.WINCH_COMMAND, ns, cdr.horizon_command(cmds, period))
 
         def on_snapshot(snap):
             ns = convert.time_ns(snap.t)
@@ -122,7 +122,7 @@ def simulate(scenario, bag_path: Path, model_name: str | None = None, end_time: 
             write_clock(ns)
 
         def on_replan(t, new_law):  # published on /tss/plan as the winch node does
-            writer.write("/tss/plan", convert.time_ns(t), serialize_message(plan_law_message(new_law, t)))
+            writer.write(ros.PLAN, convert.time_ns(t), serialize_message(plan_law_message(new_law, t)))
 
         summary = run(scenario, on_snapshot=on_snapshot, on_horizon=on_horizon,
                       progress=progress, end_time=end_time, law=law,

@@ -76,19 +76,31 @@ VIEW_FRAME = "orbital_zup"
 :func:`tss_dynamics.convert.view_frame_transform`)."""
 VIEW_FRAME_TOPIC = "/tss/view_frame"
 
+#: The project's topic names, absolute (nodes use :func:`relative`): one definition each.
+CLOCK = "/clock"
+TETHER_STATE = "/tss/tether/state"
+TETHER_NODES = "/tss/tether/nodes"
+TETHER_MARKERS = "/tss/tether/markers"
+MASTER_STATE = "/tss/master/state"
+SUBSATELLITE_STATE = "/tss/subsatellite/state"
+WINCH_COMMAND = "/tss/winch/command"
+PLAN = "/tss/plan"
+PLAN_SERVICE = "/tss/plan_deployment"
+"""The planner's service (``tss_msgs/srv/PlanDeployment``)."""
+
 #: Topic names and types shared by the dynamics node, the simulator and the recorder.
 TOPICS = {
-    "/clock": "rosgraph_msgs/msg/Clock",
-    "/tss/tether/state": "tss_msgs/msg/TetherState",
-    "/tss/tether/nodes": "geometry_msgs/msg/PoseArray",
-    "/tss/tether/markers": "visualization_msgs/msg/MarkerArray",
-    "/tss/master/state": "tss_msgs/msg/SatelliteState",
-    "/tss/subsatellite/state": "tss_msgs/msg/SatelliteState",
-    "/tss/winch/command": "tss_msgs/msg/WinchCommand",
-    "/tss/plan": "tss_msgs/msg/DeploymentProfile",
+    CLOCK: "rosgraph_msgs/msg/Clock",
+    TETHER_STATE: "tss_msgs/msg/TetherState",
+    TETHER_NODES: "geometry_msgs/msg/PoseArray",
+    TETHER_MARKERS: "visualization_msgs/msg/MarkerArray",
+    MASTER_STATE: "tss_msgs/msg/SatelliteState",
+    SUBSATELLITE_STATE: "tss_msgs/msg/SatelliteState",
+    WINCH_COMMAND: "tss_msgs/msg/WinchCommand",
+    PLAN: "tss_msgs/msg/DeploymentProfile",
     VIEW_FRAME_TOPIC: "geometry_msgs/msg/TransformStamped",
 }
-LATCHED_TOPICS = ("/tss/plan", VIEW_FRAME_TOPIC)
+LATCHED_TOPICS = (PLAN, VIEW_FRAME_TOPIC)
 
 
 def relative(topic: str) -> str:

@@ -22,6 +22,7 @@ from std_msgs.msg import ColorRGBA, Header
 from tss_msgs.msg import SatelliteState, TetherState, WinchCommand
 from visualization_msgs.msg import Marker, MarkerArray
 
+from tss_common import ros
 from tss_common.ros import FRAME, VIEW_FRAME, header, profile_message, to_time
 from tss_dynamics.interface import BodyState, Snapshot, in_plane_angle_rate
 
@@ -159,11 +160,11 @@ def winch_command(t: float, velocity: float, acceleration: float, period: float 
 def snapshot_messages(s: Snapshot) -> list[tuple[str, object]]:
     """(topic, message) pairs published for one snapshot, in publication order."""
     return [
-        ("/tss/tether/state", tether_state(s)),
-        ("/tss/tether/nodes", node_poses(s)),
-        ("/tss/tether/markers", markers(s)),
-        ("/tss/master/state", satellite_state(s.t, s.master)),
-        ("/tss/subsatellite/state", satellite_state(s.t, s.subsatellite)),
+        (ros.TETHER_STATE, tether_state(s)),
+        (ros.TETHER_NODES, node_poses(s)),
+        (ros.TETHER_MARKERS, markers(s)),
+        (ros.MASTER_STATE, satellite_state(s.t, s.master)),
+        (ros.SUBSATELLITE_STATE, satellite_state(s.t, s.subsatellite)),
     ]
 
 

@@ -109,13 +109,13 @@ class DynamicsNode(Node):
         self.horizon = horizon.periods_per_horizon(horizon.command_horizon_s(self.scenario.winch), self.period)
         self.limiter = WinchLimiter(self.scenario.winch)
 
-        types = {"/clock": Clock, "/tss/tether/state": TetherState, "/tss/tether/nodes": PoseArray,
-                 "/tss/tether/markers": MarkerArray, "/tss/master/state": SatelliteState,
-                 "/tss/subsatellite/state": SatelliteState}
+        types = {ros.CLOCK: Clock, ros.TETHER_STATE: TetherState, ros.TETHER_NODES: PoseArray,
+                 ros.TETHER_MARKERS: MarkerArray, ros.MASTER_STATE: SatelliteState,
+                 ros.SUBSATELLITE_STATE: SatelliteState}
         # keyed by the bag's names; relative on the wire (ros.relative: in the node's namespace)
         self.pub = {topic: self.create_publisher(cls, ros.relative(topic), qos) for topic, cls in types.items()}
-        self.create_subscription(WinchCommand, ros.relative("/tss/winch/command"), self.on_command, qos)
-        self.guard = guard_node(self, [ros.relative(t) for t in ("/tss/winch/command", *self.pub)])
+        self.create_subscription(WinchCommand, ros.relative(ros.WINCH_COMMAND), self.on_command, qos)
+        self.guard = guard_node(self, [ros.relative(t) for t in (ros.WINCH_COMMAND, *self.pub)])
         self.stats_written = False
         self.counts: Counter = Counter()
         self._publish_view_frame()
@@ -263,7 +263,7 @@ class DynamicsNode(Node):
         self.counts[topic] += 1
 
     def _publish_clock(self, t: float) -> None:
-        self._publish("/clock", cdr.clock(t))
+        self._publish(ros.CLOCK, cdr.clock(t))
         self.last_clock_wall = time.monotonic()
 
     def _publish_state(self) -> None:

@@ -229,6 +229,21 @@ class _Outputs:
             s.final_time, s.final_length, s.final_distance = float(w[4]), float(w[5]), float(w[6])
 
 
+def _set_up(scenario, model, law, end_time):
+    """The model, the winch controller and the end time of :func:`run` (its defaults for
+    ``model``, ``law`` and ``end_time``); ValueError on an end time not after the model's."""
+    t_final = float(scenario.end_time_s if end_time is None else end_time)
+    law = make_law(scenario) if law is None else law
+    controller = make_controller(law, scenario)
+    if model is None:
+        model = make_model(scenario, initial_velocity=float(law.velocity(0.0)),
+                           initial_acceleration=float(law.acceleration(0.0)))
+    if not (math.isfinite(t_final) and t_final > float(model.t)):
+        raise ValueError(f"end time {t_final!r} s must be finite and after the model's time "
+                         f"{float(model.t)} s")
+    return model, controller, t_final
+
+
 def run(scenario, model=None, on_snapshot=None, on_command=None, progress=None, end_time=None,
         on_reject=None, law=None, on_horizon=None, replanner=None, on_replan=None) -> RunSummary:
     """Simulate ``scenario`` from the model's current time to ``end_time``.
@@ -280,16 +295,8 @@ def run(scenario, model=None, on_snapshot=None, on_command=None, progress=None, 
         On a bad end time; model construction and law errors propagate.
     """
     wall0 = time.perf_counter()
-    t_final = float(scenario.end_time_s if end_time is None else end_time)
-    law = make_law(scenario) if law is None else law
-    controller = make_controller(law, scenario)
-    if model is None:
-        model = make_model(scenario, initial_velocity=float(law.velocity(0.0)),
-                           initial_acceleration=float(law.acceleration(0.0)))
+    model, controller, t_final = _set_up(scenario, model, law, end_time)
     t_start = float(model.t)
-    if not (math.isfinite(t_final) and t_final > t_start):
-        raise ValueError(f"end time {t_final!r} s must be finite and after the model's time "
-                         f"{t_start} s")
     period = controller.period
     tol = _TIME_TOL * period
     summary = RunSummary(scenario=scenario.name, model=model.name, start_time=t_start,

@@ -84,7 +84,7 @@ class WinchNode(Node):
                 "profile (a CSV) | scenario (its deployment)")
         declare(self, "objective", "", "planner objective: optimal | improved; empty = the scenario's")
         declare(self, "profile_file", "", "deployment profile CSV; empty = the scenario's profile_file")
-        declare(self, "service_name", "tss/plan_deployment", "planner service to ask for the plan (relative: "
+        declare(self, "service_name", ros.relative(ros.PLAN_SERVICE), "planner service to ask for the plan (relative: "
                 "in the node's namespace)")
         declare(self, "service_timeout_s", 60.0, "wall time to wait for the planner service; 0 = no limit",
                 unit="s", low=0.0)
@@ -132,13 +132,13 @@ class WinchNode(Node):
             feedback=dataclasses.replace(w.feedback, rate_hz=p("feedback_rate_hz").value))
         self._check_winch()
 
-        self.cmd_pub = self.create_publisher(WinchCommand, "tss/winch/command", COMMAND_QOS)
-        self.plan_pub = self.create_publisher(DeploymentProfile, "tss/plan", ros.LATCHED_QOS)
-        self.create_subscription(Clock, "clock", self.on_clock, CLOCK_QOS)
+        self.cmd_pub = self.create_publisher(WinchCommand, ros.relative(ros.WINCH_COMMAND), COMMAND_QOS)
+        self.plan_pub = self.create_publisher(DeploymentProfile, ros.relative(ros.PLAN), ros.LATCHED_QOS)
+        self.create_subscription(Clock, ros.relative(ros.CLOCK), self.on_clock, CLOCK_QOS)
         self.state_t = -1.0
         self.state_wait_since = None
         if self.winch.mode == "feedback":
-            self.create_subscription(TetherState, "tss/tether/state", self.on_state, COMMAND_QOS)
+            self.create_subscription(TetherState, ros.relative(ros.TETHER_STATE), self.on_state, COMMAND_QOS)
         self.controller: WinchController | None = None
         self.next_horizon = 0
         self.subscribed = False
@@ -160,7 +160,7 @@ class WinchNode(Node):
         self.replan_future = None
         self.request_started = None
         self.plans_published = 0
-        self.guard = guard_node(self, ["clock"])
+        self.guard = guard_node(self, [ros.relative(ros.CLOCK)])
         self.timer = self.create_timer(0.05, self.on_setup)
 
     # -- obtaining the profile -------------------------------------------------------
@@ -411,8 +411,8 @@ class WinchNode(Node):
         stats = self.get_parameter("stats_file").value
         if stats:
             with open(stats, "w") as f:
-                json.dump({"node": "winch", "published": {"/tss/winch/command": self.published,
-                                                          "/tss/plan": self.plans_published},
+                json.dump({"node": "winch", "published": {ros.WINCH_COMMAND: self.published,
+                                                          ros.PLAN: self.plans_published},
                            "refused": self.refused, "first_refusal": self.first_refusal,
                            "mode": self.winch.mode,
                            "controller_events": list(getattr(self.controller, "events", [])),

@@ -33,7 +33,7 @@ class PlannerNode(Node):
         super().__init__("planner", **node_kwargs)
         self.scenario = load_scenario(declare(self, "scenario", "default",
                                               "shipped scenario name or scenario YAML path"))
-        name = declare(self, "service_name", "tss/plan_deployment", "name of the plan_deployment service "
+        name = declare(self, "service_name", ros.relative(ros.PLAN_SERVICE), "name of the plan_deployment service "
                        "(relative: in the node's namespace)")
         self.srv = self.create_service(PlanDeployment, name, self.on_request)
         self.served = 0
