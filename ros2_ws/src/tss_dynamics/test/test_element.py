@@ -12,6 +12,7 @@ mass-flow force.
 import numpy as np
 import pytest
 
+from tss_common.scenario import OrbitSettings, TetherSettings
 from tss_dynamics.element import (element_forces, element_integrals, gauss_legendre_01,
                                   interpolate_node, mass_matrix, tether_parameters)
 from tss_dynamics.element_elastic import (LAW_SYMMETRIC, LAW_TENSION_ONLY, LAW_TENSION_ONLY_GATED,

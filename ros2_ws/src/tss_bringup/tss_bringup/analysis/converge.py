@@ -34,7 +34,7 @@ from pathlib import Path
 import numpy as np
 
 from tss_bringup.analysis.figures import new_figure, save_figure
-from tss_bringup.analysis.slack_metrics import FLOORS, LABELS, compare, snap_metrics, stop_time
+from tss_bringup.analysis.slack_metrics import LABELS, compare, snap_metrics, stop_time
 from tss_bringup.analysis.text import fmt_quantity
 from tss_bringup.simulate import record_states
 from tss_common.scenario import load_scenario
