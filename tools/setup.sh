@@ -69,8 +69,11 @@ build_inputs() {
       -o -name setup.cfg -o -name '*.msg' -o -name '*.srv' -o -path '*/resource/*' \
       -o -path '*/launch/*' -o -path '*/config/*' -o -path '*/scenarios/*' -o -path '*/viewers/*' \) -print | LC_ALL=C sort)
 }
+# The stamp lives with the build it describes (not in the venv, which several checkouts
+# may share through TSS_VENV: one checkout's build must not vouch for another's).
+BUILD_STAMP="$WS/install/.tss-build-stamp"
 build_hash="$( (build_inputs; cd "$WS/src" && build_inputs | xargs cat; cat "$ROOT/tools/cmake/drop_opt_python_includes.cmake"; echo "$req_hash") | sha256sum | cut -c1-32)"
-if [[ $FORCE == 1 || "$(cat "$STAMPS/colcon" 2>/dev/null)" != "$build_hash" || ! -f "$WS/install/setup.bash" ]]; then
+if [[ $FORCE == 1 || "$(cat "$BUILD_STAMP" 2>/dev/null)" != "$build_hash" || ! -f "$WS/install/setup.bash" ]]; then
   log "colcon build of ros2_ws"; mkdir -p "$WS/log"
   (
     set +u
@@ -86,7 +89,7 @@ if [[ $FORCE == 1 || "$(cat "$STAMPS/colcon" 2>/dev/null)" != "$build_hash" || !
                    --no-warn-unused-cli \
       > "$WS/log/tss-build.log" 2>&1 || { cat "$WS/log/tss-build.log" >&2; exit 1; }
   ) || { log "colcon build failed (log: ros2_ws/log/tss-build.log)"; exit 1; }
-  echo "$build_hash" > "$STAMPS/colcon"
+  echo "$build_hash" > "$BUILD_STAMP"
 fi
 
 # ---- 4. Numba kernels compiled into the cache ------------------------------------
