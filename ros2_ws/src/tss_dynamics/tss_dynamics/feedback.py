@@ -328,8 +328,7 @@ class FeedbackController(WinchController):
     def _guard_window(self, t, length, span, span_rate, tension):
         """``(lowest, highest)`` pay-out velocity the tension guard allows until the next
         sample [m/s] (module docstring); infinite where it does not act."""
-        plan_t = float(np.interp(t, self.design.times, self._plan_tension)) if t < self.design.times[-1] \
-            else float(self._plan_tension[-1])
+        plan_t = float(np.interp(t, self.design.times, self._plan_tension))  # held past the end
         compliance = length / self._ea
         stretch = span - length
         lo, hi = -math.inf, math.inf

@@ -27,7 +27,7 @@ from tss_bringup.analysis.transients import (SETTLE_FRACTION, SMALLER, match_sco
                                              shortfalls, slack_before)
 from tss_bringup.planning import resolve_deployment
 from tss_bringup.simulate import record_states
-from tss_common.physics import orbital_rate
+from tss_common.physics import orbital_rate, station_keeping_tension
 from tss_common.planar_dumbbell import reduced_mass
 from tss_common.scenario import load_scenario
 from tss_dynamics.runner import run
@@ -100,7 +100,7 @@ def calibration_study(out: Path, log=sys.stderr) -> Path:
     m1, m2 = base.master.mass_kg, base.subsatellite.mass_kg
     m = reduced_mass(m1, m2)
     lf = base.planner.final_length_m
-    t_eq = 3.0 * m * w * w * lf
+    t_eq = station_keeping_tension(m, w, lf)
     lines = ["# Calibration study", "",
              "Written by `./tss reproduce --calibration-study` (tss_bringup/analysis/calibration_study.py); "
              "read with [docs/calibration.md](../calibration.md). Scenario `default` except where a column says "
