@@ -229,3 +229,21 @@ def test_analysis_imports_no_tool_and_no_other_experiment():
     assert {f"{ANALYSIS}.{e}" for e in EXPERIMENTS} <= analysis  # the rule names real modules
     assert f"{ANALYSIS}.metrics" in graph[f"{ANALYSIS}.bagdata"]  # and the graph sees their imports
     assert analysis_violations(graph) == []
+
+
+def test_topic_names_are_written_once():
+    """Every project topic name is a string literal in tss_common.topics only; the nodes,
+    the simulator, the bag readers and the analysis use its names (tests may spell them
+    out: they check the names)."""
+    from tss_common.topics import TOPICS, PLAN_SERVICE
+
+    names = set(TOPICS) | {PLAN_SERVICE}
+    found = []
+    for pkg in PACKAGES:
+        for f in sorted((SRC / pkg).rglob("*.py")):
+            if "test" in f.relative_to(SRC / pkg).parts or f.name == "topics.py":
+                continue
+            for node in ast.walk(ast.parse(f.read_text(), str(f))):
+                if isinstance(node, ast.Constant) and node.value in names:
+                    found.append(f"{f.relative_to(SRC)}:{node.lineno}: {node.value!r}")
+    assert not found, found

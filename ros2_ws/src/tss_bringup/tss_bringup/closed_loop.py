@@ -28,6 +28,7 @@ from tss_bringup.analysis.figures import line_style, save_figure
 from tss_bringup.analysis.metrics import slack_intervals, slack_mask
 from tss_bringup.bagio import BagError, read_messages
 from tss_bringup.planning import flown_plan
+from tss_common import topics
 
 
 START_S = 2.0
@@ -41,7 +42,7 @@ def read_plan(path) -> dict | None:
     messages: the first plan, replaced from each re-plan's start by that re-plan):
     ``time`` [s], ``length`` [m], ``tension`` [N], ``theta`` [rad] arrays and ``plans``
     (how many), or None when the bag has no plan with angles."""
-    plan = flown_plan(m.msg for m in read_messages(path, ["/tss/plan"]))
+    plan = flown_plan(m.msg for m in read_messages(path, [topics.PLAN]))
     if plan is None or plan["theta"].size != plan["time"].size:
         return None
     return plan

@@ -43,6 +43,7 @@ from pathlib import Path
 import yaml
 
 from tss_bringup.outcome import MissionError, judge, planned_final_length, preflight
+from tss_common import topics
 from tss_dynamics.models import MISSION_MODELS
 
 NODES = {
@@ -55,7 +56,7 @@ NODES = {
 NODE_NAMES = {"planner": "planner", "dynamics": "dynamics", "winch": "winch_controller",
               "recorder": "recorder", "live": "live_view"}
 """The ROS node name of each of :data:`NODES` (a run's node adds ``_run_<id>``)."""
-CLOCK_REMAP = ("/clock", "clock")
+CLOCK_REMAP = (topics.CLOCK, "clock")
 """Every mission node's remapping: rclpy's sim-time subscription (absolute ``/clock``) to the
 ``clock`` of the node's namespace, which the dynamics node publishes (``/clock`` in the root one)."""
 INTERRUPTED = {signal.SIGINT: 130, signal.SIGTERM: 143}
@@ -372,20 +373,20 @@ def summarize(bag: Path, stats: Path) -> dict:
     out = {"bag": str(bag), "messages": {}, "final_length_m": 0.0, "peak_tension_n": 0.0,
            "slack_events": 0, "nodes": published}
     try:
-        topics = bag_topics(bag)
+        in_bag = bag_topics(bag)
     except BagError as exc:
         out["bag_error"] = str(exc)
         return out
     final_length = peak = 0.0
     slack_events = 0
     was_slack = False
-    for m in read_messages(bag, ["/tss/tether/state"]):
+    for m in read_messages(bag, [topics.TETHER_STATE]):
         final_length = m.msg.deployed_length
         peak = max(peak, m.msg.tension_master, m.msg.tension_subsatellite)
         slack = m.msg.slack_elements > 0
         slack_events += int(slack and not was_slack)
         was_slack = slack
-    out.update({"messages": {k: v.count for k, v in topics.items()}, "final_length_m": final_length,
+    out.update({"messages": {k: v.count for k, v in in_bag.items()}, "final_length_m": final_length,
                 "peak_tension_n": peak, "slack_events": slack_events})
     return out
 
@@ -521,7 +522,7 @@ def _dispersion_data(scenario, bag, out) -> dict:
 
     v0 = None
     try:
-        for m in read_messages(bag, ["/tss/winch/command"]):
+        for m in read_messages(bag, [topics.WINCH_COMMAND]):
             v0 = float(m.msg.velocity)
             break
     except BagError:

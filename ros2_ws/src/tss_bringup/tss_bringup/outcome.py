@@ -16,6 +16,8 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
+from tss_common import topics
+
 
 class MissionError(RuntimeError):
     """A mission cannot start; the message is one sentence for the user."""
@@ -76,7 +78,7 @@ def planned_final_length(scenario, bag: Path) -> float | None:
         return float(scenario.initial.length_m + law.displacement(scenario.end_time_s))
     from tss_bringup.bagio import read_messages
 
-    plans = [m.msg for m in read_messages(bag, ["/tss/plan"])]
+    plans = [m.msg for m in read_messages(bag, [topics.PLAN])]
     if not plans or not len(plans[-1].length):
         return None
     p = plans[-1]

@@ -21,6 +21,7 @@ import time
 from pathlib import Path
 
 from tss_bringup.bagio import BagError, bag_topics, custom_data, iter_raw_messages, read_messages
+from tss_common import topics
 
 
 ACK_TIMEOUT_S = 30.0
@@ -47,13 +48,13 @@ def replay(bag, rate: float = 1.0, context=None, wait_for_subscribers: int = 0,
     from tss_common.ros import qos as qos_profile
 
     bag = Path(bag)
-    topics = bag_topics(bag)
+    in_bag = bag_topics(bag)
     own = context is None
     if own:
         rclpy.init()
     node = rclpy.create_node("tss_replay", context=context)
     pubs = {}
-    for name, info in topics.items():
+    for name, info in in_bag.items():
         qos = qos_profile(1 if info.latched else 10000, latched=info.latched)
         pubs[name] = node.create_publisher(import_message_type(info.msgtype), name, qos)
     end = time.monotonic() + wait_timeout
@@ -61,8 +62,8 @@ def replay(bag, rate: float = 1.0, context=None, wait_for_subscribers: int = 0,
         if all(p.get_subscription_count() >= wait_for_subscribers for p in pubs.values()):
             break
         time.sleep(0.05)
-    counts = {name: 0 for name in topics}
-    total = sum(t.count for t in topics.values())
+    counts = {name: 0 for name in in_bag}
+    total = sum(t.count for t in in_bag.values())
     start_wall = time.monotonic()
     first = None
     done = 0
@@ -120,10 +121,10 @@ def resimulate(bag, domain_id: int | None = None, timeout_s: float = 60.0, progr
         raise BagError(f"{bag}: the bag does not name its scenario (custom_data.scenario)")
     recorded = {}
     commands = {}
-    for m in read_messages(bag, ["/tss/tether/state", "/tss/winch/command"]):
+    for m in read_messages(bag, [topics.TETHER_STATE, topics.WINCH_COMMAND]):
         st = m.msg.header.stamp
         t = round(st.sec + 1e-9 * st.nanosec, 9)
-        if m.topic == "/tss/winch/command":
+        if m.topic == topics.WINCH_COMMAND:
             c = m.msg   # a single command or a horizon (bags before horizons have no arrays)
             commands[t] = convert.winch_command(t, c.velocity, c.acceleration, getattr(c, "control_period", 0.0),
                                                 getattr(c, "velocities", ()), getattr(c, "accelerations", ()))
@@ -141,9 +142,9 @@ def resimulate(bag, domain_id: int | None = None, timeout_s: float = 60.0, progr
     rclpy.init(context=ctx, domain_id=domain_id)
     node = rclpy.create_node("tss_resimulate", context=ctx)
     qos = ros.qos(10000)
-    pub = node.create_publisher(WinchCommand, "/tss/winch/command", qos)
+    pub = node.create_publisher(WinchCommand, topics.WINCH_COMMAND, qos)
     fresh = {}
-    node.create_subscription(TetherState, "/tss/tether/state",
+    node.create_subscription(TetherState, topics.TETHER_STATE,
                              lambda m: fresh.__setitem__(round(m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec, 9), m),
                              qos)
 
@@ -152,9 +153,9 @@ def resimulate(bag, domain_id: int | None = None, timeout_s: float = 60.0, progr
         if t in commands:
             pub.publish(commands[t])
 
-    node.create_subscription(Clock, "/clock", on_clock, qos)
+    node.create_subscription(Clock, topics.CLOCK, on_clock, qos)
     from tss_bringup.recorder_node import import_message_type
-    for topic in ("/tss/tether/nodes", "/tss/tether/markers", "/tss/master/state", "/tss/subsatellite/state"):
+    for topic in (topics.TETHER_NODES, topics.TETHER_MARKERS, topics.MASTER_STATE, topics.SUBSATELLITE_STATE):
         # the node starts once each state topic has a subscriber (min_subscribers)
         node.create_subscription(import_message_type(ros.TOPICS[topic]), topic, lambda _: None, qos, raw=True)
     executor = SingleThreadedExecutor(context=ctx)

@@ -1,7 +1,8 @@
 """The one ROS-aware module of tss_common: what every node of the project shares.
 
 **Names.**  The topics and their types (:data:`TOPICS`, :data:`LATCHED_TOPICS`; nodes
-name them :func:`relative`), the frames (:data:`FRAME`, :data:`VIEW_FRAME`), the QoS
+name them :func:`relative`) and the frames (:data:`FRAME`, :data:`VIEW_FRAME`), defined
+once in the ROS-free :mod:`tss_common.topics` and re-exported here; the QoS
 profiles (:func:`qos`), headers, and the ``DeploymentProfile`` message of a sampled
 profile (:func:`profile_message`, built here for the planner node, the winch node and
 the offline simulator alike).
@@ -66,49 +67,11 @@ from std_msgs.msg import Header
 from tss_msgs.msg import DeploymentProfile
 
 from tss_common.settings import SettingsError
+from tss_common.topics import (  # noqa: F401  (re-exported: the nodes' names)
+    FRAME, VIEW_FRAME, VIEW_FRAME_TOPIC, CLOCK, TETHER_STATE, TETHER_NODES, TETHER_MARKERS, MASTER_STATE,
+    SUBSATELLITE_STATE, WINCH_COMMAND, PLAN, PLAN_SERVICE, TOPICS, LATCHED_TOPICS, relative)
 
-# ---- names, QoS, messages -----------------------------------------------------------
-
-FRAME = "orbital"
-"""The frame of every message: orbital, x flight direction, z nadir, y = z x x."""
-VIEW_FRAME = "orbital_zup"
-"""The viewers' frame: the orbital frame turned by 180 deg about x (z zenith;
-:func:`tss_dynamics.convert.view_frame_transform`)."""
-VIEW_FRAME_TOPIC = "/tss/view_frame"
-
-#: The project's topic names, absolute (nodes use :func:`relative`): one definition each.
-CLOCK = "/clock"
-TETHER_STATE = "/tss/tether/state"
-TETHER_NODES = "/tss/tether/nodes"
-TETHER_MARKERS = "/tss/tether/markers"
-MASTER_STATE = "/tss/master/state"
-SUBSATELLITE_STATE = "/tss/subsatellite/state"
-WINCH_COMMAND = "/tss/winch/command"
-PLAN = "/tss/plan"
-PLAN_SERVICE = "/tss/plan_deployment"
-"""The planner's service (``tss_msgs/srv/PlanDeployment``)."""
-
-#: Topic names and types shared by the dynamics node, the simulator and the recorder.
-TOPICS = {
-    CLOCK: "rosgraph_msgs/msg/Clock",
-    TETHER_STATE: "tss_msgs/msg/TetherState",
-    TETHER_NODES: "geometry_msgs/msg/PoseArray",
-    TETHER_MARKERS: "visualization_msgs/msg/MarkerArray",
-    MASTER_STATE: "tss_msgs/msg/SatelliteState",
-    SUBSATELLITE_STATE: "tss_msgs/msg/SatelliteState",
-    WINCH_COMMAND: "tss_msgs/msg/WinchCommand",
-    PLAN: "tss_msgs/msg/DeploymentProfile",
-    VIEW_FRAME_TOPIC: "geometry_msgs/msg/TransformStamped",
-}
-LATCHED_TOPICS = (PLAN, VIEW_FRAME_TOPIC)
-
-
-def relative(topic: str) -> str:
-    """The name a node gives the topic :data:`TOPICS` names ``topic``: relative
-    (``tss/tether/state``, ``clock``), so that it resolves in the node's namespace:
-    ``/tss/tether/state`` and ``/clock`` in the root namespace (the names bags keep),
-    ``/<ns>/tss/tether/state`` and ``/<ns>/clock`` in ``/<ns>`` (README, "Topics")."""
-    return topic.lstrip("/")
+# ---- names (tss_common.topics), QoS, messages ---------------------------------------
 
 
 def qos(depth: int, latched: bool = False) -> QoSProfile:

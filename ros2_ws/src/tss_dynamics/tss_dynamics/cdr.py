@@ -26,6 +26,7 @@ import struct
 
 import numpy as np
 
+from tss_common import topics
 from tss_dynamics.interface import in_plane_angle_rate
 from tss_dynamics.jit import njit
 
@@ -406,11 +407,11 @@ def satellite_state(t: float, b) -> bytes:
 def snapshot_messages(s, sizes: dict) -> list[tuple[str, bytes]]:
     """(topic, CDR bytes) for one snapshot, in the order of :func:`convert.snapshot_messages`."""
     return [
-        ("/tss/tether/state", tether_state(s)),
-        ("/tss/tether/nodes", node_poses(s)),
-        ("/tss/tether/markers", markers(s, sizes)),
-        ("/tss/master/state", satellite_state(s.t, s.master)),
-        ("/tss/subsatellite/state", satellite_state(s.t, s.subsatellite)),
+        (topics.TETHER_STATE, tether_state(s)),
+        (topics.TETHER_NODES, node_poses(s)),
+        (topics.TETHER_MARKERS, markers(s, sizes)),
+        (topics.MASTER_STATE, satellite_state(s.t, s.master)),
+        (topics.SUBSATELLITE_STATE, satellite_state(s.t, s.subsatellite)),
     ]
 
 
@@ -418,11 +419,11 @@ def written_messages(s, sizes: dict) -> list[tuple[str, bytes]]:
     """:func:`snapshot_messages` written field by field by a :class:`Writer` (no
     :class:`Template`): the reference the templates reproduce byte for byte."""
     out = []
-    for topic, write in (("/tss/tether/state", lambda w: write_tether_state(w, s)),
-                         ("/tss/tether/nodes", lambda w: write_node_poses(w, s)),
-                         ("/tss/tether/markers", lambda w: write_markers(w, s, sizes)),
-                         ("/tss/master/state", lambda w: write_satellite_state(w, s.t, s.master)),
-                         ("/tss/subsatellite/state",
+    for topic, write in ((topics.TETHER_STATE, lambda w: write_tether_state(w, s)),
+                         (topics.TETHER_NODES, lambda w: write_node_poses(w, s)),
+                         (topics.TETHER_MARKERS, lambda w: write_markers(w, s, sizes)),
+                         (topics.MASTER_STATE, lambda w: write_satellite_state(w, s.t, s.master)),
+                         (topics.SUBSATELLITE_STATE,
                           lambda w: write_satellite_state(w, s.t, s.subsatellite))):
         w = Writer()
         write(w)

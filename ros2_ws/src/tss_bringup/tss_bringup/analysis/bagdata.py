@@ -20,8 +20,9 @@ import yaml
 from tss_bringup.analysis import metrics
 from tss_bringup.bagio import BagError, read_messages
 from tss_bringup.planning import flown_plan
+from tss_common import topics
 
-TETHER, MASTER, SUB, PLAN = "/tss/tether/state", "/tss/master/state", "/tss/subsatellite/state", "/tss/plan"
+TETHER, MASTER, SUB, PLAN = topics.TETHER_STATE, topics.MASTER_STATE, topics.SUBSATELLITE_STATE, topics.PLAN
 
 
 @dataclass
