@@ -49,21 +49,21 @@ def test_one_replan_from_the_measured_state_is_tracked(tmp_path):
     (t0, length, velocity, theta, theta_dot), new = asked
     assert t0 == 0.0 and abs(math.degrees(theta) - 3.0) < 1e-9
     cols = new.columns
-    assert abs(cols["theta"][0] - theta) < 1e-6 and abs(cols["length"][0] - length) < 1e-6
+    assert abs(cols["theta_rad"][0] - theta) < 1e-6 and abs(cols["length_m"][0] - length) < 1e-6
     t = np.array([s.t for s in snaps])
     th = np.array([s.in_plane_angle for s in snaps])
-    inside = t <= cols["t"][-1]
-    err = np.degrees(np.abs(th[inside] - np.interp(t[inside], cols["t"], cols["theta"])))
-    end = snaps[int(np.argmin(np.abs(t - cols["t"][-1])))]
-    d_len = end.deployed_length - cols["length"][-1]
-    d_th = math.degrees(end.in_plane_angle - cols["theta"][-1])
+    inside = t <= cols["t_s"][-1]
+    err = np.degrees(np.abs(th[inside] - np.interp(t[inside], cols["t_s"], cols["theta_rad"])))
+    end = snaps[int(np.argmin(np.abs(t - cols["t_s"][-1])))]
+    d_len = end.deployed_length - cols["length_m"][-1]
+    d_th = math.degrees(end.in_plane_angle - cols["theta_rad"][-1])
     print(f"largest angle error from the new plan {err.max():.2e} deg; at its end "
-          f"{d_len:.3e} m, {d_th:.3e} deg; new plan ends at {cols['length'][-1]:.3f} m, "
-          f"{math.degrees(cols['theta'][-1]):.3f} deg")
+          f"{d_len:.3e} m, {d_th:.3e} deg; new plan ends at {cols['length_m'][-1]:.3f} m, "
+          f"{math.degrees(cols['theta_rad'][-1]):.3f} deg")
     assert err.max() < 0.5
     assert abs(d_len) < 0.1 and abs(d_th) < 0.05
-    assert abs(cols["length"][-1] - 100.0) < 0.1
-    assert abs(cols["theta"][-1]) <= sc.planner.final_angle_band_rad + 1e-6
+    assert abs(cols["length_m"][-1] - 100.0) < 0.1
+    assert abs(cols["theta_rad"][-1]) <= sc.planner.final_angle_band_rad + 1e-6
 
 
 def test_simulate_records_the_replan_in_the_bag(tmp_path):

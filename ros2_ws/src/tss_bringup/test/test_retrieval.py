@@ -36,14 +36,14 @@ def test_retrieval_under_dispersions_feedback_holds_the_plan_where_open_loop_mis
     law, fb_sum, fb = retrieval("feedback", **disp)
     _, ol_sum, ol = retrieval("open_loop", **disp)
     assert fb_sum.success and ol_sum.success
-    lf = law.columns["length"][-1]
-    t_plan = law.columns["t"]
+    lf = law.columns["length_m"][-1]
+    t_plan = law.columns["t_s"]
 
     def errors(snaps):
         t = np.array([s.t for s in snaps])
         inside = t <= t_plan[-1]
         th = np.array([s.in_plane_angle for s in snaps])
-        ref = np.interp(t[inside], t_plan, law.columns["theta"])
+        ref = np.interp(t[inside], t_plan, law.columns["theta_rad"])
         return (abs(snaps[-1].deployed_length - lf), math.degrees(abs(th[-1])),
                 math.degrees(np.max(np.abs(th[inside] - ref))))
 

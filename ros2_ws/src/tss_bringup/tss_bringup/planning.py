@@ -58,22 +58,6 @@ def replanner(scenario):
     return answer
 
 
-def plan_law_message(law, stamp: float):
-    """The ``DeploymentProfile`` of a planned law (:meth:`ProfileLaw.from_plan`, sample
-    times in mission time) stamped at ``stamp`` [s]: what the planner service answers a
-    re-plan request with, for ``/tss/plan``."""
-    c, meta = law.columns, law.metadata
-
-    def num(key):
-        v = meta.get(key)
-        return float("nan") if v is None else float(v)
-
-    return ros.profile_message(stamp, str(meta.get("objective", "")), c["t"], c["length"],
-                                   c["velocity"], c["acceleration"], c.get("tension", []),
-                                   c.get("theta", []), c.get("theta_dot", []), num("cost"),
-                                   num("final_state_error_m"))
-
-
 def make_law(scenario) -> deployment.DeploymentLaw:
     """:func:`tss_dynamics.deployment.make_law`, with ``kind: plan`` solved by the planner."""
     if scenario.deployment.kind == "plan":

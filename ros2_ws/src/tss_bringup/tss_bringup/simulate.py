@@ -25,7 +25,7 @@ import numpy as np
 from rclpy.serialization import serialize_message
 
 from tss_bringup.bagio import BagWriter
-from tss_bringup.planning import make_law, plan_law_message, replanner, resolve_deployment
+from tss_bringup.planning import make_law, replanner, resolve_deployment
 from tss_bringup.progress import Progress
 from tss_common import ros
 from tss_common.scenario import SettingsError, load_scenario
@@ -122,7 +122,8 @@ def simulate(scenario, bag_path: Path, model_name: str | None = None, end_time: 
             write_clock(ns)
 
         def on_replan(t, new_law):  # published on /tss/plan as the winch node does
-            writer.write(ros.PLAN, convert.time_ns(t), serialize_message(plan_law_message(new_law, t)))
+            writer.write(ros.PLAN, convert.time_ns(t), serialize_message(
+                convert.law_profile_message(new_law, scenario.initial.length_m, stamp=t)))
 
         summary = run(scenario, on_snapshot=on_snapshot, on_horizon=on_horizon,
                       progress=progress, end_time=end_time, law=law,

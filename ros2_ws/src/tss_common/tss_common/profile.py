@@ -27,7 +27,11 @@ PROFILE_COLUMNS = ("t_s", "length_m", "velocity_m_s", "acceleration_m_s2", "tens
 """Header of a planner profile CSV, in order."""
 COLUMNS = PROFILE_COLUMNS
 HEADER = ",".join(COLUMNS)
-_ATTRS = ("t", "length", "velocity", "acceleration", "tension", "theta", "theta_dot")
+ATTRIBUTES = ("t", "length", "velocity", "acceleration", "tension", "theta", "theta_dot")
+"""The :class:`Profile` attribute of each of :data:`PROFILE_COLUMNS`, in order."""
+COLUMN_OF = dict(zip(ATTRIBUTES, PROFILE_COLUMNS))
+"""Profile attribute -> its column name, the one naming of a profile's columns
+(``length`` -> ``length_m``): files, plans and ``ProfileLaw.columns`` alike."""
 _TEXT_KEYS = {"objective", "scenario", "message", "solver_status", "solver_statuses", "created_by",
               "model"}
 
@@ -135,7 +139,7 @@ class Profile:
     metadata: dict = field(default_factory=dict)
 
     def __post_init__(self):
-        arrays = [np.asarray(getattr(self, a), dtype=float) for a in _ATTRS]
+        arrays = [np.asarray(getattr(self, a), dtype=float) for a in ATTRIBUTES]
         n = arrays[0].size
         if any(a.ndim != 1 or a.size != n for a in arrays):
             raise ValueError("every profile column must be a 1-D array of the same length")
@@ -143,7 +147,7 @@ class Profile:
             raise ValueError("a profile needs at least one sample")
         if np.any(np.diff(arrays[0]) <= 0):
             raise ValueError("profile times must increase strictly")
-        for name, a in zip(_ATTRS, arrays):
+        for name, a in zip(ATTRIBUTES, arrays):
             setattr(self, name, a)
 
     def __len__(self) -> int:
@@ -151,7 +155,7 @@ class Profile:
 
     def columns(self) -> np.ndarray:
         """The samples as an array of shape (n, 7) in :data:`COLUMNS` order."""
-        return np.column_stack([getattr(self, a) for a in _ATTRS])
+        return np.column_stack([getattr(self, a) for a in ATTRIBUTES])
 
     def velocity_at(self, t: np.ndarray) -> np.ndarray:
         """Pay-out velocity linearly interpolated at times ``t`` [s] -> [m/s]."""

@@ -20,7 +20,7 @@ from tss_dynamics.deployment import ConstantLaw, ProfileLaw
 def station_keeping_law(length=600.0, duration=20000.0):
     t = np.linspace(0.0, duration, 201)
     z = np.zeros_like(t)
-    cols = {"t": t, "length": np.full_like(t, length), "velocity": z, "theta": z, "theta_dot": z}
+    cols = {"t_s": t, "length_m": np.full_like(t, length), "velocity_m_s": z, "theta_rad": z, "theta_dot_rad_s": z}
     return ProfileLaw(t, z, z, columns=cols)
 
 
@@ -45,7 +45,7 @@ def test_settings_that_cannot_work_are_refused():
     with pytest.raises(SettingsError, match="acceleration_tolerance_m_s2"):
         load_scenario("smoke", {"winch": {"feedback": {"acceleration_tolerance_m_s2": -1.0}}})
     sc = load_scenario("smoke", {"winch": {"mode": "feedback"}})
-    with pytest.raises(feedback.FeedbackDesignError, match="has no 't' column"):
+    with pytest.raises(feedback.FeedbackDesignError, match="has no 't_s' column"):
         feedback.make_controller(ConstantLaw(0.1), sc)
 
 

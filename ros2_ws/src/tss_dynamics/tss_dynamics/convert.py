@@ -168,17 +168,22 @@ def snapshot_messages(s: Snapshot) -> list[tuple[str, object]]:
     ]
 
 
-def law_profile_message(law, initial_length: float):
-    """DeploymentProfile of a profile law read from CSV (``ProfileLaw``): its rows, the
-    ``length_m`` column or, where the file has none, ``initial_length`` plus the law's
-    displacement [m]; tension and angles only where the file has them.  The one
-    conversion of a profile file, for the winch node and ``simulate`` alike."""
-    c = law.columns
+def law_profile_message(law, initial_length: float, stamp: float = 0.0):
+    """DeploymentProfile of a profile law (``ProfileLaw``, read from a CSV or made from a
+    plan): its rows, the ``length_m`` column or, where the law has none,
+    ``initial_length`` [m] plus the law's displacement; tension and angles only where it
+    has them; stamped at ``stamp`` [s] (a re-plan: its start in mission time).  The one
+    conversion of a profile law, for the winch node and ``simulate`` alike."""
+    c, meta = law.columns, law.metadata
     t = np.asarray(law.times, dtype=float)
     length = c.get("length_m")
     if length is None:
         length = initial_length + np.asarray(law.displacement(t), dtype=float)
-    return profile_message(0.0, str(law.metadata.get("objective", "")), t, length, law.velocities,
+
+    def num(key):
+        v = meta.get(key)
+        return float("nan") if v is None else float(v)
+
+    return profile_message(stamp, str(meta.get("objective", "")), t, length, law.velocities,
                            law.accelerations, c.get("tension_n", []), c.get("theta_rad", []),
-                           c.get("theta_dot_rad_s", []), float(law.metadata.get("cost", "nan")),
-                           float(law.metadata.get("final_state_error_m", "nan")))
+                           c.get("theta_dot_rad_s", []), num("cost"), num("final_state_error_m"))

@@ -39,7 +39,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from tss_common.profile import ProfileFormatError, read_profile_table
+from tss_common.profile import COLUMN_OF, ProfileFormatError, read_profile_table
 
 LOG = logging.getLogger(__name__)
 
@@ -232,7 +232,8 @@ class ProfileLaw(_PiecewiseLaw):
     metadata : dict, optional
         ``key: value`` pairs of the file header.
     columns : dict, optional
-        All columns by name (e.g. ``length_m`` for a consistency check).
+        All columns by their file names (:data:`tss_common.profile.PROFILE_COLUMNS`:
+        ``length_m``, ``tension_n``, ``theta_rad``, ...), whether read from a file or a plan.
     source : str
         Where the profile came from, for messages.
     """
@@ -303,18 +304,16 @@ class ProfileLaw(_PiecewiseLaw):
                 return prof.get(name)
             return getattr(prof, name, None)
 
-        columns = {k: np.asarray(col(k), dtype=float)
-                   for k in ("t", "length", "velocity", "acceleration", "tension", "theta",
-                             "theta_dot") if col(k) is not None}
+        columns = {COLUMN_OF[k]: np.asarray(col(k), dtype=float) for k in COLUMN_OF if col(k) is not None}
         for need in ("t", "velocity", "acceleration"):
-            if need not in columns:
+            if COLUMN_OF[need] not in columns:
                 raise DeploymentError(f"the plan's profile lacks {need!r}")
         metadata = dict(getattr(prof, "metadata", None) or {})
         extra = getattr(result, "metadata", None)
         if callable(extra):
             metadata.update(extra())
         metadata.setdefault("message", getattr(result, "message", ""))
-        return cls(columns["t"], columns["velocity"], columns["acceleration"],
+        return cls(columns["t_s"], columns["velocity_m_s"], columns["acceleration_m_s2"],
                    metadata=metadata, columns=columns, source="plan")
 
     def _hermite(self, tt):

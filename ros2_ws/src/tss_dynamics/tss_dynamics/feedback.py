@@ -60,6 +60,7 @@ import numpy as np
 
 from tss_common import planar_dumbbell
 from tss_common.physics import orbital_rate
+from tss_common.profile import COLUMN_OF
 from tss_dynamics.deployment import WinchController
 from tss_dynamics.interface import in_plane_angle_rate
 
@@ -70,9 +71,6 @@ class FeedbackDesignError(ValueError):
     """The feedback cannot be designed (no planned state, Riccati failure, unstable loop)."""
 
 
-_COLUMN_NAMES = {"t": ("t", "t_s"), "length": ("length", "length_m"),
-                 "velocity": ("velocity", "velocity_m_s"), "theta": ("theta", "theta_rad"),
-                 "theta_dot": ("theta_dot", "theta_dot_rad_s")}
 
 
 def plan_columns(law) -> dict:
@@ -85,13 +83,12 @@ def plan_columns(law) -> dict:
     """
     cols = getattr(law, "columns", None) or {}
     out = {}
-    for key, names in _COLUMN_NAMES.items():
-        found = [cols[n] for n in names if n in cols]
-        if not found:
+    for key in ("t", "length", "velocity", "theta", "theta_dot"):
+        if COLUMN_OF[key] not in cols:
             raise FeedbackDesignError(
                 f"winch.mode feedback tracks a planned state, but the deployment law has no "
-                f"{key!r} column: use deployment.kind plan or profile")
-        out[key] = np.asarray(found[0], dtype=float)
+                f"{COLUMN_OF[key]!r} column: use deployment.kind plan or profile")
+        out[key] = np.asarray(cols[COLUMN_OF[key]], dtype=float)
     if out["t"].size < 2 or np.any(np.diff(out["t"]) <= 0.0):
         raise FeedbackDesignError("the plan needs at least two samples with increasing times")
     return out
@@ -402,9 +399,8 @@ def _planned_tension(law, times, mass, w):
     """The plan's tension at ``times`` [N]: its ``tension`` column, else the dumbbell's
     (:func:`planar_dumbbell.radial_acceleration`) along the planned state."""
     cols = getattr(law, "columns", None) or {}
-    for name in ("tension", "tension_n"):
-        if name in cols and len(cols[name]) == len(times):
-            return np.asarray(cols[name], dtype=float)
+    if len(cols.get("tension_n", ())) == len(times):
+        return np.asarray(cols["tension_n"], dtype=float)
     c = plan_columns(law)
     acc = np.asarray(law.acceleration(c["t"]), dtype=float)
     radial = planar_dumbbell.radial_acceleration(c["length"], c["theta_dot"], np.cos(c["theta"]), w)

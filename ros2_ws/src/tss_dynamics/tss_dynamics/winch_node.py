@@ -65,8 +65,8 @@ winch send one horizon per clock it works through and fall behind the dynamics."
 
 def _law_of_profile(prof) -> ProfileLaw:
     """The law of a ``DeploymentProfile`` message (mission time), with its planned state."""
-    cols = {"t": list(prof.time), "length": list(prof.length), "velocity": list(prof.velocity),
-            "theta": list(prof.in_plane_angle), "theta_dot": list(prof.in_plane_rate)}
+    cols = {"t_s": list(prof.time), "length_m": list(prof.length), "velocity_m_s": list(prof.velocity),
+            "theta_rad": list(prof.in_plane_angle), "theta_dot_rad_s": list(prof.in_plane_rate)}
     return ProfileLaw(list(prof.time), list(prof.velocity), list(prof.acceleration),
                       metadata={"objective": prof.objective}, source="planner service",
                       columns={k: v for k, v in cols.items() if len(v) == len(prof.time)})
