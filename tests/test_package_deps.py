@@ -247,3 +247,36 @@ def test_topic_names_are_written_once():
                 if isinstance(node, ast.Constant) and node.value in names:
                     found.append(f"{f.relative_to(SRC)}:{node.lineno}: {node.value!r}")
     assert not found, found
+
+
+#: Imports the physics core (tss_common, tss_dynamics, tss_planner) may defer into a
+#: function, and why: libraries that are optional (tf2_msgs and ament_index_python on a
+#: pip install) or slow to import and needed by one path only (SciPy's integrate and
+#: linalg for the feedback design, matplotlib for plots).
+DEFERRABLE = ("scipy", "matplotlib", "tf2_msgs", "ament_index_python")
+#: Command-line modules, which defer the planner (CasADi) so that --help is instant.
+CLI_MODULES = {"cli.py", "bench.py", "convergence.py"}
+
+
+def test_the_physics_core_imports_at_the_top():
+    """A project module imported inside a function hides a dependency (and, often, a
+    cycle worked around): in the physics core only :data:`DEFERRABLE` libraries and the
+    command-line modules' imports may be deferred."""
+    deferred = []
+    for pkg in ("tss_common", "tss_dynamics", "tss_planner"):
+        for f in sorted((SRC / pkg / pkg).rglob("*.py")):
+            for fn in ast.walk(ast.parse(f.read_text(), str(f))):
+                if not isinstance(fn, (ast.FunctionDef, ast.AsyncFunctionDef)):
+                    continue
+                for node in ast.walk(fn):
+                    if isinstance(node, ast.Import):
+                        mods = [a.name for a in node.names]
+                    elif isinstance(node, ast.ImportFrom):
+                        mods = [node.module or ""]
+                    else:
+                        continue
+                    for mod in mods:
+                        if mod.split(".")[0] in DEFERRABLE or f.name in CLI_MODULES:
+                            continue
+                        deferred.append(f"{pkg}/{f.name}:{node.lineno} {mod} in {fn.name}()")
+    assert not deferred, deferred

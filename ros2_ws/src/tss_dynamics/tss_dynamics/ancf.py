@@ -58,6 +58,7 @@ from scipy.integrate import trapezoid
 
 from tss_common.planar_dumbbell import reduced_mass
 from tss_dynamics.banded import LDAB
+from tss_dynamics.deployment import initial_pay_out_velocity
 from tss_dynamics.dispersion import disturbance_spans
 from tss_dynamics.element import gauss_legendre_01, tether_parameters
 from tss_dynamics.integrator import (SNAP_FLOOR_FRACTION, DOF_COORDINATE, DOF_MULTIPLIER, DOF_PRESCRIBED, DOF_ROTATION, FP_ACMD, FP_TCMD, FP_VCMD, STATUS_FAILED, STATUS_INSERT,
@@ -74,16 +75,6 @@ from tss_dynamics.tether import (MIN_WINCH_LENGTH_M, Layout, chain_integrals, ch
                                  split_winch_element, unstretch_slopes)
 
 _TIME_EPS = 1e-9
-
-
-def _initial_velocity(scenario) -> float:
-    dep = scenario.deployment
-    if dep.kind == "constant":
-        return float(dep.velocity_m_s)
-    if dep.kind in ("table", "profile"):
-        from tss_dynamics.deployment import make_law  # cheap for these kinds
-        return float(make_law(scenario).velocity(0.0))
-    return 0.0
 
 
 @njit(cache=True)
@@ -216,7 +207,7 @@ class AncfModel(TetherModel):
                              SNAP_FLOOR_FRACTION * self.integrator.step])
         self._stats = np.zeros(8)
         self._ws = chain_workspace(len(self._gx))   # residual-only evaluations: no tables
-        v0 = _initial_velocity(scenario) if initial_velocity is None else float(initial_velocity)
+        v0 = initial_pay_out_velocity(scenario) if initial_velocity is None else float(initial_velocity)
         if not math.isfinite(v0):
             raise ValueError(f"initial pay-out velocity must be finite, got {v0}")
         self._t = 0.0

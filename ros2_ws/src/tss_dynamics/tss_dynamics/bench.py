@@ -38,6 +38,7 @@ import sys
 import time
 
 from tss_common.scenario import load_scenario
+from tss_dynamics.deployment import ProfileLaw, make_law
 from tss_dynamics.interface import SolverFailure
 from tss_dynamics.models import make_model
 
@@ -78,13 +79,11 @@ def case_setup(name: str, profile: str | None = None, sim_seconds: float | None 
     elif name == "deployment_mission":
         sc = load_scenario("default", {"integrator": {"step_s": 0.05}})
         if profile:
-            from tss_dynamics.deployment import ProfileLaw
             law = ProfileLaw.read_csv(profile).velocity
         else:
             law = _stand_in_velocity
         duration = sc.end_time_s
     elif name == "abrupt_stop_1000m":
-        from tss_dynamics.deployment import make_law
         sc = load_scenario("slack-abrupt-stop-1000m")
         law, duration = make_law(sc).velocity, sc.end_time_s
     else:

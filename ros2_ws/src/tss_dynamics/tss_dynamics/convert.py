@@ -24,6 +24,7 @@ from visualization_msgs.msg import Marker, MarkerArray
 
 from tss_common import ros
 from tss_common.ros import FRAME, VIEW_FRAME, header, profile_message, to_time
+from tss_dynamics.cdr import tangent_quaternions
 from tss_dynamics.interface import BodyState, Snapshot, in_plane_angle_rate
 
 #: Edge of the cube drawn for each satellite in the viewers [m] (not its physical size).
@@ -84,7 +85,6 @@ def satellite_state(t: float, b: BodyState) -> SatelliteState:
 def node_poses(s: Snapshot) -> PoseArray:
     """Tether nodes as poses; each orientation turns x onto the local tangent
     (:func:`tss_dynamics.cdr.tangent_quaternions`)."""
-    from tss_dynamics.cdr import tangent_quaternions
 
     m = PoseArray()
     m.header = header(s.t)

@@ -411,6 +411,15 @@ def make_law(scenario) -> DeploymentLaw:
     raise DeploymentError(f"deployment.kind {dep.kind!r} is unknown")
 
 
+def initial_pay_out_velocity(scenario) -> float:
+    """The pay-out velocity of the scenario's law at t = 0 [m/s]: what the tether's
+    initial velocity field starts from (0 for ``kind: plan``, whose law the planner
+    makes; a model given one is told its velocity instead)."""
+    if scenario.deployment.kind == "plan":
+        return 0.0
+    return float(make_law(scenario).velocity(0.0))
+
+
 @dataclass(frozen=True)
 class WinchCommand:
     """One command of the winch, valid over ``[t, t + duration)``.

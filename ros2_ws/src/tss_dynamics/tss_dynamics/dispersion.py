@@ -36,12 +36,14 @@ from __future__ import annotations
 
 import bisect
 import copy
+import json
 import math
 
 import numpy as np
 
 from tss_common.dispersion_settings import DispersionSettings, DisturbanceSettings, WinchErrorSettings
 from tss_common.physics import R_EARTH, orbital_rate
+from tss_dynamics.analytic import initial_separation_rate
 from tss_dynamics.interface import TetherModel
 
 EXPONENTIAL_ATMOSPHERE = (
@@ -169,7 +171,6 @@ def flown_scenario(scenario, initial_velocity=None):
         nominal.tether_damping_scale, 0.0, 0.0)
     if same and not d.ejection_active:
         return scenario
-    from tss_dynamics.analytic import initial_separation_rate
 
     out = copy.deepcopy(scenario)
     out.subsatellite.mass_kg *= d.subsatellite_mass_scale
@@ -232,7 +233,6 @@ def custom_data(scenario, initial_velocity=None, events=()) -> dict:
     events : sequence, optional
         The controller's switches.
     """
-    import json
 
     note = "the winch velocity at t = 0"
     try:

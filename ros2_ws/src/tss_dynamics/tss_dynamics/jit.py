@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import hashlib
 import os
+import sys
 from pathlib import Path
 
 import numba
@@ -58,7 +59,6 @@ def mark_cached() -> None:
 
 def _announce() -> None:
     """One line on stderr when this process will compile kernels (no warm cache yet)."""
-    import sys
 
     if not is_cached() and not os.environ.get("TSS_NUMBA_QUIET"):
         print(f"[numba] no compiled kernels for this source version in {_CACHE_DIR}: compiling on "

@@ -76,6 +76,7 @@ import numpy as np
 
 from tss_common.planar_dumbbell import reduced_mass
 from tss_dynamics import lumped_kernels as lk
+from tss_dynamics.deployment import initial_pay_out_velocity
 from tss_dynamics.dispersion import disturbance_spans
 from tss_dynamics.lumped_bending import bending_forces
 from tss_dynamics.interface import (BodyState, Snapshot, SolverFailure, TetherModel,
@@ -84,16 +85,6 @@ from tss_dynamics.orbit import Orbit
 from tss_dynamics.tether import MIN_WINCH_LENGTH_M, initial_lengths
 
 _TIME_EPS = 1e-9
-
-
-def _pay_out_velocity(scenario) -> float:
-    """Pay-out velocity at t = 0 of the scenario's law (0 for ``plan``) [m/s]."""
-    if scenario.deployment.kind == "constant":
-        return float(scenario.deployment.velocity_m_s)
-    if scenario.deployment.kind in ("table", "profile"):
-        from tss_dynamics.deployment import make_law
-        return float(make_law(scenario).velocity(0.0))
-    return 0.0
 
 
 def _direction(ini):
@@ -137,7 +128,7 @@ class LumpedModel(TetherModel):
         ts, ls = scenario.tether, scenario.lumped
         self.rhoA = ts.mass_per_length_kg_m
         self.EA = ts.axial_stiffness_n
-        v0 = _pay_out_velocity(scenario) if initial_velocity is None else float(initial_velocity)
+        v0 = initial_pay_out_velocity(scenario) if initial_velocity is None else float(initial_velocity)
         if not math.isfinite(v0):
             raise ValueError(f"initial pay-out velocity must be finite, got {v0}")
         if not ts.tension_ignored and scenario.initial.length_m <= MIN_WINCH_LENGTH_M \

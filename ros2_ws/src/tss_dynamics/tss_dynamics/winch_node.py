@@ -44,6 +44,7 @@ import dataclasses
 import json
 import time
 
+import numpy as np
 from rclpy.duration import Duration
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
@@ -280,7 +281,6 @@ class WinchNode(Node):
         breakpoint (a table) or the scenario's end (a constant velocity), so the profile
         ends where the deployment does; tension and angles are not known without a plan
         and are left empty."""
-        import numpy as np
 
         t_end = law.end_time if law.end_time > 0.0 else self.scenario.end_time_s
         t = np.arange(0.0, np.floor(t_end) + 1.0, 1.0)

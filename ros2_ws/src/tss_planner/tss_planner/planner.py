@@ -19,6 +19,7 @@ from typing import Any
 import numpy as np
 
 from tss_common.profile import Profile, profile_metrics, sample_times
+from tss_common.scenario import Scenario, SettingsError, find_scenario, load_scenario
 from tss_planner import switches, verify
 from tss_planner.gpm import GaussPseudospectral
 from tss_planner.mesh import Mesh, geometric_mesh, ph_refinement
@@ -148,7 +149,6 @@ def resolve_scenario(name_or_path: str = "default"):
     -------
     tss_common.scenario.Scenario
     """
-    from tss_common.scenario import Scenario, SettingsError, find_scenario, load_scenario
     if name_or_path in ("", "default"):
         try:
             find_scenario("default")
