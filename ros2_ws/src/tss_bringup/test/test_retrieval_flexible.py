@@ -18,7 +18,9 @@ feedback: less than 50 %, measured 18 % and 27 %), and an element is slack for m
 than 150 s (measured 449 s ANCF-ALE, 408 s lumped; a count that moves by tens of
 percent with small changes, as a tether hovering at zero tension does), the feedback's
 for less than a quarter of that (4 s, 82 s: the lumped chain counts a segment slack
-more readily at the plan's 1 mN floor).  Retrieval through the
+more readily at the plan's 1 mN floor).  The feedback's winch tension stays within the
+plan's 0.4 N throughout (its correction ramps in at the axial-mode rate limit,
+``winch.feedback.tension_ripple_n``; measured 0.34 N on both).  Retrieval through the
 winch: the mesh ends with fewer nodes than it started (elements merged).
 """
 
@@ -80,6 +82,7 @@ def test_open_loop_libration_grows_while_feedback_holds_it(model, tmp_path):
     _, _, e_fb, _ = err["closed"]
     assert np.abs(e_fb).max() < 1.5 * INITIAL_ERROR_DEG                        # bounded
     assert abs(fb["final_length_error_m"]) < 1.0 and abs(fb["final_angle_deg"]) < 0.5
+    assert fb["peak_tension_n"] <= 0.4          # the plan's bound (measured 0.34 N on both)
     assert abs(ol["final_length_error_m"] + 5.0) < 0.1
     slack_ol, slack_fb = late_slack_s(bag, tf), late_slack_s(err["closed"][0], tf)
     low_ol, low_fb = late_unloaded(bag, tf), late_unloaded(err["closed"][0], tf)

@@ -107,6 +107,8 @@ winch:                       # winch controller: one command per control period,
     replan_threshold_rad: 0.0  # an angle error from the plan above this asks the planner once for a plan from the measured state to the same end (logged, recorded); 0 = never [rad]
     slack_guard_fraction: 0.5  # tension guard: while the measured tension at the winch is below this fraction of the planned tension and the tether no more stretched than that tension would stretch it, pay out no faster than the measured separation rate (minus the shortfall taken up at slack_gain_1_s); above planner.tension_max_n no slower than it; 0 = no lower guard [-]
     slack_gain_1_s: 0.2        # rate at which the tension guard takes up a stretch shortfall or excess; below 2 rate_hz [1/s]
+    start_velocity: plan       # the first command starts at: plan (the planned velocity at t = 0: the drive has been following the plan) | measured (the winch velocity of the state at t = 0: a reel running free until the controller takes over, e.g. drawn off by the ejection)
+    tension_ripple_n: 0.0      # rate limit of the correction matched to the axial mode: it changes by at most pi dT / (m T_ax) per second (m reduced mass, T_ax = 2 pi sqrt(m L / EA) at the measured length), so it excites an axial tension oscillation of at most this amplitude [N]; 0 = no limit
   horizon_s: 1.0             # time one command message covers (a horizon, tss_msgs/WinchCommand.msg), rounded to whole periods, at least one [s]
 
 integrator:                  # HHT-alpha for the index-3 DAE of the ANCF-ALE model (physics.md §4)
@@ -136,6 +138,7 @@ dispersion:                  # how the flown system differs from this nominal on
   tether_damping_scale: 1.0           # flown damping c = this x tether.damping_n_s [-]
   ejection_velocity_error_m_s: 0.0    # added to the nominal initial separation rate (the ejection velocity) [m/s]
   ejection_direction_rad: 0.0         # tilt of the ejection velocity from the tether line in the orbital plane, positive ahead: L'(0) = v_e cos, theta'(0) += v_e sin / L0 [rad], |.| <= pi/2
+  ejection_draws_tether: false        # true: at t = 0 the winch turns at the flown separation rate (the ejection draws the tether off the reel; no strain rate at t = 0, the winch controller absorbs the error) | false: at the planned initial velocity (the tether starts stretching at the mismatch rate)
   initial_angle_error_rad: 0.0        # added to initial.in_plane_angle_rad [rad]
   initial_rate_error_rad_s: 0.0       # added to initial.in_plane_rate_rad_s [rad/s]
   disturbance:                        # force on the subsatellite, orbital frame, sum of the terms (dumbbell, ancf, lumped; analytic refuses it)

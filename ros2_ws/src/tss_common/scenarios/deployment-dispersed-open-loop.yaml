@@ -2,10 +2,17 @@
 # the nominal system and flown OPEN LOOP on a dispersed one: subsatellite 20 % heavier,
 # ejected 0.05 m/s faster than planned, a winch 1 % fast, and drag at 500 km on the
 # subsatellite (6.4 uN, docs/closed-loop.md).  Compare deployment-dispersed-closed-loop.
+# The ejection draws the tether off the reel: at t = 0 the winch turns at the flown
+# separation rate (no strain rate in the tether, no snap before any command) and the
+# tether holds its quasi-static tension; the controller then sees a pay-out 0.05 m/s
+# faster than planned.
 description: "Default deployment under mass, ejection, winch and drag dispersions, open loop (ANCF-ALE), to 5000 s"
 base: default
 end_time_s: 5000.0
+initial:
+  static_pretension: true
 dispersion:
+  ejection_draws_tether: true
   subsatellite_mass_scale: 1.2
   ejection_velocity_error_m_s: 0.05
   disturbance:

@@ -60,6 +60,12 @@ class DispersionSettings:
     ejection_velocity_error_m_s: float = 0.0
     ejection_direction_rad: float = field(default=0.0, metadata={"min": -math.pi / 2,
                                                                   "max": math.pi / 2})
+    ejection_draws_tether: bool = False
+    """True: at t = 0 the winch turns at the flown separation rate (the ejection draws the
+    tether off the reel), so the tether starts without a strain rate and the ejection
+    error is a pay-out velocity error the winch controller sees and must absorb; False:
+    the winch turns at the planned initial velocity and the tether starts stretching at
+    the mismatch rate (a Kelvin-Voigt load ``c dv / L0`` at t = 0, docs/closed-loop.md)."""
     initial_angle_error_rad: float = 0.0
     initial_rate_error_rad_s: float = 0.0
     disturbance: DisturbanceSettings = field(default_factory=DisturbanceSettings)

@@ -298,6 +298,17 @@ class FeedbackSettings:
     slack_gain_1_s: float = field(default=0.2, metadata={"min": 0.0})
     """Rate at which the tension guard takes up a stretch shortfall (slack) or excess
     [1/s]; its loop factor per feedback sample, slack_gain_1_s / rate_hz, must be below 2."""
+    start_velocity: str = field(default="plan", metadata={"choices": ("plan", "measured")})
+    """Where the first command starts: ``plan``, the planned velocity at t = 0 (the winch
+    drive has been following the plan); ``measured``, the winch velocity of the state at
+    t = 0 (a reel running free until the controller takes over, e.g. drawn off by the
+    ejection, ``dispersion.ejection_draws_tether``); without a state there, the plan's."""
+    tension_ripple_n: float = field(default=0.0, metadata={"min": 0.0})
+    """Rate limit of the LQR correction matched to the tether's axial mode: the correction
+    of the pay-out acceleration changes by at most ``pi dT / (m T_ax)`` per second, ``m``
+    the reduced mass, ``T_ax = 2 pi (m L / EA)^1/2`` the axial period at the measured
+    length, so that it excites an axial tension oscillation of at most this amplitude
+    (docs/closed-loop.md) [N]; 0: no limit."""
 
 
 @dataclass

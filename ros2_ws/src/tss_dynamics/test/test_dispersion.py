@@ -166,3 +166,43 @@ def test_stiffness_and_damping_dispersions_reach_the_flexible_models():
     assert model.EA == pytest.approx(0.5 * ea, rel=1e-12)
     assert model.scenario.tether.damping_n_s == pytest.approx(1.5 * sc.tether.damping_n_s)
     assert sc.tether.youngs_modulus_pa == 3.0e10
+
+
+def test_a_winch_turning_at_t0_turns_with_its_error():
+    """A winch 1 % fast with a 0.2 mm/s bias, already turning at t = 0 under the planned
+    0.5 m/s: it turns at 1.01 x 0.5 + 0.0002 m/s from t = 0 (the model's initial state and,
+    through a 3 s delay, until the first command takes effect), not at 0.5 m/s with a
+    step to the erroneous speed at the first command."""
+    sc = load_scenario("smoke", {
+        "model": "dumbbell", "end_time_s": 10.0, "initial": {"length_m": 10.0},
+        "deployment": {"kind": "constant", "velocity_m_s": 0.5},
+        "dispersion": {"winch": {"velocity_scale": 1.01, "velocity_bias_m_s": 2e-4,
+                                 "delay_s": 3.0}}})
+    v = 1.01 * 0.5 + 2e-4
+    assert dispersion.initial_winch_velocity(sc, 0.5) == pytest.approx(v, rel=1e-15)
+    model = make_model(sc, initial_velocity=0.5)
+    assert model.snapshot().deployment_velocity == pytest.approx(v, rel=1e-15)
+    model.advance(2.0, 0.5, 0.0)
+    assert model.snapshot().deployed_length == pytest.approx(10.0 + 2.0 * v, abs=1e-9)
+
+
+def test_an_ejection_drawing_the_tether_starts_it_without_a_strain_rate():
+    """ANCF-ALE, 10 m at its quasi-static tension, the subsatellite ejected 0.05 m/s faster
+    than the planned 0.3 m/s.  With ``ejection_draws_tether`` the winch turns at the flown
+    0.35 m/s and the tether's tension at t = 0 is that of the same tether ejected at
+    0.35 m/s as planned (the reference: no mismatch), to 1e-12 N; without it the tether
+    starts stretching at 0.05 m/s over 10 m, a Kelvin-Voigt load c dv / L0 above 1 N
+    (measured 9.1 N)."""
+    over = {"model": "ancf", "initial": {"length_m": 10.0, "static_pretension": True}}
+    ref = make_model(load_scenario("smoke", over), initial_velocity=0.35).snapshot()
+    for draws in (True, False):
+        sc = load_scenario("smoke", {**over, "dispersion": {
+            "ejection_velocity_error_m_s": 0.05, "ejection_draws_tether": draws}})
+        snap = make_model(sc, initial_velocity=0.3).snapshot()
+        if draws:
+            assert snap.deployment_velocity == pytest.approx(0.35, rel=1e-15)
+            assert abs(snap.tension_master - ref.tension_master) < 1e-12
+            assert dispersion.summary(sc, 0.3)["flown"]["winch_velocity_at_t0_m_s"] == \
+                pytest.approx(0.35, rel=1e-15)
+        else:
+            assert snap.deployment_velocity == 0.3 and snap.tension_master > 1.0

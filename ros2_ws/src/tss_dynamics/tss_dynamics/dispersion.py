@@ -186,6 +186,30 @@ def flown_scenario(scenario, initial_velocity=None):
     return out
 
 
+def initial_winch_velocity(scenario, initial_velocity=None):
+    """The flown winch's velocity at t = 0 [m/s], held until the first command takes effect.
+
+    With ``dispersion.ejection_draws_tether`` and an ejection error, the flown separation
+    rate ``v_e cos(delta)`` (the ejection draws the tether off the reel); otherwise the
+    planned ``initial_velocity`` through the winch's error, ``s v0 + b`` (a winch already
+    turning at t = 0 has been turning with its error; without one, ``v0``); None when
+    ``initial_velocity`` is None and the ejection does not set it.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The nominal scenario.
+    initial_velocity : float, optional
+        Planned winch velocity at t = 0 [m/s], as :func:`flown_scenario`.
+    """
+    d = scenario.dispersion
+    if d.ejection_draws_tether and d.ejection_active:
+        return float(flown_scenario(scenario, initial_velocity).initial.separation_rate_m_s)
+    if initial_velocity is None or not d.winch.active:
+        return initial_velocity
+    return d.winch.velocity_scale * float(initial_velocity) + d.winch.velocity_bias_m_s
+
+
 def summary(scenario, initial_velocity=None) -> dict:
     """Nominal and flown values of every dispersed quantity, for a bag's metadata.
 
@@ -206,13 +230,15 @@ def summary(scenario, initial_velocity=None) -> dict:
                 "in_plane_rate_rad_s": sc.initial.in_plane_rate_rad_s,
                 "separation_rate_m_s": sc.initial.separation_rate_m_s,
                 "disturbance_force_n_at_t0": force,
-                "winch_velocity_bias_m_s": 0.0, "winch_velocity_scale": 1.0, "winch_delay_s": 0.0}
+                "winch_velocity_bias_m_s": 0.0, "winch_velocity_scale": 1.0, "winch_delay_s": 0.0,
+                "winch_velocity_at_t0_m_s": initial_velocity}
 
     flown = values(flown_scenario(scenario, initial_velocity),
                    disturbance_force(d.disturbance, scenario.orbit.altitude_m, 0.0).tolist())
     flown.update({"winch_velocity_bias_m_s": d.winch.velocity_bias_m_s,
                   "winch_velocity_scale": d.winch.velocity_scale,
-                  "winch_delay_s": d.winch.delay_s})
+                  "winch_delay_s": d.winch.delay_s,
+                  "winch_velocity_at_t0_m_s": initial_winch_velocity(scenario, initial_velocity)})
     return {"nominal": values(scenario, [0.0, 0.0, 0.0]), "flown": flown}
 
 
@@ -250,15 +276,16 @@ class WinchActuator(TetherModel):
     :meth:`advance` records each command ``(t0, v, a)`` (velocity ``v + a (t - t0)``
     from ``t0``) and advances the wrapped model piece by piece, split where the delayed
     time ``t - d`` crosses a command's start, so that the wrapped model sees the exact
-    piecewise linear velocity.  Before the first command (``t - d < 0``) the winch runs
-    at the initial velocity.  Every other attribute is the wrapped model's.
+    piecewise linear velocity.  Before the first command takes effect (``t - d < 0``) the
+    winch holds its velocity at t = 0 (:func:`initial_winch_velocity`, the wrapped model's
+    initial winch velocity).  Every other attribute is the wrapped model's.
 
     Parameters
     ----------
     model : TetherModel
     errors : WinchErrorSettings
     initial_velocity : float
-        Commanded velocity before the first command [m/s].
+        Winch velocity before the first command takes effect [m/s] (the actual one).
     """
 
     def __init__(self, model: TetherModel, errors: WinchErrorSettings, initial_velocity: float = 0.0):
@@ -276,13 +303,15 @@ class WinchActuator(TetherModel):
     def t(self) -> float:
         return self.inner.t
 
-    def _commanded(self, tau: float) -> tuple[float, float]:
-        """Commanded velocity and acceleration at time ``tau`` [m/s, m/s^2]."""
+    def _actual(self, tau: float) -> tuple[float, float]:
+        """The winch's velocity and acceleration under the command of time ``tau``
+        (``s v_cmd + b``; the initial velocity before the first) [m/s, m/s^2]."""
         i = bisect.bisect_right(self._starts, tau + 1e-12) - 1
         if i < 0:
             return self._v0, 0.0
         t0, v, a = self._commands[i]
-        return v + a * (tau - t0), a
+        e = self.errors
+        return e.velocity_scale * (v + a * (tau - t0)) + e.velocity_bias_m_s, e.velocity_scale * a
 
     def advance(self, t_end: float, velocity: float, acceleration: float = 0.0) -> None:
         t_now = self.inner.t
@@ -296,9 +325,7 @@ class WinchActuator(TetherModel):
         hi = bisect.bisect_left(self._starts, t_end - e.delay_s - 1e-12)
         cuts = [s + e.delay_s for s in self._starts[lo:hi]] + [float(t_end)]
         for cut in cuts:
-            v, a = self._commanded(self.inner.t - e.delay_s)
-            self.inner.advance(cut, e.velocity_scale * v + e.velocity_bias_m_s,
-                               e.velocity_scale * a)
+            self.inner.advance(cut, *self._actual(self.inner.t - e.delay_s))
 
     def snapshot(self):
         return self.inner.snapshot()

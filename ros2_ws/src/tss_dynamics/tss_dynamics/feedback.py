@@ -235,6 +235,10 @@ class FeedbackController(WinchController):
         self.sample_period = 1.0 / self.settings.rate_hz
         self.correction = 0.0
         """Acceleration correction ``-K (x - x*)`` held now [m/s^2]."""
+        self.applied_correction = 0.0
+        """The correction the commands apply, moved towards :attr:`correction` at the
+        axial-mode rate limit (``winch.feedback.tension_ripple_n``) [m/s^2]."""
+        self._length = float(self.design.reference[0, 0])
         self.mode = "feedback"
         self.events: list = []
         """``(t, mode, reason)`` of every switch between feedback and open loop."""
@@ -249,6 +253,7 @@ class FeedbackController(WinchController):
         self._ea = scenario.tether.axial_stiffness_n
         self._plan_tension = _planned_tension(law, self.design.times, self._mass, self._w)
         self._guard = None
+        self._start_velocity = None   # start_velocity measured: the winch's at t = 0
         self.replan_request = None
         """``(t, L, L', theta, theta')`` of a re-plan asked for and not yet answered, else
         None (``winch.feedback.replan_threshold_rad``; at most one per run)."""
@@ -267,10 +272,13 @@ class FeedbackController(WinchController):
             return
         self._next_sample = t + self.sample_period
         self._state = (float(length), float(theta), float(theta_dot))
+        self._length = float(length)
         self._guard = None
+        last = self.limiter.last
+        if last is None and self.settings.start_velocity == "measured":
+            self._start_velocity = float(velocity)   # no command yet: start where the winch turns
         if tether is not None:   # the window in command terms, less the winch's measured error
-            last = self.limiter.last
-            offset = (last.end_velocity if last is not None else float(self.law.velocity(t))) - velocity
+            offset = (last.end_velocity if last is not None else self._first_velocity()) - velocity
             lo, hi = self._guard_window(t, length, *tether)
             ref = self.design.reference
             if ref[-1, 0] < ref[0, 0]:
@@ -341,6 +349,32 @@ class FeedbackController(WinchController):
             lo = span_rate + gain * (stretch - t_max * compliance)
         return lo, hi
 
+    def _first_velocity(self) -> float:
+        """Where the first command starts (``winch.feedback.start_velocity``) [m/s]."""
+        if self._start_velocity is not None:
+            return self._start_velocity
+        return float(self.law.velocity(0.0))
+
+    def _rate_limited(self, target: float) -> float:
+        """The applied correction one period on, moved towards ``target`` by at most
+        ``pi dT / (m T_ax) P`` (``dT`` = ``tension_ripple_n``).
+
+        A change ``du`` of the pay-out acceleration spread over a time ``tau`` leaves the
+        tether's axial mode (period ``T_ax = 2 pi (m L / EA)^1/2``, the reduced mass ``m``
+        on the spring ``EA / L``) ringing with at most ``m du |sin(pi tau / T_ax)| /
+        (pi tau / T_ax) <= m du T_ax / (pi tau)`` of tension (the ramp response of an
+        undamped oscillator); at the rate ``j = du / tau`` that is ``m j T_ax / pi``
+        whatever ``du``, hence the limit ``j = pi dT / (m T_ax)``.  A step (no limit)
+        rings with ``m du``."""
+        ripple = self.settings.tension_ripple_n
+        if ripple <= 0.0:
+            return target
+        t_ax = 2.0 * math.pi * math.sqrt(self._mass * max(self._length, 0.0) / self._ea)
+        if t_ax <= 0.0:
+            return target
+        step = math.pi * ripple / (self._mass * t_ax) * self.period
+        return self.applied_correction + min(max(target - self.applied_correction, -step), step)
+
     def _switch(self, t, mode, reason):
         self.mode = mode
         self.events.append((float(t), mode, reason))
@@ -363,11 +397,12 @@ class FeedbackController(WinchController):
                          f"> state_timeout_s = {self.settings.state_timeout_s:g} s")
             self.correction = 0.0
         last = self.limiter.last
-        v0 = float(self.law.velocity(0.0)) if last is None else last.end_velocity
+        v0 = last.end_velocity if last is not None else self._first_velocity()
         w = self.winch
         v0 = min(max(v0, w.velocity_min_m_s), w.velocity_max_m_s)
         a = (float(self.law.velocity(t1)) - float(self.law.velocity(t0))) / self.period
-        a = self._within_tension(a + self.correction)
+        self.applied_correction = self._rate_limited(self.correction)
+        a = self._within_tension(a + self.applied_correction)
         v1 = v0 + a * self.period
         if self.mode == "feedback" and self._guard is not None:
             lo, hi = self._guard

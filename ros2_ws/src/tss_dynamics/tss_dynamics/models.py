@@ -11,7 +11,7 @@ from __future__ import annotations
 import importlib
 import inspect
 
-from tss_dynamics.dispersion import WinchActuator, flown_scenario
+from tss_dynamics.dispersion import WinchActuator, flown_scenario, initial_winch_velocity
 from tss_dynamics.interface import TetherModel
 
 MODELS = {
@@ -62,7 +62,9 @@ def make_model(scenario, name: str | None = None, **options) -> TetherModel:
     TetherModel
         Built from :func:`~tss_dynamics.dispersion.flown_scenario` (the dispersed
         system), inside a :class:`~tss_dynamics.dispersion.WinchActuator` when the
-        scenario has a winch velocity error or delay.
+        scenario has a winch velocity error or delay; its winch starts at
+        :func:`~tss_dynamics.dispersion.initial_winch_velocity` (``initial_velocity``,
+        or the flown ejection's separation rate with ``dispersion.ejection_draws_tether``).
 
     Raises
     ------
@@ -78,7 +80,12 @@ def make_model(scenario, name: str | None = None, **options) -> TetherModel:
     if disp.disturbance.active and name not in DISTURBANCE_MODELS:
         raise ValueError(f"model {name!r} does not take a disturbance force on the subsatellite "
                          f"(dispersion.disturbance); use one of {sorted(DISTURBANCE_MODELS)}")
-    model = cls(flown_scenario(scenario, options.get("initial_velocity")), **options)
+    planned = options.get("initial_velocity")
+    flown = flown_scenario(scenario, planned)
+    winch_v0 = initial_winch_velocity(scenario, planned)   # the planned one, or the ejection's
+    if "initial_velocity" in options:
+        options["initial_velocity"] = winch_v0
+    model = cls(flown, **options)
     if disp.winch.active:
-        model = WinchActuator(model, disp.winch, options.get("initial_velocity") or 0.0)
+        model = WinchActuator(model, disp.winch, winch_v0 or 0.0)
     return model
