@@ -31,9 +31,10 @@ from tss_bringup.planning import flown_plan
 
 
 START_S = 2.0
-"""The table's "after 2 s" columns leave out the start: an ejection that outruns the winch
-has snapped the tether at t = 0, before any command acts, and its rebound lasts about two
-axial periods of the 10 m tether (0.9 s each; docs/closed-loop.md)."""
+"""The table's "after 2 s" columns leave out the start: the hand-over at t = 0 (an ejection
+that outruns the winch, or a winch velocity error no command can know before it has run
+through the winch) can slacken or snap the 10 m tether, and its rebound lasts about two
+axial periods of it (0.9 s each; docs/closed-loop.md)."""
 
 
 def read_plan(path) -> dict | None:
