@@ -39,7 +39,10 @@ bounds (:func:`tension_acceleration_bounds`), so the correction never slackens t
 tether on the model it was designed on.  On a deployment, a tension guard from the
 measured tether (span, span rate, tension at the winch) bounds the pay-out velocity so
 that a flexible tether is neither paid out slack nor snatched above the plan's bound
-(:meth:`FeedbackController._guard_window`, docs/closed-loop.md).  The design refuses a Riccati
+(:meth:`FeedbackController._guard_window`, docs/closed-loop.md).  With
+``winch.feedback.tension_ripple_n`` the correction ramps in at the tether's axial-mode
+rate limit (:meth:`FeedbackController._rate_limited`); with ``start_velocity: measured``
+the first command starts at the winch velocity of the state at t = 0.  The design refuses a Riccati
 solve that fails or leaves P not positive semi-definite, and an end-state loop
 ``A - B K`` that is not asymptotically stable.
 
