@@ -20,7 +20,7 @@ and the winch tension below 1 N throughout (measured 0.47 N, the re-tensioning a
 t = 1.1 s; 5 N before) and after the first 2 s within the plan's 0.4 N bound (0.16 N).
 Open loop misses: its length ends more than 1 m off (the 1 % winch error on the 590 m
 paid out: 5.9 m) and its tether is slack for more than 10 s after the first 2 s (it
-steps the winch down to the planned pay-out against the faster ejection; measured 92 s).
+steps the winch down to the planned pay-out against the faster ejection; measured 118 s).
 """
 
 import numpy as np
