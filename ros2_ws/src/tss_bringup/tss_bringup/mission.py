@@ -1,7 +1,8 @@
 """``./tss mission``: planner, dynamics, winch controller and recorder as ROS 2 processes.
 
 There is no ``ros2 launch`` in the pip environment, so this runner starts the four
-nodes itself (``launch/mission.launch.py`` does the same on a stock install), shows a
+nodes itself (``launch/mission.launch.py`` does the same on a stock install; the planner
+only when the mission asks it for a plan or a re-plan, :func:`needs_planner`), shows a
 progress line from ``tss/tether/state``, waits for the dynamics node to reach the
 scenario's end time, stops the others with SIGINT (the recorder closes its bag), and
 prints a summary read back from the bag.
@@ -35,13 +36,13 @@ import re
 import signal
 import subprocess
 import sys
-import time
 import uuid
 from datetime import datetime
 from pathlib import Path
 
 import yaml
 
+from tss_bringup.monitor import Monitor
 from tss_bringup.outcome import MissionError, judge, planned_final_length, preflight
 from tss_dynamics.models import MISSION_MODELS
 
@@ -154,6 +155,14 @@ EXECUTABLES = {
 """The installed ``(package, executable)`` of each of :data:`NODES` (``ros2 run`` names)."""
 START_ORDER = ("recorder", "planner", "dynamics", "winch")
 """The order the nodes of a mission start in (the recorder first, to miss nothing)."""
+
+
+def needs_planner(scenario, source: str) -> bool:
+    """Whether a mission asks the planner anything: its plan (``source: planner``) or, in
+    ``winch.mode: feedback`` with ``replan_threshold_rad > 0``, a re-plan.  ``./tss
+    mission`` starts the planner node only then (the launch file always starts it)."""
+    fb = scenario.winch
+    return source == "planner" or (fb.mode == "feedback" and fb.feedback.replan_threshold_rad > 0.0)
 
 
 def mission_setup(scenario_name: str, bag, *, objective: str = "", model: str = "", timeout_s: float = 30.0,
@@ -303,65 +312,6 @@ class Mission:
         return codes
 
 
-class Monitor:
-    """The runner's own node (a node of the run, in its namespace): progress, the plan's
-    arrival, and the same foreign-traffic check as the nodes."""
-
-    def __init__(self, env: dict, run_id: str, namespace: str, end_time: float, label: str, show: bool,
-                 planning: bool = False):
-        import rclpy
-        from rclpy.signals import SignalHandlerOptions
-        from tss_msgs.msg import DeploymentProfile, TetherState
-
-        from tss_bringup.progress import Progress
-        from tss_common.ros import LATCHED_QOS, RunGuard, qos, run_node_name
-
-        self.end_time = end_time
-        self.prog = Progress(label) if show else None
-        self.ctx = rclpy.Context()
-        rclpy.init(context=self.ctx, domain_id=int(env.get("ROS_DOMAIN_ID", "0")),
-                   signal_handler_options=SignalHandlerOptions.NO)  # the runner handles signals
-        self.node = rclpy.create_node(run_node_name("mission_monitor", run_id) if run_id else "mission_monitor",
-                                      namespace=namespace or None, context=self.ctx)
-        self.last_t = 0.0
-        self.plan_received = False
-        self.planning = planning
-        self.started = time.monotonic()
-        self.node.create_subscription(TetherState, "tss/tether/state", self.on_state, qos(100))
-        self.node.create_subscription(DeploymentProfile, "tss/plan", self.on_plan, LATCHED_QOS)
-        self.guard = RunGuard(self.node, ["tss/winch/command", "tss/tether/state", "clock"]) if run_id else None
-        self.executor = rclpy.executors.SingleThreadedExecutor(context=self.ctx)
-        self.executor.add_node(self.node)
-
-    def on_plan(self, msg) -> None:
-        self.plan_received = True
-
-    def on_state(self, msg) -> None:
-        t = msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec
-        self.last_t = t
-        if self.prog is not None:
-            self.prog(t / self.end_time, f"t = {t:8.1f} s  L = {msg.deployed_length:7.2f} m  "
-                                         f"T = {msg.tension_master:7.4f} N  slack = {msg.slack_elements}")
-
-    def spin(self, duration: float, caught: list) -> None:
-        """Spin for about ``duration`` s (less if a signal is ``caught``); raise
-        ForeignTraffic if another run's publisher is seen."""
-        end = time.monotonic() + duration
-        while time.monotonic() < end and not caught:
-            self.executor.spin_once(timeout_sec=0.05)
-        if self.guard is not None:
-            self.guard.check()
-        if self.prog is not None and self.planning and not self.plan_received and self.last_t == 0.0:
-            self.prog(0.0, f"waiting for the plan: the planner is solving "
-                           f"({time.monotonic() - self.started:.0f} s)")
-
-    def close(self) -> None:
-        if self.prog is not None:
-            self.prog.done(f"t = {self.last_t:.1f} s")
-        self.node.destroy_node()
-        self.ctx.try_shutdown()
-
-
 def summarize(bag: Path, stats: Path) -> dict:
     """Messages per topic, final length, peak tension and slack events, from the bag."""
     from tss_bringup.bagio import BagError, bag_topics, read_messages
@@ -428,7 +378,7 @@ def _fly(m: Mission, monitor: Monitor, caught: list) -> str:
 
     first = ("live",) if "live" in m.params else ()
     for name in first + ("recorder", "planner", "dynamics", "winch"):
-        if not caught:
+        if not caught and name in m.params:
             m.start(name)
     while not caught:
         try:
@@ -467,6 +417,8 @@ def run_mission(scenario_name: str, bag: Path, *, objective: str = "", model: st
         plan_timeout_s=plan_timeout_s, real_time_factor=real_time_factor, run_id=run_id)
     stats.mkdir(parents=True, exist_ok=True)
     source = params["winch"]["source"]
+    if not needs_planner(scenario, source):
+        del params["planner"]   # nothing to plan: one process fewer to start on the run's cores
     failure, codes = "", {}
     with _domain(domain_id) as did:
         env = dict(os.environ, ROS_DOMAIN_ID=str(did), TSS_RUNNER_PID=str(os.getpid()))

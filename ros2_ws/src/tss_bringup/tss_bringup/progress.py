@@ -18,6 +18,10 @@ class Progress:
         self._last = 0.0
         self._start = time.monotonic()
 
+    def due(self) -> bool:
+        """Whether a call now would print (the interval since the last line is over)."""
+        return time.monotonic() - self._last >= self.interval
+
     def __call__(self, fraction: float, text: str = "", force: bool = False) -> None:
         now = time.monotonic()
         if not force and now - self._last < self.interval:

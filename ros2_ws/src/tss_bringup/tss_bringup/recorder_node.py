@@ -58,7 +58,7 @@ import importlib
 from tss_bringup.bagio import BagError, BagWriter, qos_from_profile
 
 from tss_common import ros
-from tss_common.ros import LATCHED_TOPICS as LATCHED, TOPICS, declare, guard_node, qos, run_node
+from tss_common.ros import LATCHED_TOPICS as LATCHED, TOPICS, declare, guard_node, qos, run_node, take_pending
 
 WRITE_FAILURE_EXIT = 4
 """Exit code of a recorder that could not write its bag."""
@@ -184,16 +184,22 @@ class RecorderNode(Node):
         return True
 
     def on_message(self, topic: str, data: bytes) -> None:
+        """Write ``data`` and the topic's messages queued behind it, in arrival order and
+        at the log time of this receipt (:func:`tss_common.ros.take_pending`: one executor
+        wait cycle per batch, not per message)."""
         if self.guard is not None:
             self.guard.check_topic(topic)
         if self.failure:
             return
+        batch = [data] + take_pending(self.subs[topic])
         t = self.get_clock().now().nanoseconds
         try:
             if self.declare(topic):
-                self.writer.write(self.bag_name(topic), t, data)
+                name = self.bag_name(topic)
+                for data in batch:
+                    self.writer.write(name, t, data)
             else:
-                self.pending[topic].append((t, data))
+                self.pending[topic].extend((t, data) for data in batch)
         except OSError as exc:
             n = sum(self.writer.counts.values())
             self.failure = (f"the recorder cannot write {self.writer.mcap_path} ({exc.strerror or exc}); "

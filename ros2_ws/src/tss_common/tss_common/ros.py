@@ -160,6 +160,26 @@ def profile_message(t_stamp: float, objective: str, time, length, velocity, acce
     return m
 
 
+def take_pending(subscription, limit: int = 1000) -> list:
+    """The messages waiting in ``subscription``'s queue, oldest first, at most ``limit``,
+    without waiting (as the subscription delivers them: bytes for a raw one).
+
+    rclpy's executor takes one message per subscription per wait cycle, and each cycle
+    rebuilds its wait set of every subscription, timer and event handler of the node;
+    a callback that takes the rest of its backlog here pays that once per batch instead
+    of once per message (the recorder, the dynamics node's commands).  ``take_message``
+    on the subscription's handle is the call the executor itself makes.
+    """
+    out = []
+    with subscription.handle:
+        while len(out) < limit:
+            got = subscription.handle.take_message(subscription.msg_type, subscription.raw)
+            if got is None:
+                break
+            out.append(got[0])
+    return out
+
+
 # ---- node parameters --------------------------------------------------------------
 
 INT64_MAX = 2**63 - 1
@@ -346,8 +366,27 @@ DESTROY_TIMEOUT_S = 5.0
 """Wall time the teardown of a node may take before the process exits regardless [s]."""
 
 
+PROFILE_ENV = "TSS_PROFILE_DIR"
+"""Environment variable: a directory where every node started through :func:`run_node`
+writes a cProfile of its whole life, ``<node class>-<pid>.prof`` (read with ``pstats``)."""
+
+
 def run_node(node_class, args=None, name: str | None = None) -> int:
-    """Create ``node_class()`` and spin it until shutdown; return the exit code."""
+    """Create ``node_class()`` and spin it until shutdown; return the exit code
+    (profiled into ``$TSS_PROFILE_DIR`` when that is set: :data:`PROFILE_ENV`)."""
+    where = os.environ.get(PROFILE_ENV)
+    if not where:
+        return _run_node(node_class, args, name)
+    import cProfile
+
+    prof = cProfile.Profile()
+    try:
+        return prof.runcall(_run_node, node_class, args, name)
+    finally:
+        prof.dump_stats(os.path.join(where, f"{node_class.__name__}-{os.getpid()}.prof"))
+
+
+def _run_node(node_class, args=None, name: str | None = None) -> int:
     runner = os.environ.get("TSS_RUNNER_PID")
     if runner:
         die_with_parent(int(runner))

@@ -16,7 +16,7 @@ Encoding: plain little-endian CDR (XCDR1) as Fast DDS writes it, a 4-byte
 encapsulation header ``00 01 00 00`` and every primitive aligned to its size counted
 from the end of that header; strings are a ``uint32`` length (NUL included), the bytes
 and a NUL; sequences a ``uint32`` count and the elements.  No ROS import: this is bytes
-and NumPy (and one Numba loop) only.
+and NumPy (and one Numba loop, compiled on first use) only.
 """
 
 from __future__ import annotations
@@ -27,7 +27,6 @@ import struct
 import numpy as np
 
 from tss_dynamics.interface import in_plane_angle_rate
-from tss_dynamics.jit import njit
 
 HEAD = b"\x00\x01\x00\x00"
 FRAME = b"orbital"
@@ -263,11 +262,23 @@ def tangent_quaternions(p: np.ndarray) -> np.ndarray:
     """
     p = np.ascontiguousarray(p, dtype=float)
     q = np.empty((len(p), 4))
-    _tangent_quaternions(p, q)
+    _tangent_kernel()(p, q)
     return q
 
 
-@njit(cache=True)
+_COMPILED: dict = {}
+
+
+def _tangent_kernel():
+    """:func:`_tangent_quaternions` compiled (cached), on first use: Numba is imported only
+    by a process that encodes node poses, not by one that only sends winch commands."""
+    if not _COMPILED:
+        from tss_dynamics.jit import njit
+
+        _COMPILED["tangent"] = njit(cache=True)(_tangent_quaternions)
+    return _COMPILED["tangent"]
+
+
 def _tangent_quaternions(p, q):
     n = p.shape[0]
     for i in range(n):

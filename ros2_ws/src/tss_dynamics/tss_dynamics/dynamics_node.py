@@ -58,12 +58,12 @@ from tss_msgs.msg import SatelliteState, TetherState, WinchCommand
 from visualization_msgs.msg import MarkerArray
 
 from tss_common import ros
-from tss_common.ros import declare, guard_node, run_node
+from tss_common.ros import declare, guard_node, run_node, take_pending
 from tss_common.scenario import load_scenario
 from tss_dynamics import cdr, convert, horizon
 from tss_dynamics.deployment import WinchLimiter
 from tss_dynamics.interface import SolverFailure
-from tss_dynamics.models import make_model
+from tss_dynamics.models import make_model, model_class
 
 TICK_BUDGET_S = 0.02
 """Wall time one timer callback may spend integrating before the executor runs again [s]."""
@@ -114,7 +114,7 @@ class DynamicsNode(Node):
                  ros.SUBSATELLITE_STATE: SatelliteState}
         # keyed by the bag's names; relative on the wire (ros.relative: in the node's namespace)
         self.pub = {topic: self.create_publisher(cls, ros.relative(topic), qos) for topic, cls in types.items()}
-        self.create_subscription(WinchCommand, ros.relative(ros.WINCH_COMMAND), self.on_command, qos)
+        self.cmd_sub = self.create_subscription(WinchCommand, ros.relative(ros.WINCH_COMMAND), self.on_command, qos)
         self.guard = guard_node(self, [ros.relative(t) for t in (ros.WINCH_COMMAND, *self.pub)])
         self.stats_written = False
         self.counts: Counter = Counter()
@@ -133,11 +133,27 @@ class DynamicsNode(Node):
             f"scenario '{self.scenario.name}', model {self.model_name}, {self.n_periods} control periods of "
             f"{self.period} s, lockstep={self.lockstep}, real_time_factor={self.rtf}")
         self.started = False
+        model_class(self.model_name)  # its imports now, while the other nodes start, not after the first command
         self.timer = self.create_timer(0.001, self.on_tick)
 
     # -- callbacks -----------------------------------------------------------------
     def on_command(self, msg: WinchCommand) -> None:
-        """Store a single command or each period of a horizon (``WinchCommand.msg``)."""
+        """Store a single command or each period of a horizon (``WinchCommand.msg``), and
+        every command message queued behind it (:meth:`_take_queued`)."""
+        self._store_message(msg)
+        self._take_queued()
+        if self.waiting_since is not None and self.k in self.commands:
+            self.on_tick()   # it was waiting for this: step now, not at the next timer tick
+
+    def _take_queued(self) -> None:
+        """Store the command messages waiting in the subscription's queue: the executor
+        delivers one per wait cycle, while one tick integrates many horizons, so without
+        this the node would stop at every horizon for the next one although the winch
+        streamed it long before (:func:`tss_common.ros.take_pending`)."""
+        for msg in take_pending(self.cmd_sub):
+            self._store_message(msg)
+
+    def _store_message(self, msg: WinchCommand) -> None:
         if self.guard is not None:
             self.guard.check_topic(self.guard.topics[0])
         t = msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec
@@ -149,8 +165,6 @@ class DynamicsNode(Node):
             return
         for k, velocity, acceleration in periods:
             self._store_command(k, velocity, acceleration)
-        if self.waiting_since is not None and self.k in self.commands:
-            self.on_tick()   # it was waiting for this: step now, not at the next timer tick
 
     def _store_command(self, k: int, velocity: float, acceleration: float) -> None:
         """Store the command of period k after the limit check: a non-finite or
@@ -185,6 +199,8 @@ class DynamicsNode(Node):
             return False
         if self.rtf > 0.0 and time.monotonic() < self.wall_start + self.k * self.period / self.rtf:
             return False
+        if self.k not in self.commands:
+            self._take_queued()
         if self.k in self.commands:  # lockstep: the command stamped for this period
             self.current = self.commands.pop(self.k)
         elif self.lockstep or self.model is None and not self.commands:

@@ -1,0 +1,79 @@
+"""The mission runner's own node: progress from ``tss/tether/state``, the plan's arrival,
+and the runs' foreign-traffic check (:mod:`tss_bringup.mission`)."""
+
+from __future__ import annotations
+
+import struct
+import time
+
+
+class Monitor:
+    """The runner's own node (a node of the run, in its namespace): progress, the plan's
+    arrival, and the same foreign-traffic check as the nodes."""
+
+    def __init__(self, env: dict, run_id: str, namespace: str, end_time: float, label: str, show: bool,
+                 planning: bool = False):
+        import rclpy
+        from rclpy.signals import SignalHandlerOptions
+        from tss_msgs.msg import DeploymentProfile, TetherState
+
+        from tss_bringup.progress import Progress
+        from tss_common.ros import LATCHED_QOS, RunGuard, qos, run_node_name, take_pending
+
+        self._take = take_pending
+
+        self.end_time = end_time
+        self.prog = Progress(label) if show else None
+        self.ctx = rclpy.Context()
+        rclpy.init(context=self.ctx, domain_id=int(env.get("ROS_DOMAIN_ID", "0")),
+                   signal_handler_options=SignalHandlerOptions.NO)  # the runner handles signals
+        self.node = rclpy.create_node(run_node_name("mission_monitor", run_id) if run_id else "mission_monitor",
+                                      namespace=namespace or None, context=self.ctx)
+        self.last_t = 0.0
+        self.plan_received = False
+        self.planning = planning
+        self.started = time.monotonic()
+        # raw: the stamp is read from the bytes; a state is decoded only for a progress line
+        self.state_sub = self.node.create_subscription(TetherState, "tss/tether/state", self.on_state, qos(100),
+                                                       raw=True)
+        self.node.create_subscription(DeploymentProfile, "tss/plan", self.on_plan, LATCHED_QOS)
+        self.guard = RunGuard(self.node, ["tss/winch/command", "tss/tether/state", "clock"]) if run_id else None
+        self.executor = rclpy.executors.SingleThreadedExecutor(context=self.ctx)
+        self.executor.add_node(self.node)
+
+    def on_plan(self, msg) -> None:
+        self.plan_received = True
+
+    def on_state(self, data: bytes) -> None:
+        """The latest queued state (serialized CDR): its header stamp, after the 4-byte
+        encapsulation, is ``int32 sec, uint32 nanosec``; decoded in full only when a
+        progress line is due."""
+        data = ([data] + self._take(self.state_sub))[-1]
+        sec, nanosec = struct.unpack_from("<iI", data, 4)
+        t = sec + 1e-9 * nanosec
+        self.last_t = t
+        if self.prog is not None and self.prog.due():
+            from rclpy.serialization import deserialize_message
+            from tss_msgs.msg import TetherState
+
+            msg = deserialize_message(data, TetherState)
+            self.prog(t / self.end_time, f"t = {t:8.1f} s  L = {msg.deployed_length:7.2f} m  "
+                                         f"T = {msg.tension_master:7.4f} N  slack = {msg.slack_elements}")
+
+    def spin(self, duration: float, caught: list) -> None:
+        """Spin for about ``duration`` s (less if a signal is ``caught``); raise
+        ForeignTraffic if another run's publisher is seen."""
+        end = time.monotonic() + duration
+        while time.monotonic() < end and not caught:
+            self.executor.spin_once(timeout_sec=0.05)
+        if self.guard is not None:
+            self.guard.check()
+        if self.prog is not None and self.planning and not self.plan_received and self.last_t == 0.0:
+            self.prog(0.0, f"waiting for the plan: the planner is solving "
+                           f"({time.monotonic() - self.started:.0f} s)")
+
+    def close(self) -> None:
+        if self.prog is not None:
+            self.prog.done(f"t = {self.last_t:.1f} s")
+        self.node.destroy_node()
+        self.ctx.try_shutdown()
