@@ -92,3 +92,23 @@ def test_templates_write_what_the_writer_writes():
         w = cdr.Writer()
         cdr.write_winch_command(w, *args)
         assert cdr.winch_command(*args) == w.bytes()
+
+
+@pytest.mark.parametrize("n", [0, 1, 2, 7])
+def test_summary_scalars_read_back_from_rclpy_serialisation(n):
+    """tether_state_figures / winch_command_velocity read the scalars of bytes rclpy
+    serialised from message objects (its own padding and trailing bytes included), as
+    rclpy reads them, also with empty node arrays and an odd number of nodes."""
+    points = np.arange(3.0 * n).reshape(n, 3)
+    snap = synthetic(points, slack=3)
+    msg = convert.tether_state(snap)
+    msg.model = "x" * (n + 1)   # shifts the alignment of every later field
+    back = deserialize_message(serialize_message(msg), type(msg))
+    assert cdr.tether_state_figures(serialize_message(msg)) == (
+        back.deployed_length, back.tension_master, back.tension_subsatellite, back.slack_elements)
+    cmd = WinchCommand(velocity=0.3125, acceleration=-1e-3, control_period=0.1,
+                       velocities=[0.3125, 0.5], accelerations=[0.0, 0.0])
+    cmd.header.frame_id = "o" * n
+    assert cdr.winch_command_velocity(serialize_message(cmd)) == 0.3125
+    with pytest.raises(ValueError, match="not plain CDR"):
+        cdr.tether_state_figures(b"\x00\x07\x00\x00" + serialize_message(msg)[4:])

@@ -412,15 +412,17 @@ def read_messages_mcap(path, topics: Iterable[str] | None = None) -> Iterator[Ba
         raise _explain(f, exc) from None
 
 
-def iter_raw_messages(path) -> Iterator[tuple[str, int, bytes]]:
-    """``(topic, log_time_ns, cdr_bytes)`` in log-time order (CRC-validated, not decoded)."""
+def iter_raw_messages(path, topics: Iterable[str] | None = None) -> Iterator[tuple[str, int, bytes]]:
+    """``(topic, log_time_ns, cdr_bytes)`` in log-time order (CRC-validated, not decoded),
+    of every topic or only of ``topics``."""
     from mcap.reader import make_reader
 
     f = _mcap_file(path)
     try:
         with open(f, "rb") as stream:
             reader = make_reader(stream, validate_crcs=True)
-            for _, channel, message in reader.iter_messages(log_time_order=True):
+            for _, channel, message in reader.iter_messages(
+                    topics=list(topics) if topics is not None else None, log_time_order=True):
                 yield channel.topic, message.log_time, message.data
     except Exception as exc:
         raise _explain(f, exc) from None

@@ -312,10 +312,19 @@ class Mission:
         return codes
 
 
-def summarize(bag: Path, stats: Path) -> dict:
-    """Messages per topic, final length, peak tension and slack events, from the bag."""
-    from tss_bringup.bagio import BagError, bag_topics, read_messages
+def summarize(bag: Path, stats: Path, seen: dict | None = None) -> dict:
+    """Messages per topic, final length, peak tension and slack events, from the bag.
 
+    ``seen`` (a dict, optional) receives what the same pass read for the verdict: the
+    first winch command's velocity (``first_command_velocity``, None without one) and the
+    plans in bag order (``plans``).  The states and commands are read raw and only their
+    scalars decoded (:func:`tss_dynamics.cdr.tether_state_figures`): decoding the node
+    arrays of every state took seconds at the end of a long mission."""
+    from tss_bringup.bagio import BagError, bag_topics, iter_raw_messages, read_messages_mcap
+    from tss_dynamics import cdr
+
+    seen = {} if seen is None else seen
+    seen.update(first_command_velocity=None, plans=[])
     published = {}
     for f in sorted(stats.glob("*.json")):
         published[f.stem] = json.loads(f.read_text())
@@ -329,12 +338,17 @@ def summarize(bag: Path, stats: Path) -> dict:
     final_length = peak = 0.0
     slack_events = 0
     was_slack = False
-    for m in read_messages(bag, ["/tss/tether/state"]):
-        final_length = m.msg.deployed_length
-        peak = max(peak, m.msg.tension_master, m.msg.tension_subsatellite)
-        slack = m.msg.slack_elements > 0
+    for topic, _, data in iter_raw_messages(bag, ["/tss/tether/state", "/tss/winch/command"]):
+        if topic == "/tss/winch/command":
+            if seen["first_command_velocity"] is None:
+                seen["first_command_velocity"] = cdr.winch_command_velocity(data)
+            continue
+        final_length, t_master, t_sub, slack_elements = cdr.tether_state_figures(data)
+        peak = max(peak, t_master, t_sub)
+        slack = slack_elements > 0
         slack_events += int(slack and not was_slack)
         was_slack = slack
+    seen["plans"] = [m.msg for m in read_messages_mcap(bag, ["/tss/plan"])]
     out.update({"messages": {k: v.count for k, v in topics.items()}, "final_length_m": final_length,
                 "peak_tension_n": peak, "slack_events": slack_events})
     return out
@@ -448,10 +462,11 @@ def _conclude(scenario, bag, stats, failure, codes, run_id, did, interrupted) ->
     """Summary, verdict, and the verdict written into the bag's custom_data."""
     from tss_bringup.bagio import BagError, update_custom_data
 
-    out = summarize(bag, stats)
+    seen: dict = {}
+    out = summarize(bag, stats, seen)
     if "bag_error" not in out:
         try:
-            out["planned_final_length_m"] = planned_final_length(scenario, bag)
+            out["planned_final_length_m"] = planned_final_length(scenario, bag, seen["plans"])
         except BagError as exc:
             out["bag_error"] = str(exc)
     failure = failure or (f"the bag is not readable: {out['bag_error']}" if "bag_error" in out else "")
@@ -460,24 +475,16 @@ def _conclude(scenario, bag, stats, failure, codes, run_id, did, interrupted) ->
     if (bag / "metadata.yaml").is_file():
         update_custom_data(bag, {"outcome": "failed" if out["failure"] else "success",
                                  "failure": out["failure"], "run_id": run_id,
-                                 **_dispersion_data(scenario, bag, out)})
+                                 **_dispersion_data(scenario, seen.get("first_command_velocity"), out)})
     return out
 
 
-def _dispersion_data(scenario, bag, out) -> dict:
+def _dispersion_data(scenario, v0: float | None, out) -> dict:
     """The bag's ``dispersion`` / ``winch_mode`` / ``controller_events`` entries (the
-    ejection relative to the first winch command, the plan's initial velocity; the
-    events from the winch node's statistics)."""
-    from tss_bringup.bagio import BagError, read_messages
+    ejection relative to the first winch command ``v0`` [m/s], the plan's initial
+    velocity; the events from the winch node's statistics)."""
     from tss_dynamics.dispersion import custom_data
 
-    v0 = None
-    try:
-        for m in read_messages(bag, ["/tss/winch/command"]):
-            v0 = float(m.msg.velocity)
-            break
-    except BagError:
-        pass
     events = out.get("nodes", {}).get("winch", {}).get("controller_events", [])
     return custom_data(scenario, v0, events)
 

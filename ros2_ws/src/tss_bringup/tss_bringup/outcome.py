@@ -64,9 +64,10 @@ def preflight(scenario_name: str, bag: Path, stats: Path, model: str = ""):
     return scenario
 
 
-def planned_final_length(scenario, bag: Path) -> float | None:
+def planned_final_length(scenario, bag: Path, plans: list | None = None) -> float | None:
     """Deployed length [m] the deployment plans for the scenario's end time: from the
-    law itself (constant, table, profile), or from the plan recorded on ``/tss/plan``."""
+    law itself (constant, table, profile), or from the plan recorded on ``/tss/plan``
+    (``plans``: those messages in bag order when the caller has read them already)."""
     import numpy as np
 
     from tss_dynamics.deployment import make_law
@@ -74,9 +75,10 @@ def planned_final_length(scenario, bag: Path) -> float | None:
     if scenario.deployment.kind != "plan":
         law = make_law(scenario)
         return float(scenario.initial.length_m + law.displacement(scenario.end_time_s))
-    from tss_bringup.bagio import read_messages
+    if plans is None:
+        from tss_bringup.bagio import read_messages
 
-    plans = [m.msg for m in read_messages(bag, ["/tss/plan"])]
+        plans = [m.msg for m in read_messages(bag, ["/tss/plan"])]
     if not plans or not len(plans[-1].length):
         return None
     p = plans[-1]

@@ -368,7 +368,8 @@ DESTROY_TIMEOUT_S = 5.0
 
 PROFILE_ENV = "TSS_PROFILE_DIR"
 """Environment variable: a directory where every node started through :func:`run_node`
-writes a cProfile of its whole life, ``<node class>-<pid>.prof`` (read with ``pstats``)."""
+writes a cProfile of its whole life in CPU seconds (``time.process_time``: blocking waits
+cost nothing), ``<node class>-<pid>.prof`` (read with ``pstats``)."""
 
 
 def run_node(node_class, args=None, name: str | None = None) -> int:
@@ -379,7 +380,7 @@ def run_node(node_class, args=None, name: str | None = None) -> int:
         return _run_node(node_class, args, name)
     import cProfile
 
-    prof = cProfile.Profile()
+    prof = cProfile.Profile(time.process_time)  # CPU seconds: on a shared machine the wall is the load's
     try:
         return prof.runcall(_run_node, node_class, args, name)
     finally:

@@ -439,3 +439,67 @@ def written_messages(s, sizes: dict) -> list[tuple[str, bytes]]:
         write(w)
         out.append((topic, w.bytes()))
     return out
+
+
+# ---- reading back the few scalars a summary needs ----------------------------------
+
+class Reader:
+    """Walk CDR bytes field by field (the encoding of :class:`Writer`, either byte order
+    as the encapsulation header says; trailing bytes ignored)."""
+
+    __slots__ = ("data", "n", "order")
+
+    def __init__(self, data: bytes):
+        if len(data) < 4 or data[1] not in (0, 1):
+            raise ValueError("not plain CDR: the encapsulation header is not 00 00 or 00 01")
+        self.data = memoryview(data)[4:]
+        self.n = 0
+        self.order = "<" if data[1] == 1 else ">"
+
+    def _take(self, fmt: str, size: int):
+        self.n += -self.n % size
+        (v,) = struct.unpack_from(self.order + fmt, self.data, self.n)
+        self.n += size
+        return v
+
+    def u32(self) -> int:
+        return self._take("I", 4)
+
+    def f64(self) -> float:
+        return self._take("d", 8)
+
+    def skip_header(self) -> None:
+        """``std_msgs/Header``: the stamp and the frame id."""
+        self.n += 8
+        self.skip_string()
+
+    def skip_string(self) -> None:
+        length = self.u32()   # NUL included
+        self.n += length
+
+    def skip_f64_sequence(self, per_element: int) -> None:
+        """A sequence of elements of ``per_element`` float64 each (``Point[]``: 3)."""
+        count = self.u32()
+        if count:
+            self.n += -self.n % 8 + 8 * per_element * count
+
+
+def tether_state_figures(data: bytes) -> tuple[float, float, float, int]:
+    """``(deployed_length [m], tension_master [N], tension_subsatellite [N],
+    slack_elements)`` of a serialized ``tss_msgs/TetherState``, without decoding its
+    node arrays (the mission summary reads these of every state in the bag)."""
+    r = Reader(data)
+    r.skip_header()
+    r.skip_string()                  # model
+    length = r.f64()
+    r.n += 5 * 8                     # deployment_velocity ... out_of_plane_angle
+    for per_element in (3, 3, 1, 1):  # node_positions, node_velocities, node_arc_length, axial_force
+        r.skip_f64_sequence(per_element)
+    return length, r.f64(), r.f64(), r.u32()
+
+
+def winch_command_velocity(data: bytes) -> float:
+    """``velocity`` [m/s] of a serialized ``tss_msgs/WinchCommand``."""
+    r = Reader(data)
+    r.skip_header()
+    return r.f64()

@@ -14,7 +14,9 @@ lockstep : bool
     Integrate a control period only with the winch command stamped for it
     (deterministic runs faster than real time).  Commands come one per period or a
     horizon of ``winch.horizon_s`` per message (``tss_msgs/msg/WinchCommand.msg``);
-    the node integrates as long as it holds commands and waits only when they run out.
+    the node integrates as long as it holds commands and waits only when they run out
+    (it first takes every command message queued for it: the executor hands over one
+    per wait cycle).
 command_timeout_s : float
     Wall time a lockstep period may wait for its command before the run ends (after the
     first command), and the wait for ``min_subscribers`` at the start.
@@ -65,8 +67,11 @@ from tss_dynamics.deployment import WinchLimiter
 from tss_dynamics.interface import SolverFailure
 from tss_dynamics.models import make_model, model_class
 
-TICK_BUDGET_S = 0.02
-"""Wall time one timer callback may spend integrating before the executor runs again [s]."""
+TICK_BUDGET_S = 0.1
+"""Wall time one timer callback may spend integrating before the executor runs again [s]
+(each executor cycle rebuilds its wait set in Python: 0.02 s made it 1.3 of the 10 000 s
+default mission's seconds; the commands come in by :meth:`DynamicsNode._take_queued`
+within a tick, so only the guard, signals and late joiners wait for the next cycle)."""
 STATE_QOS = ros.qos(ros.STREAM_DEPTH)
 
 
