@@ -25,7 +25,7 @@ winch_controller:
     # feedback_rate_hz: 1.0         # feedback: state sampling rate, <= 1 / control_period_s [Hz]
     state_wait_s: 2.0               # feedback: longest wall-time wait for an output instant's state before its command goes out [s]
     horizon_s: 0.0                  # time one command message covers [s]; 0 = the scenario's winch.horizon_s
-    lead_horizons: 500              # horizons streamed ahead of the /clock period (0: only the current one; below the command QoS depth, 5000)
+    lead_horizons: 50               # horizons streamed ahead of the /clock period (0: only the current one)
     end_time_s: 0.0                 # last commanded time [s]; 0 = the scenario's end_time_s
     min_subscribers: 0              # send only when the command topic has this many subscribers
     stats_file: ""                  # JSON with the messages published, written at exit

@@ -120,7 +120,7 @@ class WinchNode(Node):
         declare(self, "stats_file", "", "JSON file of the messages published per topic, written at exit")
         declare(self, "horizon_s", 0.0, "simulation time one command message covers; 0 = the scenario's "
                 "winch.horizon_s (feedback: at most one feedback period)", unit="s", low=0.0)
-        declare(self, "lead_horizons", 500, "horizons streamed ahead of the /clock period (open loop; "
+        declare(self, "lead_horizons", 50, "horizons streamed ahead of the /clock period (open loop; "
                 "feedback streams none ahead)", low=0)
         declare(self, "end_time_s", 0.0, "last commanded time; 0 = the scenario's end_time_s", unit="s",
                 low=0.0)
