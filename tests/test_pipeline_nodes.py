@@ -1,15 +1,10 @@
-"""Pieces of the mission pipeline (issue 14): a subscription's backlog taken in one call
+"""A piece of the mission pipeline (issue 14): a subscription's backlog taken in one call
 (tss_common.ros.take_pending, used by the dynamics node for its commands and by the
-recorder), and which missions start the planner node (tss_bringup.mission.needs_planner)."""
+recorder)."""
 
 from __future__ import annotations
 
 import time
-
-import pytest
-
-from tss_bringup.mission import needs_planner
-from tss_common.scenario import load_scenario
 
 
 def test_take_pending_returns_the_backlog_in_order_up_to_the_limit(module_domain):
@@ -43,15 +38,3 @@ def test_take_pending_returns_the_backlog_in_order_up_to_the_limit(module_domain
         node.destroy_node()
     finally:
         ctx.try_shutdown()
-
-
-@pytest.mark.parametrize("name, overrides, needed", [
-    ("default", None, True),                                    # deployment.kind: plan
-    ("smoke", None, False),                                     # a table: nothing to plan
-    ("smoke", {"winch": {"mode": "feedback"}}, False),          # feedback, no re-plan threshold
-    ("smoke", {"winch": {"mode": "feedback", "feedback": {"replan_threshold_rad": 0.05}}}, True),
-])
-def test_the_planner_node_starts_only_when_the_mission_asks_it(name, overrides, needed):
-    scenario = load_scenario(name, overrides)
-    source = "planner" if scenario.deployment.kind == "plan" else "scenario"
-    assert needs_planner(scenario, source) is needed

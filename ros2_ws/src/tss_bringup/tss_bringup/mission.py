@@ -1,8 +1,7 @@
 """``./tss mission``: planner, dynamics, winch controller and recorder as ROS 2 processes.
 
 There is no ``ros2 launch`` in the pip environment, so this runner starts the four
-nodes itself (``launch/mission.launch.py`` does the same on a stock install; the planner
-only when the mission asks it for a plan or a re-plan, :func:`needs_planner`), shows a
+nodes itself (``launch/mission.launch.py`` does the same on a stock install), shows a
 progress line from ``tss/tether/state``, waits for the dynamics node to reach the
 scenario's end time, stops the others with SIGINT (the recorder closes its bag), and
 prints a summary read back from the bag.
@@ -155,14 +154,6 @@ EXECUTABLES = {
 """The installed ``(package, executable)`` of each of :data:`NODES` (``ros2 run`` names)."""
 START_ORDER = ("recorder", "planner", "dynamics", "winch")
 """The order the nodes of a mission start in (the recorder first, to miss nothing)."""
-
-
-def needs_planner(scenario, source: str) -> bool:
-    """Whether a mission asks the planner anything: its plan (``source: planner``) or, in
-    ``winch.mode: feedback`` with ``replan_threshold_rad > 0``, a re-plan.  ``./tss
-    mission`` starts the planner node only then (the launch file always starts it)."""
-    fb = scenario.winch
-    return source == "planner" or (fb.mode == "feedback" and fb.feedback.replan_threshold_rad > 0.0)
 
 
 def mission_setup(scenario_name: str, bag, *, objective: str = "", model: str = "", timeout_s: float = 30.0,
@@ -392,7 +383,7 @@ def _fly(m: Mission, monitor: Monitor, caught: list) -> str:
 
     first = ("live",) if "live" in m.params else ()
     for name in first + ("recorder", "planner", "dynamics", "winch"):
-        if not caught and name in m.params:
+        if not caught:
             m.start(name)
     while not caught:
         try:
@@ -431,8 +422,6 @@ def run_mission(scenario_name: str, bag: Path, *, objective: str = "", model: st
         plan_timeout_s=plan_timeout_s, real_time_factor=real_time_factor, run_id=run_id)
     stats.mkdir(parents=True, exist_ok=True)
     source = params["winch"]["source"]
-    if not needs_planner(scenario, source):
-        del params["planner"]   # nothing to plan: one process fewer to start on the run's cores
     failure, codes = "", {}
     with _domain(domain_id) as did:
         env = dict(os.environ, ROS_DOMAIN_ID=str(did), TSS_RUNNER_PID=str(os.getpid()))
