@@ -253,7 +253,9 @@ def test_topic_names_are_written_once():
 #: function, and why: libraries that are optional (tf2_msgs and ament_index_python on a
 #: pip install) or slow to import and needed by one path only (SciPy's integrate and
 #: linalg for the feedback design, matplotlib for plots).
-DEFERRABLE = ("scipy", "matplotlib", "tf2_msgs", "ament_index_python")
+DEFERRABLE = ("scipy", "matplotlib", "tf2_msgs", "ament_index_python", "numba", "tss_dynamics.jit")
+"""(Numba takes 2-4 s to import: cdr compiles its one kernel on first use, so that the
+winch node, which encodes no node poses, starts without it.)"""
 #: Command-line modules, which defer the planner (CasADi) so that --help is instant.
 CLI_MODULES = {"cli.py", "bench.py", "convergence.py"}
 
@@ -276,7 +278,7 @@ def test_the_physics_core_imports_at_the_top():
                     else:
                         continue
                     for mod in mods:
-                        if mod.split(".")[0] in DEFERRABLE or f.name in CLI_MODULES:
+                        if mod in DEFERRABLE or mod.split(".")[0] in DEFERRABLE or f.name in CLI_MODULES:
                             continue
                         deferred.append(f"{pkg}/{f.name}:{node.lineno} {mod} in {fn.name}()")
     assert not deferred, deferred

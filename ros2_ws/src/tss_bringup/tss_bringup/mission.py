@@ -35,13 +35,13 @@ import re
 import signal
 import subprocess
 import sys
-import time
 import uuid
 from datetime import datetime
 from pathlib import Path
 
 import yaml
 
+from tss_bringup.monitor import Monitor
 from tss_bringup.outcome import MissionError, judge, planned_final_length, preflight
 from tss_common import topics
 from tss_dynamics.models import MISSION_MODELS
@@ -304,69 +304,19 @@ class Mission:
         return codes
 
 
-class Monitor:
-    """The runner's own node (a node of the run, in its namespace): progress, the plan's
-    arrival, and the same foreign-traffic check as the nodes."""
+def summarize(bag: Path, stats: Path, seen: dict | None = None) -> dict:
+    """Messages per topic, final length, peak tension and slack events, from the bag.
 
-    def __init__(self, env: dict, run_id: str, namespace: str, end_time: float, label: str, show: bool,
-                 planning: bool = False):
-        import rclpy
-        from rclpy.signals import SignalHandlerOptions
-        from tss_msgs.msg import DeploymentProfile, TetherState
+    ``seen`` (a dict, optional) receives what the same pass read for the verdict: the
+    first winch command's velocity (``first_command_velocity``, None without one) and the
+    plans in bag order (``plans``).  The states and commands are read raw and only their
+    scalars decoded (:func:`tss_dynamics.cdr.tether_state_figures`): decoding the node
+    arrays of every state took seconds at the end of a long mission."""
+    from tss_bringup.bagio import BagError, bag_topics, iter_raw_messages, read_messages_mcap
+    from tss_dynamics import cdr
 
-        from tss_bringup.progress import Progress
-        from tss_common.ros import LATCHED_QOS, RunGuard, qos, run_node_name
-
-        self.end_time = end_time
-        self.prog = Progress(label) if show else None
-        self.ctx = rclpy.Context()
-        rclpy.init(context=self.ctx, domain_id=int(env.get("ROS_DOMAIN_ID", "0")),
-                   signal_handler_options=SignalHandlerOptions.NO)  # the runner handles signals
-        self.node = rclpy.create_node(run_node_name("mission_monitor", run_id) if run_id else "mission_monitor",
-                                      namespace=namespace or None, context=self.ctx)
-        self.last_t = 0.0
-        self.plan_received = False
-        self.planning = planning
-        self.started = time.monotonic()
-        self.node.create_subscription(TetherState, "tss/tether/state", self.on_state, qos(100))
-        self.node.create_subscription(DeploymentProfile, "tss/plan", self.on_plan, LATCHED_QOS)
-        self.guard = RunGuard(self.node, ["tss/winch/command", "tss/tether/state", "clock"]) if run_id else None
-        self.executor = rclpy.executors.SingleThreadedExecutor(context=self.ctx)
-        self.executor.add_node(self.node)
-
-    def on_plan(self, msg) -> None:
-        self.plan_received = True
-
-    def on_state(self, msg) -> None:
-        t = msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec
-        self.last_t = t
-        if self.prog is not None:
-            self.prog(t / self.end_time, f"t = {t:8.1f} s  L = {msg.deployed_length:7.2f} m  "
-                                         f"T = {msg.tension_master:7.4f} N  slack = {msg.slack_elements}")
-
-    def spin(self, duration: float, caught: list) -> None:
-        """Spin for about ``duration`` s (less if a signal is ``caught``); raise
-        ForeignTraffic if another run's publisher is seen."""
-        end = time.monotonic() + duration
-        while time.monotonic() < end and not caught:
-            self.executor.spin_once(timeout_sec=0.05)
-        if self.guard is not None:
-            self.guard.check()
-        if self.prog is not None and self.planning and not self.plan_received and self.last_t == 0.0:
-            self.prog(0.0, f"waiting for the plan: the planner is solving "
-                           f"({time.monotonic() - self.started:.0f} s)")
-
-    def close(self) -> None:
-        if self.prog is not None:
-            self.prog.done(f"t = {self.last_t:.1f} s")
-        self.node.destroy_node()
-        self.ctx.try_shutdown()
-
-
-def summarize(bag: Path, stats: Path) -> dict:
-    """Messages per topic, final length, peak tension and slack events, from the bag."""
-    from tss_bringup.bagio import BagError, bag_topics, read_messages
-
+    seen = {} if seen is None else seen
+    seen.update(first_command_velocity=None, plans=[])
     published = {}
     for f in sorted(stats.glob("*.json")):
         published[f.stem] = json.loads(f.read_text())
@@ -380,12 +330,17 @@ def summarize(bag: Path, stats: Path) -> dict:
     final_length = peak = 0.0
     slack_events = 0
     was_slack = False
-    for m in read_messages(bag, [topics.TETHER_STATE]):
-        final_length = m.msg.deployed_length
-        peak = max(peak, m.msg.tension_master, m.msg.tension_subsatellite)
-        slack = m.msg.slack_elements > 0
+    for topic, _, data in iter_raw_messages(bag, [topics.TETHER_STATE, topics.WINCH_COMMAND]):
+        if topic == topics.WINCH_COMMAND:
+            if seen["first_command_velocity"] is None:
+                seen["first_command_velocity"] = cdr.winch_command_velocity(data)
+            continue
+        final_length, t_master, t_sub, slack_elements = cdr.tether_state_figures(data)
+        peak = max(peak, t_master, t_sub)
+        slack = slack_elements > 0
         slack_events += int(slack and not was_slack)
         was_slack = slack
+    seen["plans"] = [m.msg for m in read_messages_mcap(bag, [topics.PLAN])]
     out.update({"messages": {k: v.count for k, v in in_bag.items()}, "final_length_m": final_length,
                 "peak_tension_n": peak, "slack_events": slack_events})
     return out
@@ -497,10 +452,11 @@ def _conclude(scenario, bag, stats, failure, codes, run_id, did, interrupted) ->
     """Summary, verdict, and the verdict written into the bag's custom_data."""
     from tss_bringup.bagio import BagError, update_custom_data
 
-    out = summarize(bag, stats)
+    seen: dict = {}
+    out = summarize(bag, stats, seen)
     if "bag_error" not in out:
         try:
-            out["planned_final_length_m"] = planned_final_length(scenario, bag)
+            out["planned_final_length_m"] = planned_final_length(scenario, bag, seen["plans"])
         except BagError as exc:
             out["bag_error"] = str(exc)
     failure = failure or (f"the bag is not readable: {out['bag_error']}" if "bag_error" in out else "")
@@ -509,24 +465,16 @@ def _conclude(scenario, bag, stats, failure, codes, run_id, did, interrupted) ->
     if (bag / "metadata.yaml").is_file():
         update_custom_data(bag, {"outcome": "failed" if out["failure"] else "success",
                                  "failure": out["failure"], "run_id": run_id,
-                                 **_dispersion_data(scenario, bag, out)})
+                                 **_dispersion_data(scenario, seen.get("first_command_velocity"), out)})
     return out
 
 
-def _dispersion_data(scenario, bag, out) -> dict:
+def _dispersion_data(scenario, v0: float | None, out) -> dict:
     """The bag's ``dispersion`` / ``winch_mode`` / ``controller_events`` entries (the
-    ejection relative to the first winch command, the plan's initial velocity; the
-    events from the winch node's statistics)."""
-    from tss_bringup.bagio import BagError, read_messages
+    ejection relative to the first winch command ``v0`` [m/s], the plan's initial
+    velocity; the events from the winch node's statistics)."""
     from tss_dynamics.dispersion import custom_data
 
-    v0 = None
-    try:
-        for m in read_messages(bag, [topics.WINCH_COMMAND]):
-            v0 = float(m.msg.velocity)
-            break
-    except BagError:
-        pass
     events = out.get("nodes", {}).get("winch", {}).get("controller_events", [])
     return custom_data(scenario, v0, events)
 
