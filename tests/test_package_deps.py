@@ -253,9 +253,11 @@ def test_topic_names_are_written_once():
 #: function, and why: libraries that are optional (tf2_msgs and ament_index_python on a
 #: pip install) or slow to import and needed by one path only (SciPy's integrate and
 #: linalg for the feedback design, matplotlib for plots).
-DEFERRABLE = ("scipy", "matplotlib", "tf2_msgs", "ament_index_python", "numba", "tss_dynamics.jit")
+DEFERRABLE = ("scipy", "matplotlib", "tf2_msgs", "ament_index_python", "numba", "tss_dynamics.jit",
+              "cProfile", "pstats")
 """(Numba takes 2-4 s to import: cdr compiles its one kernel on first use, so that the
-winch node, which encodes no node poses, starts without it.)"""
+winch node, which encodes no node poses, starts without it; the profiler only when
+``TSS_PROFILE_DIR`` asks for it.)"""
 #: Command-line modules, which defer the planner (CasADi) so that --help is instant.
 CLI_MODULES = {"cli.py", "bench.py", "convergence.py"}
 
