@@ -38,9 +38,15 @@ min_subscribers : int
 (:func:`tss_dynamics.horizon.clock_due`), and repeated every 0.5 s of wall time while
 waiting for a command.
 
+The model starts at the pay-out velocity of the winch's first plan on ``tss/plan`` at
+t = 0, as offline (``runner.run``: the law's velocity at t = 0), and publishes the state
+at t = 0 before the first command, so that a feedback winch can start from it
+(``winch.feedback.start_velocity: measured``); without a plan (commands alone, e.g.
+``./tss replay --resimulate``) it starts at the first command's velocity.
+
 Publishes ``clock``, ``tss/tether/state``, ``tss/tether/nodes``, ``tss/tether/markers``,
 ``tss/master/state``, ``tss/subsatellite/state``, ``tss/view_frame`` (and ``tf_static``);
-subscribes ``tss/winch/command``.  The names are relative: ``/tss/...`` and ``/clock`` in
+subscribes ``tss/winch/command`` and ``tss/plan``.  The names are relative: ``/tss/...`` and ``/clock`` in
 the root namespace, ``/<ns>/tss/...`` and ``/<ns>/clock`` in the namespace ``/<ns>``
 (``--ros-args -r __ns:=/<ns>``); each can be remapped with ``--ros-args -r``.
 """
@@ -51,12 +57,13 @@ import json
 import time
 from collections import Counter
 
+import numpy as np
 from rclpy.duration import Duration
 from rclpy.node import Node
 from rclpy.qos import QoSProfile
 from rosgraph_msgs.msg import Clock
 from geometry_msgs.msg import PoseArray, TransformStamped
-from tss_msgs.msg import SatelliteState, TetherState, WinchCommand
+from tss_msgs.msg import DeploymentProfile, SatelliteState, TetherState, WinchCommand
 from visualization_msgs.msg import MarkerArray
 
 from tss_common import ros
@@ -101,7 +108,8 @@ class DynamicsNode(Node):
         p = self.get_parameter
         self.scenario = load_scenario(p("scenario").value)
         self.model_name = p("model").value or self.scenario.model
-        self.model = None  # built on the first command: its velocity sets the initial state
+        self.model = None  # built at the first plan's (else the first command's) velocity at t = 0
+        self.plan_velocity = None   # the first plan's pay-out velocity at t = 0 [m/s]
         self.period = self.scenario.winch.control_period_s
         rate = p("publish_rate_hz").value or self.scenario.output.rate_hz
         self.publish_every = max(1, int(round(1.0 / (rate * self.period))))
@@ -120,6 +128,8 @@ class DynamicsNode(Node):
         # keyed by the bag's names; relative on the wire (ros.relative: in the node's namespace)
         self.pub = {topic: self.create_publisher(cls, ros.relative(topic), qos) for topic, cls in types.items()}
         self.cmd_sub = self.create_subscription(WinchCommand, ros.relative(ros.WINCH_COMMAND), self.on_command, qos)
+        self.plan_sub = self.create_subscription(DeploymentProfile, ros.relative(ros.PLAN), self.on_plan,
+                                                 ros.LATCHED_QOS)
         self.guard = guard_node(self, [ros.relative(t) for t in (ros.WINCH_COMMAND, *self.pub)])
         self.stats_written = False
         self.counts: Counter = Counter()
@@ -171,6 +181,12 @@ class DynamicsNode(Node):
         for k, velocity, acceleration in periods:
             self._store_command(k, velocity, acceleration)
 
+    def on_plan(self, msg: DeploymentProfile) -> None:
+        """The first plan's velocity at t = 0 starts the model (re-plans are the winch's)."""
+        if self.plan_velocity is None and len(msg.velocity):
+            self.plan_velocity = float(np.interp(0.0, msg.time, msg.velocity))
+            self.on_tick()
+
     def _store_command(self, k: int, velocity: float, acceleration: float) -> None:
         """Store the command of period k after the limit check: a non-finite or
         over-limit command is rejected, logged, and the winch holds the velocity it had
@@ -193,6 +209,8 @@ class DynamicsNode(Node):
         if not self.started:
             self._start(now)
             return
+        if self.model is None and self.plan_velocity is not None:
+            self._build_model(self.plan_velocity)   # and publish the state at t = 0
         deadline = now + TICK_BUDGET_S
         while not self.finished and self._step_one(now) and time.monotonic() < deadline:
             pass
@@ -208,7 +226,7 @@ class DynamicsNode(Node):
             self._take_queued()
         if self.k in self.commands:  # lockstep: the command stamped for this period
             self.current = self.commands.pop(self.k)
-        elif self.lockstep or self.model is None and not self.commands:
+        elif self.lockstep or self.k == 0 and not self.commands:
             self._wait_for_command(now)
             return False
         self.waiting_since = None
@@ -229,7 +247,7 @@ class DynamicsNode(Node):
 
     def _wait_for_command(self, now: float) -> None:
         """No command for period k yet: time out, or repeat the clock for late joiners."""
-        limit = self.first_timeout if self.model is None else self.timeout
+        limit = self.first_timeout if self.k == 0 else self.timeout
         if self.waiting_since is None:
             self.waiting_since = now
             self.waits += 1
@@ -240,7 +258,7 @@ class DynamicsNode(Node):
 
     # -- helpers -------------------------------------------------------------------
     def _timeout_reason(self, limit: float) -> str:
-        if self.model is None:
+        if self.k == 0:   # no command yet (the model may already stand, from the plan)
             return (f"no first winch command within {limit:g} s (first_command_timeout_s): the winch "
                     f"controller is not running or is still waiting for its plan")
         return (f"no winch command for t = {self.k * self.period:.3f} s within {limit:g} s "
@@ -262,7 +280,8 @@ class DynamicsNode(Node):
         self._publish_clock(0.0)
 
     def _build_model(self, initial_velocity: float) -> None:
-        """The model, started with the pay-out velocity of the first command (as offline)."""
+        """The model, started with the pay-out velocity at t = 0 ``initial_velocity``
+        [m/s] (the first plan's, else the first command's), and its state at t = 0."""
         self.model = make_model(self.scenario, self.model_name, initial_velocity=initial_velocity)
         self.wall_start = time.monotonic()
         self._publish_state()
