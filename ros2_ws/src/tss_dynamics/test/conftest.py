@@ -4,7 +4,9 @@ import numpy as np
 import pytest
 
 from tss_dynamics.banded import LDAB, band_to_dense
-from tss_dynamics.integrator import DOF_COORDINATE, HHTAlpha, assemble_system
+from tss_dynamics.assembly import DOF_COORDINATE, assemble_system
+from tss_dynamics.integrator import HHTAlpha
+from tss_dynamics.kernel_inputs import SystemOut, Vectors, Weights
 from tss_dynamics.tether import chain_workspace
 
 
@@ -16,7 +18,7 @@ def assert_newton_jacobian_matches_finite_differences(model, integrator, q0=None
     place of its coordinates when given (e.g. quaternions off the unit sphere)."""
     hht = HHTAlpha(integrator)
     h, al, be, ga = step_s, hht.alpha, hht.beta, hht.gamma
-    lay, dyn, n = model._lay, model._dyn, model.layout.size
+    dyn, n = model._dyn, model.layout.size
     q0 = model.q.copy() if q0 is None else np.asarray(q0, dtype=float)
     v0, a0 = model.qd.copy(), model.qdd.copy()
     ws = chain_workspace(len(model._gx))
@@ -30,10 +32,9 @@ def assert_newton_jacobian_matches_finite_differences(model, integrator, q0=None
         fin, fout, phi = np.zeros(n), np.zeros(n), np.zeros(n)
         ngp = np.zeros((model.layout.n_elements, len(model._gx)))
         ab = np.zeros((LDAB, n))
-        assemble_system(lay, q, v, a, model.lengths, 0.42, 0.01, model._tp, model._ti, model._gx,
-                        model._gw, model._fcode, model._fpar, model._kinds, model._bpar, 1.0,
-                        (1 + al) * be * h * h, (1 + al) * ga * h, 1 + al, True,
-                        fin, fout, phi, ab, ngp, ws)
+        wts = Weights(1.0, (1 + al) * be * h * h, (1 + al) * ga * h, 1 + al)
+        assemble_system(model._sys, Vectors(q, v, a), model.lengths, 0.42, 0.01, wts, True,
+                        SystemOut(fin, fout, phi, ab, ngp), ws)
         return np.where(coord, fin + (1 + al) * fout - al * fn, phi / (be * h * h)), ab
 
     z0 = np.where(coord, a0, q0)

@@ -33,8 +33,7 @@ def deployment(element_length, **initial):
 def tether_integrals(model, layout, vectors, lengths, v):
     out = np.zeros(8)
     q, qd = vectors[0], vectors[1]
-    chain_integrals(layout.node0, layout.n_nodes, q, qd, lengths, v, model._tp, model._ti,
-                    model._gx, model._gw, model._fcode, model._fpar, out)
+    chain_integrals(layout.kernel_layout(), q, qd, lengths, v, model._tether, model._field, out)
     return out
 
 
@@ -119,7 +118,7 @@ def test_merge_on_retrieval():
     lay, plain, lengths = merge_winch_element(model.layout, vecs, model.lengths,
                                               conserve_momentum=False)
     lay, fixed, lengths = merge_winch_element(model.layout, vecs, model.lengths, -0.1,
-                                              model._tp, model._ti, model._gx, model._gw)
+                                              model._tether)
     a_plain = tether_integrals(model, lay, plain, lengths, -0.1)
     a_fixed = tether_integrals(model, lay, fixed, lengths, -0.1)
     p_scale = model._tp[0] * model.deployed_length * 0.1

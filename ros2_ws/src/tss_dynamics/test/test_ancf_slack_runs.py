@@ -23,7 +23,7 @@ import pytest
 from tss_common.scenario import load_scenario
 from tss_dynamics.ancf import AncfModel
 from tss_dynamics.deployment import make_law
-from tss_dynamics.element import bending_measure
+from tss_dynamics.element_elastic import bending_measure
 
 T_OLD_FAILURE = 133.9
 

@@ -13,9 +13,12 @@ import numpy as np
 import pytest
 
 from tss_common.scenario import OrbitSettings, TetherSettings
-from tss_dynamics.element import (LAW_SYMMETRIC, LAW_TENSION_ONLY, LAW_TENSION_ONLY_GATED, axial_law, element_forces,
-                                  element_integrals, gauss_legendre_01, interpolate_node,
-                                  mass_matrix, shape_functions, tether_parameters)
+from tss_dynamics.element import (element_forces, element_integrals, gauss_legendre_01,
+                                  interpolate_node, mass_matrix, tether_parameters)
+from tss_dynamics.element_elastic import (LAW_SYMMETRIC, LAW_TENSION_ONLY, LAW_TENSION_ONLY_GATED,
+                                          axial_law)
+from tss_dynamics.element_shape import shape_functions
+from tss_dynamics.kernel_inputs import Field, TetherParams, Vectors
 from tss_dynamics.orbit import Orbit
 
 # the tether these element checks were written for (the pre-calibration defaults:
@@ -99,7 +102,8 @@ def test_constant_length_element_is_the_standard_ancf_cable():
 
     def energy(x):
         out = np.zeros(8)
-        element_integrals(x, np.zeros(12), l, 0.0, TP, TI, GX, GW, FCODE, FPAR, out)
+        element_integrals(x, np.zeros(12), l, 0.0, TetherParams(TP, TI, GX, GW),
+                          Field(FCODE, FPAR), out)
         return out[5] + out[6] + out[7]     # strain + bending + Hill potential
 
     grad = np.zeros(12)
@@ -275,7 +279,7 @@ def test_ale_kinematics_of_a_material_point():
     x = 4.5
     out = np.zeros((3, 6))
     xi = (x - x1_0) / (x2 - x1_0)
-    interpolate_node(e0, ed0, edd0, 0, x2 - x1_0, v0, vd, xi, out)
+    interpolate_node(Vectors(e0, ed0, edd0), 0, x2 - x1_0, v0, vd, xi, out)
     dt = 1e-4
     states = [material_state(s * dt, e0, ed0, edd0, x, x1_0, x2, v0, vd) for s in (-1, 0, 1)]
     for j in range(2):  # position, slope
@@ -301,7 +305,7 @@ def test_mass_flow_force_is_the_integral_of_the_material_acceleration():
     ref = np.zeros(12)
     out = np.zeros((3, 6))
     for xq, wq in zip(0.5 * (xg + 1), 0.5 * wg):
-        interpolate_node(e, ed, edd, 0, l, v, vd, xq, out)   # material r_ddot at xi
+        interpolate_node(Vectors(e, ed, edd), 0, l, v, vd, xq, out)   # material r_ddot at xi
         ref += tp[0] * l * wq * np.kron(hermite(xq, l), out[2, :3])
     np.testing.assert_allclose(f["inertia"] + f["force"], ref, rtol=1e-11,
                                atol=1e-13 * np.abs(ref).max())

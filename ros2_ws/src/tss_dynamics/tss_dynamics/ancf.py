@@ -57,18 +57,22 @@ import numpy as np
 from scipy.integrate import trapezoid
 
 from tss_common.planar_dumbbell import reduced_mass
+from tss_dynamics.assembly import (DOF_COORDINATE, DOF_MULTIPLIER, DOF_PRESCRIBED, DOF_ROTATION,
+                                   assemble_system, consistent_accelerations)
 from tss_dynamics.banded import LDAB
+from tss_dynamics.body_kernels import BP_FORCE, BP_MEMORY
 from tss_dynamics.dispersion import disturbance_spans
 from tss_dynamics.element import gauss_legendre_01, tether_parameters
-from tss_dynamics.integrator import (SNAP_FLOOR_FRACTION, DOF_COORDINATE, DOF_MULTIPLIER, DOF_PRESCRIBED, DOF_ROTATION, FP_ACMD, FP_TCMD, FP_VCMD, STATUS_FAILED, STATUS_INSERT,
-                                     STATUS_MERGE, STATUS_RETRIEVED, ST_ITERS, ST_JACOBIANS, ST_PHI, ST_PIVOTED, ST_REJECTED,
-                                     ST_STEPS, HHTAlpha, assemble_system,
-                                     consistent_accelerations, hht_steps)
+from tss_dynamics.integrator import HHTAlpha, controls, hht_steps
 from tss_dynamics.interface import (BodyState, Probe, Snapshot, SolverFailure, TetherModel,
                                     check_advance, relative_angles)
 from tss_dynamics.jit import njit
+from tss_dynamics.kernel_inputs import (ST_ITERS, ST_JACOBIANS, ST_PHI, ST_PIVOTED, ST_REJECTED,
+                                        ST_STEPS, STATUS_FAILED, STATUS_INSERT, STATUS_MERGE,
+                                        STATUS_RETRIEVED, Factorisation, Field, State, System,
+                                        SystemOut, TetherParams, Vectors, Weights)
 from tss_dynamics.orbit import Orbit
-from tss_dynamics.satellite import BP_FORCE, make_body
+from tss_dynamics.satellite import make_body
 from tss_dynamics.tether import (MIN_WINCH_LENGTH_M, Layout, chain_integrals, chain_workspace,
                                  gauss_point_strains, initial_lengths, merge_winch_element,
                                  split_winch_element, unstretch_slopes)
@@ -202,18 +206,15 @@ class AncfModel(TetherModel):
         self._tp, self._ti = tether_parameters(ts)
         self._gx, self._gw = gauss_legendre_01(ts.gauss_points)
         self._fcode, self._fpar = self.orbit.kernel_parameters()
+        self._tether = TetherParams(self._tp, self._ti, self._gx, self._gw)
+        self._field = Field(int(self._fcode), self._fpar)
         self._kinds = np.array([self.master.kind, self.subsatellite.kind], dtype=np.int64)
         self._bpar = np.vstack([self.master.parameters(), self.subsatellite.parameters()])
         # the disturbance at t = 0, so that the initial accelerations are consistent with it
         self._bpar[1, BP_FORCE:BP_FORCE + 3] = disturbance_spans(
             scenario.dispersion.disturbance, scenario.orbit.altitude_m, 0.0, 0.0)[0][1]
-        self._ip = np.array([self._fcode, self._kinds[0], self._kinds[1],
-                             self.integrator.max_iterations,
-                             self.integrator.jacobian_reuse_steps], dtype=np.int64)
-        self._fp = np.array([self.integrator.alpha, self.integrator.tolerance,
-                             ts.insert_length_m, ts.merge_length_m, 0.5 * MIN_WINCH_LENGTH_M,
-                             0.0, 0.0, 0.0, self.integrator.max_tension_change,
-                             SNAP_FLOOR_FRACTION * self.integrator.step])
+        self._ctl = controls(self.integrator, ts.insert_length_m, ts.merge_length_m,
+                             0.5 * MIN_WINCH_LENGTH_M)
         self._stats = np.zeros(8)
         self._ws = chain_workspace(len(self._gx))   # residual-only evaluations: no tables
         v0 = _initial_velocity(scenario) if initial_velocity is None else float(initial_velocity)
@@ -317,9 +318,14 @@ class AncfModel(TetherModel):
 
     def _new_factor_storage(self):
         n = self.layout.size
-        self._ab = np.zeros((LDAB, n))
-        self._ipiv = np.zeros(n, dtype=np.int64)
-        self._jinfo = np.zeros(12)
+        self._fac = Factorisation(np.zeros((LDAB, n)), np.zeros(n, dtype=np.int64), np.zeros(12))
+
+    def _new_system(self):
+        """Slot codes and the kernels' system description of the current layout."""
+        self._dyn = self._dof_codes()
+        self._lay = self.layout.kernel_layout()
+        self._sys = System(self._lay, self._dyn, self._tether, self._field, self._kinds,
+                           self._bpar)
 
     def _ngp(self):
         return np.zeros((self.layout.n_elements, len(self._gx)))
@@ -338,19 +344,18 @@ class AncfModel(TetherModel):
     def _reinitialise_accelerations(self):
         lay = self.layout
         self._new_factor_storage()
-        self._dyn = self._dof_codes()
-        self._lay = lay.kernel_array()
-        info = consistent_accelerations(self._lay, self._dyn, self.q, self.qd, self.qdd,
-                                        self.lengths, self._v, self._vd, self._tp, self._ti,
-                                        self._gx, self._gw, self._fcode, self._fpar,
-                                        self._kinds, self._bpar, self.fn, self._ngp())
+        self._new_system()
+        info = consistent_accelerations(
+            self._sys, State(self.q, self.qd, self.qdd, self.fn, self.lengths, self._ngp()),
+            self._v, self._vd)
         if info != 0:
             raise SolverFailure(f"singular system at t = {self._t:.6g} s (pivot {info}) "
                                 "while computing consistent accelerations")
         # integrator memory of the rigid bodies: alpha times the true accelerations
         for k, (body, off) in enumerate(((self.master, lay.master), (self.subsatellite, lay.sub))):
             if body.rigid:
-                self._bpar[k, 8:12] = self.integrator.alpha * self.qdd[off + 3:off + 7]
+                self._bpar[k, BP_MEMORY:BP_MEMORY + 4] = (self.integrator.alpha
+                                                          * self.qdd[off + 3:off + 7])
         self._ngp_state = self._evaluate()[2]
 
     def _evaluate(self):
@@ -359,10 +364,9 @@ class AncfModel(TetherModel):
         n = lay.size
         fin, fout, phi = np.zeros(n), np.zeros(n), np.zeros(n)
         ngp = self._ngp()
-        assemble_system(self._lay, self.q, self.qd, self.qdd, self.lengths, self._v, self._vd,
-                        self._tp, self._ti, self._gx, self._gw, self._fcode, self._fpar,
-                        self._kinds, self._bpar, 1.0, 0.0, 0.0, 1.0, False,
-                        fin, fout, phi, np.zeros((LDAB, 1)), ngp, self._ws)
+        assemble_system(self._sys, Vectors(self.q, self.qd, self.qdd), self.lengths, self._v,
+                        self._vd, Weights(1.0, 0.0, 0.0, 1.0), False,
+                        SystemOut(fin, fout, phi, np.zeros((LDAB, 1)), ngp), self._ws)
         return fout, phi, ngp
 
     def _remesh(self, status: int):
@@ -377,13 +381,12 @@ class AncfModel(TetherModel):
             seen = max(float(gauss_point_strains(self.layout, self.q, self.lengths, self._gx,
                                                  k).max()) for k in (0, 1))
             lay, vecs, lengths = merge_winch_element(
-                self.layout, vecs, self.lengths, self._v, self._tp, self._ti, self._gx,
-                self._gw, conserve_momentum=not self._ts.tension_ignored, max_strain=seen)
+                self.layout, vecs, self.lengths, self._v, self._tether,
+                conserve_momentum=not self._ts.tension_ignored, max_strain=seen)
             self.merges += 1
         self.layout, self.lengths = lay, lengths
         self.q, self.qd, self.qdd = vecs
-        self._dyn = self._dof_codes()
-        self._lay = lay.kernel_array()
+        self._new_system()
         self._new_factor_storage()
         fout, _, ngp = self._evaluate()
         self.fn = np.where(self._dyn == DOF_COORDINATE, fout, 0.0)
@@ -419,8 +422,8 @@ class AncfModel(TetherModel):
         """
         check_advance(self._t, t_end, velocity, acceleration, _TIME_EPS)
         t_cmd = self._t
-        fp = self._fp
-        fp[FP_TCMD], fp[FP_VCMD], fp[FP_ACMD] = t_cmd, float(velocity), float(acceleration)
+        self._ctl = self._ctl._replace(t_cmd=float(t_cmd), v_cmd=float(velocity),
+                                       a_cmd=float(acceleration))
         self._v = float(velocity)
         self._vd = float(acceleration)
         for t_stop, force in disturbance_spans(self.scenario.dispersion.disturbance,
@@ -430,7 +433,6 @@ class AncfModel(TetherModel):
 
     def _integrate(self, t_end, velocity, acceleration, t_cmd):
         """HHT steps to ``t_end`` under the command set by :meth:`advance` at ``t_cmd``."""
-        fp = self._fp
         h_nom = self.integrator.step
         while t_end - self._t > _TIME_EPS:
             remaining = t_end - self._t
@@ -440,10 +442,8 @@ class AncfModel(TetherModel):
             nrun = n if h_try >= h_nom else min(n, 4)
             t0 = self._t
             ngp = self._ngp_state
-            status = hht_steps(self._lay, self._dyn, self.q, self.qd, self.qdd, self.fn,
-                               self.lengths, t0, h, nrun, self._tp, self._ti, self._gx,
-                               self._gw, self._fpar, self._bpar, self._ip, fp, self._stats, ngp,
-                               self._ab, self._ipiv, self._jinfo)
+            state = State(self.q, self.qd, self.qdd, self.fn, self.lengths, ngp)
+            status = hht_steps(self._sys, state, t0, h, nrun, self._ctl, self._fac, self._stats)
             done = int(self._stats[ST_STEPS])
             self._t = t_end if done == n else t0 + done * h
             self._v = velocity + acceleration * (self._t - t_cmd)
@@ -563,8 +563,8 @@ class AncfModel(TetherModel):
         """
         lay = self.layout
         out = np.zeros(8)
-        chain_integrals(lay.node0, lay.n_nodes, self.q, self.qd, self.lengths, self._v,
-                        self._tp, self._ti, self._gx, self._gw, self._fcode, self._fpar, out)
+        chain_integrals(self._lay, self.q, self.qd, self.lengths, self._v, self._tether,
+                        self._field, out)
         mom = out[1:4].copy()
         kin, pot = out[4], out[7]
         for body, off in ((self.master, lay.master), (self.subsatellite, lay.sub)):

@@ -1,8 +1,8 @@
 """Numba set-up of the ANCF kernels: ``njit`` with an on-disk cache keyed by their sources.
 
 Numba's cache invalidates a compiled function only when *its own* source file changes.
-The ANCF kernels call each other across modules (``integrator`` -> ``tether`` ->
-``element`` -> ``orbit``), so after an edit of ``element.py`` a cached ``tether``
+The ANCF kernels call each other across modules (``integrator`` -> ``hht_step`` ->
+``assembly`` -> ``tether`` -> ``element`` -> ``orbit``), so after an edit of ``element.py`` a cached ``tether``
 function would silently keep the old element code.  :func:`njit` here caches every
 kernel in a directory named after a hash of all kernel sources (and the Numba
 version), so any change to any of them starts a fresh cache.  The base directory is
@@ -19,8 +19,10 @@ from pathlib import Path
 
 import numba
 
-KERNEL_MODULES = ("jit.py", "orbit.py", "element.py", "tether.py", "satellite.py",
-                  "banded.py", "integrator.py", "lumped_bending.py")
+KERNEL_MODULES = ("jit.py", "kernel_inputs.py", "orbit.py", "element_shape.py",
+                  "element_elastic.py", "element_constant.py", "element.py", "tether.py",
+                  "body_kernels.py", "banded.py", "assembly.py", "hht_step.py", "integrator.py",
+                  "lumped_bending.py")
 """Source files whose Numba functions call each other (the cache key)."""
 
 

@@ -25,8 +25,10 @@ import numpy as np
 from tss_dynamics.jit import njit
 
 from tss_dynamics.banded import KV
-from tss_dynamics.element import (constant_element_kernel, constant_tables, element_integrals,
-                                  element_kernel, element_workspace, interpolate_node)
+from tss_dynamics.element import element_integrals, element_kernel, element_workspace, interpolate_node
+from tss_dynamics.element_constant import constant_element_kernel, constant_tables
+from tss_dynamics.kernel_inputs import (TP_RHOA, ChainWorkspace, ConstantTables, ElementOut, Field,
+                                        KernelLayout, Vectors)
 
 NODE_DOF = 6
 MIN_WINCH_LENGTH_M = 0.01
@@ -73,12 +75,9 @@ class Layout:
         return Layout(n_nodes, self.master_block, self.sub_block,
                       self.master_coords, self.sub_coords)
 
-    def kernel_array(self) -> np.ndarray:
-        """Integer description for the kernels:
-        ``[master, master_coords, lam_master, node0, n_nodes, lam_sub, sub, sub_coords, size]``."""
-        return np.array([self.master, self.master_coords, self.lam_master, self.node0,
-                         self.n_nodes, self.lam_sub, self.sub, self.sub_coords, self.size],
-                        dtype=np.int64)
+    def kernel_layout(self) -> KernelLayout:
+        """The slots for the kernels (:class:`~tss_dynamics.kernel_inputs.KernelLayout`)."""
+        return KernelLayout(*(int(getattr(self, name)) for name in KernelLayout._fields))
 
     def dynamic_mask(self) -> np.ndarray:
         """True where the slot is a coordinate, False where it is a multiplier."""
@@ -94,79 +93,76 @@ class Layout:
         return vec[self.node0:self.lam_sub].reshape(self.n_nodes, NODE_DOF)
 
 
-def chain_workspace(n_gauss: int) -> tuple:
-    """Scratch arrays of :func:`assemble_chain` (allocated once, reused every step).
-
-    ``(w4, v3, m3, h6, x6, fe, je, ng, tab, m4, j0, tinfo)``: the element scratch of
-    :func:`tss_dynamics.element.element_workspace`, the tables of
-    :func:`tss_dynamics.element.constant_tables` and ``tinfo = [tables valid,
-    their element length (m)]``.
-    """
-    w4, v3, m3, h6, x6, fe, je, ng = element_workspace(n_gauss)
-    return (w4, v3, m3, h6, x6, np.zeros((2, 12)), je, ng, np.zeros((n_gauss, 3, 4)),
-            np.zeros((5, 4)), np.zeros((12, 12)), np.zeros(2))
+@njit(cache=True)
+def chain_workspace(n_gauss):
+    """Scratch arrays of :func:`assemble_chain` (allocated once, reused every step; also
+    called inside Numba code)."""
+    return ChainWorkspace(element_workspace(),
+                          ElementOut(np.zeros(12), np.zeros(12), np.empty((12, 12)),
+                                     np.empty(max(n_gauss, 1))),
+                          ConstantTables(np.zeros((n_gauss, 3, 4)), np.zeros((5, 4)),
+                                         np.zeros((12, 12))),
+                          np.zeros(2))
 
 
 @njit(cache=True)
-def prepare_tables(ws, l_c, tp, gx, gw, fcode, fpar, cM, cK, cC):
+def prepare_tables(ws, l_c, tether, field, wts):
     """Fill the constant-element tables of a workspace for length ``l_c`` [m] and the
-    Jacobian weights ``cM, cK, cC`` (see :func:`tss_dynamics.element.constant_tables`)."""
-    tinfo = ws[11]
-    ok = constant_tables(l_c, tp, gx, gw, fcode, fpar, cM, cK, cC, ws[8], ws[9], ws[10])
-    tinfo[0] = 1.0 if ok else 0.0
-    tinfo[1] = l_c
+    Jacobian weights ``wts`` (see :func:`tss_dynamics.element_constant.constant_tables`)."""
+    ok = constant_tables(l_c, tether, field, wts, ws.tables)
+    ws.tinfo[0] = 1.0 if ok else 0.0
+    ws.tinfo[1] = l_c
 
 
 @njit(cache=True)
-def assemble_chain(node0, n_nodes, q, qd, qdd, lengths, v, vd, tp, ti, gx, gw,
-                   fcode, fpar, cM, cK, cC, want_jac, fin, fout, ab, ngp, ws):
+def assemble_chain(lay, vec, lengths, v, vd, tether, field, wts, want_jac, out, ws):
     """Add every element's forces (and Jacobian) to the system vectors (physics.md §3).
 
     Parameters
     ----------
-    node0, n_nodes : int
+    lay : KernelLayout
         Offset of node 0 in the system vector and number of nodes.
-    q, qd, qdd : ndarray
+    vec : Vectors
         System coordinates, rates and second rates.
     lengths : ndarray, shape (n_nodes - 1,)
         Element lengths, winch element first [m].
     v, vd : float
         Pay-out velocity [m/s] and its rate [m/s^2] (act on element 0 only).
-    tp, ti, gx, gw, fcode, fpar :
+    tether, field : TetherParams, Field
         Tether, quadrature and orbit parameters (see
         :func:`tss_dynamics.element.element_kernel`).
-    cM, cK, cC : float
+    wts : Weights
         Jacobian weights.
     want_jac : bool
-    fin, fout : ndarray
-        System inertial and force vectors, added to.
-    ab : ndarray
-        Band storage (:mod:`tss_dynamics.banded`), added to when ``want_jac``.
-    ngp : ndarray, shape (n_nodes - 1, n_gauss)
-        Output: axial force at every Gauss point [N].
-    ws : tuple
+    out : SystemOut
+        System inertial and force vectors ``fin``, ``fout`` and the band storage ``ab``
+        (:mod:`tss_dynamics.banded`, when ``want_jac``), added to; ``ngp``, shape
+        ``(n_nodes - 1, n_gauss)``: the axial force at every Gauss point [N].
+    ws : ChainWorkspace
         :func:`chain_workspace`, with tables from :func:`prepare_tables` for the same
-        ``cM, cK, cC`` (else every element takes the general kernel).
+        weights (else every element takes the general kernel).
     """
-    w4, v3, m3, h6, x6, fe, je, ng, tab, m4, j0, tinfo = ws
-    nq = gx.shape[0]
+    # every structure is unpacked once here, none in the loop (each extraction of an
+    # array from a tuple is reference-counted)
+    fin, fout, _, ab, ngp = out
+    scr, eout, tables, tinfo = ws
+    fe_in, fe_out, je, ng = eout
+    nq = tether.gx.shape[0]
     fast_ok = tinfo[0] != 0.0
     l_c = tinfo[1]
-    for k in range(n_nodes - 1):
-        b = node0 + 6 * k
-        fe_in = fe[0]
-        fe_out = fe[1]
+    for k in range(lay.n_nodes - 1):
+        b = lay.node0 + 6 * k
         if k > 0 and fast_ok and abs(lengths[k] - l_c) <= 1e-9 * l_c:
-            constant_element_kernel(q, qd, qdd, b, tp, ti, gw, l_c, fcode, fpar, tab, m4, j0,
-                                    cK, cC, want_jac, w4, v3, m3, h6, x6, fe_in, fe_out, je, ng)
+            constant_element_kernel(vec, b, l_c, tether, field, tables, wts, want_jac, scr,
+                                    eout)
         else:
             vk = v if k == 0 else 0.0
             vdk = vd if k == 0 else 0.0
-            element_kernel(q, qd, qdd, b, lengths[k], vk, vdk, tp, ti, gx, gw, fcode, fpar,
-                           cM, cK, cC, want_jac, w4, v3, m3, h6, x6, fe_in, fe_out, je, ng)
+            element_kernel(vec, b, lengths[k], vk, vdk, tether, field, wts, want_jac, scr,
+                           eout)
         for i in range(12):
-            fin[b + i] += fe[0, i]
-            fout[b + i] += fe[1, i]
+            fin[b + i] += fe_in[i]
+            fout[b + i] += fe_out[i]
         for i in range(nq):
             ngp[k, i] = ng[i]
         if want_jac:
@@ -177,8 +173,9 @@ def assemble_chain(node0, n_nodes, q, qd, qdd, lengths, v, vd, tp, ti, gx, gw,
 
 
 @njit(cache=True)
-def chain_integrals(node0, n_nodes, q, qd, lengths, v, tp, ti, gx, gw, fcode, fpar, out):
-    """Sum of :func:`tss_dynamics.element.element_integrals` over the chain.
+def chain_integrals(lay, q, qd, lengths, v, tether, field, out):
+    """Sum of :func:`tss_dynamics.element.element_integrals` over the chain
+    (``lay``: :class:`~tss_dynamics.kernel_inputs.KernelLayout`).
 
     ``out`` (8,): ``[mass, px, py, pz, kinetic, strain, bending, hill potential]``
     [kg, kg m/s, J].
@@ -186,10 +183,10 @@ def chain_integrals(node0, n_nodes, q, qd, lengths, v, tp, ti, gx, gw, fcode, fp
     tmp = np.empty(8)
     for i in range(8):
         out[i] = 0.0
-    for k in range(n_nodes - 1):
-        b = node0 + 6 * k
+    for k in range(lay.n_nodes - 1):
+        b = lay.node0 + 6 * k
         element_integrals(q[b:b + 12], qd[b:b + 12], lengths[k], v if k == 0 else 0.0,
-                          tp, ti, gx, gw, fcode, fpar, tmp)
+                          tether, field, tmp)
         for i in range(8):
             out[i] += tmp[i]
 
@@ -254,7 +251,7 @@ def split_winch_element(layout: Layout, vectors, lengths, element_length_m, v, v
     b = layout.node0
     xi = (l0 - element_length_m) / l0
     node = np.empty((3, NODE_DOF))
-    interpolate_node(q, qd, qdd, b, l0, v, vd, xi, node)
+    interpolate_node(Vectors(q, qd, qdd), b, l0, v, vd, xi, node)
     new_layout = layout.resized(layout.n_nodes + 1)
     out = []
     cut = layout.node0 + NODE_DOF   # after node 0
@@ -272,7 +269,8 @@ def gauss_point_strains(layout: Layout, q, lengths, gx, element: int = 0) -> np.
     strains = np.empty(len(gx))
     b = layout.node0 + NODE_DOF * element
     for k, xi in enumerate(gx):
-        interpolate_node(q, zero, zero, b, float(lengths[element]), 0.0, 0.0, float(xi), out)
+        interpolate_node(Vectors(q, zero, zero), b, float(lengths[element]), 0.0, 0.0,
+                         float(xi), out)
         strains[k] = np.linalg.norm(out[0, 3:6]) - 1.0
     return strains
 
@@ -319,8 +317,8 @@ def unstretch_slopes(layout: Layout, q, nodes, max_strain: float) -> int:
     return changed
 
 
-def merge_winch_element(layout: Layout, vectors, lengths, v=0.0, tp=None, ti=None, gx=None,
-                        gw=None, conserve_momentum=True, max_strain=None):
+def merge_winch_element(layout: Layout, vectors, lengths, v=0.0, tether=None,
+                        conserve_momentum=True, max_strain=None):
     """Merge the winch element with its neighbour by removing node 1.
 
     The merged cubic goes through node 0 and node 2; the tether's mass is kept exactly.
@@ -330,7 +328,7 @@ def merge_winch_element(layout: Layout, vectors, lengths, v=0.0, tp=None, ti=Non
     the momentum correction, so that the merged cubic cannot hand a slack tether a
     stretch the discrete tether did not carry (a spurious snap); a taut tether meets
     the cap.
-    With ``conserve_momentum`` (and ``tp, ti, gx, gw`` given) the rate of the exit slope
+    With ``conserve_momentum`` (and ``tether`` given) the rate of the exit slope
     ``r0'`` is corrected so that the linear momentum of the merged element (material
     velocity ``S e_dot + S_dot e``) equals that of the two elements it replaces: it
     enters the momentum only through ``int rhoA S_2 dx = rhoA l^2 / 12``, so
@@ -346,7 +344,7 @@ def merge_winch_element(layout: Layout, vectors, lengths, v=0.0, tp=None, ti=Non
         Element lengths [m].
     v : float
         Pay-out velocity [m/s] (negative on retrieval).
-    tp, ti, gx, gw : ndarray, optional
+    tether : TetherParams, optional
         Tether and quadrature parameters (needed for ``conserve_momentum``).
     conserve_momentum : bool
     max_strain : float, optional
@@ -365,18 +363,18 @@ def merge_winch_element(layout: Layout, vectors, lengths, v=0.0, tp=None, ti=Non
     new_layout = layout.resized(layout.n_nodes - 1)
     if max_strain is not None:
         unstretch_slopes(new_layout, out[0], (0, 1), max_strain)
-    if conserve_momentum and tp is not None:
+    if conserve_momentum and tether is not None:
         q, qd = vectors[0], vectors[1]
         b = layout.node0
         tmp = np.zeros(8)
-        zero = np.zeros(6)
+        no_field = Field(2, np.zeros(6))    # uniform, zero: momentum only
         p_old = np.zeros(3)
         for k, vk in ((0, v), (1, 0.0)):
             element_integrals(q[b + 6 * k:b + 6 * k + 12], qd[b + 6 * k:b + 6 * k + 12],
-                              float(lengths[k]), vk, tp, ti, gx, gw, 2, zero, tmp)
+                              float(lengths[k]), vk, tether, no_field, tmp)
             p_old += tmp[1:4]
         element_integrals(out[0][b:b + 12], out[1][b:b + 12], float(new_lengths[0]), v,
-                          tp, ti, gx, gw, 2, zero, tmp)
+                          tether, no_field, tmp)
         l = float(new_lengths[0])
-        out[1][b + 3:b + 6] += 12.0 * (p_old - tmp[1:4]) / (tp[0] * l * l)
+        out[1][b + 3:b + 6] += 12.0 * (p_old - tmp[1:4]) / (tether.tp[TP_RHOA] * l * l)
     return new_layout, out, new_lengths
