@@ -21,7 +21,8 @@ import numba
 
 KERNEL_MODULES = ("jit.py", "kernel_inputs.py", "orbit.py", "element_shape.py",
                   "element_elastic.py", "element_constant.py", "element.py", "tether.py",
-                  "body_kernels.py", "banded.py", "assembly.py", "hht_step.py", "integrator.py")
+                  "body_kernels.py", "banded.py", "assembly.py", "hht_step.py", "integrator.py",
+                  "kernel_entry.py")
 """Source files whose Numba functions call each other (the cache key)."""
 
 
