@@ -60,10 +60,11 @@ from tss_dynamics.banded import LDAB
 from tss_dynamics.dispersion import disturbance_spans
 from tss_dynamics.element import gauss_legendre_01, tether_parameters
 from tss_dynamics.assembly import (DOF_COORDINATE, DOF_MULTIPLIER, DOF_PRESCRIBED, DOF_ROTATION,
-                                   assemble_system, consistent_accelerations)
+                                   consistent_accelerations)
 from tss_dynamics.body_kernels import BP_FORCE, BP_MEMORY
-from tss_dynamics.integrator import HHTAlpha, controls, hht_steps
+from tss_dynamics.integrator import HHTAlpha, controls
 from tss_dynamics.jit import njit
+from tss_dynamics.kernel_entry import assemble_system_entry, hht_steps_entry, plain
 from tss_dynamics.interface import (BodyState, Probe, Snapshot, SolverFailure, TetherModel,
                                     check_advance, relative_angles)
 from tss_dynamics.orbit import Orbit
@@ -71,7 +72,7 @@ from tss_dynamics.planar_dumbbell import reduced_mass
 from tss_dynamics.kernel_inputs import (ST_ITERS, ST_JACOBIANS, ST_PHI, ST_PIVOTED, ST_REJECTED,
                                         ST_STEPS, STATUS_FAILED, STATUS_INSERT, STATUS_MERGE,
                                         STATUS_RETRIEVED, Factorisation, Field, State, System,
-                                        SystemOut, TetherParams, Vectors, Weights)
+                                        TetherParams)
 from tss_dynamics.satellite import make_body
 from tss_dynamics.tether import (MIN_WINCH_LENGTH_M, Layout, chain_integrals, chain_workspace,
                                  gauss_point_strains, initial_lengths, merge_winch_element,
@@ -215,8 +216,10 @@ class AncfModel(TetherModel):
             scenario.dispersion.disturbance, scenario.orbit.altitude_m, 0.0, 0.0)[0][1]
         self._ctl = controls(self.integrator, ts.insert_length_m, ts.merge_length_m,
                              0.5 * MIN_WINCH_LENGTH_M)
+        self._ctl_plain = plain(self._ctl)
         self._stats = np.zeros(8)
-        self._ws = chain_workspace(len(self._gx))   # residual-only evaluations: no tables
+        # residual-only evaluations: no tables; plain tuples for the kernel entry points
+        self._ws_plain = plain(chain_workspace(len(self._gx)))
         v0 = _initial_velocity(scenario) if initial_velocity is None else float(initial_velocity)
         if not math.isfinite(v0):
             raise ValueError(f"initial pay-out velocity must be finite, got {v0}")
@@ -319,6 +322,7 @@ class AncfModel(TetherModel):
     def _new_factor_storage(self):
         n = self.layout.size
         self._fac = Factorisation(np.zeros((LDAB, n)), np.zeros(n, dtype=np.int64), np.zeros(12))
+        self._fac_plain = plain(self._fac)
 
     def _new_system(self):
         """Slot codes and the kernels' system description of the current layout."""
@@ -326,6 +330,7 @@ class AncfModel(TetherModel):
         self._lay = self.layout.kernel_layout()
         self._sys = System(self._lay, self._dyn, self._tether, self._field, self._kinds,
                            self._bpar)
+        self._sys_plain = plain(self._sys)
 
     def _ngp(self):
         return np.zeros((self.layout.n_elements, len(self._gx)))
@@ -364,9 +369,9 @@ class AncfModel(TetherModel):
         n = lay.size
         fin, fout, phi = np.zeros(n), np.zeros(n), np.zeros(n)
         ngp = self._ngp()
-        assemble_system(self._sys, Vectors(self.q, self.qd, self.qdd), self.lengths, self._v,
-                        self._vd, Weights(1.0, 0.0, 0.0, 1.0), False,
-                        SystemOut(fin, fout, phi, np.zeros((LDAB, 1)), ngp), self._ws)
+        assemble_system_entry(self._sys_plain, (self.q, self.qd, self.qdd), self.lengths,
+                              self._v, self._vd, (1.0, 0.0, 0.0, 1.0), False,
+                              (fin, fout, phi, np.zeros((LDAB, 1)), ngp), self._ws_plain)
         return fout, phi, ngp
 
     def _remesh(self, status: int):
@@ -424,6 +429,7 @@ class AncfModel(TetherModel):
         t_cmd = self._t
         self._ctl = self._ctl._replace(t_cmd=float(t_cmd), v_cmd=float(velocity),
                                        a_cmd=float(acceleration))
+        self._ctl_plain = plain(self._ctl)
         self._v = float(velocity)
         self._vd = float(acceleration)
         for t_stop, force in disturbance_spans(self.scenario.dispersion.disturbance,
@@ -442,8 +448,9 @@ class AncfModel(TetherModel):
             nrun = n if h_try >= h_nom else min(n, 4)
             t0 = self._t
             ngp = self._ngp_state
-            state = State(self.q, self.qd, self.qdd, self.fn, self.lengths, ngp)
-            status = hht_steps(self._sys, state, t0, h, nrun, self._ctl, self._fac, self._stats)
+            state = (self.q, self.qd, self.qdd, self.fn, self.lengths, ngp)    # a plain State
+            status = hht_steps_entry(self._sys_plain, state, t0, h, nrun, self._ctl_plain,
+                                     self._fac_plain, self._stats)
             done = int(self._stats[ST_STEPS])
             self._t = t_end if done == n else t0 + done * h
             self._v = velocity + acceleration * (self._t - t_cmd)
