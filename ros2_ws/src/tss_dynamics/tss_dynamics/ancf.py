@@ -429,7 +429,7 @@ class AncfModel(TetherModel):
         t_cmd = self._t
         self._ctl = self._ctl._replace(t_cmd=float(t_cmd), v_cmd=float(velocity),
                                        a_cmd=float(acceleration))
-        self._ctl_plain = plain(self._ctl)
+        self._ctl_plain = tuple(self._ctl)      # = plain(): Controls holds scalars only
         self._v = float(velocity)
         self._vd = float(acceleration)
         for t_stop, force in disturbance_spans(self.scenario.dispersion.disturbance,
