@@ -6,6 +6,7 @@ import inspect
 import numpy as np
 import pytest
 
+from tss_common.scenario import load_scenario
 from tss_dynamics.ancf import AncfModel
 from tss_dynamics.assembly import assemble_system
 from tss_dynamics.banded import LDAB
@@ -14,8 +15,7 @@ from tss_dynamics.kernel_entry import (as_system, as_workspace, assemble_system_
                                        hht_steps_entry, plain)
 from tss_dynamics.kernel_inputs import (ST_STEPS, STATUS_DONE, Factorisation, State, SystemOut,
                                         Vectors, Weights)
-from tss_dynamics.scenario import load_scenario
-from tss_dynamics.tether import chain_workspace
+from tss_dynamics.tether import MIN_WINCH_LENGTH_M, chain_workspace
 
 
 @pytest.fixture(scope="module")
@@ -116,3 +116,16 @@ def test_entry_assembly_is_the_named_assembly_bit_for_bit(model):
     for x, y in zip(*outs):
         assert np.array_equal(x, y)
     assert np.abs(outs[0].fout).max() > 0.0
+
+
+def test_advance_passes_the_controls_with_the_winch_command_of_the_call():
+    """The plain Controls an advance hands to the kernel is ``controls(...)`` with the
+    call's winch law in its three fields (AncfModel rebuilds it around them instead of
+    ``Controls._replace``)."""
+    m = AncfModel(load_scenario("smoke"), initial_velocity=0.72)
+    m.advance(0.1, 0.7, -0.2)
+    ts = m.scenario.tether
+    expected = controls(m.integrator, ts.insert_length_m, ts.merge_length_m,
+                        0.5 * MIN_WINCH_LENGTH_M)._replace(t_cmd=0.0, v_cmd=0.7, a_cmd=-0.2)
+    assert m._ctl_plain == tuple(expected)
+    assert [type(x) for x in m._ctl_plain] == [type(x) for x in expected]

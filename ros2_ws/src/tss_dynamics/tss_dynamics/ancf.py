@@ -70,8 +70,8 @@ from tss_dynamics.jit import njit
 from tss_dynamics.kernel_entry import assemble_system_entry, hht_steps_entry, plain
 from tss_dynamics.kernel_inputs import (ST_ITERS, ST_JACOBIANS, ST_PHI, ST_PIVOTED, ST_REJECTED,
                                         ST_STEPS, STATUS_FAILED, STATUS_INSERT, STATUS_MERGE,
-                                        STATUS_RETRIEVED, Factorisation, Field, State, System,
-                                        TetherParams)
+                                        STATUS_RETRIEVED, Controls, Factorisation, Field, State,
+                                        System, TetherParams)
 from tss_dynamics.orbit import Orbit
 from tss_dynamics.satellite import make_body
 from tss_dynamics.tether import (MIN_WINCH_LENGTH_M, Layout, chain_integrals, chain_workspace,
@@ -79,6 +79,8 @@ from tss_dynamics.tether import (MIN_WINCH_LENGTH_M, Layout, chain_integrals, ch
                                  split_winch_element, unstretch_slopes)
 
 _TIME_EPS = 1e-9
+_CTL_WINCH = Controls._fields.index("t_cmd")
+"""Slot of the winch law ``(t_cmd, v_cmd, a_cmd)`` in :class:`~tss_dynamics.kernel_inputs.Controls`."""
 
 
 def _initial_velocity(scenario) -> float:
@@ -214,9 +216,13 @@ class AncfModel(TetherModel):
         # the disturbance at t = 0, so that the initial accelerations are consistent with it
         self._bpar[1, BP_FORCE:BP_FORCE + 3] = disturbance_spans(
             scenario.dispersion.disturbance, scenario.orbit.altitude_m, 0.0, 0.0)[0][1]
-        self._ctl = controls(self.integrator, ts.insert_length_m, ts.merge_length_m,
-                             0.5 * MIN_WINCH_LENGTH_M)
-        self._ctl_plain = plain(self._ctl)
+        ctl = plain(controls(self.integrator, ts.insert_length_m, ts.merge_length_m,
+                             0.5 * MIN_WINCH_LENGTH_M))
+        # the winch command's three fields change at every advance: the plain Controls is
+        # rebuilt from the fixed fields around them (Controls._replace cost 5-15 us per
+        # advance, up to 15 % of a taut benchmark's CPU)
+        self._ctl_head, self._ctl_tail = ctl[:_CTL_WINCH], ctl[_CTL_WINCH + 3:]
+        self._ctl_plain = ctl
         self._stats = np.zeros(8)
         # residual-only evaluations: no tables; plain tuples for the kernel entry points
         self._ws_plain = plain(chain_workspace(len(self._gx)))
@@ -427,9 +433,8 @@ class AncfModel(TetherModel):
         """
         check_advance(self._t, t_end, velocity, acceleration, _TIME_EPS)
         t_cmd = self._t
-        self._ctl = self._ctl._replace(t_cmd=float(t_cmd), v_cmd=float(velocity),
-                                       a_cmd=float(acceleration))
-        self._ctl_plain = tuple(self._ctl)      # = plain(): Controls holds scalars only
+        self._ctl_plain = (self._ctl_head + (float(t_cmd), float(velocity), float(acceleration))
+                           + self._ctl_tail)
         self._v = float(velocity)
         self._vd = float(acceleration)
         for t_stop, force in disturbance_spans(self.scenario.dispersion.disturbance,
