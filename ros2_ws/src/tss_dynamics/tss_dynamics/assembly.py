@@ -95,7 +95,7 @@ def prescribe_rows(ab, dyn, n):
             ab[KV, i] = 1.0
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def force_reference(dyn, out):
     """Largest inertial, force or Gauss-point axial-force magnitude of an assembly [N]
     (the scale of the relative Newton residual)."""

@@ -57,7 +57,8 @@ import numpy as np
 from tss_dynamics.jit import njit
 
 from tss_dynamics.element_constant import constant_element_kernel, constant_tables
-from tss_dynamics.element_elastic import LAW_CODES, axial_energy_density, bending_rows, elastic_point
+from tss_dynamics.element_elastic import (LAW_CODES, axial_energy_density, bending_rows,
+                                         elastic_point, material)
 from tss_dynamics.element_shape import rates_rows, shape_rows
 from tss_dynamics.kernel_inputs import (M_AR, M_AV, TI_AXIAL, TI_BENDING, TI_LAW, TP_EA, TP_EJ,
                                         TP_HW, TP_RHOA, V_A1, V_A1D, V_ACC, V_ACCM, V_B1, V_FA,
@@ -171,6 +172,7 @@ def element_kernel(vec, b, l, v, vd, tether, field, wts, want_jac, scr, out):
     w4, v3, m3, h6, x6 = scr
     fin, fout, jac, ngp = out
     rhoA = tp[TP_RHOA]
+    mat = material(tp, ti)
     ale = v != 0.0 or vd != 0.0
     for i in range(12):
         fin[i] = 0.0
@@ -211,7 +213,7 @@ def element_kernel(vec, b, l, v, vd, tether, field, wts, want_jac, scr, out):
             for i in range(3):
                 fin[3 * k + i] += ms * v3[V_ACC, i]
                 fout[3 * k + i] += ms * (v3[V_ACCM, i] - v3[V_FA, i])
-        ngp[gq] = elastic_point(w4, v3, m3, h6, x6, dx, tp, ti, cK, cC, want_jac, ale, fout,
+        ngp[gq] = elastic_point(w4, v3, m3, h6, x6, dx, mat, cK, cC, want_jac, ale, fout,
                                 jac)
         if not want_jac:
             continue

@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 from tss_dynamics.jit import njit
 
-from tss_dynamics.element_elastic import elastic_point, elastic_scalar
+from tss_dynamics.element_elastic import elastic_point, elastic_scalar, material
 from tss_dynamics.element_shape import rates_rows, shape_rows
 from tss_dynamics.kernel_inputs import (M_AR, M_AV, TP_RHOA, V_A1, V_A1D, V_B1, V_FA, V_R, V_RD,
                                         W_G, W_GD, W_P, W_S)
@@ -131,13 +131,15 @@ def constant_element_kernel(vec, b, l, tether, field, tables, wts, want_jac, scr
             for j in range(12):
                 jac[i, j] = j0[i, j]
     tp, ti, _, gw = tether
-    _elastic_terms(q, qd, b, l, tp, ti, gw, tables.tab, wts.cK, wts.cC, want_jac, scr, out)
+    _elastic_terms(q, qd, b, l, material(tp, ti), gw, tables.tab, wts.cK, wts.cC, want_jac,
+                   scr, out)
 
 
 @njit(cache=True, inline="always")
-def _elastic_terms(q, qd, b, l, tp, ti, gw, tab, cK, cC, want_jac, scr, out):
+def _elastic_terms(q, qd, b, l, mat, gw, tab, cK, cC, want_jac, scr, out):
     """The visco-elastic part of :func:`constant_element_kernel`, added to ``out`` (the
-    arrays passed one by one: unpacked once by the caller)."""
+    arrays passed one by one: unpacked once by the caller; ``mat``: the tether constants
+    of :func:`tss_dynamics.element_elastic.material`)."""
     w4, v3, m3, h6, x6 = scr
     _, fout, jac, ngp = out
     for gq in range(gw.shape[0]):
@@ -166,7 +168,7 @@ def _elastic_terms(q, qd, b, l, tp, ti, gw, tab, cK, cC, want_jac, scr, out):
             bz += p * q[i0 + 2]
         if not want_jac:
             N, Np, Ne, an, fax, fay, faz, fbx, fby, fbz = elastic_scalar(
-                (ax, ay, az), (adx, ady, adz), (bx, by, bz), tp, ti)
+                (ax, ay, az), (adx, ady, adz), (bx, by, bz), mat)
             for k in range(4):
                 gk = dx * tab[gq, 1, k]
                 pk = dx * tab[gq, 2, k]
@@ -188,6 +190,6 @@ def _elastic_terms(q, qd, b, l, tp, ti, gw, tab, cK, cC, want_jac, scr, out):
         v3[V_B1, 0] = bx
         v3[V_B1, 1] = by
         v3[V_B1, 2] = bz
-        ngp[gq] = elastic_point(w4, v3, m3, h6, x6, dx, tp, ti, cK, cC, want_jac, False, fout,
+        ngp[gq] = elastic_point(w4, v3, m3, h6, x6, dx, mat, cK, cC, want_jac, False, fout,
                                 jac)
 

@@ -163,11 +163,22 @@ def bending_measure(a, b) -> tuple[float, np.ndarray, np.ndarray]:
 
 
 @njit(cache=True, inline="always")
-def elastic_scalar(a, ad, b, tp, ti):
+def material(tp, ti):
+    """The tether constants of :func:`elastic_scalar` as a tuple of scalars, read once
+    per element from the parameters ``tp`` and flags ``ti`` (read at every Gauss point
+    instead, the loads could not leave the loop, as the force rows written there might
+    alias ``tp``: +17 % on the constant element's residual): ``(EA [N], c [N s], EJ [N
+    m^2], law code, half-width h [N], axial on, bending on)``."""
+    return (tp[TP_EA], tp[TP_C], tp[TP_EJ], ti[TI_LAW], tp[TP_HW], ti[TI_AXIAL] != 0,
+            ti[TI_BENDING] != 0)
+
+
+@njit(cache=True, inline="always")
+def elastic_scalar(a, ad, b, mat):
     """Visco-elastic stress resultants of one point in scalar form (the residual's hot path).
 
     With the 3-tuples ``a = r'``, ``ad = d(r')/dt``, ``b = r''`` and the tether
-    parameters ``tp``, flags ``ti`` returns
+    constants ``mat`` (:func:`material`) returns
     ``(N, dN/du, Ne, |a|, fa (3), fb (3))`` where the generalised force of the point is
     ``g_k fa + p_k fb`` per unit length: ``fa = N t + (EJ/2) df/da``,
     ``fb = (EJ/2) df/db``, ``f = k^2 = A B - C^2`` (module docstring).
@@ -175,13 +186,7 @@ def elastic_scalar(a, ad, b, tp, ti):
     ax, ay, az = a
     adx, ady, adz = ad
     bx, by, bz = b
-    EA = tp[TP_EA]
-    cd = tp[TP_C]
-    EJ = tp[TP_EJ]
-    law = ti[TI_LAW]
-    hw = tp[TP_HW]
-    axial = ti[TI_AXIAL] != 0
-    bend = ti[TI_BENDING] != 0
+    EA, cd, EJ, law, hw, axial, bend = mat
     N = 0.0
     Np = 0.0
     an = math.sqrt(ax * ax + ay * ay + az * az)
@@ -226,7 +231,7 @@ def elastic_scalar(a, ad, b, tp, ti):
 
 
 @njit(cache=True, inline="always")
-def elastic_point(w4, v3, m3, h6, x6, dx, tp, ti, cK, cC, want_jac, ale, fe, je):
+def elastic_point(w4, v3, m3, h6, x6, dx, mat, cK, cC, want_jac, ale, fe, je):
     """Visco-elastic force (axial and bending) of one Gauss point and its Jacobian.
 
     Uses rows ``W_G``, ``W_GD``, ``W_P`` of ``w4`` and ``V_A1 = r'``, ``V_A1D = d(r')/dt``,
@@ -235,17 +240,15 @@ def elastic_point(w4, v3, m3, h6, x6, dx, tp, ti, cK, cC, want_jac, ale, fe, je)
     6 x 6 Hessian ``h6`` in ``(r', r'')`` (``je += dx G^T h6 G``, ``G = [g I; p I]``).
     ``ale`` adds the term of the ALE strain rate ``g_dot e`` (winch element only).
     ``w4 .. x6``: the rows of :class:`~tss_dynamics.kernel_inputs.ElementScratch`,
-    ``tp, ti``: the tether parameters and flags, ``cK, cC``: Jacobian weights (arrays
-    rather than the named tuples: this runs at every Gauss point, where each extraction
-    of an array from a tuple would be reference-counted).  Returns the axial force
+    ``mat``: the tether constants (:func:`material`), ``cK, cC``: Jacobian weights
+    (arrays and scalars rather than the named tuples: this runs at every Gauss point,
+    where each extraction of an array from a tuple would be reference-counted).  Returns the axial force
     ``N`` [N].
     """
-    EA = tp[TP_EA]
-    cd = tp[TP_C]
-    EJ = tp[TP_EJ]
+    EA, cd, EJ, _, _, axial_on, bend = mat
     N, Np, Ne, an, fax, fay, faz, fbx, fby, fbz = elastic_scalar(
         (v3[V_A1, 0], v3[V_A1, 1], v3[V_A1, 2]), (v3[V_A1D, 0], v3[V_A1D, 1], v3[V_A1D, 2]),
-        (v3[V_B1, 0], v3[V_B1, 1], v3[V_B1, 2]), tp, ti)
+        (v3[V_B1, 0], v3[V_B1, 1], v3[V_B1, 2]), mat)
     for k in range(4):
         gk = dx * w4[W_G, k]
         pk = dx * w4[W_P, k]
@@ -254,8 +257,7 @@ def elastic_point(w4, v3, m3, h6, x6, dx, tp, ti, cK, cC, want_jac, ale, fe, je)
         fe[3 * k + 2] += gk * faz + pk * fbz
     if not want_jac:
         return N
-    axial = ti[TI_AXIAL] != 0 and an > 0.0
-    bend = ti[TI_BENDING] != 0
+    axial = axial_on and an > 0.0
     if axial:
         for i in range(3):
             v3[V_T, i] = v3[V_A1, i] / an

@@ -52,7 +52,7 @@ MAX_BACKTRACKS = 3
 iteration goes on from the last point reached."""
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def step_coefficients(alpha, h):
     """:class:`~tss_dynamics.kernel_inputs.StepCoefficients` of HHT-alpha for step ``h`` [s]."""
     beta = (1.0 - alpha) ** 2 / 4.0
@@ -61,7 +61,7 @@ def step_coefficients(alpha, h):
     return StepCoefficients(h, alpha, beta, gamma, bh2, gamma * h, 1.0 / bh2)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def predict(dyn, cur, coef, new):
     """Newmark predictor from the state ``cur`` into ``new`` (both
     :class:`~tss_dynamics.kernel_inputs.Vectors`): ``a_{n+1} = a_n`` and
@@ -89,7 +89,7 @@ def predict(dyn, cur, coef, new):
             qddn[i] = 0.0
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def hht_residual(dyn, qn, out, fn, coef, rhs):
     """The HHT residual of an assembled iterate, negated into ``rhs``.
 
@@ -127,7 +127,7 @@ def hht_residual(dyn, qn, out, fn, coef, rhs):
     return res, con, qscale
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def apply_correction(dyn, new, d, scale, coef):
     """Add ``scale`` times the Newton correction ``d`` (accelerations and multipliers) to
     the iterate ``new``, moving ``q`` and ``v`` by ``beta h^2`` and ``gamma h`` times it.
@@ -152,28 +152,35 @@ def apply_correction(dyn, new, d, scale, coef):
     return dqmax, qmax
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
+def attitude_slot(sys, body):
+    """Slot of the Euler parameters ``p`` of end body ``body`` (0: master, 1: subsatellite)
+    in the system vector, or -1 when that body is not rigid."""
+    if sys.kinds[body] != BODY_RIGID:
+        return -1
+    return (sys.lay.master if body == 0 else sys.lay.sub) + 3
+
+
+@njit(cache=True, inline="always")
 def keep_attitudes(sys, q, jinfo):
     """Store the rigid bodies' Euler parameters of a new factorisation in ``jinfo``."""
-    kinds = sys.kinds
     for body in range(2):
-        if kinds[body] != BODY_RIGID:
+        ip = attitude_slot(sys, body)
+        if ip < 0:
             continue
-        ip = (sys.lay.master if body == 0 else sys.lay.sub) + 3
         for j in range(4):
             jinfo[4 + 4 * body + j] = q[ip + j]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def turned(sys, q, jinfo):
     """Largest rotation of a rigid body since the kept factorisation, ``2 |p - p_J|``
     (the angle to first order) [rad]; 0 without rigid bodies."""
     out = 0.0
-    kinds = sys.kinds
     for body in range(2):
-        if kinds[body] != BODY_RIGID:
+        ip = attitude_slot(sys, body)
+        if ip < 0:
             continue
-        ip = (sys.lay.master if body == 0 else sys.lay.sub) + 3
         d2 = 0.0
         for j in range(4):
             d2 += (q[ip + j] - jinfo[4 + 4 * body + j]) ** 2
@@ -181,7 +188,7 @@ def turned(sys, q, jinfo):
     return out
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _refactor(sys, wk, wts, v1, a_cmd, fac, stats):
     """Factor the Jacobian assembled at the iterate; record it in ``fac.jinfo`` (valid,
     age 0, pivoted, attitudes).  Returns False when it is singular."""
@@ -199,7 +206,7 @@ def _refactor(sys, wk, wts, v1, a_cmd, fac, stats):
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def newton_solve(sys, fn, wk, coef, wts, ctl, fac, kref, v1, stats):
     """Newton iteration from the predicted iterate ``wk.new`` (physics.md §4).
 
@@ -300,7 +307,7 @@ def newton_solve(sys, fn, wk, coef, wts, ctl, fac, kref, v1, stats):
     return converged, finite, iters, res, con, stale_used
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def constraint_stiffness(tether, lengths, bh2):
     """Stiffness a constraint violation acts on: ``EA / l_min`` of the shortest element or,
     with the tether forces off, its inertia over one step ``rhoA l_min / (beta h^2)``
@@ -310,7 +317,7 @@ def constraint_stiffness(tether, lengths, bh2):
     return tether.tp[TP_RHOA] * lengths.min() / bh2
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def solve_step(sys, st, wk, coef, wts, ctl, fac, v1, stats):
     """Predictor and Newton for one step from the state ``st``; a step that failed with a
     kept Jacobian is retried once with a fresh one.  Newton iterations are added to
@@ -333,7 +340,7 @@ def solve_step(sys, st, wk, coef, wts, ctl, fac, v1, stats):
     return ok, iters, res, con
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def slope_change(lay, q, qn):
     """Largest squared change ``|r'_{n+1} - r'_n|^2`` of a node slope over the step."""
     dslope = 0.0
@@ -347,7 +354,7 @@ def slope_change(lay, q, qn):
     return dslope
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def tension_jump(ngp, ngw, max_change):
     """Whether a Gauss-point axial force changed by more than ``max_change`` [N] plus
     :data:`TENSION_STEP_FRACTION` of the larger of its old and new values."""
@@ -360,7 +367,7 @@ def tension_jump(ngp, ngw, max_change):
     return False
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def accept_step(lay, q, qn, ngp, ngw, ctl, h):
     """The acceptance tests of a converged step.
 
@@ -378,7 +385,7 @@ def accept_step(lay, q, qn, ngp, ngw, ctl, h):
     return not (snap or slope_change(lay, q, qn) > MAX_SLOPE_CHANGE * MAX_SLOPE_CHANGE)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def commit_step(sys, st, new, out, winch_length, alpha):
     """Make the converged iterate the state: ``q, v, a`` (Newmark, already in ``new``),
     ``F_{n+1}``, the winch element length [m], the Gauss-point axial forces and the rigid
@@ -402,22 +409,21 @@ def commit_step(sys, st, new, out, winch_length, alpha):
             ngp[k, j] = ngw[k, j]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def update_memory(sys, qdd, alpha):
     """After a committed step: ``s_{n+1} = alpha p_ddot_{n+1}`` of every rigid body (see
     :func:`commit_step`)."""
-    kinds = sys.kinds
     bpar = sys.bpar
     for body in range(2):
-        if kinds[body] != BODY_RIGID:
+        ip = attitude_slot(sys, body)
+        if ip < 0:
             continue
-        ip = (sys.lay.master if body == 0 else sys.lay.sub) + 3
         for j in range(4):
             s = BP_MEMORY + j
             bpar[body, s] = alpha * (qdd[ip + j] + bpar[body, s]) / (1.0 + alpha)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def remesh_signal(n_nodes, winch_length, v1, ctl):
     """``STATUS_MERGE`` when the winch element is shorter than the merge length during
     retrieval (and a neighbour exists), ``STATUS_INSERT`` when it is longer than the

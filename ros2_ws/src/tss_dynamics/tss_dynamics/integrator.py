@@ -102,7 +102,7 @@ def controls(hht, insert_length, merge_length, min_length, t_cmd=0.0, v_cmd=0.0,
                     float(hht.max_tension_change), float(SNAP_FLOOR_FRACTION * hht.step))
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def step_workspace(sys, st, fac):
     """Scratch of the steps of one :func:`hht_steps` call
     (:class:`~tss_dynamics.kernel_inputs.StepWork`); the assembly shares the band
