@@ -17,7 +17,7 @@ from tss_dynamics.jit import njit
 
 from tss_dynamics.kernel_inputs import (M_HAA, M_HAB, M_HBB, M_K2, TI_AXIAL, TI_BENDING, TI_LAW,
                                         TP_C, TP_EA, TP_EJ, TP_HW, V_A1, V_A1D, V_B1, V_GBA,
-                                        V_GBB, V_T, V_WV, W_G, W_GD, W_P)
+                                        V_GBB, V_T, V_WV, W_G, W_GD, W_P, Material)
 
 LAW_SYMMETRIC = 0
 LAW_TENSION_ONLY = 1
@@ -164,13 +164,13 @@ def bending_measure(a, b) -> tuple[float, np.ndarray, np.ndarray]:
 
 @njit(cache=True, inline="always")
 def material(tp, ti):
-    """The tether constants of :func:`elastic_scalar` as a tuple of scalars, read once
+    """The tether constants of :func:`elastic_scalar` (scalars only), read once
     per element from the parameters ``tp`` and flags ``ti`` (read at every Gauss point
     instead, the loads could not leave the loop, as the force rows written there might
-    alias ``tp``: +17 % on the constant element's residual): ``(EA [N], c [N s], EJ [N
-    m^2], law code, half-width h [N], axial on, bending on)``."""
-    return (tp[TP_EA], tp[TP_C], tp[TP_EJ], ti[TI_LAW], tp[TP_HW], ti[TI_AXIAL] != 0,
-            ti[TI_BENDING] != 0)
+    alias ``tp``: +17 % on the constant element's residual), a
+    :class:`~tss_dynamics.kernel_inputs.Material`."""
+    return Material(tp[TP_EA], tp[TP_C], tp[TP_EJ], ti[TI_LAW], tp[TP_HW], ti[TI_AXIAL] != 0,
+                    ti[TI_BENDING] != 0)
 
 
 @njit(cache=True, inline="always")
@@ -178,7 +178,7 @@ def elastic_scalar(a, ad, b, mat):
     """Visco-elastic stress resultants of one point in scalar form (the residual's hot path).
 
     With the 3-tuples ``a = r'``, ``ad = d(r')/dt``, ``b = r''`` and the tether
-    constants ``mat`` (:func:`material`) returns
+    constants ``mat`` (:class:`~tss_dynamics.kernel_inputs.Material`) returns
     ``(N, dN/du, Ne, |a|, fa (3), fb (3))`` where the generalised force of the point is
     ``g_k fa + p_k fb`` per unit length: ``fa = N t + (EJ/2) df/da``,
     ``fb = (EJ/2) df/db``, ``f = k^2 = A B - C^2`` (module docstring).
@@ -186,7 +186,13 @@ def elastic_scalar(a, ad, b, mat):
     ax, ay, az = a
     adx, ady, adz = ad
     bx, by, bz = b
-    EA, cd, EJ, law, hw, axial, bend = mat
+    EA = mat.ea
+    cd = mat.c
+    EJ = mat.ej
+    law = mat.law
+    hw = mat.hw
+    axial = mat.axial
+    bend = mat.bending
     N = 0.0
     Np = 0.0
     an = math.sqrt(ax * ax + ay * ay + az * az)
@@ -245,7 +251,10 @@ def elastic_point(w4, v3, m3, h6, x6, dx, mat, cK, cC, want_jac, ale, fe, je):
     where each extraction of an array from a tuple would be reference-counted).  Returns the axial force
     ``N`` [N].
     """
-    EA, cd, EJ, _, _, axial_on, bend = mat
+    EA = mat.ea
+    cd = mat.c
+    EJ = mat.ej
+    bend = mat.bending
     N, Np, Ne, an, fax, fay, faz, fbx, fby, fbz = elastic_scalar(
         (v3[V_A1, 0], v3[V_A1, 1], v3[V_A1, 2]), (v3[V_A1D, 0], v3[V_A1D, 1], v3[V_A1D, 2]),
         (v3[V_B1, 0], v3[V_B1, 1], v3[V_B1, 2]), mat)
@@ -257,7 +266,7 @@ def elastic_point(w4, v3, m3, h6, x6, dx, mat, cK, cC, want_jac, ale, fe, je):
         fe[3 * k + 2] += gk * faz + pk * fbz
     if not want_jac:
         return N
-    axial = axial_on and an > 0.0
+    axial = mat.axial and an > 0.0
     if axial:
         for i in range(3):
             v3[V_T, i] = v3[V_A1, i] / an

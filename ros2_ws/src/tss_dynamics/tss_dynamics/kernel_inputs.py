@@ -85,6 +85,12 @@ winch-element length [m], the winch law ``v(t) = v_cmd + a_cmd (t - t_cmd)`` [s,
 m/s^2], the largest axial-force change per step [N] (0: no limit) and the smallest step
 that limit may ask for [s]."""
 
+Material = namedtuple("Material", ["ea", "c", "ej", "law", "hw", "axial", "bending"])
+"""The tether constants of one point's visco-elastic force
+(:func:`tss_dynamics.element_elastic.material`, read once per element): axial stiffness
+EA [N], damping c [N s], bending stiffness EJ [N m^2], material law code, half-width h of
+the smoothed kink [N], axial forces on, bending on (scalars only: no reference counting)."""
+
 Factorisation = namedtuple("Factorisation", ["ab", "ipiv", "jinfo"])
 """The kept Newton factorisation: band storage, pivots and ``jinfo = [valid, its step
 h, its age in steps, pivoted, p of the master (4), p of the subsatellite (4)]``."""
