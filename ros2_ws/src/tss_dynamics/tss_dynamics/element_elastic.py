@@ -187,12 +187,7 @@ def elastic_scalar(a, ad, b, mat):
     adx, ady, adz = ad
     bx, by, bz = b
     EA = mat.ea
-    cd = mat.c
-    EJ = mat.ej
-    law = mat.law
     hw = mat.hw
-    axial = mat.axial
-    bend = mat.bending
     N = 0.0
     Np = 0.0
     an = math.sqrt(ax * ax + ay * ay + az * az)
@@ -202,28 +197,28 @@ def elastic_scalar(a, ad, b, mat):
     fbx = 0.0
     fby = 0.0
     fbz = 0.0
-    if axial and an > 0.0:
+    if mat.axial and an > 0.0:
         ia = 1.0 / an
         tx = ax * ia
         ty = ay * ia
         tz = az * ia
-        u = EA * (an - 1.0) + cd * (tx * adx + ty * ady + tz * adz)
-        if law == LAW_TENSION_ONLY_GATED:
+        u = EA * (an - 1.0) + mat.c * (tx * adx + ty * ady + tz * adz)
+        if mat.law == LAW_TENSION_ONLY_GATED:
             M, Mp = axial_law(u, LAW_TENSION_ONLY, hw)
             G, Gp = strain_gate(an - 1.0, hw / EA if EA > 0.0 else 1e-300)
             N = G * M
             Np = G * Mp
             Ne = Gp * M
         else:
-            N, Np = axial_law(u, law, hw)
+            N, Np = axial_law(u, mat.law, hw)
         fax = N * tx
         fay = N * ty
         faz = N * tz
-    if bend:
+    if mat.bending:
         A = ax * ax + ay * ay + az * az
         B = bx * bx + by * by + bz * bz
         C = ax * bx + ay * by + az * bz
-        hb = 0.5 * EJ
+        hb = 0.5 * mat.ej
         fA = hb * B
         fB = hb * A
         fC = hb * (-2.0 * C)
