@@ -69,6 +69,7 @@ from tss_dynamics.interface import (BodyState, Probe, Snapshot, SolverFailure, T
 from tss_dynamics.jit import njit
 from tss_dynamics.orbit import Orbit
 from tss_dynamics.satellite import BP_FORCE, make_body
+from tss_dynamics.step_control import StepController
 from tss_dynamics.tether import (MIN_WINCH_LENGTH_M, Layout, chain_integrals, chain_workspace,
                                  gauss_point_strains, initial_lengths, merge_winch_element,
                                  split_winch_element, unstretch_slopes)
@@ -222,7 +223,7 @@ class AncfModel(TetherModel):
         self._t = 0.0
         self._v = v0
         self._vd = 0.0
-        self._h = self.integrator.step
+        self._control = StepController(self.integrator.step, self.integrator.min_step)
         self.newton_iterations = 0
         self.jacobian_evaluations = 0
         self.pivoted_factorisations = 0
@@ -431,13 +432,10 @@ class AncfModel(TetherModel):
     def _integrate(self, t_end, velocity, acceleration, t_cmd):
         """HHT steps to ``t_end`` under the command set by :meth:`advance` at ``t_cmd``."""
         fp = self._fp
-        h_nom = self.integrator.step
+        ctl = self._control
         while t_end - self._t > _TIME_EPS:
             remaining = t_end - self._t
-            h_try = min(self._h, h_nom)
-            n = max(1, int(math.ceil(remaining / h_try - 1e-9)))
-            h = remaining / n
-            nrun = n if h_try >= h_nom else min(n, 4)
+            h, n, nrun = ctl.plan(remaining)
             t0 = self._t
             ngp = self._ngp_state
             status = hht_steps(self._lay, self._dyn, self.q, self.qd, self.qdd, self.fn,
@@ -456,20 +454,20 @@ class AncfModel(TetherModel):
             self._stats[ST_REJECTED] = 0.0
             if done:
                 self.constraint_residual = float(self._stats[ST_PHI])
+            ctl.accepted(done)
             if status == STATUS_FAILED:
-                self._h = 0.5 * h
-                if self._h < self.integrator.min_step * (1.0 - 1e-12):
+                try:
+                    ctl.failed(h)
+                except ValueError:
                     raise SolverFailure(
                         f"Newton did not converge (or a tether slope kept jumping) at "
                         f"t = {self._t:.6g} s even with the step halved to {h:.3g} s "
-                        f"(integrator.min_step_s = {self.integrator.min_step} s)")
+                        f"(integrator.min_step_s = {self.integrator.min_step} s)") from None
             elif status == STATUS_RETRIEVED:
                 raise SolverFailure(f"the tether is fully retrieved at t = {self._t:.6g} s "
                                     f"(deployed length {self.deployed_length:.4g} m)")
             elif status in (STATUS_INSERT, STATUS_MERGE):
                 self._remesh(status)
-            elif h_try < h_nom:
-                self._h = min(h_nom, 2.0 * h_try)
         if self._watch is not None:
             self._watch_now()
 

@@ -94,6 +94,11 @@ MAX_BACKTRACKS = 3
 iteration goes on from the last point reached."""
 PIVOT_THRESHOLD = 1e-10
 """Relative pivot size below which the pivot-free band LU falls back to pivoting."""
+STALL_ITERATIONS = 5
+"""A Newton iteration that has not halved its smallest residual (in force units) for this
+many passes is given up as failed before ``max_newton_iterations``: across the strain
+gate of a slack Gauss point it cycles between slack and taut iterates, and the step
+controller's halved step converges where more passes of the same step do not."""
 
 
 @njit(cache=True)
@@ -498,12 +503,15 @@ def hht_steps(lay, dyn, q, qd, qdd, fn, lengths, t0, h, nsteps, tp, ti, gx, gw, 
                     qdn[i] = 0.0
                     qddn[i] = 0.0
             stale_used = False
+            kept = jac_valid    # this attempt starts from a Jacobian of earlier steps
             res_prev = np.inf
             finite = True
             iters = 0
             frac = 1.0          # part of the last correction dlast applied
             backtracks = 0
             last_fresh = False  # dlast was computed with a fresh Jacobian
+            best = np.inf       # smallest residual of this attempt [N] and passes since
+            since = 0
             for it in range(maxit + 1):
                 need = (not jac_valid) or max_age == 0
                 assemble_system(lay, qn, qdn, qddn, ln, v1, a_cmd, tp, ti, gx, gw, fcode, fpar,
@@ -539,6 +547,13 @@ def hht_steps(lay, dyn, q, qd, qdd, fn, lengths, t0, h, nsteps, tp, ti, gx, gw, 
                     break
                 if it == maxit:
                     break
+                if res * fref < 0.5 * best:
+                    best = res * fref
+                    since = 0
+                else:
+                    since += 1
+                    if since >= STALL_ITERATIONS:
+                        break
                 if last_fresh and res > res_prev and backtracks < MAX_BACKTRACKS:
                     # line search: the last correction raised the residual (an iterate
                     # across the tension-only kinks); take back half of what is applied
@@ -611,8 +626,8 @@ def hht_steps(lay, dyn, q, qd, qdd, fn, lengths, t0, h, nsteps, tp, ti, gx, gw, 
             stats[ST_ITERS] += iters
             if converged and finite:
                 break
-            if not stale_used:
-                break
+            if not stale_used or not kept:
+                break    # a retry from the same fresh start would repeat this attempt
             jac_valid = False    # retry the step once with a fresh Jacobian
         if not converged or not finite:
             stats[ST_LASTIT] = iters
