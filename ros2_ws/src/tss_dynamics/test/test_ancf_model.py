@@ -66,11 +66,16 @@ def test_consistent_initial_accelerations_satisfy_the_constraints():
 
 
 def test_newton_jacobian_matches_finite_differences_of_the_hht_residual(newton_jacobian_check):
-    # a taut tether (E = 100 GPa, c = 100 N s): with the calibrated c = 2000 N s this
-    # instant is slack and the finite differences straddle the tension-only kink
+    # the symmetric law (E = 100 GPa, c = 100 N s): paying out at 0.4 m/s this tether
+    # is at the edge of slack at t = 3 s, every Gauss point within or below the
+    # tension-only law's 1e-7 smoothing band, where the finite differences straddle the
+    # gate (a slope of order EA / 1e-7) and which step sequence reached the instant
+    # decides whether a point sits in it; with the symmetric law every point carries
+    # its axial stiffness and the check does not depend on the step sequence
     sc = load_scenario("default", {"deployment": {"kind": "constant", "velocity_m_s": 0.4},
                                    "initial": {"length_m": 70.0, "in_plane_angle_rad": 0.2},
-                                   "tether": {"youngs_modulus_pa": 1e11, "damping_n_s": 100.0}})
+                                   "tether": {"youngs_modulus_pa": 1e11, "damping_n_s": 100.0,
+                                              "material_law": "symmetric"}})
     model = AncfModel(sc, initial_velocity=0.4)
     model.advance(3.0, 0.4, 0.01)
     newton_jacobian_check(model, sc.integrator)
