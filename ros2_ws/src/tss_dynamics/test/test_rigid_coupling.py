@@ -19,7 +19,8 @@ References:
   gravity-gradient potential) of an undamped system with offset attachments, tilted
   and spinning bodies under the hill field, alpha = 0: drift below 1e-4 of the
   kinetic energy and below 1 % of the rotational energy exchanged, and at least
-  twice smaller with half the step.
+  twice smaller with a quarter of the nominal step (the step control holds halved
+  steps after failed Newton solves, so the coarse run is partly at half its step).
 """
 
 import math
@@ -140,7 +141,10 @@ def jacobi_drift(step):
 
 def test_jacobi_integral_with_rigid_bodies_is_conserved_and_converges():
     d_coarse, kin, rot_range = jacobi_drift(0.1)
-    d_fine, _, _ = jacobi_drift(0.05)
+    # at step_s = 0.1 s some Newton solves at this tolerance fail and the step control
+    # holds the halved step for a while (tss_dynamics.step_control), so much of the
+    # coarse run flies at 0.05 s: the finer run is four times finer in the nominal step
+    d_fine, _, _ = jacobi_drift(0.025)
     assert rot_range > 5e-4                   # the tether torques move ~1.2 mJ in and out
     assert d_coarse < 1e-4 * kin and d_coarse < 0.01 * rot_range
     assert d_fine < 0.5 * d_coarse

@@ -37,8 +37,9 @@ violation acts (``rhoA l_min / (beta h^2)`` with the tether forces off), so both
 criteria measure force errors; a constraint violation at rounding level
 (``1e-12 max |q|``) is accepted too.  A correction at rounding level
 (``<= 1e-13 max |q|``) also ends the iteration.  A step whose Newton iteration does not
-converge in ``max_newton_iterations`` is reported as failed and left undone; the
-caller halves the step.
+converge in ``max_newton_iterations`` (or stalls, :data:`STALL_ITERATIONS`) is
+reported as failed and left undone; the caller halves the step
+(:mod:`tss_dynamics.step_control`).
 """
 
 from __future__ import annotations
