@@ -50,6 +50,12 @@ Sec. 5.1.2 case (1000 s) with offset attachments: 0.78 s with 0.003 rad, 0.80 s 
 MAX_BACKTRACKS = 3
 """Halvings of a Newton correction that raised the residual (line search), before the
 iteration goes on from the last point reached."""
+STALL_ITERATIONS = 5
+"""A Newton iteration that has not halved its smallest residual (in force units) for this
+many passes is given up as failed before ``max_newton_iterations``: across the strain
+gate of a slack Gauss point it cycles between slack and taut iterates, and the step
+controller's halved step (:mod:`tss_dynamics.step_control`) converges where more passes
+of the same step do not."""
 
 
 @njit(cache=True, inline="always")
@@ -214,7 +220,8 @@ def newton_solve(sys, fn, wk, coef, wts, ctl, fac, kref, v1, stats):
     ``|Phi|`` at rounding level), or when a correction is at rounding level.  The kept
     factorisation ``fac`` is used while every correction reduces the residual by
     :data:`JACOBIAN_RATE`, else re-evaluated at the iterate; a correction that raised
-    the residual is halved up to :data:`MAX_BACKTRACKS` times.
+    the residual is halved up to :data:`MAX_BACKTRACKS` times; an iteration that has not
+    halved its smallest residual in :data:`STALL_ITERATIONS` passes is given up.
 
     Parameters
     ----------
@@ -254,6 +261,8 @@ def newton_solve(sys, fn, wk, coef, wts, ctl, fac, kref, v1, stats):
     frac = 1.0          # part of the last correction dlast applied
     backtracks = 0
     last_fresh = False  # dlast was computed with a fresh Jacobian
+    best = np.inf       # smallest residual of this attempt [N] and passes since
+    since = 0
     for it in range(ctl.max_iterations + 1):
         need = jinfo[0] == 0.0 or ctl.max_age == 0
         assemble_system(sys, new, lengths, v1, a_cmd, wts, need, out, ws)
@@ -270,6 +279,13 @@ def newton_solve(sys, fn, wk, coef, wts, ctl, fac, kref, v1, stats):
             break
         if it == ctl.max_iterations:
             break
+        if res * fref < 0.5 * best:
+            best = res * fref
+            since = 0
+        else:
+            since += 1
+            if since >= STALL_ITERATIONS:
+                break
         if last_fresh and res > res_prev and backtracks < MAX_BACKTRACKS:
             # line search: the last correction raised the residual (an iterate
             # across the tension-only kinks); take back half of what is applied
@@ -329,13 +345,14 @@ def solve_step(sys, st, wk, coef, wts, ctl, fac, v1, stats):
     res = 0.0
     con = 0.0
     for _ in range(2):
+        kept = fac.jinfo[0] != 0.0    # this attempt starts from a Jacobian of earlier steps
         predict(sys.dyn, (st.q, st.qd, st.qdd), coef, wk.new)
         converged, finite, iters, res, con, stale_used = newton_solve(
             sys, st.fn, wk, coef, wts, ctl, fac, kref, v1, stats)
         stats[ST_ITERS] += iters
         ok = converged and finite
-        if ok or not stale_used:
-            break
+        if ok or not stale_used or not kept:
+            break    # a retry from the same fresh start would repeat this attempt
         fac.jinfo[0] = 0.0    # retry the step once with a fresh Jacobian
     return ok, iters, res, con
 
