@@ -28,7 +28,7 @@ LENGTH = 600.0
 def station_keeping_law(length=LENGTH, duration=20000.0):
     t = np.linspace(0.0, duration, 201)
     z = np.zeros_like(t)
-    cols = {"t": t, "length": np.full_like(t, length), "velocity": z, "theta": z, "theta_dot": z}
+    cols = {"t_s": t, "length_m": np.full_like(t, length), "velocity_m_s": z, "theta_rad": z, "theta_dot_rad_s": z}
     return ProfileLaw(t, z, z, columns=cols)
 
 

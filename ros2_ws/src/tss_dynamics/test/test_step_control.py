@@ -117,18 +117,18 @@ def snap_case(step: float) -> dict:
 def logged_run():
     """The snap case at the nominal step, every kernel call logged: (h, n, status, done)."""
     calls = []
-    kernel = ancf.hht_steps
+    kernel = ancf.hht_steps_entry
 
-    def logged(*a):
-        status = kernel(*a)
-        calls.append((a[8], a[9], status, int(a[18][ST_STEPS])))
+    def logged(sys, state, t0, h, nrun, ctl, fac, stats):
+        status = kernel(sys, state, t0, h, nrun, ctl, fac, stats)
+        calls.append((h, nrun, status, int(stats[ST_STEPS])))
         return status
 
-    ancf.hht_steps = logged
+    ancf.hht_steps_entry = logged
     try:
         run = snap_case(H)
     finally:
-        ancf.hht_steps = kernel
+        ancf.hht_steps_entry = kernel
     return run, calls
 
 
