@@ -115,49 +115,53 @@ def snap_case(step: float) -> dict:
 
 @pytest.fixture(scope="module")
 def logged_run():
-    """The snap case at the nominal step, every kernel call logged: (h, n, status, done)."""
-    calls = []
-    kernel = ancf.hht_steps_entry
+    """The snap case at the nominal step, every kernel call logged: (h, n, status, done,
+    the controller's level when it planned the call)."""
+    calls, levels = [], []
+    kernel, plan = ancf.hht_steps_entry, StepController.plan
 
     def logged(sys, state, t0, h, nrun, ctl, fac, stats):
         status = kernel(sys, state, t0, h, nrun, ctl, fac, stats)
-        calls.append((h, nrun, status, int(stats[ST_STEPS])))
+        calls.append((h, nrun, status, int(stats[ST_STEPS]), levels[-1]))
         return status
 
-    ancf.hht_steps_entry = logged
+    def logged_plan(self, remaining):
+        levels.append(self.level)
+        return plan(self, remaining)
+
+    ancf.hht_steps_entry, StepController.plan = logged, logged_plan
     try:
         run = snap_case(H)
     finally:
-        ancf.hht_steps_entry = kernel
+        ancf.hht_steps_entry, StepController.plan = kernel, plan
     return run, calls
 
 
-def level(h):
-    """The power-of-two level a call's step came from (a period's last steps may be
-    shorter than their level's)."""
-    return int(np.floor(np.log2(H / h) + 1e-9))
-
-
 def test_run_changes_step_only_at_failures_and_after_the_hold(logged_run):
+    """The controller's level (h = step / 2**level; a period's last steps may be shorter
+    than their level's, so the level is logged, not inferred from h) goes down (a
+    smaller step) only at a failure, which halves the failed step at least, and up only
+    by one level after ``base_hold`` accepted steps at its level."""
     _, calls = logged_run
     failures = sum(1 for c in calls if c[2] == STATUS_FAILED)
     assert failures > 0                   # the snap is resolved by smaller steps
     hold = StepController(H, 1e-5).base_hold
-    changes, held, growths = 0, 0, 0
-    for (h0, _, st0, done0), (h1, _, _, _) in zip(calls, calls[1:]):
+    held, growths = 0, 0
+    for (h0, _, st0, done0, l0), (h1, _, _, _, l1) in zip(calls, calls[1:]):
+        assert h0 <= H / 2 ** l0 * (1 + 1e-9)   # never above its level's step
         held += done0
         if st0 == STATUS_FAILED:
             assert h1 <= 0.5 * h0 * (1 + 1e-9)
-        if level(h1) != level(h0):
-            changes += 1
-            if level(h1) < level(h0):     # a growth: one level, after the hold
-                assert level(h1) == level(h0) - 1
-                assert held >= hold
-                growths += 1
+            held = 0
+        elif l1 > l0:
+            raise AssertionError(f"the step fell from level {l0} to {l1} without a failure")
+        if l1 < l0:                       # a growth: one level, after the hold
+            assert l1 == l0 - 1 and st0 != STATUS_FAILED
+            assert held >= hold
+            growths += 1
+        if l1 != l0:
             held = 0
     assert growths > 0
-    # no other change of the step: each one is a failure's halving or a held growth
-    assert changes == failures + growths
 
 
 def test_snap_agrees_with_half_the_step(logged_run):
