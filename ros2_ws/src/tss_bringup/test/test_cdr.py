@@ -96,7 +96,7 @@ def test_templates_write_what_the_writer_writes():
 
 @pytest.mark.parametrize("n", [0, 1, 2, 7])
 def test_summary_scalars_read_back_from_rclpy_serialisation(n):
-    """tether_state_figures / winch_command_velocity read the scalars of bytes rclpy
+    """tether_state_figures / winch_command_velocity / header_stamp read the scalars of bytes rclpy
     serialised from message objects (its own padding and trailing bytes included), as
     rclpy reads them, also with empty node arrays and an odd number of nodes."""
     points = np.arange(3.0 * n).reshape(n, 3)
@@ -110,5 +110,7 @@ def test_summary_scalars_read_back_from_rclpy_serialisation(n):
                        velocities=[0.3125, 0.5], accelerations=[0.0, 0.0])
     cmd.header.frame_id = "o" * n
     assert cdr.winch_command_velocity(serialize_message(cmd)) == 0.3125
+    cmd.header.stamp.sec, cmd.header.stamp.nanosec = 1234 + n, 500_000_000
+    assert cdr.header_stamp(serialize_message(cmd)) == 1234 + n + 0.5
     with pytest.raises(ValueError, match="not plain CDR"):
         cdr.tether_state_figures(b"\x00\x07\x00\x00" + serialize_message(msg)[4:])

@@ -3,8 +3,9 @@ and the runs' foreign-traffic check (:mod:`tss_bringup.mission`)."""
 
 from __future__ import annotations
 
-import struct
 import time
+
+from tss_dynamics import cdr
 
 
 class Monitor:
@@ -45,20 +46,15 @@ class Monitor:
         self.plan_received = True
 
     def on_state(self, data: bytes) -> None:
-        """The latest queued state (serialized CDR): its header stamp, after the 4-byte
-        encapsulation, is ``int32 sec, uint32 nanosec``; decoded in full only when a
-        progress line is due."""
+        """The latest queued state (serialized CDR): its stamp and, when a progress line is
+        due, its scalars, read from the bytes (:mod:`tss_dynamics.cdr`)."""
         data = ([data] + self._take(self.state_sub))[-1]
-        sec, nanosec = struct.unpack_from("<iI", data, 4)
-        t = sec + 1e-9 * nanosec
+        t = cdr.header_stamp(data)
         self.last_t = t
         if self.prog is not None and self.prog.due():
-            from rclpy.serialization import deserialize_message
-            from tss_msgs.msg import TetherState
-
-            msg = deserialize_message(data, TetherState)
-            self.prog(t / self.end_time, f"t = {t:8.1f} s  L = {msg.deployed_length:7.2f} m  "
-                                         f"T = {msg.tension_master:7.4f} N  slack = {msg.slack_elements}")
+            length, tension, _, slack = cdr.tether_state_figures(data)
+            self.prog(t / self.end_time, f"t = {t:8.1f} s  L = {length:7.2f} m  "
+                                         f"T = {tension:7.4f} N  slack = {slack}")
 
     def spin(self, duration: float, caught: list) -> None:
         """Spin for about ``duration`` s (less if a signal is ``caught``); raise

@@ -466,6 +466,9 @@ class Reader:
     def u32(self) -> int:
         return self._take("I", 4)
 
+    def i32(self) -> int:
+        return self._take("i", 4)
+
     def f64(self) -> float:
         return self._take("d", 8)
 
@@ -483,6 +486,13 @@ class Reader:
         count = self.u32()
         if count:
             self.n += -self.n % 8 + 8 * per_element * count
+
+
+def header_stamp(data: bytes) -> float:
+    """The header stamp [s] of a serialized message that starts with a ``std_msgs/Header``."""
+    r = Reader(data)
+    sec = r.i32()
+    return sec + 1e-9 * r.u32()
 
 
 def tether_state_figures(data: bytes) -> tuple[float, float, float, int]:
