@@ -238,7 +238,6 @@ class FeedbackController(WinchController):
         self.applied_correction = 0.0
         """The correction the commands apply, moved towards :attr:`correction` at the
         axial-mode rate limit (``winch.feedback.tension_ripple_n``) [m/s^2]."""
-        self._length = float(self.design.reference[0, 0])
         self.mode = "feedback"
         self.events: list = []
         """``(t, mode, reason)`` of every switch between feedback and open loop."""
@@ -272,7 +271,6 @@ class FeedbackController(WinchController):
             return
         self._next_sample = t + self.sample_period
         self._state = (float(length), float(theta), float(theta_dot))
-        self._length = float(length)
         self._guard = None
         last = self.limiter.last
         if last is None and self.settings.start_velocity == "measured":
@@ -369,7 +367,8 @@ class FeedbackController(WinchController):
         ripple = self.settings.tension_ripple_n
         if ripple <= 0.0:
             return target
-        t_ax = 2.0 * math.pi * math.sqrt(self._mass * max(self._length, 0.0) / self._ea)
+        length = self._state[0] if self._state is not None else float(self.design.reference[0, 0])
+        t_ax = 2.0 * math.pi * math.sqrt(self._mass * max(length, 0.0) / self._ea)
         if t_ax <= 0.0:
             return target
         step = math.pi * ripple / (self._mass * t_ax) * self.period
