@@ -24,7 +24,9 @@ SHIPPED = ["default", "smoke", "paper-5.1.1", "paper-5.1.1-dumbbell-L0-0.01",
            "retrieval-open-loop", "retrieval-closed-loop", "deployment-dispersed-open-loop",
            "deployment-dispersed-closed-loop", "retrieval-ancf-open-loop",
            "retrieval-ancf-closed-loop", "retrieval-lumped-open-loop",
-           "retrieval-lumped-closed-loop"]
+           "retrieval-lumped-closed-loop", "deployment-dispersed-light-open-loop",
+           "deployment-dispersed-light-closed-loop", "deployment-dispersed-winch-error-open-loop",
+           "deployment-dispersed-winch-error-closed-loop"]
 NOT_IN_FILES = {"name", "source"}  # name: from the file name; source: set by the loader
 
 
