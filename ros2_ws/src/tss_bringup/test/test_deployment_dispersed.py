@@ -28,7 +28,7 @@ The 1 % fast winch (``deployment-dispersed-winch-error-closed-loop``, a stress c
 outside the evidence set) slackens the tether at the hand-over, where no controller
 knows the error before its first command has run through the winch (docs): a 20 s run
 of it checks that this slack lies within the first 2 s (two axial periods of the 10 m
-tether) and lasts at most 1.5 s (measured 0.7 s).
+tether) and lasts at most 1.5 s (measured 0.8 s here, 0.7 s in the 5000 s bag).
 """
 
 import numpy as np
