@@ -7,13 +7,14 @@ import pytest
 
 from tss_common.scenario import load_scenario
 from tss_dynamics.ancf import AncfModel
-from tss_dynamics.assembly import DOF_COORDINATE, DOF_MULTIPLIER, assemble_system
+from tss_dynamics.assembly import DOF_COORDINATE, DOF_MULTIPLIER, DOF_PRESCRIBED, assemble_system
 from tss_dynamics.banded import LDAB, band_to_dense
 from tss_dynamics.hht_step import (MAX_SLOPE_CHANGE, TENSION_STEP_FRACTION, accept_step,
-                                   apply_correction, commit_step, newton_solve, predict,
-                                   remesh_signal, slope_change, step_coefficients)
+                                   apply_correction, commit_step, newton_correction, newton_residual,
+                                   newton_solve, predict, remesh_signal, slope_change,
+                                   step_coefficients)
 from tss_dynamics.integrator import controls, hht_steps, step_workspace
-from tss_dynamics.kernel_inputs import (STATUS_DONE, STATUS_INSERT, STATUS_MERGE, ST_STEPS,
+from tss_dynamics.kernel_inputs import (STATUS_DONE, STATUS_INSERT, STATUS_MERGE, ST_JACOBIANS, ST_STEPS,
                                         Factorisation, State, SystemOut, Vectors, Weights)
 from tss_dynamics.tether import chain_workspace, prepare_tables
 
@@ -109,6 +110,45 @@ def _newton_residuals(m, iterations, h=0.05):
                            1.0, V0 + A_CMD * h, np.zeros(8))[3]
         out.append(res)
     return np.array(out)
+
+
+def test_residual_and_one_correction_are_a_dense_newton_step(model):
+    """newton_residual is the HHT residual of the predicted iterate, written out with NumPy
+    from the assembled forces; newton_correction with a fresh Jacobian solves the dense
+    Newton system of that residual (numpy.linalg.solve) and applies it in full."""
+    m = model
+    h = 0.05
+    ctl = controls(m.integrator, 1e9, 0.0, 0.0, 0.0, V0, A_CMD)._replace(max_age=0)
+    coef = step_coefficients(ctl.alpha, h)
+    al, be = ctl.alpha, coef.beta
+    wts = Weights(1.0, (1 + al) * coef.bh2, (1 + al) * coef.gh, 1 + al)
+    st = _state(m)
+    fac = _fresh_factorisation(m)
+    wk = step_workspace(m._sys, st, fac)
+    prepare_tables(wk.ws, st.lengths[-1], m._sys.tether, m._sys.field, wts)
+    wk.lengths[0] = st.lengths[0] + h * V0 + 0.5 * h * h * A_CMD
+    predict(m._dyn, (st.q, st.qd, st.qdd), coef, wk.new)
+    a_pred = wk.new.qdd.copy()
+    v1 = V0 + A_CMD * h
+    res, con, qscale, fref = newton_residual(m._sys, st.fn, wk, coef, wts, v1, A_CMD, True)
+    dyn, n = m._dyn, m.layout.size
+    out = wk.out
+    r = np.where(dyn == DOF_MULTIPLIER, out.phi / (be * h * h),
+                 out.fin + (1 + al) * out.fout - al * np.where(dyn == DOF_COORDINATE, st.fn, 0.0))
+    r = np.where(dyn == DOF_PRESCRIBED, 0.0, r)
+    np.testing.assert_allclose(wk.rhs, -r, rtol=1e-13, atol=1e-13 * np.max(np.abs(r)))
+    rows = dyn != DOF_MULTIPLIER
+    assert res == pytest.approx(np.max(np.abs(r[rows])), rel=1e-13)
+    assert con == pytest.approx(np.max(np.abs(out.phi[~rows])), rel=1e-13)
+    assert qscale == np.max(np.abs(wk.new.q[rows])) and fref > 0.0
+    dz = np.linalg.solve(band_to_dense(out.ab, n), -r)
+    stats = np.zeros(8)
+    code, fresh = newton_correction(m._sys, wk, coef, wts, v1, A_CMD, fac, stats, True, False)
+    assert (code, fresh, stats[ST_JACOBIANS]) == (0, True, 1.0) and fac.jinfo[0] == 1.0
+    np.testing.assert_allclose(wk.dlast, dz, rtol=0, atol=1e-9 * np.max(np.abs(dz)))
+    coord = dyn != DOF_MULTIPLIER
+    np.testing.assert_allclose(wk.new.qdd[coord], (a_pred + dz)[coord], rtol=0,
+                               atol=1e-9 * np.max(np.abs(dz)))
 
 
 def test_newton_converges_quadratically():

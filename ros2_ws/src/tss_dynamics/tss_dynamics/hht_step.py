@@ -5,7 +5,9 @@
 * :func:`predict`: the Newmark predictor ``a_{n+1} = a_n``, ``lambda_{n+1} = lambda_n``;
 * :func:`newton_solve`: Newton on the accelerations and multipliers, with the kept
   Jacobian reused while it converges fast enough (:data:`JACOBIAN_RATE`) and a line
-  search across the tension-only kinks (:func:`hht_residual`, :func:`apply_correction`);
+  search across the tension-only kinks; each pass evaluates the residual
+  (:func:`newton_residual`, :func:`hht_residual`) and takes one correction
+  (:func:`newton_correction`, :func:`apply_correction`);
 * :func:`solve_step`: predictor and Newton, retried once with a fresh Jacobian when a
   kept one failed;
 * :func:`accept_step`: the two acceptance tests, slope change (:func:`slope_change`)
@@ -213,6 +215,62 @@ def _refactor(sys, wk, wts, v1, a_cmd, fac, stats):
 
 
 @njit(cache=True, inline="always")
+def newton_residual(sys, fn, wk, coef, wts, v1, a_cmd, jacobian):
+    """Assemble the iterate ``wk.new`` (with its Jacobian when ``jacobian``) and its HHT
+    residual into ``wk.rhs`` (:func:`hht_residual`).
+
+    Returns
+    -------
+    (float, float, float, float)
+        ``max |R_q|`` [N], ``max |Phi|`` [m], ``max |q|`` of the coordinates and the force
+        reference ``F_ref`` [N] the residual is measured against (at least 1e-300).
+    """
+    assemble_system(sys, wk.new, wk.lengths, v1, a_cmd, wts, jacobian, wk.out, wk.ws)
+    fref = force_reference(sys.dyn, wk.out)
+    if fref < 1e-300:
+        fref = 1e-300
+    res, con, qscale = hht_residual(sys.dyn, wk.new.q, wk.out, fn, coef, wk.rhs)
+    return res, con, qscale, fref
+
+
+@njit(cache=True, inline="always")
+def newton_correction(sys, wk, coef, wts, v1, a_cmd, fac, stats, need, slow):
+    """One Newton correction of the assembled iterate ``wk.new`` from its residual in
+    ``wk.rhs``: the correction is solved with the kept factorisation ``fac`` or, when
+    ``need`` (or when ``slow``: the kept Jacobian reduced the residual by less than
+    :data:`JACOBIAN_RATE`), with a fresh one evaluated at the iterate; it is kept in
+    ``wk.dlast`` and applied in full (:func:`apply_correction`).
+
+    Returns
+    -------
+    (int, bool)
+        -1 when the fresh Jacobian is singular (nothing applied), 1 when the correction
+        was at rounding level (the iterate is re-assembled: converged), else 0; and
+        whether the Jacobian used was fresh.
+    """
+    new, out, rhs, dlast, ws, lengths = wk
+    ab, ipiv, jinfo = fac
+    n = sys.dyn.shape[0]
+    if not need and slow:
+        # slow with the kept Jacobian: evaluate it at this iterate
+        assemble_system(sys, new, lengths, v1, a_cmd, wts, True, out, ws)
+        need = True
+    if need and not _refactor(sys, wk, wts, v1, a_cmd, fac, stats):
+        return -1, True
+    if jinfo[3] != 0.0:
+        band_solve(ab, n, KL, KU, ipiv, rhs)
+    else:
+        band_solve_nopivot(ab, n, KL, KU, rhs)
+    for i in range(n):
+        dlast[i] = rhs[i]
+    dqmax, qmax = apply_correction(sys.dyn, new, rhs, 1.0, coef)
+    if dqmax <= 1e-13 * (1.0 + qmax):
+        assemble_system(sys, new, lengths, v1, a_cmd, wts, False, out, ws)
+        return 1, need
+    return 0, need
+
+
+@njit(cache=True, inline="always")
 def newton_solve(sys, fn, wk, coef, wts, ctl, fac, kref, v1, stats):
     """Newton iteration from the predicted iterate ``wk.new`` (physics.md §4).
 
@@ -247,10 +305,8 @@ def newton_solve(sys, fn, wk, coef, wts, ctl, fac, kref, v1, stats):
         whether a kept (stale) Jacobian was used.
     """
     dyn = sys.dyn
-    new, out, rhs, dlast, ws, lengths = wk
-    ab, ipiv, jinfo = fac
+    new, dlast, jinfo = wk.new, wk.dlast, fac.jinfo
     a_cmd = ctl.a_cmd
-    n = dyn.shape[0]
     stale_used = False
     converged = False
     finite = True
@@ -265,11 +321,7 @@ def newton_solve(sys, fn, wk, coef, wts, ctl, fac, kref, v1, stats):
     since = 0
     for it in range(ctl.max_iterations + 1):
         need = jinfo[0] == 0.0 or ctl.max_age == 0
-        assemble_system(sys, new, lengths, v1, a_cmd, wts, need, out, ws)
-        fref = force_reference(dyn, out)
-        if fref < 1e-300:
-            fref = 1e-300
-        res, con, qscale = hht_residual(dyn, new.q, out, fn, coef, rhs)
+        res, con, qscale, fref = newton_residual(sys, fn, wk, coef, wts, v1, a_cmd, need)
         if not (math.isfinite(res) and math.isfinite(con)):
             finite = False
             break
@@ -296,28 +348,15 @@ def newton_solve(sys, fn, wk, coef, wts, ctl, fac, kref, v1, stats):
             continue
         frac = 1.0
         backtracks = 0
-        if not need and it >= 1 and res > JACOBIAN_RATE * res_prev:
-            # slow with the kept Jacobian: evaluate it at this iterate
-            assemble_system(sys, new, lengths, v1, a_cmd, wts, True, out, ws)
-            need = True
-        if need:
-            if not _refactor(sys, wk, wts, v1, a_cmd, fac, stats):
-                finite = False
-                break
-        else:
-            stale_used = True
-        if jinfo[3] != 0.0:
-            band_solve(ab, n, KL, KU, ipiv, rhs)
-        else:
-            band_solve_nopivot(ab, n, KL, KU, rhs)
+        slow = it >= 1 and res > JACOBIAN_RATE * res_prev
+        code, last_fresh = newton_correction(sys, wk, coef, wts, v1, a_cmd, fac, stats, need, slow)
+        if code < 0:
+            finite = False
+            break
+        stale_used = stale_used or not last_fresh
         iters += 1
         res_prev = res
-        for i in range(n):
-            dlast[i] = rhs[i]
-        last_fresh = need
-        dqmax, qmax = apply_correction(dyn, new, rhs, 1.0, coef)
-        if dqmax <= 1e-13 * (1.0 + qmax):
-            assemble_system(sys, new, lengths, v1, a_cmd, wts, False, out, ws)
+        if code > 0:
             converged = True
             break
     return converged, finite, iters, res, con, stale_used
