@@ -36,8 +36,8 @@ import yaml
 
 from tss_bringup.planning import make_law, resolve_deployment
 from tss_common.scenario import SettingsError, load_scenario
-from tss_dynamics.deployment import WinchController
 from tss_dynamics.models import make_model
+from tss_dynamics.winch import WinchController
 
 WARMUP_PERIODS = 20
 """Control periods of the warm-up run that compiles (or loads) the kernels."""
@@ -52,7 +52,7 @@ def _cpu() -> float:
 def fly_core(scenario, end_time: float | None = None) -> dict:
     """Time the model alone over the scenario: ``{"core_s", "elements", "sim_seconds"}``.
 
-    The commands are those of :class:`~tss_dynamics.deployment.WinchController` for the
+    The commands are those of :class:`~tss_dynamics.winch.WinchController` for the
     scenario's law, one per control period, as the runner and the winch node send them.
     """
     law = make_law(scenario)

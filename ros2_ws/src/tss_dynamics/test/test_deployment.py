@@ -14,8 +14,8 @@ import pytest
 from scipy.integrate import quad
 
 from tss_common.scenario import load_scenario
-from tss_dynamics.deployment import (ConstantLaw, DeploymentError, ProfileLaw, TableLaw,
-                                     WinchController, WinchLimiter, make_law)
+from tss_dynamics.deployment import ConstantLaw, DeploymentError, ProfileLaw, TableLaw, make_law
+from tss_dynamics.winch import WinchController, WinchLimiter
 
 
 def test_constant_law():

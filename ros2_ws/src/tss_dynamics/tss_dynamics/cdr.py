@@ -215,7 +215,7 @@ def winch_command(t: float, velocity: float, acceleration: float, period: float 
 
 def horizon_command(cmds, period: float) -> bytes:
     """The ``WinchCommand`` horizon of consecutive applied commands (objects with ``t``,
-    ``velocity``, ``acceleration``; :class:`tss_dynamics.deployment.WinchCommand`)."""
+    ``velocity``, ``acceleration``; :class:`tss_dynamics.winch.WinchCommand`)."""
     v = [c.velocity for c in cmds]
     a = [c.acceleration for c in cmds]
     return winch_command(cmds[0].t, v[0], a[0], period, v, a)

@@ -70,9 +70,9 @@ from tss_common import ros
 from tss_common.ros import declare, guard_node, run_node, take_pending
 from tss_common.scenario import load_scenario
 from tss_dynamics import cdr, convert, horizon
-from tss_dynamics.deployment import WinchLimiter
 from tss_dynamics.interface import SolverFailure
 from tss_dynamics.models import make_model, model_class
+from tss_dynamics.winch import WinchLimiter
 
 TICK_BUDGET_S = 0.1
 """Wall time one timer callback may spend integrating before the executor runs again [s]

@@ -64,8 +64,8 @@ import numpy as np
 from tss_common import planar_dumbbell
 from tss_common.physics import orbital_rate
 from tss_common.profile import COLUMN_OF
-from tss_dynamics.deployment import WinchController
 from tss_dynamics.interface import in_plane_angle_rate
+from tss_dynamics.winch import WinchController
 
 LOG = logging.getLogger(__name__)
 

@@ -2,7 +2,7 @@
 
 :func:`run` steps a :class:`~tss_dynamics.interface.TetherModel` one winch control
 period ``[k P, (k + 1) P)`` at a time with the command of that period
-(:class:`~tss_dynamics.deployment.WinchController`: law, feed-forward acceleration,
+(:class:`~tss_dynamics.winch.WinchController`: law, feed-forward acceleration,
 limiter), exactly as the winch-controller and dynamics nodes do in lockstep.  State
 snapshots go to a callback at ``scenario.output.rate_hz`` of simulation time (t = 0
 included, and the final time); an output time inside a control period splits that
@@ -95,7 +95,7 @@ class RunSummary:
     rejected_commands: int = 0
     wall_time_s: float = 0.0
     rejections: list = field(default_factory=list)
-    """The refused :class:`~tss_dynamics.deployment.WinchCommand` objects (first 100)."""
+    """The refused :class:`~tss_dynamics.winch.WinchCommand` objects (first 100)."""
     controller_events: list = field(default_factory=list)
     """``(t, mode, reason)`` of the feedback controller's switches (``winch.mode: feedback``)."""
 

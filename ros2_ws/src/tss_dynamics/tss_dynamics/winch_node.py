@@ -55,8 +55,9 @@ from tss_common import ros
 from tss_common.ros import declare, guard_node, run_node
 from tss_common.scenario import load_scenario
 from tss_dynamics import cdr, convert, horizon
-from tss_dynamics.deployment import DeploymentError, ProfileLaw, WinchController, make_law
+from tss_dynamics.deployment import DeploymentError, ProfileLaw, make_law
 from tss_dynamics.feedback import FeedbackDesignError, make_controller, tether_measurement
+from tss_dynamics.winch import WinchController
 
 COMMAND_QOS = ros.qos(ros.STREAM_DEPTH)
 CLOCK_QOS = ros.qos(1)
@@ -74,7 +75,7 @@ def _law_of_profile(prof) -> ProfileLaw:
 
 
 class WinchNode(Node):
-    """Thin ROS wrapper of :class:`tss_dynamics.deployment.WinchController`."""
+    """Thin ROS wrapper of :class:`tss_dynamics.winch.WinchController`."""
 
     def __init__(self, **node_kwargs):
         super().__init__("winch_controller", **node_kwargs)
