@@ -284,3 +284,52 @@ def test_the_physics_core_imports_at_the_top():
                             continue
                         deferred.append(f"{pkg}/{f.name}:{node.lineno} {mod} in {fn.name}()")
     assert not deferred, deferred
+
+
+#: The physics core, where the project's limits on size hold (the ROS tools and analysis
+#: in tss_bringup have their own reviews).
+CORE = ("tss_common", "tss_dynamics", "tss_planner")
+MAX_MODULE_LINES = 600
+MAX_FUNCTION_LINES = 100
+ONE_PIECE = "is one piece because"
+"""A module over :data:`MAX_MODULE_LINES` passes only with this phrase in its docstring,
+in a sentence that says why it is not split."""
+
+
+def size_offenders(files) -> list[str]:
+    """``path: N lines`` for each module over :data:`MAX_MODULE_LINES` (unless its docstring
+    says it :data:`ONE_PIECE`) and ``path:line name(): N lines`` for each function or
+    method over :data:`MAX_FUNCTION_LINES` (``def`` to its last line, docstring included)."""
+    bad = []
+    for f in files:
+        text = f.read_text()
+        tree = ast.parse(text, str(f))
+        lines = len(text.splitlines())
+        if lines > MAX_MODULE_LINES and ONE_PIECE not in (ast.get_docstring(tree) or ""):
+            bad.append(f"{f}: {lines} lines")
+        for fn in ast.walk(tree):
+            if isinstance(fn, (ast.FunctionDef, ast.AsyncFunctionDef)):
+                length = fn.end_lineno - fn.lineno + 1
+                if length > MAX_FUNCTION_LINES:
+                    bad.append(f"{f}:{fn.lineno} {fn.name}(): {length} lines")
+    return bad
+
+
+def test_size_offenders_are_found(tmp_path):
+    long_fn = "def f():\n" + "    x = 1\n" * MAX_FUNCTION_LINES + "\n\ndef g():\n    pass\n"
+    (tmp_path / "a.py").write_text(long_fn)
+    (tmp_path / "b.py").write_text('"""Long."""\n' + "x = 1\n" * MAX_MODULE_LINES)
+    (tmp_path / "c.py").write_text(f'"""Long; it {ONE_PIECE} of reasons."""\n' + "x = 1\n" * MAX_MODULE_LINES)
+    (tmp_path / "d.py").write_text("def f():\n" + "    x = 1\n" * (MAX_FUNCTION_LINES - 1))
+    files = [tmp_path / n for n in ("a.py", "b.py", "c.py", "d.py")]
+    assert size_offenders(files) == [f"{tmp_path / 'a.py'}:1 f(): {MAX_FUNCTION_LINES + 1} lines",
+                                     f"{tmp_path / 'b.py'}: {MAX_MODULE_LINES + 1} lines"]
+
+
+def test_the_physics_core_has_no_long_module_or_function():
+    """No module over 600 lines and no function over 100 in the physics core's packages
+    (their tests aside): a longer one is more than one thing, and hard to read and test."""
+    files = [f for pkg in CORE for f in sorted((SRC / pkg / pkg).rglob("*.py"))]
+    assert len(files) > 50  # the walk sees the packages
+    offenders = size_offenders(files)
+    assert not offenders, "over the size limits:\n" + "\n".join(offenders)
