@@ -91,21 +91,29 @@ def test_correction_and_commit_follow_newmark(model):
     np.testing.assert_array_equal(st.ngp, 7.0)
 
 
-def _newton_residuals(m, iterations, h=0.05):
-    """Relative residual after each of ``iterations`` full-Newton corrections (a fresh
-    Jacobian every iteration, tolerance 0) of one step of ``h`` [s]."""
+def _predicted_step(m, h):
+    """One step of ``h`` [s] from the model's state up to the predictor: ``(ctl, coef,
+    wts, state, fresh factorisation, workspace)`` with full Newton (a fresh Jacobian every
+    iteration, tolerance 0)."""
     ctl = controls(m.integrator, 1e9, 0.0, 0.0, 0.0, V0, A_CMD)._replace(max_age=0, tol=0.0)
     coef = step_coefficients(ctl.alpha, h)
     lamc = 1.0 + ctl.alpha
     wts = Weights(1.0, lamc * coef.bh2, lamc * coef.gh, lamc)
+    st = _state(m)
+    fac = _fresh_factorisation(m)
+    wk = step_workspace(m._sys, st, fac)
+    prepare_tables(wk.ws, st.lengths[-1], m._sys.tether, m._sys.field, wts)
+    wk.lengths[0] = st.lengths[0] + h * V0 + 0.5 * h * h * A_CMD
+    predict(m._dyn, (st.q, st.qd, st.qdd), coef, wk.new)
+    return ctl, coef, wts, st, fac, wk
+
+
+def _newton_residuals(m, iterations, h=0.05):
+    """Relative residual after each of ``iterations`` full-Newton corrections (a fresh
+    Jacobian every iteration, tolerance 0) of one step of ``h`` [s]."""
     out = []
     for k in iterations:
-        st = _state(m)
-        fac = _fresh_factorisation(m)
-        wk = step_workspace(m._sys, st, fac)
-        prepare_tables(wk.ws, st.lengths[-1], m._sys.tether, m._sys.field, wts)
-        wk.lengths[0] = st.lengths[0] + h * V0 + 0.5 * h * h * A_CMD
-        predict(m._dyn, (st.q, st.qd, st.qdd), coef, wk.new)
+        ctl, coef, wts, st, fac, wk = _predicted_step(m, h)
         res = newton_solve(m._sys, st.fn, wk, coef, wts, ctl._replace(max_iterations=k), fac,
                            1.0, V0 + A_CMD * h, np.zeros(8))[3]
         out.append(res)
@@ -118,16 +126,8 @@ def test_residual_and_one_correction_are_a_dense_newton_step(model):
     Newton system of that residual (numpy.linalg.solve) and applies it in full."""
     m = model
     h = 0.05
-    ctl = controls(m.integrator, 1e9, 0.0, 0.0, 0.0, V0, A_CMD)._replace(max_age=0)
-    coef = step_coefficients(ctl.alpha, h)
+    ctl, coef, wts, st, fac, wk = _predicted_step(m, h)
     al, be = ctl.alpha, coef.beta
-    wts = Weights(1.0, (1 + al) * coef.bh2, (1 + al) * coef.gh, 1 + al)
-    st = _state(m)
-    fac = _fresh_factorisation(m)
-    wk = step_workspace(m._sys, st, fac)
-    prepare_tables(wk.ws, st.lengths[-1], m._sys.tether, m._sys.field, wts)
-    wk.lengths[0] = st.lengths[0] + h * V0 + 0.5 * h * h * A_CMD
-    predict(m._dyn, (st.q, st.qd, st.qdd), coef, wk.new)
     a_pred = wk.new.qdd.copy()
     v1 = V0 + A_CMD * h
     res, con, qscale, fref = newton_residual(m._sys, st.fn, wk, coef, wts, v1, A_CMD, True)
