@@ -15,7 +15,8 @@ from pathlib import Path
 
 import pytest
 
-from tss_bringup.mission import NODES, START_ORDER, mission_setup, node_identity
+from tss_bringup.mission import mission_setup, node_identity
+from tss_bringup.mission_nodes import NODES, START_ORDER
 from tss_bringup.outcome import MissionError
 from tss_common.scenario import available_scenarios
 from tss_common.settings import SettingsError

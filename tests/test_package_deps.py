@@ -333,3 +333,121 @@ def test_the_physics_core_has_no_long_module_or_function():
     assert len(files) > 50  # the walk sees the packages
     offenders = size_offenders(files)
     assert not offenders, "over the size limits:\n" + "\n".join(offenders)
+
+
+#: Libraries tss_bringup may import inside a function, and why: each is slow to import or
+#: optional, and some command or node path runs without it.
+BRINGUP_DEFERRABLE = {
+    "rclpy": "the ROS client library (about 0.3 s, more with the message types): the sweep "
+             "client, ./tss bag, report and the other ROS-free commands start no node",
+    "tss_planner": "the planner brings CasADi (about 1 s): only a deployment.kind plan solves",
+    "scipy": "statistics of sweep results and draws, slow to import (about 0.3 s)",
+    "matplotlib": "figures only",
+    "foxglove": "optional (README, Viewers): the live view only",
+    "dask": "optional on a stock install (README, Sweeps): ./tss sweep only",
+    "distributed": "optional, as dask",
+    "pyarrow": "optional: Arrow and Parquet tables of a sweep only",
+    "lz4": "optional: only bags compressed with lz4 elsewhere (this project writes zstd)",
+    "rosbags.highlevel": "a bag reader (with the rosbag1 and rosbag2 readers): the recorder node "
+                         "writes through tss_bringup.bagio and reads no bag",
+    "mcap.reader": "a bag reader, as rosbags.highlevel",
+    "mcap_ros2": "the reader's message decoder, as rosbags.highlevel",
+}
+
+
+def project_files() -> dict[str, Path]:
+    """Dotted module name -> file, packages by their ``__init__.py``."""
+    out = {}
+    for pkg in PACKAGES:
+        if pkg == "tss_msgs":
+            continue
+        for f in sorted((SRC / pkg / pkg).rglob("*.py")):
+            parts = (pkg,) + f.relative_to(SRC / pkg / pkg).with_suffix("").parts
+            out[".".join(parts[:-1] if parts[-1] == "__init__" else parts)] = f
+    return out
+
+
+def import_names(node, files) -> list[str]:
+    """Dotted names an import statement imports (``from a import b``: ``a.b`` too when
+    that is a module of the project)."""
+    if isinstance(node, ast.Import):
+        return [a.name for a in node.names]
+    if node.level or not node.module or node.module == "__future__":
+        return []
+    return [node.module] + [f"{node.module}.{a.name}" for a in node.names if f"{node.module}.{a.name}" in files]
+
+
+def top_level_imports(tree: ast.Module, files) -> set[str]:
+    """What a module imports when it is imported (every import outside a function)."""
+    found, todo = set(), list(tree.body)
+    while todo:
+        node = todo.pop()
+        if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.Lambda)):
+            continue
+        if isinstance(node, (ast.Import, ast.ImportFrom)):
+            found.update(import_names(node, files))
+        todo.extend(ast.iter_child_nodes(node))
+    return found
+
+
+def brought(names, files, tops, deferrable) -> set[str]:
+    """The :data:`BRINGUP_DEFERRABLE` libraries that importing ``names`` imports, through
+    the top-level imports of the project's modules (and their packages) on the way."""
+    out, seen, todo = set(), set(), list(names)
+    while todo:
+        name = todo.pop()
+        if name in seen:
+            continue
+        seen.add(name)
+        out.update(d for d in deferrable if name == d or name.startswith(d + "."))
+        parts = name.split(".")
+        for k in range(1, len(parts) + 1):
+            if ".".join(parts[:k]) in files:
+                todo.extend(tops[".".join(parts[:k])])
+    return out
+
+
+def needless_deferrals(pkg: str, deferrable) -> tuple[list[str], set[str]]:
+    """Imports inside a function of ``pkg`` that bring none of ``deferrable`` which the
+    module does not already import at its top (nothing is saved by deferring them), and
+    the libraries of ``deferrable`` that the other deferred imports save."""
+    files = project_files()
+    trees = {name: ast.parse(f.read_text(), str(f)) for name, f in files.items()}
+    tops = {name: top_level_imports(tree, files) for name, tree in trees.items()}
+    bad, used = [], set()
+    for name in sorted(n for n in files if n == pkg or n.startswith(pkg + ".")):
+        paid = brought(tops[name], files, tops, deferrable)
+        for fn in ast.walk(trees[name]):
+            if not isinstance(fn, (ast.FunctionDef, ast.AsyncFunctionDef)):
+                continue
+            for node in ast.walk(fn):
+                if isinstance(node, (ast.Import, ast.ImportFrom)):
+                    names = import_names(node, files) or [node.module or "." * node.level]
+                    saved = brought(names, files, tops, deferrable) - paid
+                    used |= saved
+                    if not saved:
+                        bad.append(f"{files[name].relative_to(SRC)}:{node.lineno} {names[-1]} in {fn.name}()")
+    return sorted(set(bad)), used
+
+
+def test_needless_deferrals_are_found():
+    """The rule against this tree: what planning defers is the planner; a deferred numpy
+    or a deferred library the module imports at its top already would be needless."""
+    files = project_files()
+    tops = {n: top_level_imports(ast.parse(f.read_text()), files) for n, f in files.items()}
+    assert "rclpy" in brought(["tss_common.ros"], files, tops, BRINGUP_DEFERRABLE)
+    assert brought(["tss_bringup.planning"], files, tops, BRINGUP_DEFERRABLE) >= {"rclpy"}
+    assert "tss_planner" in brought(["tss_planner.planner"], files, tops, BRINGUP_DEFERRABLE)
+    assert not brought(["numpy", "tss_bringup.bagio"], files, tops, BRINGUP_DEFERRABLE)
+    tree = ast.parse("import rclpy\nfrom x import y\n\ndef f():\n    import numpy\n    class C:\n        import json\n")
+    assert top_level_imports(tree, files) == {"rclpy", "x"}
+
+
+def test_tss_bringup_imports_at_the_top():
+    """A module of tss_bringup imports inside a function only what saves its import a
+    library of :data:`BRINGUP_DEFERRABLE` (directly, or through a project module that
+    imports it at its top); the rest stands at the top, where dependencies and cycles
+    are seen."""
+    bad, used = needless_deferrals("tss_bringup", BRINGUP_DEFERRABLE)
+    assert not bad, "imports inside functions that defer nothing slow or optional:\n" + "\n".join(bad)
+    assert used == set(BRINGUP_DEFERRABLE), f"deferrable but deferred nowhere: {set(BRINGUP_DEFERRABLE) - used}"

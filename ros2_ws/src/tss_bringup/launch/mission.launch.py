@@ -39,7 +39,8 @@ ARGUMENTS = {
 
 def mission_nodes(context):
     """The mission's nodes, from the launch arguments (``OpaqueFunction`` body)."""
-    from tss_bringup.mission import EXECUTABLES, START_ORDER, check_namespace, mission_setup, node_identity
+    from tss_bringup.mission import check_namespace, mission_setup, node_identity
+    from tss_bringup.mission_nodes import EXECUTABLES, START_ORDER
 
     args = {name: LaunchConfiguration(name).perform(context) for name in ARGUMENTS}
     run_id = uuid.uuid4().hex[:12]

@@ -32,6 +32,7 @@ from rosbags.interfaces import Qos, QosDurability, QosHistory, QosLiveliness, Qo
 from rosbags.rosbag2.metadata import dump_qos_v9, parse_qos
 from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 
+from tss_bringup.bagscan import scan_mcap
 from tss_bringup.msgdefs import DefinitionNotFound, message_definition, share_dirs, type_hash
 
 MSG_PACKAGES = ("tss_msgs",)
@@ -465,8 +466,6 @@ def check_bag(path) -> list[str]:
     Every chunk's CRC, the data-section and summary CRCs, the framing of the file
     (:func:`tss_bringup.bagscan.scan_mcap`) and ``metadata.yaml`` against the file.
     """
-    from tss_bringup.bagscan import scan_mcap
-
     f = _mcap_file(path)
     scan = scan_mcap(f)
     problems = [f"{f.name}: {p}" for p in scan.problems]
@@ -516,8 +515,6 @@ def recover_bag(path, out=None) -> dict[str, int]:
     dict
         Messages recovered per topic.
     """
-    from tss_bringup.bagscan import scan_mcap
-
     src = _mcap_file(path)
     out = Path(out) if out else Path(str(Path(path)).rstrip("/") + "-recovered")
     scan = scan_mcap(src)

@@ -16,6 +16,7 @@ import zlib
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import zstandard
 from mcap.records import Channel, Message, Metadata, Schema
 
 MAGIC = b"\x89MCAP0\r\n"
@@ -103,8 +104,6 @@ def _chunk_records(body: bytes) -> bytes | None:
         if len(data) != n:
             return None
         if compression == "zstd":
-            import zstandard
-
             data = zstandard.ZstdDecompressor().decompress(data, max_output_size=size)
         elif compression == "lz4":
             import lz4.frame

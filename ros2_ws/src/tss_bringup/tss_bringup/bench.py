@@ -11,16 +11,16 @@ import argparse
 import subprocess
 import sys
 
+from tss_dynamics import scale
+
 
 def main(argv=None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
     if "--pipeline" in argv:
-        from tss_bringup import pipeline_bench
+        from tss_bringup import pipeline_bench  # rclpy: the other cases run without it
 
         return pipeline_bench.main([a for a in argv if a != "--pipeline"])
     if "--scale" in argv:
-        from tss_dynamics import scale
-
         return scale.main([a for a in argv if a != "--scale"])
     ap = argparse.ArgumentParser(prog="tss bench", description=__doc__.split("\n")[0])
     ap.add_argument("--json", action="store_true", help="one JSON object per case")

@@ -29,9 +29,14 @@ message is the simulation time.
 from __future__ import annotations
 
 import math
+import sys
 import time
 
+from rclpy.node import Node
+from tss_msgs.msg import SatelliteState, TetherState
+
 from tss_common import ros
+from tss_common.ros import declare, run_node
 from tss_dynamics import convert
 
 SCENE_TOPIC = "/tss/live/scene"
@@ -173,43 +178,31 @@ class FoxgloveStream:
         self.server.stop()
 
 
-def _node_class():
-    from rclpy.node import Node
-    from tss_msgs.msg import SatelliteState, TetherState
+class LiveViewNode(Node):
+    """Subscribes to the mission's state topics and feeds a :class:`FoxgloveStream`."""
 
-    class LiveViewNode(Node):
-        """Subscribes to the mission's state topics and feeds a :class:`FoxgloveStream`."""
+    def __init__(self):
+        super().__init__("live_view")
+        host = declare(self, "host", "127.0.0.1", "address the Foxglove WebSocket server listens on")
+        port = declare(self, "port", 8765, "TCP port of the Foxglove WebSocket server; 0 = any free port",
+                       low=0, high=65535)
+        rate = declare(self, "scene_rate_hz", 30.0, "most 3-D scene updates sent per wall second",
+                       unit="Hz", low=0.0)
+        self.stream = FoxgloveStream(host, int(port), float(rate))
+        qos = ros.qos(1000)
+        # relative names: the mission of the node's namespace (/tss/... in the root one)
+        self.create_subscription(TetherState, ros.relative(ros.TETHER_STATE), self.stream.on_tether, qos)
+        for topic in (ros.relative(ros.MASTER_STATE), ros.relative(ros.SUBSATELLITE_STATE)):
+            self.create_subscription(SatelliteState, topic, self.stream.on_body, qos)
+        self.get_logger().info(f"Foxglove live view on ws://{host}:{self.stream.port}")
 
-        def __init__(self):
-            super().__init__("live_view")
-            from tss_common.ros import declare, qos as qos_profile
-
-            host = declare(self, "host", "127.0.0.1", "address the Foxglove WebSocket server listens on")
-            port = declare(self, "port", 8765, "TCP port of the Foxglove WebSocket server; 0 = any free port",
-                           low=0, high=65535)
-            rate = declare(self, "scene_rate_hz", 30.0, "most 3-D scene updates sent per wall second",
-                           unit="Hz", low=0.0)
-            self.stream = FoxgloveStream(host, int(port), float(rate))
-            qos = qos_profile(1000)
-            # relative names: the mission of the node's namespace (/tss/... in the root one)
-            self.create_subscription(TetherState, ros.relative(ros.TETHER_STATE), self.stream.on_tether, qos)
-            for topic in (ros.relative(ros.MASTER_STATE), ros.relative(ros.SUBSATELLITE_STATE)):
-                self.create_subscription(SatelliteState, topic, self.stream.on_body, qos)
-            self.get_logger().info(f"Foxglove live view on ws://{host}:{self.stream.port}")
-
-        def on_shutdown(self) -> None:
-            self.stream.close()
-
-    return LiveViewNode
+    def on_shutdown(self) -> None:
+        self.stream.close()
 
 
 def main(args=None) -> int:
-    from tss_common.ros import run_node
-
-    return run_node(_node_class(), args, name="live_view")
+    return run_node(LiveViewNode, args, name="live_view")
 
 
 if __name__ == "__main__":
-    import sys
-
     sys.exit(main())

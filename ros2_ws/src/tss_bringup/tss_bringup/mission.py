@@ -39,23 +39,19 @@ import uuid
 from datetime import datetime
 from pathlib import Path
 
+import domain_coordinator
 import yaml
 
+from tss_bringup.bagio import BagError, bag_topics, iter_raw_messages, read_messages_mcap, update_custom_data
+from tss_bringup.mission_nodes import NODE_NAMES, NODES
 from tss_bringup.monitor import Monitor
 from tss_bringup.outcome import MissionError, judge, planned_final_length, preflight
 from tss_common import topics
+from tss_common.ros import FOREIGN_TRAFFIC_EXIT, ForeignTraffic, run_node_name
+from tss_common.settings import SettingsError
+from tss_dynamics import cdr, dispersion
 from tss_dynamics.models import MISSION_MODELS
 
-NODES = {
-    "planner": "tss_planner.planner_node",
-    "dynamics": "tss_dynamics.dynamics_node",
-    "winch": "tss_dynamics.winch_node",
-    "recorder": "tss_bringup.recorder_node",
-    "live": "tss_bringup.live_view",  # only with --live (tss_bringup.live_view)
-}
-NODE_NAMES = {"planner": "planner", "dynamics": "dynamics", "winch": "winch_controller",
-              "recorder": "recorder", "live": "live_view"}
-"""The ROS node name of each of :data:`NODES` (a run's node adds ``_run_<id>``)."""
 CLOCK_REMAP = (topics.CLOCK, "clock")
 """Every mission node's remapping: rclpy's sim-time subscription (absolute ``/clock``) to the
 ``clock`` of the node's namespace, which the dynamics node publishes (``/clock`` in the root one)."""
@@ -77,8 +73,6 @@ def node_identity(name: str, run_id: str = "", namespace: str = "") -> dict:
     """The ROS node name, namespace and remappings the ``name`` node of run ``run_id`` in
     ``namespace`` (:func:`check_namespace`) starts with: the runner's command line and the
     launch file's ``Node`` both take them from here."""
-    from tss_common.ros import run_node_name
-
     return {"name": run_node_name(NODE_NAMES[name], run_id) if run_id else NODE_NAMES[name],
             "namespace": namespace or "/", "remappings": [CLOCK_REMAP]}
 
@@ -143,18 +137,6 @@ def mission_params(scenario: str, bag: Path, stats: Path, objective: str = "", m
                   "min_subscribers": 2, "service_timeout_s": 0.0, "plan_timeout_s": plan_timeout_s,
                   "stats_file": str(stats / "winch.json")},
     }
-
-
-EXECUTABLES = {
-    "planner": ("tss_planner", "planner_node"),
-    "dynamics": ("tss_dynamics", "dynamics_node"),
-    "winch": ("tss_dynamics", "winch_controller_node"),
-    "recorder": ("tss_bringup", "recorder_node"),
-    "live": ("tss_bringup", "live_view"),
-}
-"""The installed ``(package, executable)`` of each of :data:`NODES` (``ros2 run`` names)."""
-START_ORDER = ("recorder", "planner", "dynamics", "winch")
-"""The order the nodes of a mission start in (the recorder first, to miss nothing)."""
 
 
 def mission_setup(scenario_name: str, bag, *, objective: str = "", model: str = "", timeout_s: float = 30.0,
@@ -263,8 +245,6 @@ class Mission:
         """Why the run failed, read from the exit codes of its stopped nodes: a node that
         stopped the run for foreign traffic says so in its log, even when it went only
         after the dynamics ended (before the count of recorded messages is judged)."""
-        from tss_common.ros import FOREIGN_TRAFFIC_EXIT
-
         for name in ("recorder", "winch", "planner", "dynamics"):
             code = codes.get(name, 0)
             if code == FOREIGN_TRAFFIC_EXIT:
@@ -312,9 +292,6 @@ def summarize(bag: Path, stats: Path, seen: dict | None = None) -> dict:
     plans in bag order (``plans``).  The states and commands are read raw and only their
     scalars decoded (:func:`tss_dynamics.cdr.tether_state_figures`): decoding the node
     arrays of every state took seconds at the end of a long mission."""
-    from tss_bringup.bagio import BagError, bag_topics, iter_raw_messages, read_messages_mcap
-    from tss_dynamics import cdr
-
     seen = {} if seen is None else seen
     seen.update(first_command_velocity=None, plans=[])
     published = {}
@@ -371,8 +348,6 @@ def _domain(domain_id: int | None):
     if domain_id is not None:
         yield int(domain_id)
         return
-    import domain_coordinator
-
     with domain_coordinator.domain_id() as did:
         yield int(did)
 
@@ -380,8 +355,6 @@ def _domain(domain_id: int | None):
 def _fly(m: Mission, monitor: Monitor, caught: list) -> str:
     """Start the nodes and supervise them until the dynamics ends, a node fails or a
     signal came; the failure or ''."""
-    from tss_common.ros import ForeignTraffic
-
     first = ("live",) if "live" in m.params else ()
     for name in first + ("recorder", "planner", "dynamics", "winch"):
         if not caught:
@@ -450,8 +423,6 @@ def run_mission(scenario_name: str, bag: Path, *, objective: str = "", model: st
 
 def _conclude(scenario, bag, stats, failure, codes, run_id, did, interrupted) -> dict:
     """Summary, verdict, and the verdict written into the bag's custom_data."""
-    from tss_bringup.bagio import BagError, update_custom_data
-
     seen: dict = {}
     out = summarize(bag, stats, seen)
     if "bag_error" not in out:
@@ -473,15 +444,11 @@ def _dispersion_data(scenario, v0: float | None, out) -> dict:
     """The bag's ``dispersion`` / ``winch_mode`` / ``controller_events`` entries (the
     ejection relative to the first winch command ``v0`` [m/s], the plan's initial
     velocity; the events from the winch node's statistics)."""
-    from tss_dynamics.dispersion import custom_data
-
     events = out.get("nodes", {}).get("winch", {}).get("controller_events", [])
-    return custom_data(scenario, v0, events)
+    return dispersion.custom_data(scenario, v0, events)
 
 
 def main(argv=None) -> int:
-    from tss_common.settings import SettingsError
-
     ap = argparse.ArgumentParser(prog="tss mission", description=__doc__.split("\n")[0])
     ap.add_argument("--scenario", default="default", help="shipped scenario name or YAML file")
     ap.add_argument("--bag", type=Path, help="new bag directory (default bags/mission-<scenario>-<time>)")

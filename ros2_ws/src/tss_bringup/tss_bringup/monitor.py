@@ -5,6 +5,12 @@ from __future__ import annotations
 
 import time
 
+import rclpy
+from rclpy.signals import SignalHandlerOptions
+from tss_msgs.msg import DeploymentProfile, TetherState
+
+from tss_bringup.progress import Progress
+from tss_common.ros import LATCHED_QOS, RunGuard, qos, run_node_name, take_pending
 from tss_dynamics import cdr
 
 
@@ -14,15 +20,6 @@ class Monitor:
 
     def __init__(self, env: dict, run_id: str, namespace: str, end_time: float, label: str, show: bool,
                  planning: bool = False):
-        import rclpy
-        from rclpy.signals import SignalHandlerOptions
-        from tss_msgs.msg import DeploymentProfile, TetherState
-
-        from tss_bringup.progress import Progress
-        from tss_common.ros import LATCHED_QOS, RunGuard, qos, run_node_name, take_pending
-
-        self._take = take_pending
-
         self.end_time = end_time
         self.prog = Progress(label) if show else None
         self.ctx = rclpy.Context()
@@ -48,7 +45,7 @@ class Monitor:
     def on_state(self, data: bytes) -> None:
         """The latest queued state (serialized CDR): its stamp and, when a progress line is
         due, its scalars, read from the bytes (:mod:`tss_dynamics.cdr`)."""
-        data = ([data] + self._take(self.state_sub))[-1]
+        data = ([data] + take_pending(self.state_sub))[-1]
         t = cdr.header_stamp(data)
         self.last_t = t
         if self.prog is not None and self.prog.due():

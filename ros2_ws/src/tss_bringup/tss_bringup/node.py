@@ -7,8 +7,8 @@ The pip environment has no ``ros2 run``; this runs the same entry point that
 import importlib
 import sys
 
-from tss_bringup.mission import EXECUTABLES
-from tss_bringup.mission import NODES as MODULES
+from tss_bringup.mission_nodes import EXECUTABLES
+from tss_bringup.mission_nodes import NODES as MODULES
 
 NODES = {role: (MODULES[role], "ros2 run {} {}".format(*EXECUTABLES[role])) for role in MODULES}
 """``role -> (module, its stock-install command)``, from the mission runner's tables."""

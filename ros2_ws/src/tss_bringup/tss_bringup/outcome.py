@@ -16,7 +16,13 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
+import numpy as np
+
+from tss_bringup.bagio import read_messages
 from tss_common import topics
+from tss_common.scenario import load_scenario
+from tss_dynamics.deployment import DeploymentError, make_law
+from tss_dynamics.models import MISSION_MODELS
 
 
 class MissionError(RuntimeError):
@@ -49,10 +55,6 @@ def preflight(scenario_name: str, bag: Path, stats: Path, model: str = ""):
     MissionError
         A deployment that cannot be flown, or a bag path already in use.
     """
-    from tss_common.scenario import load_scenario
-    from tss_dynamics.deployment import DeploymentError, make_law
-    from tss_dynamics.models import MISSION_MODELS
-
     scenario = load_scenario(scenario_name)
     if model and model not in MISSION_MODELS:
         raise MissionError(f"model {model!r} cannot fly a mission: use one of {', '.join(MISSION_MODELS)}")
@@ -70,16 +72,10 @@ def planned_final_length(scenario, bag: Path, plans: list | None = None) -> floa
     """Deployed length [m] the deployment plans for the scenario's end time: from the
     law itself (constant, table, profile), or from the plan recorded on ``/tss/plan``
     (``plans``: those messages in bag order when the caller has read them already)."""
-    import numpy as np
-
-    from tss_dynamics.deployment import make_law
-
     if scenario.deployment.kind != "plan":
         law = make_law(scenario)
         return float(scenario.initial.length_m + law.displacement(scenario.end_time_s))
     if plans is None:
-        from tss_bringup.bagio import read_messages
-
         plans = [m.msg for m in read_messages(bag, [topics.PLAN])]
     if not plans or not len(plans[-1].length):
         return None

@@ -34,7 +34,9 @@ from pathlib import Path
 
 import yaml
 
+from tss_bringup.mission import run_mission
 from tss_bringup.planning import make_law, resolve_deployment
+from tss_bringup.simulate import simulate
 from tss_common.scenario import SettingsError, load_scenario
 from tss_dynamics.models import make_model
 from tss_dynamics.winch import WinchController
@@ -113,9 +115,6 @@ def pipeline(name: str = "default", end_time: float | None = None, domain_id: in
         5 and 15 min load averages at the end), ``failure`` ('' when all three reached
         the end).
     """
-    from tss_bringup.mission import run_mission
-    from tss_bringup.simulate import simulate
-
     own = workdir is None
     tmp = tempfile.TemporaryDirectory(prefix="tss-pipeline-") if own else None
     work = Path(tmp.name) if own else Path(workdir)

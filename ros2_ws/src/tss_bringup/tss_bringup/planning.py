@@ -13,7 +13,10 @@ from __future__ import annotations
 import dataclasses
 from pathlib import Path
 
+import numpy as np
+
 from tss_common import ros
+from tss_common.profile import write_profile_csv
 from tss_dynamics import convert, deployment
 
 
@@ -87,8 +90,6 @@ def resolve_deployment(scenario, csv_path: Path):
         The scenario to fly (``kind: profile`` when a plan was involved) and the
         profile message for ``/tss/plan``.
     """
-    from tss_common.profile import write_profile_csv
-
     kind = scenario.deployment.kind
     if kind == "plan":
         from tss_planner.planner import plan
@@ -98,14 +99,12 @@ def resolve_deployment(scenario, csv_path: Path):
             raise PlanFailed(f"planner: {result.message}")
         csv_path.parent.mkdir(parents=True, exist_ok=True)
         write_profile_csv(csv_path, result)
-        deployment = dataclasses.replace(scenario.deployment, kind="profile", profile_file=str(csv_path.resolve()))
-        scenario = dataclasses.replace(scenario, deployment=deployment)
+        flown = dataclasses.replace(scenario.deployment, kind="profile", profile_file=str(csv_path.resolve()))
+        scenario = dataclasses.replace(scenario, deployment=flown)
         return scenario, profile_to_message(result.profile, result.objective, result.cost,
                                             result.final_state_error_m)
     if kind == "profile":  # read as the winch node reads it: one rule for the columns
-        from tss_dynamics.deployment import ProfileLaw
-
-        law = ProfileLaw.read_csv(scenario.resolve_path(scenario.deployment.profile_file))
+        law = deployment.ProfileLaw.read_csv(scenario.resolve_path(scenario.deployment.profile_file))
         return scenario, convert.law_profile_message(law, scenario.initial.length_m)
     return scenario, None
 
@@ -136,8 +135,6 @@ def flown_plan(messages) -> dict | None:
         ``theta`` [rad], ``theta_dot`` [rad/s]; a field some message leaves empty (a
         constant or table law has no tension or angles) is empty.  None without a plan.
     """
-    import numpy as np
-
     out = None
     for msg in messages:
         t = np.asarray(msg.time, dtype=float)

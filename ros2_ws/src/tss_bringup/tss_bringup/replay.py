@@ -16,12 +16,23 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import subprocess
 import sys
 import time
 from pathlib import Path
 
+import numpy as np
+import rclpy
+from rclpy.executors import SingleThreadedExecutor
+from rosgraph_msgs.msg import Clock
+from tss_msgs.msg import TetherState, WinchCommand
+
 from tss_bringup.bagio import BagError, bag_topics, custom_data, iter_raw_messages, read_messages
-from tss_common import topics
+from tss_bringup.mission import node_command
+from tss_bringup.progress import Progress
+from tss_bringup.recorder_node import import_message_type
+from tss_common import ros, topics
+from tss_dynamics import convert
 
 
 ACK_TIMEOUT_S = 30.0
@@ -42,11 +53,6 @@ def replay(bag, rate: float = 1.0, context=None, wait_for_subscribers: int = 0,
     wait_for_subscribers : int
         Before the first message, wait until every topic has this many subscribers.
     """
-    import rclpy
-
-    from tss_bringup.recorder_node import import_message_type
-    from tss_common.ros import qos as qos_profile
-
     bag = Path(bag)
     in_bag = bag_topics(bag)
     own = context is None
@@ -55,7 +61,7 @@ def replay(bag, rate: float = 1.0, context=None, wait_for_subscribers: int = 0,
     node = rclpy.create_node("tss_replay", context=context)
     pubs = {}
     for name, info in in_bag.items():
-        qos = qos_profile(1 if info.latched else 10000, latched=info.latched)
+        qos = ros.qos(1 if info.latched else 10000, latched=info.latched)
         pubs[name] = node.create_publisher(import_message_type(info.msgtype), name, qos)
     end = time.monotonic() + wait_timeout
     while wait_for_subscribers and time.monotonic() < end:
@@ -102,18 +108,6 @@ def resimulate(bag, domain_id: int | None = None, timeout_s: float = 60.0, progr
         ``states`` compared, largest differences of distance [m], master tension [N]
         and node positions [m], and ``reproduced`` (all within 1e-6 m / 1e-6 N).
     """
-    import subprocess
-
-    import numpy as np
-    import rclpy
-    from rclpy.executors import SingleThreadedExecutor
-    from rosgraph_msgs.msg import Clock
-    from tss_msgs.msg import TetherState, WinchCommand
-
-    from tss_bringup.mission import node_command
-    from tss_common import ros
-    from tss_dynamics import convert
-
     bag = Path(bag)
     meta = custom_data(bag)
     scenario, model = meta.get("scenario", ""), meta.get("model", "")
@@ -154,7 +148,6 @@ def resimulate(bag, domain_id: int | None = None, timeout_s: float = 60.0, progr
             pub.publish(commands[t])
 
     node.create_subscription(Clock, topics.CLOCK, on_clock, qos)
-    from tss_bringup.recorder_node import import_message_type
     for topic in (topics.TETHER_NODES, topics.TETHER_MARKERS, topics.MASTER_STATE, topics.SUBSATELLITE_STATE):
         # the node starts once each state topic has a subscriber (min_subscribers)
         node.create_subscription(import_message_type(ros.TOPICS[topic]), topic, lambda _: None, qos, raw=True)
@@ -200,8 +193,6 @@ def main(argv=None) -> int:
                     help="start once every topic has this many subscribers")
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args(argv)
-    from tss_bringup.progress import Progress
-
     prog = Progress("replay" if not args.resimulate else "resimulate")
     try:
         if args.resimulate:

@@ -17,6 +17,7 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import json
+import os
 import sys
 from pathlib import Path
 
@@ -160,7 +161,6 @@ def main(argv=None) -> int:
         print(f"tss simulate: {exc}", file=sys.stderr)
         return 2
     model = args.model or scenario.model
-    import os
     root = Path(os.environ.get("TSS_ROOT", "."))
     bag = args.out or default_bag_path(root, scenario.name, model)
     prog = Progress(f"simulate {scenario.name} ({model})")

@@ -33,6 +33,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
+from tqdm import tqdm
 
 from tss_bringup.sweep_results import metrics_to_keep, summarise, table_rows, write_table
 from tss_bringup.sweep_spec import SweepError, Task, expand
@@ -177,7 +178,6 @@ def run_tasks(client, spec, tasks: list, journal: Journal, bags: dict | None = N
               progress: bool = True) -> tuple[int, bool]:
     """Run the tasks, journaling each row as it comes; ``(rows written, interrupted)``."""
     from dask.distributed import as_completed
-    from tqdm import tqdm
 
     if not tasks:
         return 0, False

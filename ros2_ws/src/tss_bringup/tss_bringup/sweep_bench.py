@@ -19,6 +19,11 @@ import tempfile
 import time
 from pathlib import Path
 
+from tss_bringup.sweep import close_client, open_client, run_sweep
+from tss_bringup.sweep_spec import load_sweep
+from tss_common.scenario import load_scenario
+from tss_dynamics.runner import run
+
 BENCH_SWEEP = """
 name: bench
 description: "./tss sweep --bench: 8 short ANCF-ALE runs, subsatellite mass +-20 %"
@@ -35,9 +40,6 @@ metrics: [tension_n.master.overall.max, run.final_time]
 
 def _warm() -> float:
     """One 5 s ANCF run of ``smoke`` in this worker (imports, Numba cache); its wall time [s]."""
-    from tss_common.scenario import load_scenario
-    from tss_dynamics.runner import run
-
     t0 = time.perf_counter()
     run(load_scenario("smoke", {"model": "ancf"}), end_time=5.0)
     return time.perf_counter() - t0
@@ -45,9 +47,6 @@ def _warm() -> float:
 
 def bench(workers: int, spec_path: Path, out: Path) -> dict:
     """The bench sweep on a fresh LocalCluster of ``workers`` processes."""
-    from tss_bringup.sweep import close_client, open_client, run_sweep
-    from tss_bringup.sweep_spec import load_sweep
-
     t0 = time.perf_counter()
     client = open_client(None, workers)
     try:

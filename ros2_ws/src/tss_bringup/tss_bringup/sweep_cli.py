@@ -10,6 +10,7 @@ import time
 from pathlib import Path
 
 from tss_bringup.sweep import close_client, open_client, run_sweep
+from tss_bringup.sweep_bench import main as bench_main
 from tss_bringup.sweep_results import metrics_to_keep
 from tss_bringup.sweep_spec import SweepError, expand, load_sweep
 
@@ -50,7 +51,6 @@ def main(argv=None) -> int:
     ap.add_argument("--bench", action="store_true", help="time a small sweep on 1 and 2 local workers")
     args = ap.parse_args(argv)
     if args.bench:
-        from tss_bringup.sweep_bench import main as bench_main
         return bench_main(args.out)
     if args.sweep is None:
         ap.error("give a sweep file (or --bench)")
@@ -79,7 +79,7 @@ def main(argv=None) -> int:
     finally:
         close_client(client)
     if not args.no_plots and res["rows"]:
-        from tss_bringup.sweep_plots import make_plots
+        from tss_bringup.sweep_plots import make_plots  # matplotlib and rclpy: --no-plots runs without
         for path in make_plots(spec, res["rows"], res["tasks"], res["journal"], out / "plots"):
             print(f"plot: {path}", file=sys.stderr)
     print(res["summary"])

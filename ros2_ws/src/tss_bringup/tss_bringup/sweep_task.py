@@ -25,6 +25,8 @@ import numpy as np
 
 from tss_bringup.analysis import metrics
 from tss_bringup.sweep_spec import NULL_NOMINALS, apply_draws, get_path
+from tss_common.scenario import scenario_from_dict
+from tss_dynamics.analytic import initial_separation_rate
 
 SERIES = ("t", "in_plane_angle", "deployed_length", "distance", "tension_master")
 """Time series a run returns for the percentile bands (TetherState fields, SI units)."""
@@ -67,8 +69,7 @@ def plan_task(doc: dict) -> str:
     tss_bringup.planning.PlanFailed
         The planner found no verified profile (every run of the grid point fails).
     """
-    from tss_bringup.planning import resolve_deployment
-    from tss_common.scenario import scenario_from_dict
+    from tss_bringup.planning import resolve_deployment  # rclpy: the sweep client imports this module
 
     with tempfile.TemporaryDirectory(prefix="tss-sweep-plan-") as tmp:
         csv = Path(tmp) / "plan.csv"
@@ -91,13 +92,12 @@ def _resample(rec: dict, end_time: float, n: int) -> dict:
 
 def _fly(scenario, bag: Path | None, workdir: Path, window_s: float) -> tuple:
     """Run the scenario: ``(summary dict, series dict, metrics dict or None)``."""
+    # these bring rclpy (tss_common.ros): the sweep client imports this module, only workers fly
+    from tss_bringup.analysis.bagdata import bag_metrics, load_bag
     from tss_bringup.planning import resolve_deployment
-    from tss_bringup.simulate import record_states, summary_dict
+    from tss_bringup.simulate import record_states, simulate, summary_dict
 
     if bag is not None:
-        from tss_bringup.analysis.bagdata import bag_metrics, load_bag
-        from tss_bringup.simulate import simulate
-
         summary = simulate(scenario, bag)
         data = load_bag(bag)
         rec = dict(data.series, t=data.t)
@@ -142,8 +142,6 @@ def run_task(doc: dict, draws: dict, plan_csv: str | None = None, bag: str | Non
         machine), ``worker``, ``metrics`` (flattened, :func:`flatten`), ``applied`` (value of
         each drawn key as flown), ``series`` (:data:`SERIES`) and ``bag``.
     """
-    from tss_common.scenario import scenario_from_dict
-
     wall0, cpu0 = time.perf_counter(), time.process_time()
     row = {"status": "error", "error": "", "metrics": {}, "applied": {}, "series": None, "bag": bag or "",
            "worker": f"{socket.gethostname()}:{os.getpid()}"}
@@ -157,8 +155,6 @@ def run_task(doc: dict, draws: dict, plan_csv: str | None = None, bag: str | Non
             nominals = {}
             for path in NULL_NOMINALS:
                 if path in draws and get_path(doc, path) is None:
-                    from tss_dynamics.analytic import initial_separation_rate
-
                     nominals[path] = initial_separation_rate(scenario_from_dict(doc))
             final = apply_draws(doc, draws, nominals)
             row["applied"] = {p: get_path(final, p) for p in draws}
