@@ -124,9 +124,14 @@ def test_ancf_tether_is_slack_where_the_dumbbell_would_push(optimal):
     (zero force, counted in slack_elements) or the winch element, whose freshly paid-out
     material enters unstrained and so sits inside the smoothing band of the tension-only
     law (h / 8 = 0.3 mN at a Gauss point at zero strain).  And the tether goes slack in
-    the last third of the deployment, for more than 30 s between 2000 s and its end (paper:
-    slack from 2000 s to 2880 s; here about 50 s, from 2860 s on, since node insertions
-    into a slack winch element no longer create spurious snaps, physics.md §9)."""
+    the last third of the deployment where the profile pushes, for at least 5 s between
+    2000 s and the stop at 3000 s, and not before the dumbbell's first push after 2000 s
+    (paper: slack from 2000 s to 2880 s).  How long it stays slack there is chaotic:
+    flying the same plan with its columns changed by a relative 1e-12 (what two processes
+    solving it may differ by) gives 11-71 s, first slack at 2839-2944 s, over 12 runs
+    (``tools/plan_perturbation.py``, docs/slack-models.md), so only what every run
+    shares is asserted: the smallest 11 s against 5 s, the earliest 2839 s against the
+    push at 2765 s."""
     a, d = optimal["ancf"]["bag"], optimal["dumbbell"]["bag"]
     assert np.array_equal(a.t, d.t)
     dep = a.t < optimal["ancf"]["metrics"]["deployment_end_s"]
@@ -135,7 +140,11 @@ def test_ancf_tether_is_slack_where_the_dumbbell_would_push(optimal):
     assert push.sum() >= 20
     assert (push & (least < NO_TENSION_N)).sum() >= 0.9 * push.sum()
     m = optimal["ancf"]["metrics"]
-    assert slack_before(m, 3000.0) - slack_before(m, 2000.0) > 30.0
+    assert slack_before(m, 3000.0) - slack_before(m, 2000.0) >= 5.0
+    late_push = d.t[push & (d.t >= 2000.0)]
+    late_slack = [a for a, _ in m["slack"]["intervals"] if 2000.0 <= a < 3000.0]
+    assert late_push.size and late_slack
+    assert min(late_slack) >= late_push[0]
 
 
 def test_optimal_profile_ancf_rebounds_dumbbell_never_slack(optimal):
