@@ -59,6 +59,7 @@ import rclpy
 from builtin_interfaces.msg import Time
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
 from rclpy.clock import Clock, ClockType
+from rclpy.duration import Duration
 from rclpy.exceptions import InvalidParameterValueException
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
@@ -355,17 +356,23 @@ def _run_node(node_class, args=None, name: str | None = None) -> int:
     if runner:
         die_with_parent(int(runner))
     draining = hasattr(node_class, "drain_count")
+    # the node's own handlers when it drains or has a shutdown hook: a signal asks for a
+    # stop, and the context stays valid for the drain and the hook (rclpy's handler shuts
+    # it down first, so a hook could no longer wait for its messages to be acknowledged)
+    own = draining or hasattr(node_class, "on_shutdown")
     stop: list[int] = []
-    if draining:  # the node's own handlers: a signal asks for a stop, the spin loop drains first
+    if own:
         for sig in (signal.SIGINT, signal.SIGTERM):
             signal.signal(sig, lambda signum, frame: stop.append(signum))
-    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO if draining else SignalHandlerOptions.ALL)
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO if own else SignalHandlerOptions.ALL)
     node = None
     code = 0
     try:
         node = node_class()
         if draining:
             spin_then_drain(node, stop)
+        elif own:
+            spin_until(node, stop)
         else:
             rclpy.spin(node)
     except SystemExit as exc:
@@ -395,6 +402,51 @@ def _run_node(node_class, args=None, name: str | None = None) -> int:
         if rclpy.ok():
             rclpy.shutdown()
     return code
+
+
+ACK_LIMIT_S = 10.0
+"""Longest a stopping node waits for its last messages to be acknowledged [s] (within the
+mission runner's ``NODE_STOP_S`` before it kills a node)."""
+
+
+def flush_publishers(node, publishers, limit_s: float = ACK_LIMIT_S) -> int:
+    """Wait until every reliable reader has acknowledged each publisher's samples, all
+    publishers in turn, for at most ``limit_s`` in all; a warning names how many are
+    still pending.  A writer that goes first loses what a reader behind it (a recorder
+    on a loaded machine) has not received yet.
+
+    Parameters
+    ----------
+    node : rclpy.node.Node
+        Whose logger reports a shortfall; its context must still be valid.
+    publishers : iterable of rclpy.publisher.Publisher
+    limit_s : float
+        Wall-time bound of the whole wait [s].
+
+    Returns
+    -------
+    int
+        Publishers not acknowledged in time (0: everything delivered).
+    """
+    deadline = time.monotonic() + limit_s
+    pending = list(publishers)
+    while pending and time.monotonic() < deadline and rclpy.ok(context=node.context):
+        pending = [p for p in pending if not p.wait_for_all_acked(Duration(seconds=0.5))]
+    if pending:
+        node.get_logger().warning(f"{len(pending)} publisher(s) not acknowledged within {limit_s:g} s")
+    return len(pending)
+
+
+def spin_until(node, stop: list) -> None:
+    """Spin ``node`` until a signal lands in ``stop`` (the node's context stays valid for
+    its ``on_shutdown``, which a signal handled by rclpy would have shut down)."""
+    executor = SingleThreadedExecutor(context=node.context)
+    executor.add_node(node)
+    try:
+        while not stop and rclpy.ok(context=node.context):
+            executor.spin_once(timeout_sec=0.1)
+    finally:
+        executor.remove_node(node)
 
 
 def spin_then_drain(node, stop: list, quiet_s: float = DRAIN_QUIET_S, limit_s: float = DRAIN_LIMIT_S) -> None:

@@ -58,7 +58,6 @@ import time
 from collections import Counter
 
 import numpy as np
-from rclpy.duration import Duration
 from rclpy.node import Node
 from rclpy.qos import QoSProfile
 from rosgraph_msgs.msg import Clock
@@ -329,13 +328,7 @@ class DynamicsNode(Node):
         acknowledged, all publishers in turn, for up to ``command_timeout_s`` (at least
         5 s) in all; a reader still behind (a loaded recorder taking its topics in turn)
         otherwise loses what it has not taken when the writers go."""
-        deadline = time.monotonic() + max(5.0, self.timeout)
-        pending = list(self.pub.values())
-        while pending and time.monotonic() < deadline:
-            pending = [p for p in pending if not p.wait_for_all_acked(Duration(seconds=0.5))]
-        if pending:
-            self.get_logger().warning(f"{len(pending)} publisher(s) not acknowledged within "
-                                      f"{max(5.0, self.timeout):g} s")
+        ros.flush_publishers(self, self.pub.values(), max(5.0, self.timeout))
 
     def _write_stats(self) -> None:
         stats = self.get_parameter("stats_file").value

@@ -45,7 +45,6 @@ import json
 import time
 
 import numpy as np
-from rclpy.duration import Duration
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from tss_msgs.msg import DeploymentProfile, TetherState, WinchCommand
@@ -417,8 +416,7 @@ class WinchNode(Node):
                            "mode": self.winch.mode,
                            "controller_events": list(getattr(self.controller, "events", [])),
                            "failure": self.failure}, f)
-        if self.context.ok():
-            self.cmd_pub.wait_for_all_acked(Duration(seconds=2.0))
+        ros.flush_publishers(self, [self.cmd_pub])
 
 
 def main(args=None) -> int:
