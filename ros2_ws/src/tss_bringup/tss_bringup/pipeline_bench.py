@@ -34,10 +34,12 @@ from pathlib import Path
 
 import yaml
 
+from tss_bringup.mission import run_mission
 from tss_bringup.planning import make_law, resolve_deployment
+from tss_bringup.simulate import simulate
 from tss_common.scenario import SettingsError, load_scenario
-from tss_dynamics.deployment import WinchController
 from tss_dynamics.models import make_model
+from tss_dynamics.winch import WinchController
 
 WARMUP_PERIODS = 20
 """Control periods of the warm-up run that compiles (or loads) the kernels."""
@@ -52,7 +54,7 @@ def _cpu() -> float:
 def fly_core(scenario, end_time: float | None = None) -> dict:
     """Time the model alone over the scenario: ``{"core_s", "elements", "sim_seconds"}``.
 
-    The commands are those of :class:`~tss_dynamics.deployment.WinchController` for the
+    The commands are those of :class:`~tss_dynamics.winch.WinchController` for the
     scenario's law, one per control period, as the runner and the winch node send them.
     """
     law = make_law(scenario)
@@ -113,9 +115,6 @@ def pipeline(name: str = "default", end_time: float | None = None, domain_id: in
         5 and 15 min load averages at the end), ``failure`` ('' when all three reached
         the end).
     """
-    from tss_bringup.mission import run_mission
-    from tss_bringup.simulate import simulate
-
     own = workdir is None
     tmp = tempfile.TemporaryDirectory(prefix="tss-pipeline-") if own else None
     work = Path(tmp.name) if own else Path(workdir)
