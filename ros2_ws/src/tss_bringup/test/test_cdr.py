@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 from rclpy.serialization import deserialize_message, serialize_message
 
+from rosgraph_msgs.msg import Clock
 from tss_msgs.msg import WinchCommand
 
 from tss_common.scenario import load_scenario
@@ -96,7 +97,7 @@ def test_templates_write_what_the_writer_writes():
 
 @pytest.mark.parametrize("n", [0, 1, 2, 7])
 def test_summary_scalars_read_back_from_rclpy_serialisation(n):
-    """tether_state_figures / winch_command_velocity / header_stamp read the scalars of bytes rclpy
+    """tether_state_figures / winch_command_velocity / header_stamp / leading_time_ns read the scalars of bytes rclpy
     serialised from message objects (its own padding and trailing bytes included), as
     rclpy reads them, also with empty node arrays and an odd number of nodes."""
     points = np.arange(3.0 * n).reshape(n, 3)
@@ -112,5 +113,9 @@ def test_summary_scalars_read_back_from_rclpy_serialisation(n):
     assert cdr.winch_command_velocity(serialize_message(cmd)) == 0.3125
     cmd.header.stamp.sec, cmd.header.stamp.nanosec = 1234 + n, 500_000_000
     assert cdr.header_stamp(serialize_message(cmd)) == 1234 + n + 0.5
+    assert cdr.leading_time_ns(serialize_message(cmd)) == (1234 + n) * 10**9 + 500_000_000
+    clock = Clock()
+    clock.clock.sec, clock.clock.nanosec = 2**31 - 1 - n, 999_999_999 - n   # the largest stamps too
+    assert cdr.leading_time_ns(serialize_message(clock)) == (2**31 - 1 - n) * 10**9 + 999_999_999 - n
     with pytest.raises(ValueError, match="not plain CDR"):
         cdr.tether_state_figures(b"\x00\x07\x00\x00" + serialize_message(msg)[4:])

@@ -4,9 +4,8 @@ In the root namespace these are ``/tss/*`` and ``/clock``; a recorder in ``/<ns>
 records ``/<ns>/tss/*`` and ``/<ns>/clock`` and writes them with the namespace stripped
 (``/tss/*``, ``/clock``), so every bag has the same topic names whatever namespace its
 mission ran in, and replay, report and ``--resimulate`` read it unchanged (the namespace
-goes into ``custom_data``).  Its log time follows the clock of its namespace when it is
-started with ``-r /clock:=clock`` (the mission runner and the launch file do: rclpy's
-sim-time subscription is to the absolute ``/clock``).
+goes into ``custom_data``).  Its log time is the simulation time of the ``clock`` of its
+namespace, which it records anyway (see the end).
 
 Subscriptions are raw (serialized CDR bytes go straight into the bag, nothing is
 deserialized), reliable, with deep queues; topics that appear later are picked up by a
@@ -38,26 +37,31 @@ it can, says so on stderr and in ``custom_data`` (``outcome: failed``, ``failure
 exits with code 4.  One stopped because its mission runner died (SIGTERM from the
 kernel, see ``tss_common.ros``) closes the bag with ``outcome: failed`` too.
 
-The log time of each message is the receive time on the simulation clock (the node
-runs with ``use_sim_time``), so replay follows simulation time.
+The log time of each message is the receive time on the simulation clock, so replay
+follows simulation time: a ``/clock`` message is logged at its own time, every other
+message at the latest ``/clock`` time the recorder has taken (0 before the first).  The
+recorder reads that time from the ``/clock`` bytes it records (:func:`tss_dynamics.cdr.
+leading_time_ns`) instead of running with ``use_sim_time``: rclpy's time source would
+subscribe to ``/clock`` a second time and cost one more executor cycle per clock message.
 """
 
 from __future__ import annotations
 
 import json
 import os
+import struct
 import sys
 import time
 
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
-from rclpy.parameter import Parameter
 from rclpy.qos import QoSProfile
 import importlib
 
 from tss_bringup.bagio import BagError, BagWriter, qos_from_profile
 
 from tss_common import ros
+from tss_dynamics import cdr
 from tss_common.ros import LATCHED_TOPICS as LATCHED, TOPICS, declare, guard_node, qos, run_node, take_pending
 
 WRITE_FAILURE_EXIT = 4
@@ -91,7 +95,7 @@ class RecorderNode(Node):
     """Raw-subscription recorder writing through :class:`tss_bringup.bagio.BagWriter`."""
 
     def __init__(self):
-        super().__init__("recorder", parameter_overrides=[Parameter("use_sim_time", value=True)])
+        super().__init__("recorder")
         declare(self, "bag", "bags/recording", "bag directory to create (must not exist or be empty)")
         declare(self, "topics_prefix", "tss/", "record the topics starting with this (relative: in the node's "
                 "namespace), and the namespace's clock")
@@ -111,6 +115,7 @@ class RecorderNode(Node):
         self.clock_topic = self.resolve_topic_name(ros.relative(ros.CLOCK), only_expand=True)
         self.parent = os.getppid()
         self.failure = ""
+        self.sim_ns = 0  # the latest /clock time taken [ns]: the log time of what comes in
         self.writer = BagWriter(p("bag").value, chunk_size=int(p("chunk_size").value),
                                 custom_data={"producer": "tss recorder_node", "scenario": p("scenario").value,
                                              "model": p("model").value, "scenario_file": p("scenario_file").value,
@@ -126,7 +131,7 @@ class RecorderNode(Node):
                 if self.guard is not None:
                     self.guard.add(self.strip + topic)
             self.scan()
-            # wall-clock timer: with use_sim_time a ROS-time timer would wait for /clock
+            # wall-clock timer, whatever use_sim_time says
             self.timer = self.create_timer(float(p("scan_period_s").value), self.scan,
                                            clock=Clock(clock_type=ClockType.STEADY_TIME))
         except Exception:
@@ -184,27 +189,40 @@ class RecorderNode(Node):
         return True
 
     def on_message(self, topic: str, data: bytes) -> None:
-        """Write ``data`` and the topic's messages queued behind it, in arrival order and
-        at the log time of this receipt (:func:`tss_common.ros.take_pending`: one executor
-        wait cycle per batch, not per message)."""
+        """Write ``data`` and the topic's messages queued behind it, in arrival order,
+        a clock at its own time and the others at the simulation time of this receipt
+        (:func:`tss_common.ros.take_pending`: one executor wait cycle per batch, not per
+        message)."""
         if self.guard is not None:
             self.guard.check_topic(topic)
         if self.failure:
             return
         batch = [data] + take_pending(self.subs[topic])
-        t = self.get_clock().now().nanoseconds
+        if topic == self.clock_topic:
+            stamped = [(self.clock_time(data), data) for data in batch]
+        else:
+            stamped = [(self.sim_ns, data) for data in batch]
         try:
             if self.declare(topic):
                 name = self.bag_name(topic)
-                for data in batch:
+                for t, data in stamped:
                     self.writer.write(name, t, data)
             else:
-                self.pending[topic].extend((t, data) for data in batch)
+                self.pending[topic].extend(stamped)
         except OSError as exc:
             n = sum(self.writer.counts.values())
             self.failure = (f"the recorder cannot write {self.writer.mcap_path} ({exc.strerror or exc}); "
                             f"recording stopped after {n} messages")
             raise SystemExit(WRITE_FAILURE_EXIT) from None
+
+    def clock_time(self, data: bytes) -> int:
+        """The simulation time of a serialized ``/clock`` message [ns], now the recorder's
+        (one that is not plain CDR leaves it as it was)."""
+        try:
+            self.sim_ns = cdr.leading_time_ns(data)
+        except (ValueError, struct.error):
+            pass
+        return self.sim_ns
 
     def drain_count(self) -> int:
         """Messages taken so far, written or waiting for their topic's publishers

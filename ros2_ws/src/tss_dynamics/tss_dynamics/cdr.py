@@ -495,6 +495,14 @@ def header_stamp(data: bytes) -> float:
     return sec + 1e-9 * r.u32()
 
 
+def leading_time_ns(data: bytes) -> int:
+    """The ``builtin_interfaces/Time`` a serialized message starts with, in integer
+    nanoseconds (a ``rosgraph_msgs/Clock``, or the stamp of a ``std_msgs/Header``)."""
+    r = Reader(data)
+    sec = r.i32()
+    return sec * 1_000_000_000 + r.u32()
+
+
 def tether_state_figures(data: bytes) -> tuple[float, float, float, int]:
     """``(deployed_length [m], tension_master [N], tension_subsatellite [N],
     slack_elements)`` of a serialized ``tss_msgs/TetherState``, without decoding its
