@@ -61,6 +61,7 @@ from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescri
 from rclpy.clock import Clock, ClockType
 from rclpy.exceptions import InvalidParameterValueException
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.experimental import EventsExecutor
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
 from std_msgs.msg import Header
@@ -335,6 +336,56 @@ writes a cProfile of its whole life in CPU seconds (``time.process_time``: block
 cost nothing), ``<node class>-<pid>.prof`` (read with ``pstats``)."""
 
 
+EXECUTOR_ENV = "TSS_EXECUTOR"
+"""Environment variable: the executor every node started through :func:`run_node` spins
+in, ``events`` (the default: rclpy's C++ ``EventsExecutor``, :func:`make_executor`) or
+``single`` (rclpy's ``SingleThreadedExecutor``)."""
+
+
+def make_executor(context, kind: str | None = None):
+    """The executor of a node's process: ``kind`` (default ``$TSS_EXECUTOR``, else
+    ``events``) ``events`` or ``single``.
+
+    rclpy's ``SingleThreadedExecutor`` rebuilds its wait set in Python (every subscription,
+    timer, service and event handler of the node) at each cycle and hands each
+    subscription one message per cycle: 150-300 µs a cycle on this machine, about a
+    third of the CPU time of the winch and of the recorder in a 10 000 s mission.  The
+    ``EventsExecutor`` (rclpy 7.1, ``rclpy.experimental``) is woken by the middleware's
+    own events and dispatches in C++; its one known difference for these nodes, an
+    exception raised in a future's done callback crashes the process, is why such
+    callbacks here end the run with :attr:`exit_code` instead of raising.
+    """
+    kind = kind or os.environ.get(EXECUTOR_ENV) or "events"
+    if kind == "events":
+        return EventsExecutor(context=context)
+    if kind == "single":
+        return SingleThreadedExecutor(context=context)
+    raise ValueError(f"{EXECUTOR_ENV}={kind!r}: use events or single")
+
+
+def spin(node, stop: list | None = None, executor=None, period_s: float = 0.1) -> None:
+    """Spin ``node`` until its context shuts down, a signal lands in ``stop`` or the node
+    sets ``exit_code`` (an int attribute, ``None`` while it runs: a callback that ends
+    the run says so there instead of raising through the executor); then
+    ``SystemExit(exit_code)``.  Exceptions raised in callbacks propagate."""
+    executor = executor or make_executor(node.context)
+    executor.add_node(node)
+    try:
+        while rclpy.ok(context=node.context) and not stop and getattr(node, "exit_code", None) is None:
+            executor.spin_once(timeout_sec=period_s)
+    finally:
+        _remove(executor, node)
+    code = getattr(node, "exit_code", None)
+    if code is not None:
+        raise SystemExit(code)
+
+
+def _remove(executor, node) -> None:
+    remove = getattr(executor, "remove_node", None)
+    if remove is not None:
+        remove(node)
+
+
 def run_node(node_class, args=None, name: str | None = None) -> int:
     """Create ``node_class()`` and spin it until shutdown; return the exit code
     (profiled into ``$TSS_PROFILE_DIR`` when that is set: :data:`PROFILE_ENV`)."""
@@ -367,7 +418,7 @@ def _run_node(node_class, args=None, name: str | None = None) -> int:
         if draining:
             spin_then_drain(node, stop)
         else:
-            rclpy.spin(node)
+            spin(node)
     except SystemExit as exc:
         code = int(exc.code or 0)
     except ForeignTraffic as exc:
@@ -407,7 +458,7 @@ def spin_then_drain(node, stop: list, quiet_s: float = DRAIN_QUIET_S, limit_s: f
     and after waiting the whole ``quiet_s``.  Both are needed on a starved CPU, where one
     callback can take longer than ``quiet_s`` of wall time, and where the time source's
     own ``/clock`` callback handles a message the count does not see."""
-    executor = SingleThreadedExecutor(context=node.context)
+    executor = make_executor(node.context)
     executor.add_node(node)
     while not stop and rclpy.ok(context=node.context):
         executor.spin_once(timeout_sec=0.1)
@@ -419,7 +470,7 @@ def spin_then_drain(node, stop: list, quiet_s: float = DRAIN_QUIET_S, limit_s: f
         executor.spin_once(timeout_sec=quiet_s)
         if node.drain_count() == before and time.monotonic() - t0 >= quiet_s:
             break
-    executor.remove_node(node)
+    _remove(executor, node)
 
 
 def _exit_if_stuck(code: int, after_s: float = DESTROY_TIMEOUT_S) -> None:

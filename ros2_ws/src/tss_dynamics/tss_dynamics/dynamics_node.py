@@ -143,6 +143,7 @@ class DynamicsNode(Node):
         self.wall_start = None
         self.finished = False
         self.failure = ""
+        self.exit_code = None            # set at the end of the run: tss_common.ros.spin exits with it
         self.last_clock_wall = 0.0
         self.get_logger().info(
             f"scenario '{self.scenario.name}', model {self.model_name}, {self.n_periods} control periods of "
@@ -322,7 +323,7 @@ class DynamicsNode(Node):
         self._write_stats()
         self._drain()
         if self.get_parameter("exit_at_end").value:
-            raise SystemExit(1 if error else 0)
+            self.exit_code = 1 if error else 0   # not raised through the executor (tss_common.ros.spin)
 
     def _drain(self) -> None:
         """Deliver everything before going away: wait until every publisher's samples are

@@ -40,6 +40,7 @@ offline runner orders them.
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import json
 import time
@@ -162,12 +163,15 @@ class WinchNode(Node):
         self.request_started = None
         self.plans_published = 0
         self.guard = guard_node(self, [ros.relative(ros.CLOCK)])
+        self.exit_code = None   # a failure in a future's callback (tss_common.ros.spin exits with it)
         self.timer = self.create_timer(0.05, self.on_setup)
 
     # -- obtaining the profile -------------------------------------------------------
     def on_setup(self) -> None:
-        """Build the controller once (asynchronously when the planner service is used)."""
+        """Build the controller once (asynchronously when the planner service is used);
+        the timer stops once it stands (it woke the node 20 times a second for nothing)."""
         if self.controller is not None:
+            self.timer.cancel()
             return
         source = self.get_parameter("source").value
         try:
@@ -224,6 +228,20 @@ class WinchNode(Node):
                        f"solving (plan_timeout_s, `./tss mission --plan-timeout`)")
 
     def on_plan(self, future) -> None:
+        with self._ending_in_callback():
+            self._take_plan(future)
+
+    @contextlib.contextmanager
+    def _ending_in_callback(self):
+        """A future's done callback must not raise (the EventsExecutor crashes on it,
+        :func:`tss_common.ros.make_executor`): a failure (:meth:`_fail`) there ends the
+        run through :attr:`exit_code`."""
+        try:
+            yield
+        except SystemExit as exc:
+            self.exit_code = int(exc.code or 0)
+
+    def _take_plan(self, future) -> None:
         res = future.result()
         if res is None or not res.success:
             self._fail(f"the planner refused: {res.message if res else 'no answer'}")
@@ -257,6 +275,10 @@ class WinchNode(Node):
         self.replan_future.add_done_callback(self.on_replan)
 
     def on_replan(self, future) -> None:
+        with self._ending_in_callback():
+            self._take_replan(future)
+
+    def _take_replan(self, future) -> None:
         res = future.result()
         if res is None or not res.success:
             self.controller.replan_answer(None, f"the planner refused: {res.message if res else 'no answer'}")
