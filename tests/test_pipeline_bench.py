@@ -26,6 +26,9 @@ def test_pipeline_walls_and_ratios(module_domain):
     assert res["mission_ratio"] == pytest.approx(res["mission_s"] / res["core_s"], rel=1e-12)
     assert res["mission_cpu_ratio"] == pytest.approx(res["mission_cpu_s"] / res["core_cpu_s"], rel=1e-12)
     assert res["mission_cpu_s"] > 0.0  # the node processes are counted
+    cpu = res["mission_node_cpu_s"]    # each node's own figure, within the mission's total
+    assert set(cpu) == {"dynamics", "winch", "recorder"} and min(cpu.values()) > 0.0, cpu
+    assert sum(cpu.values()) <= res["mission_cpu_s"], (cpu, res["mission_cpu_s"])
     text = table(res)
     assert "simulate" in text and f"{res['mission_ratio']:.2f}" in text
 

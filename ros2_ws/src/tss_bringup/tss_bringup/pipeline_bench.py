@@ -109,7 +109,10 @@ def pipeline(name: str = "default", end_time: float | None = None, domain_id: in
         ``mission_ratio`` [-], ``elements`` (at the end), ``sim_seconds`` [s],
         ``plan_s`` [s], the CPU seconds ``*_cpu_s`` and ratios ``*_cpu_ratio``,
         ``mission_stepping_s`` (the dynamics node's wall from its first to its last
-        period) and ``mission_dynamics_cpu_s`` [s], ``load_average`` (the machine's 1,
+        period) and ``mission_dynamics_cpu_s`` [s], ``mission_node_cpu_s`` (the CPU seconds
+        of the dynamics, winch and recorder processes, from their statistics files; the
+        rest of ``mission_cpu_s`` is the planner's and this process's: the runner, its
+        monitor and the bag summary), ``load_average`` (the machine's 1,
         5 and 15 min load averages at the end), ``failure`` ('' when all three reached
         the end).
     """
@@ -140,8 +143,11 @@ def pipeline(name: str = "default", end_time: float | None = None, domain_id: in
     out["mission_ratio"] = out["mission_s"] / out["core_s"]
     out["simulate_cpu_ratio"] = out["simulate_cpu_s"] / out["core_cpu_s"]
     out["mission_cpu_ratio"] = out["mission_cpu_s"] / out["core_cpu_s"]
-    dyn = mis.get("nodes", {}).get("dynamics", {})
+    nodes = mis.get("nodes", {})
+    dyn = nodes.get("dynamics", {})
     out["mission_dynamics_cpu_s"] = float(dyn.get("cpu_s", float("nan")))
+    out["mission_node_cpu_s"] = {name: float(nodes.get(name, {}).get("cpu_s", float("nan")))
+                                 for name in ("dynamics", "winch", "recorder")}
     out["mission_stepping_s"] = float(dyn.get("stepping_wall_s", float("nan")))
     out["mission_command_waits"] = int(dyn.get("waits", -1))
     failures = [f"simulate: {sim['failure']}" if sim.get("failure") else "",
@@ -166,6 +172,11 @@ def table(res: dict) -> str:
                  f"({res['mission_stepping_s'] / res['core_s']:.2f} x core) using {res['mission_dynamics_cpu_s']:.2f} s "
                  f"CPU in all, waiting {res['mission_command_waits']} times for a command; the rest of the wall is "
                  f"start-up, the end and the bag summary")
+    cpu = res.get("mission_node_cpu_s", {})
+    if cpu:
+        rest = res["mission_cpu_s"] - sum(cpu.values())
+        lines.append("  mission CPU [s] by process: " + ", ".join(f"{k} {v:.2f}" for k, v in cpu.items())
+                     + f", planner and runner (monitor, bag summary) {rest:.2f}")
     if res.get("failure"):
         lines.append(f"  FAILED: {res['failure']}")
     return "\n".join(lines)

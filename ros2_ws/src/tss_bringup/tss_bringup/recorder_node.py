@@ -248,7 +248,8 @@ class RecorderNode(Node):
         stats = self.get_parameter("stats_file").value
         if stats:
             with open(stats, "w") as f:
-                json.dump({"node": "recorder", "recorded": self.writer.counts, "failure": self.failure}, f)
+                json.dump({"node": "recorder", "recorded": self.writer.counts, "failure": self.failure,
+                           "cpu_s": time.process_time()}, f)
         # the context may already be shut down (signal): no rosout, plain stderr
         if self.failure:
             print(f"[recorder] error: {self.failure}", file=sys.stderr)

@@ -438,7 +438,7 @@ class WinchNode(Node):
                            "refused": self.refused, "first_refusal": self.first_refusal,
                            "mode": self.winch.mode,
                            "controller_events": list(getattr(self.controller, "events", [])),
-                           "failure": self.failure}, f)
+                           "failure": self.failure, "cpu_s": time.process_time()}, f)
         if self.context.ok():
             self.cmd_pub.wait_for_all_acked(Duration(seconds=2.0))
 
