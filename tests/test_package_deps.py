@@ -258,8 +258,10 @@ DEFERRABLE = ("scipy", "matplotlib", "tf2_msgs", "ament_index_python", "numba", 
 """(Numba takes 2-4 s to import: cdr compiles its one kernel on first use, so that the
 winch node, which encodes no node poses, starts without it; the profiler only when
 ``TSS_PROFILE_DIR`` asks for it.)"""
-#: Command-line modules, which defer the planner (CasADi) so that --help is instant.
-CLI_MODULES = {"cli.py", "bench.py", "convergence.py"}
+#: Command-line modules, which defer the planner (CasADi) so that --help is instant, and
+#: the planner node, which defers it to its first request (a mission that plans nothing
+#: starts the node without CasADi and SciPy, 1.1 s of CPU beside the other nodes' start).
+CLI_MODULES = {"cli.py", "bench.py", "convergence.py", "planner_node.py"}
 
 
 def test_the_physics_core_imports_at_the_top():

@@ -23,7 +23,6 @@ from tss_msgs.srv import PlanDeployment
 from tss_common import ros
 from tss_common.ros import declare, run_node
 from tss_common.scenario import load_scenario
-from tss_planner.planner import plan_request
 
 
 class PlannerNode(Node):
@@ -43,6 +42,10 @@ class PlannerNode(Node):
     def on_request(self, request: PlanDeployment.Request, response: PlanDeployment.Response):
         """Solve one request; never raises (a failure is a ``success: false`` response)."""
         self.served += 1
+        # CasADi and SciPy (1.1 s of CPU to import) at the first request: a mission that
+        # plans nothing starts its planner without them, beside the other nodes' start
+        from tss_planner.planner import plan_request
+
         try:
             state = {}
             if request.from_state:  # a re-plan from the state of a running mission
