@@ -1,10 +1,12 @@
-"""A piece of the mission pipeline (issue 14): a subscription's backlog taken in one call
+"""Pieces of the mission pipeline (issue 14): a subscription's backlog taken in one call
 (tss_common.ros.take_pending, used by the dynamics node for its commands and by the
-recorder)."""
+recorder), and the nodes' spin loop (tss_common.ros.spin) in either executor."""
 
 from __future__ import annotations
 
 import time
+
+import pytest
 
 
 def test_take_pending_returns_the_backlog_in_order_up_to_the_limit(module_domain):
@@ -38,3 +40,45 @@ def test_take_pending_returns_the_backlog_in_order_up_to_the_limit(module_domain
         node.destroy_node()
     finally:
         ctx.try_shutdown()
+
+
+@pytest.mark.parametrize("kind", ["events", "single"])
+def test_spin_serves_timers_and_ends_with_the_exit_code_a_callback_set(kind, module_domain):
+    """A node's timer runs in the loop, the exit code it sets ends the loop as
+    SystemExit(code), and an exception raised in a callback comes out of the loop."""
+    import rclpy
+
+    from tss_common.ros import make_executor, spin
+
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx, domain_id=module_domain)
+    try:
+        node = rclpy.create_node(f"spin_test_{kind}", context=ctx)
+        node.exit_code, ticks = None, []
+
+        def tick():
+            ticks.append(time.monotonic())
+            if len(ticks) >= 5:
+                node.exit_code = 7
+        ticker = node.create_timer(0.01, tick)
+        with pytest.raises(SystemExit) as ended:
+            spin(node, executor=make_executor(ctx, kind))
+        assert ended.value.code == 7 and len(ticks) >= 5
+
+        def boom():
+            raise ZeroDivisionError("in a timer")
+        node.destroy_timer(ticker)
+        node.exit_code = None
+        node.create_timer(0.01, boom)
+        with pytest.raises(ZeroDivisionError):
+            spin(node, executor=make_executor(ctx, kind))
+        node.destroy_node()
+    finally:
+        ctx.try_shutdown()
+
+
+def test_make_executor_refuses_an_unknown_kind_in_one_sentence():
+    from tss_common.ros import EXECUTOR_ENV, make_executor
+
+    with pytest.raises(ValueError, match=f"{EXECUTOR_ENV}='threads': use events or single"):
+        make_executor(None, "threads")

@@ -61,7 +61,10 @@ from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescri
 from rclpy.clock import Clock, ClockType
 from rclpy.exceptions import InvalidParameterValueException
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
-from rclpy.experimental import EventsExecutor
+try:  # rclpy 7.1 releases from 2025 on (the pip wheels here); an older install spins in Python
+    from rclpy.experimental import EventsExecutor
+except ImportError:
+    EventsExecutor = None
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
 from std_msgs.msg import Header
@@ -353,11 +356,12 @@ def make_executor(context, kind: str | None = None):
     ``EventsExecutor`` (rclpy 7.1, ``rclpy.experimental``) is woken by the middleware's
     own events and dispatches in C++; its one known difference for these nodes, an
     exception raised in a future's done callback crashes the process, is why such
-    callbacks here end the run with :attr:`exit_code` instead of raising.
+    callbacks here end the run with :attr:`exit_code` instead of raising.  An rclpy
+    without it gets the ``SingleThreadedExecutor`` for ``events`` too.
     """
     kind = kind or os.environ.get(EXECUTOR_ENV) or "events"
     if kind == "events":
-        return EventsExecutor(context=context)
+        return SingleThreadedExecutor(context=context) if EventsExecutor is None else EventsExecutor(context=context)
     if kind == "single":
         return SingleThreadedExecutor(context=context)
     raise ValueError(f"{EXECUTOR_ENV}={kind!r}: use events or single")
