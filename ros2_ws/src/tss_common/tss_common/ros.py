@@ -341,13 +341,13 @@ cost nothing), ``<node class>-<pid>.prof`` (read with ``pstats``)."""
 
 EXECUTOR_ENV = "TSS_EXECUTOR"
 """Environment variable: the executor every node started through :func:`run_node` spins
-in, ``events`` (the default: rclpy's C++ ``EventsExecutor``, :func:`make_executor`) or
-``single`` (rclpy's ``SingleThreadedExecutor``)."""
+in, ``single`` (the default: rclpy's ``SingleThreadedExecutor``) or ``events`` (rclpy's
+C++ ``EventsExecutor``, :func:`make_executor`; experimental, see there)."""
 
 
 def make_executor(context, kind: str | None = None):
     """The executor of a node's process: ``kind`` (default ``$TSS_EXECUTOR``, else
-    ``events``) ``events`` or ``single``.
+    ``single``) ``single`` or ``events``.
 
     rclpy's ``SingleThreadedExecutor`` rebuilds its wait set in Python (every subscription,
     timer, service and event handler of the node) at each cycle and hands each
@@ -358,8 +358,16 @@ def make_executor(context, kind: str | None = None):
     exception raised in a future's done callback crashes the process, is why such
     callbacks here end the run with :attr:`exit_code` instead of raising.  An rclpy
     without it gets the ``SingleThreadedExecutor`` for ``events`` too.
+
+    ``events`` is opt-in: with it the recorder lost messages on a loaded machine
+    (``tests/test_faults.py::test_a_plan_slower_than_the_command_timeout_still_flies``
+    failed about one run in three: 127 of 302 ``/tss/tether/nodes`` recorded, the dynamics
+    node's publisher not acknowledged within 5 s while the other topics arrived whole),
+    and losing nothing is a guarantee of the mission; the run then fails loudly, but it
+    fails.  The cause (the executor's event queue against the recorder's batched takes,
+    :func:`take_pending`, is the first suspect) is not found yet.
     """
-    kind = kind or os.environ.get(EXECUTOR_ENV) or "events"
+    kind = kind or os.environ.get(EXECUTOR_ENV) or "single"
     if kind == "events":
         return SingleThreadedExecutor(context=context) if EventsExecutor is None else EventsExecutor(context=context)
     if kind == "single":
