@@ -263,38 +263,24 @@ class Mission:
                 return line.split(marker, 1)[1].strip()
         return ""
 
-    def interrupt(self, name: str) -> None:
-        """SIGINT to the node, if it still runs."""
-        p = self.procs.get(name)
-        if p is not None and p.poll() is None:
-            p.send_signal(signal.SIGINT)
-
     def stop(self, name: str, timeout: float = 15.0) -> int:
-        self.interrupt(name)
-        return self.wait(name, timeout)
-
-    def wait(self, name: str, timeout: float) -> int:
-        """The node's exit code once it ended (killed after ``timeout`` [s]); 0 if never started.
-        No second signal: one during its teardown would cut it short."""
         p = self.procs.get(name)
         if p is None:
             return 0
-        try:
-            p.wait(timeout)
-        except subprocess.TimeoutExpired:
-            p.kill()
-            p.wait()
+        if p.poll() is None:
+            p.send_signal(signal.SIGINT)
+            try:
+                p.wait(timeout)
+            except subprocess.TimeoutExpired:
+                p.kill()
+                p.wait()
         return p.returncode
 
     def stop_all(self) -> dict:
-        """Stop the publishers together (each ends in its own time: the winch waits for
-        its last commands' acknowledgements), then the recorder, which first takes what
-        is queued for it (tss_common.ros.spin_then_drain)."""
-        publishers = ("winch", "planner", "dynamics", "live")
-        for name in publishers:
-            self.interrupt(name)
-        codes = {name: self.wait(name, NODE_STOP_S) for name in publishers}
-        codes["recorder"] = self.stop("recorder", RECORDER_STOP_S)
+        codes = {}
+        for name in ("winch", "planner", "dynamics", "recorder", "live"):
+            # the recorder first takes what is queued for it (tss_common.ros.spin_then_drain)
+            codes[name] = self.stop(name, RECORDER_STOP_S if name == "recorder" else NODE_STOP_S)
         return codes
 
 
