@@ -152,9 +152,10 @@ class LumpedModel(TetherModel):
         self._v = v0
         self._paid = 0.0
         self._h = min(1e-3, ls.max_step_s)
-        self._stats = np.zeros(6)
+        self._stats = np.zeros(lk.N_STATS)
         self.insertions = 0
         self.merges = 0
+        self._work = None           # lk.workspace of the current bead count
         self._build_initial_state(v0, u, ud)
 
     # ------------------------------------------------------------------ set-up
@@ -286,9 +287,11 @@ class LumpedModel(TetherModel):
     def _integrate(self, t_end, velocity, acceleration, t0, tl) -> None:
         """Steps to ``t_end`` under the pay-out law ``tl`` set by :meth:`advance` at ``t0``."""
         while t_end - self._t > _TIME_EPS:
+            if self._work is None or self._work[0].shape[1] != self.X.shape[0]:
+                self._work = lk.workspace(self.X.shape[0])
             status, t, h = lk.advance_chain(self.X, self.V, self.lengths, self.mode, self._t,
                                             float(t_end), self._h, self._p, self._fcode,
-                                            self._fpar, tl, self._stats)
+                                            self._fpar, tl, self._stats, *self._work)
             self._t, self._h = float(t), float(h)
             self._paid = float(tl[lk.TL_P])
             self._v = float(velocity + acceleration * (self._t - t0))

@@ -35,8 +35,12 @@ from tss_dynamics.orbit import field_rows
 N_PARAMS = 23       # P_FX..P_FZ: force on the subsatellite bead, orbital frame [N]; P_EJ [N m^2]
 # pay-out law tl: v(t) = tl[1] + tl[2] (t - tl[0]); tl[3] = time of (l0, P) = (tl[4], tl[5])
 TL_TREF, TL_VREF, TL_AREF, TL_TCUR, TL_L0, TL_P = range(6)
-# statistics
-ST_STEPS, ST_REJECTED, ST_EVENTS, ST_NEWTON, ST_JACOBIANS, ST_NEWTON_FAILED = range(6)
+# statistics: accepted steps, rejected steps, slack/taut transitions, Newton iterations,
+# Jacobian evaluations, steps whose Newton failed, event redos (steps redone up to a
+# crossing), Jacobian refreshes within a stage, factorisations of the Newton matrix
+(ST_STEPS, ST_REJECTED, ST_EVENTS, ST_NEWTON, ST_JACOBIANS, ST_NEWTON_FAILED, ST_REDO, ST_REFRESH,
+ ST_FACTOR) = range(9)
+N_STATS = 9
 # status of advance_chain
 STATUS_DONE, STATUS_INSERT, STATUS_MERGE, STATUS_RETRIEVED, STATUS_UNDERFLOW, STATUS_EVENTS = range(6)
 
@@ -306,11 +310,17 @@ def _newton(ti, hd, Xt, Vt, V, Xs, lengths, mode, m, p, fcode, fpar, tl, F, R, d
 
 @njit(cache=True)
 def _jacobian(t, X, V, lengths, mode, m, p, fcode, fpar, tl, hd, F, G, H, AR, AV, KB, D, Lo, Up,
-              Dinv, C, sx, sj, stats):
+              Dinv, C, sx, sj, stats, evaluate):
+    """The Newton matrix at ``(t, X, V)`` factored for ``hd``; with ``evaluate`` False the
+    Jacobian blocks (and ``F``) already in the arrays are those of this point and only the
+    masses are set again and the matrix refactored."""
     vpay, l0, paid = payout(t, tl)
     bead_masses(lengths, l0, paid, p, m)
-    chain_forces(X, V, lengths, l0, vpay, mode, m, p, fcode, fpar, F, True, G, H, AR, AV, KB, sx, sj)
-    stats[ST_JACOBIANS] += 1
+    if evaluate:
+        chain_forces(X, V, lengths, l0, vpay, mode, m, p, fcode, fpar, F, True, G, H, AR, AV, KB,
+                     sx, sj)
+        stats[ST_JACOBIANS] += 1
+    stats[ST_FACTOR] += 1
     return factor_matrix(m, G, H, AR, AV, KB, hd, D, Lo, Up, Dinv, C)
 
 
@@ -379,8 +389,9 @@ def _stage(ti, hd, Xt, Vt, V0, V, Xs, lengths, mode, m, p, fcode, fpar, tl, W, B
             Xs[i, k] = Xt[i, k] + hd * V[i, k]
             if not math.isfinite(Xs[i, k] + V[i, k]):
                 return False
+    stats[ST_REFRESH] += 1
     if not _jacobian(ti, Xs, V, lengths, mode, m, p, fcode, fpar, tl, hd, W[W_F], G, H, AR, AV,
-                     KB, B[B_D], Lo, B[B_UP], Dinv, C, sx, sj, stats):
+                     KB, B[B_D], Lo, B[B_UP], Dinv, C, sx, sj, stats, True):
         return False
     V[:, :] = V0
     return _newton(ti, hd, Xt, Vt, V, Xs, lengths, mode, m, p, fcode, fpar, tl, W[W_F], W[W_R],
@@ -388,22 +399,29 @@ def _stage(ti, hd, Xt, Vt, V0, V, Xs, lengths, mode, m, p, fcode, fpar, tl, W, B
 
 
 @njit(cache=True)
-def _step(t, h, X, V, lengths, mode, m, p, fcode, fpar, tl, W, B, sx, sj, e, stats):
+def _step(t, h, X, V, lengths, mode, m, p, fcode, fpar, tl, W, B, sx, sj, e, stats, fresh):
     """One TR-BDF2 step of size h from (X, V); the result in W[W_X3], W[W_V3].
 
-    Returns ``(converged, scaled error)``.
+    ``fresh``: ``B`` and ``W[W_A1]`` already hold the Jacobian blocks and the
+    accelerations at ``(t, X, V)`` (a step retried or redone from the same state), so they
+    are not evaluated again; the matrix is refactored for this h.
+
+    Returns ``(converged, scaled error, stale)``; ``stale`` when a stage refreshed the
+    Jacobian, so that ``B`` no longer holds the one at ``(t, X, V)``.
     """
     nb = m.size
     hd = D_TR * h
     G, H, AR, AV, KB = B[B_G], B[B_H], B[B_AR], B[B_AV], B[B_KB:B_KB + 2]
     Dinv, C, Lo = B[B_DINV], B[B_C], B[B_LO]
     F, A1 = W[W_F], W[W_A1]
+    refreshes = stats[ST_REFRESH]
     if not _jacobian(t, X, V, lengths, mode, m, p, fcode, fpar, tl, hd, F, G, H, AR, AV, KB, B[B_D],
-                     Lo, B[B_UP], Dinv, C, sx, sj, stats):
-        return False, 1e300
-    for i in range(nb):
-        for k in range(3):
-            A1[i, k] = F[i, k] / m[i]
+                     Lo, B[B_UP], Dinv, C, sx, sj, stats, not fresh):
+        return False, 1e300, False      # the blocks are this state's; only the factor failed
+    if not fresh:
+        for i in range(nb):
+            for k in range(3):
+                A1[i, k] = F[i, k] / m[i]
     Xt, Vt = W[W_XT], W[W_VT]
     X2, V2, A2 = W[W_X2], W[W_V2], W[W_A2]
     X3, V3, A3 = W[W_X3], W[W_V3], W[W_A3]
@@ -415,7 +433,7 @@ def _step(t, h, X, V, lengths, mode, m, p, fcode, fpar, tl, W, B, sx, sj, e, sta
             V2[i, k] = V[i, k]
     if not _stage(t + GAMMA * h, hd, Xt, Vt, V, V2, X2, lengths, mode, m, p, fcode, fpar, tl,
                   W, B, sx, sj, stats):
-        return False, 1e300
+        return False, 1e300, stats[ST_REFRESH] != refreshes
     for i in range(nb):
         for k in range(3):
             A2[i, k] = (V2[i, k] - Vt[i, k]) / hd
@@ -427,7 +445,7 @@ def _step(t, h, X, V, lengths, mode, m, p, fcode, fpar, tl, W, B, sx, sj, e, sta
             V3[i, k] = V2[i, k]
     if not _stage(t + h, hd, Xt, Vt, V2, V3, X3, lengths, mode, m, p, fcode, fpar, tl,
                   W, B, sx, sj, stats):
-        return False, 1e300
+        return False, 1e300, stats[ST_REFRESH] != refreshes
     EX, EV = W[W_EX], W[W_EV]
     for i in range(nb):
         for k in range(3):
@@ -437,7 +455,7 @@ def _step(t, h, X, V, lengths, mode, m, p, fcode, fpar, tl, W, B, sx, sj, e, sta
     _, l0, _ = payout(t + h, tl)
     err = _error_norm(X, X3, V3, EX, EV, lengths, l0, p, m, G, AR, KB, Dinv, C, Lo, hd, W[W_R],
                       W[W_FX], W[W_FV], e)
-    return True, err
+    return True, err, stats[ST_REFRESH] != refreshes
 
 
 @njit(cache=True)
@@ -508,8 +526,13 @@ def flip_modes(X, V, lengths, l0, vpay, mode, p, e):
     return flips
 
 
+def workspace(nb):
+    """Work arrays ``(W, B)`` of :func:`advance_chain` for a chain of ``nb`` beads."""
+    return np.zeros((N_SLOTS, nb, 3)), np.zeros((N_BLOCKS, nb, 3, 3))
+
+
 @njit(cache=True)
-def advance_chain(X, V, lengths, mode, t, t_end, h, p, fcode, fpar, tl, stats):
+def advance_chain(X, V, lengths, mode, t, t_end, h, p, fcode, fpar, tl, stats, W, B):
     """Integrate the chain from t to t_end (or to the first remeshing need).
 
     Error control: a step is accepted when the filtered error of :func:`_step` is at
@@ -519,6 +542,9 @@ def advance_chain(X, V, lengths, mode, t, t_end, h, p, fcode, fpar, tl, stats):
     least THETA_MIN of the step, ten times more after each redo that did not reach it), the modes are set from the new state's strains
     (:func:`flip_modes`) and the integration restarts there with the force law of the
     new modes.  ``X``, ``V``, ``lengths[0]``, ``mode``, ``tl`` hold the state reached.
+    A retried or redone step starts from the same state, so it reuses that state's
+    Jacobian (only the matrix is refactored for the new h).  ``W``, ``B``: the work
+    arrays of :func:`workspace`.
 
     Returns
     -------
@@ -529,21 +555,22 @@ def advance_chain(X, V, lengths, mode, t, t_end, h, p, fcode, fpar, tl, stats):
         after more than ``max_events`` slack/taut transitions in one call.
     """
     nb = X.shape[0]
-    W = np.empty((N_SLOTS, nb, 3))
-    B = np.zeros((N_BLOCKS, nb, 3, 3))
     m = np.empty(nb)
     sx = np.empty((3, 3))
     sj = np.empty((2, 3, 3))
     e = np.empty(3)
     events = 0
     thmin = THETA_MIN
+    fresh = False           # B, W[W_A1] hold the Jacobian and accelerations at (t, X, V)
     tiny = 1e-12 * max(1.0, abs(t_end))
     while t_end - t > tiny:
         hh = min(h, p[P_HMAX])
         trunc = hh >= t_end - t - tiny
         if trunc:
             hh = t_end - t
-        ok, err = _step(t, hh, X, V, lengths, mode, m, p, fcode, fpar, tl, W, B, sx, sj, e, stats)
+        ok, err, stale = _step(t, hh, X, V, lengths, mode, m, p, fcode, fpar, tl, W, B, sx, sj, e,
+                               stats, fresh)
+        fresh = not stale
         if not ok or err > 1.0:
             stats[ST_REJECTED] += 1
             if not ok:
@@ -560,8 +587,10 @@ def advance_chain(X, V, lengths, mode, t, t_end, h, p, fcode, fpar, tl, stats):
             theta, jev = locate_event(X, W[W_X2], W[W_X3], lengths, mode, t, hh, tl)
             if jev >= 0 and theta < 1.0 - 1e-12:
                 hr = max(theta, thmin) * hh
-                ok, err = _step(t, hr, X, V, lengths, mode, m, p, fcode, fpar, tl, W, B, sx, sj,
-                                e, stats)
+                stats[ST_REDO] += 1
+                ok, err, stale = _step(t, hr, X, V, lengths, mode, m, p, fcode, fpar, tl, W, B, sx,
+                                       sj, e, stats, fresh)
+                fresh = not stale
                 if not ok or err > 1.0:
                     stats[ST_REJECTED] += 1
                     h = 0.5 * hr
@@ -571,6 +600,7 @@ def advance_chain(X, V, lengths, mode, t, t_end, h, p, fcode, fpar, tl, stats):
                 t_new, h_next, redo = t + hr, hh, True
         X[:, :] = W[W_X3]
         V[:, :] = W[W_V3]
+        fresh = False
         vpay, l0, paid = payout(t_new, tl)
         t = t_new
         tl[TL_TCUR], tl[TL_L0], tl[TL_P] = t, l0, paid
