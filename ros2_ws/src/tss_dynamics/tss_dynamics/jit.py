@@ -23,7 +23,8 @@ import numba
 KERNEL_MODULES = ("jit.py", "kernel_inputs.py", "orbit.py", "element_shape.py",
                   "element_elastic.py", "element_constant.py", "element.py", "tether.py",
                   "body_kernels.py", "banded.py", "assembly.py", "hht_step.py", "integrator.py",
-                  "kernel_entry.py", "lumped_bending.py")
+                  "kernel_entry.py", "lumped_bending.py", "lumped_kernels.py",
+                  "lumped_matrix.py", "lumped_trbdf2.py")
 """Source files whose Numba functions call each other (the cache key)."""
 
 

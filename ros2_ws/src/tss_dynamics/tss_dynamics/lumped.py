@@ -76,6 +76,7 @@ import numpy as np
 
 from tss_common.planar_dumbbell import reduced_mass
 from tss_dynamics import lumped_kernels as lk
+from tss_dynamics import lumped_trbdf2 as lt
 from tss_dynamics.deployment import initial_pay_out_velocity
 from tss_dynamics.dispersion import disturbance_spans
 from tss_dynamics.lumped_bending import bending_forces
@@ -152,10 +153,10 @@ class LumpedModel(TetherModel):
         self._v = v0
         self._paid = 0.0
         self._h = min(1e-3, ls.max_step_s)
-        self._stats = np.zeros(lk.N_STATS)
+        self._stats = np.zeros(lt.N_STATS)
         self.insertions = 0
         self.merges = 0
-        self._work = None           # lk.workspace of the current bead count
+        self._work = None           # lt.workspace of the current bead count
         self._build_initial_state(v0, u, ud)
 
     # ------------------------------------------------------------------ set-up
@@ -212,20 +213,20 @@ class LumpedModel(TetherModel):
     @property
     def steps(self) -> int:
         """Accepted integration steps since the start."""
-        return int(self._stats[lk.ST_STEPS])
+        return int(self._stats[lt.ST_STEPS])
 
     @property
     def events(self) -> int:
         """Slack <-> taut transitions of segments located since the start."""
-        return int(self._stats[lk.ST_EVENTS])
+        return int(self._stats[lt.ST_EVENTS])
 
     @property
     def rejected_steps(self) -> int:
-        return int(self._stats[lk.ST_REJECTED])
+        return int(self._stats[lt.ST_REJECTED])
 
     @property
     def newton_iterations(self) -> int:
-        return int(self._stats[lk.ST_NEWTON])
+        return int(self._stats[lt.ST_NEWTON])
 
     def masses(self) -> np.ndarray:
         """Lumped bead masses now, master first [kg]."""
@@ -288,18 +289,18 @@ class LumpedModel(TetherModel):
         """Steps to ``t_end`` under the pay-out law ``tl`` set by :meth:`advance` at ``t0``."""
         while t_end - self._t > _TIME_EPS:
             if self._work is None or self._work[0].shape[1] != self.X.shape[0]:
-                self._work = lk.workspace(self.X.shape[0])
-            status, t, h = lk.advance_chain(self.X, self.V, self.lengths, self.mode, self._t,
+                self._work = lt.workspace(self.X.shape[0])
+            status, t, h = lt.advance_chain(self.X, self.V, self.lengths, self.mode, self._t,
                                             float(t_end), self._h, self._p, self._fcode,
                                             self._fpar, tl, self._stats, *self._work)
             self._t, self._h = float(t), float(h)
             self._paid = float(tl[lk.TL_P])
             self._v = float(velocity + acceleration * (self._t - t0))
-            if status == lk.STATUS_DONE:
+            if status == lt.STATUS_DONE:
                 break
-            if status == lk.STATUS_INSERT:
+            if status == lt.STATUS_INSERT:
                 self._insert()
-            elif status == lk.STATUS_MERGE:
+            elif status == lt.STATUS_MERGE:
                 self._merge()
             else:
                 raise SolverFailure(self._failure(status))
@@ -308,9 +309,9 @@ class LumpedModel(TetherModel):
 
     def _failure(self, status) -> str:
         where = f"at t = {self._t:.6g} s"
-        if status == lk.STATUS_RETRIEVED:
+        if status == lt.STATUS_RETRIEVED:
             return f"the tether is fully retrieved {where} (deployed length {self.deployed_length:.4g} m)"
-        if status == lk.STATUS_EVENTS:
+        if status == lt.STATUS_EVENTS:
             return (f"lumped model: more than {self._p[lk.P_MAXEV]:.0f} slack/taut transitions in "
                     f"one winch period {where} (lumped.max_events_per_advance)")
         return (f"lumped model: the error-controlled step fell below lumped.min_step_s = "
