@@ -6,7 +6,13 @@ the free CW distance reaches the deployed length (t* ~ 48 s) and rebounds.  The 
 models share no code beyond the orbit field: beads and tension-only springs against
 ANCF-ALE cable elements.  At two meshes each (25 m and 12.5 m elements / segments):
 
-* the first snap (subsatellite-end tension above 1 N) within 0.3 s of each other;
+* the first snap (both end tensions above 1 N: the tether pulls end to end) within
+  0.3 s of each other.  Not the subsatellite end alone: before the chain straightens,
+  single segments near the end pull for a moment at the level of the integrator's
+  tolerances (strains of 1e-5 in a 25 m segment, 0.25 mm), so that time moved between
+  46.9 and 48.0 s under tolerance factors 2 ... 1/4 and round-off-level changes of the
+  lumped Newton, while both ends above 1 N stayed at 48.0 s (25 m) and 47.9 s (12.5 m);
+  ANCF-ALE: 47.9 s for either definition;
 * its peak tension within 5 % (about 33 N; the snap is a stiff impact, resolved by
   each model's own step control);
 * the largest distance (how far the subsatellite overshoots before the rebound) within
@@ -37,7 +43,7 @@ def snap_case(model: str, element_length: float) -> dict:
         rows.append((t, s.tension_master, s.tension_subsatellite, s.distance))
     r = np.array(rows)
     after = r[:, 0] > T_STOP + 2.0
-    return {"first_snap": float(r[after & (r[:, 2] > 1.0), 0][0]),
+    return {"first_snap": float(r[after & (np.minimum(r[:, 1], r[:, 2]) > 1.0), 0][0]),
             "peak": float(max(r[:, 1].max(), r[:, 2].max())),
             "dmax": float(r[:, 3].max())}
 

@@ -84,8 +84,42 @@ def axial_forces(X, V, lengths, l0, vpay, p, N):
 
 
 @njit(cache=True)
+def segment_force(X, V, j, l, ld, taut, p, e):
+    """``(|d|, N, on)`` of segment j in the frozen mode ``taut`` (:func:`chain_forces`),
+    its unit vector into ``e``; ``on``: the segment pulls (``N > 0``)."""
+    dl, eps, epsd = segment_strain(X, V, j, l, ld, e)
+    s = p[P_EA] * eps + p[P_C] * epsd
+    on = taut and s > 0.0 and p[P_TI] == 0.0 and dl > 1e-12
+    return dl, (s if on else 0.0), on
+
+
+@njit(cache=True)
+def segment_blocks(X, V, j, l, ld, dl, nf, on, e, p, G, H):
+    """``G[j] = d(N e)/d d`` [N/m] and ``H[j] = d(N e)/d(dv)`` [N s/m] of segment j, from
+    :func:`segment_force`'s ``|d|``, ``N``, ``on`` and ``e`` (zero unless it pulls)."""
+    if not on:
+        for k in range(3):
+            for q in range(3):
+                G[j, k, q] = 0.0
+                H[j, k, q] = 0.0
+        return
+    # dN/dd = EA e / l + c [(I - e e^T) dv / (|d| l) - e l_dot / l^2]
+    dv0 = V[j + 1, 0] - V[j, 0]
+    dv1 = V[j + 1, 1] - V[j, 1]
+    dv2 = V[j + 1, 2] - V[j, 2]
+    ev = e[0] * dv0 + e[1] * dv1 + e[2] * dv2
+    pv = (dv0 - ev * e[0], dv1 - ev * e[1], dv2 - ev * e[2])
+    for q in range(3):
+        dn = p[P_EA] * e[q] / l + p[P_C] * (pv[q] / (dl * l) - e[q] * ld / (l * l))
+        for k in range(3):
+            proj = (1.0 if k == q else 0.0) - e[k] * e[q]
+            G[j, k, q] = e[k] * dn + nf * proj / dl
+            H[j, k, q] = p[P_C] / l * e[k] * e[q]
+
+
+@njit(cache=True)
 def chain_forces(X, V, lengths, l0, vpay, mode, m, p, fcode, fpar, F, jac, G, H, AR, AV, KB, sx,
-                 sj):
+                 sj, act):
     """Forces on the beads [N] into ``F``; with ``jac`` also their Jacobian blocks.
 
     Segment j uses the frozen ``mode[j]`` (1, taut: ``N = max(0, EA eps + c eps_dot)``
@@ -96,9 +130,15 @@ def chain_forces(X, V, lengths, l0, vpay, mode, m, p, fcode, fpar, F, jac, G, H,
     slides along it).  ``G[j] = d(N e)/d d`` [N/m], ``H[j] = d(N e)/d(dv)`` [N s/m];
     ``AR[i]``, ``AV[i]`` the field's ``da/dr`` [1/s^2] and ``da/dv`` [1/s] of bead i;
     ``KB`` the bending stiffness of :func:`tss_dynamics.lumped_bending.bending_forces`.
+    ``act[0, j]``: whether segment j pulls in the Jacobian (set with ``jac``);
+    ``act[1, j]``: whether it pulls at ``(X, V)`` (set always).
+
+    Returns the number of segments where the two differ (0 with ``jac``): the kinks that
+    the Jacobian is on the wrong side of.
     """
     nb = X.shape[0]
     e = np.empty(3)
+    wrong = 0
     for i in range(nb):
         for k in range(3):
             sx[0, k] = X[i, k]
@@ -113,32 +153,16 @@ def chain_forces(X, V, lengths, l0, vpay, mode, m, p, fcode, fpar, F, jac, G, H,
     for j in range(nb - 1):
         l = l0 if j == 0 else lengths[j]
         ld = vpay if j == 0 else 0.0
-        dl, eps, epsd = segment_strain(X, V, j, l, ld, e)
-        s = p[P_EA] * eps + p[P_C] * epsd
-        on = mode[j] == 1 and s > 0.0 and p[P_TI] == 0.0 and dl > 1e-12
-        nf = s if on else 0.0
+        dl, nf, on = segment_force(X, V, j, l, ld, mode[j] == 1, p, e)
         for k in range(3):
             F[j, k] += nf * e[k]
             F[j + 1, k] -= nf * e[k]
+        act[1, j] = 1 if on else 0
         if jac:
-            if not on:
-                for k in range(3):
-                    for q in range(3):
-                        G[j, k, q] = 0.0
-                        H[j, k, q] = 0.0
-                continue
-            # dN/dd = EA e / l + c [(I - e e^T) dv / (|d| l) - e l_dot / l^2]
-            dv0 = V[j + 1, 0] - V[j, 0]
-            dv1 = V[j + 1, 1] - V[j, 1]
-            dv2 = V[j + 1, 2] - V[j, 2]
-            ev = e[0] * dv0 + e[1] * dv1 + e[2] * dv2
-            pv = (dv0 - ev * e[0], dv1 - ev * e[1], dv2 - ev * e[2])
-            for q in range(3):
-                dn = p[P_EA] * e[q] / l + p[P_C] * (pv[q] / (dl * l) - e[q] * ld / (l * l))
-                for k in range(3):
-                    proj = (1.0 if k == q else 0.0) - e[k] * e[q]
-                    G[j, k, q] = e[k] * dn + nf * proj / dl
-                    H[j, k, q] = p[P_C] / l * e[k] * e[q]
+            segment_blocks(X, V, j, l, ld, dl, nf, on, e, p, G, H)
+            act[0, j] = act[1, j]
+        elif act[0, j] != act[1, j]:
+            wrong += 1
     for k in range(3):
         F[nb - 1, k] += p[P_FX + k]
     bending_forces(X, lengths, l0, p[P_EJ] if p[P_TI] == 0.0 else 0.0, F, jac, KB, e, sx[0])
@@ -151,6 +175,7 @@ def chain_forces(X, V, lengths, l0, vpay, mode, m, p, fcode, fpar, F, jac, G, H,
         for k in range(3):
             F[0, k] -= mdot * vpay * e[k]
             F[1, k] += mdot * (V[0, k] + vpay * e[k] - V[1, k])
+    return wrong
 
 
 @njit(cache=True)

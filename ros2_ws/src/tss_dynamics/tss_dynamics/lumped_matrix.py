@@ -14,6 +14,7 @@ import numpy as np
 
 from tss_dynamics.jit import njit
 from tss_dynamics.lumped_bending import KB_DIAG, KB_UPPER
+from tss_dynamics.lumped_kernels import segment_blocks, segment_force
 
 
 @njit(cache=True)
@@ -59,8 +60,17 @@ def factor_matrix(m, G, H, AR, AV, KB, hd, D, Lo, Up, Dinv, C):
                 D[j + 1, k, q] += kk
                 Up[j, k, q] -= kk
                 Lo[j + 1, k, q] -= kk
+    return eliminate(D, Lo, Up, Dinv, C, 0)
+
+
+@njit(cache=True)
+def eliminate(D, Lo, Up, Dinv, C, i0):
+    """Block Thomas elimination of the assembled ``(D, Lo, Up)`` from block row ``i0`` on
+    (the rows above are those of the factorisation already in ``Dinv``, ``C``).  Returns
+    False if a pivot block is singular."""
+    nb = D.shape[0]
     tmp = np.empty((3, 3))
-    for i in range(nb):
+    for i in range(i0, nb):
         for k in range(3):
             for q in range(3):
                 tmp[k, q] = D[i, k, q]
@@ -94,3 +104,43 @@ def block_solve(Dinv, C, Lo, r, out):
     for i in range(nb - 2, -1, -1):
         for k in range(3):
             out[i, k] -= C[i, k, 0] * out[i + 1, 0] + C[i, k, 1] * out[i + 1, 1] + C[i, k, 2] * out[i + 1, 2]
+
+
+@njit(cache=True)
+def switch_segments(X, V, lengths, l0, vpay, mode, p, act, G, H, hd, D, Lo, Up, Dinv, C, e):
+    """Semismooth update of the factored matrix at the iterate ``(X, V)``.
+
+    Every segment that pulls in the Jacobian (``act[0, j]``) but not at ``(X, V)``
+    (``act[1, j]``, set by :func:`tss_dynamics.lumped_kernels.chain_forces` there), or the
+    other way round (its ``max(0, EA eps + c eps_dot)`` kink crossed), gets its blocks
+    ``G[j]``, ``H[j]`` of that point (zero once it stops pulling); their change is added
+    to the assembled matrix and the elimination redone from the first changed row.
+    Returns ``(segments switched, factorisation regular)``.
+    """
+    h2 = hd * hd
+    j0 = -1
+    for j in range(act.shape[1]):
+        if act[0, j] == act[1, j]:
+            continue
+        l = l0 if j == 0 else lengths[j]
+        ld = vpay if j == 0 else 0.0
+        dl, nf, on = segment_force(X, V, j, l, ld, mode[j] == 1, p, e)
+        if j0 < 0:
+            j0 = j
+        for k in range(3):
+            for q in range(3):
+                D[j, k, q] -= hd * H[j, k, q] + h2 * G[j, k, q]
+                D[j + 1, k, q] -= hd * H[j, k, q] + h2 * G[j, k, q]
+                Up[j, k, q] += hd * H[j, k, q] + h2 * G[j, k, q]
+                Lo[j + 1, k, q] += hd * H[j, k, q] + h2 * G[j, k, q]
+        segment_blocks(X, V, j, l, ld, dl, nf, on, e, p, G, H)
+        for k in range(3):
+            for q in range(3):
+                D[j, k, q] += hd * H[j, k, q] + h2 * G[j, k, q]
+                D[j + 1, k, q] += hd * H[j, k, q] + h2 * G[j, k, q]
+                Up[j, k, q] -= hd * H[j, k, q] + h2 * G[j, k, q]
+                Lo[j + 1, k, q] -= hd * H[j, k, q] + h2 * G[j, k, q]
+        act[0, j] = act[1, j] = 1 if on else 0
+    if j0 < 0:
+        return False, True
+    return True, eliminate(D, Lo, Up, Dinv, C, j0)

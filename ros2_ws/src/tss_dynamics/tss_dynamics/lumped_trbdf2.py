@@ -24,14 +24,15 @@ from tss_dynamics.lumped_kernels import (P_ATOLV, P_ATOLX, P_HMAX, P_HMIN, P_INS
                                          P_MINLEN, P_RTOL, P_STRAIN, P_TI, TL_L0, TL_P, TL_TCUR,
                                          bead_masses, chain_forces, flip_modes, payout,
                                          segment_strain)
-from tss_dynamics.lumped_matrix import block_solve, factor_matrix
+from tss_dynamics.lumped_matrix import block_solve, factor_matrix, switch_segments
 
 # statistics: accepted steps, rejected steps, slack/taut transitions, Newton iterations,
 # Jacobian evaluations, steps whose Newton failed, event redos (steps redone up to a
-# crossing), Jacobian refreshes within a stage, factorisations of the Newton matrix
+# crossing), Jacobian refreshes within a stage, factorisations of the Newton matrix,
+# semismooth updates of it (segments that crossed their kink within a Newton iteration)
 (ST_STEPS, ST_REJECTED, ST_EVENTS, ST_NEWTON, ST_JACOBIANS, ST_NEWTON_FAILED, ST_REDO, ST_REFRESH,
- ST_FACTOR) = range(9)
-N_STATS = 9
+ ST_FACTOR, ST_SWITCH) = range(10)
+N_STATS = 10
 # status of advance_chain
 STATUS_DONE, STATUS_INSERT, STATUS_MERGE, STATUS_RETRIEVED, STATUS_UNDERFLOW, STATUS_EVENTS = range(6)
 
@@ -43,28 +44,58 @@ EB2 = -1.0 / 3.0
 EB3 = 2.0 * D_TR / 3.0
 NEWTON_KAPPA = 0.1
 NEWTON_MAXIT = 10
+NEWTON_SWITCHES = 4     # most semismooth updates of the matrix in one Newton solve
 THETA_MIN = 1e-6
+# work arrays: rows of W (bead vectors), blocks of B (3 x 3 per bead or segment)
+(W_F, W_R, W_DV, W_XT, W_VT, W_X2, W_V2, W_A2, W_X3, W_V3, W_A3, W_A1, W_XS, W_EX, W_EV, W_FX,
+ W_FV) = range(17)
+N_SLOTS = 17
+B_G, B_H, B_AR, B_AV, B_D, B_LO, B_UP, B_DINV, B_C, B_KB = range(10)
+N_BLOCKS = 11       # B[B_KB:B_KB + 2]: the bending stiffness (lumped_bending.KB_DIAG, KB_UPPER)
 
 
 @njit(cache=True)
-def _newton(ti, hd, Xt, Vt, V, Xs, lengths, mode, m, p, fcode, fpar, tl, F, R, dV, Dinv, C, Lo,
-            G, H, AR, AV, KB, sx, sj, stats):
+def _newton(ti, hd, Xt, Vt, V, Xs, lengths, mode, m, p, fcode, fpar, tl, F, R, dV, B, act, eta, sx,
+            sj, e, stats):
     """Solve the stage equation ``m (V - Vt) = hd F(Xt + hd V, V)`` for V (in place).
 
-    Simplified Newton with the factored matrix; converged when the scaled RMS
-    correction (velocities, and strains of the position change ``hd dV``), times
-    ``rate / (1 - rate)`` (Hairer & Wanner IV.8), is below NEWTON_KAPPA.
+    Simplified Newton with the factored matrix of ``B``, made semismooth at the kinks of
+    the force law: when a segment's ``max(0, EA eps + c eps_dot)`` is on the other side
+    of its kink at the iterate than in the matrix (``act[1]`` against ``act[0]``), its
+    blocks are replaced by those of the iterate
+    (:func:`tss_dynamics.lumped_matrix.switch_segments`; at most NEWTON_SWITCHES times)
+    and the rate estimate starts again.  Without it a segment that stops pulling within
+    a step keeps its stiff blocks in the matrix, and Newton stalls or diverges there
+    (on ``abrupt_stop_1000m`` 60 000 stage solves failed, 17 000 steps were rejected
+    for it).  Converged when the
+    scaled RMS correction (velocities, and strains of the position change ``hd dV``),
+    times ``rate / (1 - rate)`` (Hairer & Wanner IV.8), is below NEWTON_KAPPA; at the
+    first iteration with the rate of the previous solve (``eta``), so that a solve whose
+    matrix contracts well ends after one iteration.
     """
+    G, H, AR, AV, KB = B[B_G], B[B_H], B[B_AR], B[B_AV], B[B_KB:B_KB + 2]
+    Dinv, C, Lo = B[B_DINV], B[B_C], B[B_LO]
     vpay, l0, paid = payout(ti, tl)
     bead_masses(lengths, l0, paid, p, m)
     nb = m.size
     prev = 1e300
-    for it in range(NEWTON_MAXIT):
+    switches = 0
+    it = -1
+    for _ in range(NEWTON_MAXIT):
+        it += 1
         for i in range(nb):
             for k in range(3):
                 Xs[i, k] = Xt[i, k] + hd * V[i, k]
-        chain_forces(Xs, V, lengths, l0, vpay, mode, m, p, fcode, fpar, F, False, G, H, AR, AV, KB,
-                     sx, sj)
+        wrong = chain_forces(Xs, V, lengths, l0, vpay, mode, m, p, fcode, fpar, F, False, G, H, AR,
+                             AV, KB, sx, sj, act)
+        if wrong > 0 and switches < NEWTON_SWITCHES:
+            switches += 1
+            stats[ST_SWITCH] += 1
+            _, regular = switch_segments(Xs, V, lengths, l0, vpay, mode, p, act, G, H, hd, B[B_D],
+                                         Lo, B[B_UP], Dinv, C, e)
+            if not regular:
+                return False
+            prev, it = 1e300, 0
         for i in range(nb):
             for k in range(3):
                 R[i, k] = hd * F[i, k] - m[i] * (V[i, k] - Vt[i, k])
@@ -84,21 +115,29 @@ def _newton(ti, hd, Xt, Vt, V, Xs, lengths, mode, m, p, fcode, fpar, tl, F, R, d
         if not math.isfinite(norm):
             return False
         rate = norm / prev if it >= 1 else 0.5
-        if (it == 0 and norm < 0.1 * NEWTON_KAPPA) or (it >= 1 and rate < 1.0
-                                                        and rate / (1.0 - rate) * norm < NEWTON_KAPPA):
+        # at the first iteration the rate is not known yet: that of the last solve
+        # (eta[0] = rate / (1 - rate)), damped by ^0.8 (Hairer & Wanner IV.8, (8.12))
+        first = it == 0 and (norm < 0.1 * NEWTON_KAPPA or (
+            switches == 0 and max(eta[0], 1e-16) ** 0.8 * norm < NEWTON_KAPPA))
+        if it >= 1 and rate < 1.0 and rate / (1.0 - rate) * norm < NEWTON_KAPPA:
+            eta[0] = rate / (1.0 - rate)
+            first = True
+        if first:
             for i in range(nb):
                 for k in range(3):
                     Xs[i, k] = Xt[i, k] + hd * V[i, k]
             return True
         if it >= 1 and norm > 0.9 * prev:
+            eta[0] = 1.0
             return False
         prev = norm
+    eta[0] = 1.0
     return False
 
 
 @njit(cache=True)
 def _jacobian(t, X, V, lengths, mode, m, p, fcode, fpar, tl, hd, F, G, H, AR, AV, KB, D, Lo, Up,
-              Dinv, C, sx, sj, stats, evaluate):
+              Dinv, C, sx, sj, stats, evaluate, act):
     """The Newton matrix at ``(t, X, V)`` factored for ``hd``; with ``evaluate`` False the
     Jacobian blocks (and ``F``) already in the arrays are those of this point and only the
     masses are set again and the matrix refactored."""
@@ -106,7 +145,7 @@ def _jacobian(t, X, V, lengths, mode, m, p, fcode, fpar, tl, hd, F, G, H, AR, AV
     bead_masses(lengths, l0, paid, p, m)
     if evaluate:
         chain_forces(X, V, lengths, l0, vpay, mode, m, p, fcode, fpar, F, True, G, H, AR, AV, KB,
-                     sx, sj)
+                     sx, sj, act)
         stats[ST_JACOBIANS] += 1
     stats[ST_FACTOR] += 1
     return factor_matrix(m, G, H, AR, AV, KB, hd, D, Lo, Up, Dinv, C)
@@ -156,21 +195,15 @@ def _error_norm(X, X3, V3, EX, EV, lengths, l0, p, m, G, AR, KB, Dinv, C, Lo, hd
     return err
 
 
-(W_F, W_R, W_DV, W_XT, W_VT, W_X2, W_V2, W_A2, W_X3, W_V3, W_A3, W_A1, W_XS, W_EX, W_EV, W_FX,
- W_FV) = range(17)
-N_SLOTS = 17
-B_G, B_H, B_AR, B_AV, B_D, B_LO, B_UP, B_DINV, B_C, B_KB = range(10)
-N_BLOCKS = 11       # B[B_KB:B_KB + 2]: the bending stiffness (lumped_bending.KB_DIAG, KB_UPPER)
-
-
 @njit(cache=True)
-def _stage(ti, hd, Xt, Vt, V0, V, Xs, lengths, mode, m, p, fcode, fpar, tl, W, B, sx, sj, stats):
+def _stage(ti, hd, Xt, Vt, V0, V, Xs, lengths, mode, m, p, fcode, fpar, tl, W, B, act, eta, sx, sj,
+           e, stats):
     """Newton for one stage from the guess ``V``; if it fails, once more from ``V0`` with
-    the Jacobian refreshed at the failed iterate (a segment's ``max(0, .)`` kink)."""
+    the Jacobian refreshed at the failed iterate."""
     G, H, AR, AV, KB = B[B_G], B[B_H], B[B_AR], B[B_AV], B[B_KB:B_KB + 2]
     Dinv, C, Lo = B[B_DINV], B[B_C], B[B_LO]
     if _newton(ti, hd, Xt, Vt, V, Xs, lengths, mode, m, p, fcode, fpar, tl, W[W_F], W[W_R],
-               W[W_DV], Dinv, C, Lo, G, H, AR, AV, KB, sx, sj, stats):
+               W[W_DV], B, act, eta, sx, sj, e, stats):
         return True
     for i in range(m.size):
         for k in range(3):
@@ -179,32 +212,33 @@ def _stage(ti, hd, Xt, Vt, V0, V, Xs, lengths, mode, m, p, fcode, fpar, tl, W, B
                 return False
     stats[ST_REFRESH] += 1
     if not _jacobian(ti, Xs, V, lengths, mode, m, p, fcode, fpar, tl, hd, W[W_F], G, H, AR, AV,
-                     KB, B[B_D], Lo, B[B_UP], Dinv, C, sx, sj, stats, True):
+                     KB, B[B_D], Lo, B[B_UP], Dinv, C, sx, sj, stats, True, act):
         return False
     V[:, :] = V0
     return _newton(ti, hd, Xt, Vt, V, Xs, lengths, mode, m, p, fcode, fpar, tl, W[W_F], W[W_R],
-                   W[W_DV], Dinv, C, Lo, G, H, AR, AV, KB, sx, sj, stats)
+                   W[W_DV], B, act, eta, sx, sj, e, stats)
 
 
 @njit(cache=True)
-def _step(t, h, X, V, lengths, mode, m, p, fcode, fpar, tl, W, B, sx, sj, e, stats, fresh):
+def _step(t, h, X, V, lengths, mode, m, p, fcode, fpar, tl, W, B, act, eta, sx, sj, e, stats,
+          fresh):
     """One TR-BDF2 step of size h from (X, V); the result in W[W_X3], W[W_V3].
 
     ``fresh``: ``B`` and ``W[W_A1]`` already hold the Jacobian blocks and the
     accelerations at ``(t, X, V)`` (a step retried or redone from the same state), so they
     are not evaluated again; the matrix is refactored for this h.
 
-    Returns ``(converged, scaled error, stale)``; ``stale`` when a stage refreshed the
-    Jacobian, so that ``B`` no longer holds the one at ``(t, X, V)``.
+    Returns ``(converged, scaled error, stale)``; ``stale`` when a stage refreshed or
+    updated the Jacobian, so that ``B`` no longer holds the one at ``(t, X, V)``.
     """
     nb = m.size
     hd = D_TR * h
     G, H, AR, AV, KB = B[B_G], B[B_H], B[B_AR], B[B_AV], B[B_KB:B_KB + 2]
     Dinv, C, Lo = B[B_DINV], B[B_C], B[B_LO]
     F, A1 = W[W_F], W[W_A1]
-    refreshes = stats[ST_REFRESH]
+    changes = stats[ST_REFRESH] + stats[ST_SWITCH]
     if not _jacobian(t, X, V, lengths, mode, m, p, fcode, fpar, tl, hd, F, G, H, AR, AV, KB, B[B_D],
-                     Lo, B[B_UP], Dinv, C, sx, sj, stats, not fresh):
+                     Lo, B[B_UP], Dinv, C, sx, sj, stats, not fresh, act):
         return False, 1e300, False      # the blocks are this state's; only the factor failed
     if not fresh:
         for i in range(nb):
@@ -220,8 +254,8 @@ def _step(t, h, X, V, lengths, mode, m, p, fcode, fpar, tl, W, B, sx, sj, e, sta
             Vt[i, k] = V[i, k] + hd * A1[i, k]
             V2[i, k] = V[i, k]
     if not _stage(t + GAMMA * h, hd, Xt, Vt, V, V2, X2, lengths, mode, m, p, fcode, fpar, tl,
-                  W, B, sx, sj, stats):
-        return False, 1e300, stats[ST_REFRESH] != refreshes
+                  W, B, act, eta, sx, sj, e, stats):
+        return False, 1e300, stats[ST_REFRESH] + stats[ST_SWITCH] != changes
     for i in range(nb):
         for k in range(3):
             A2[i, k] = (V2[i, k] - Vt[i, k]) / hd
@@ -232,8 +266,8 @@ def _step(t, h, X, V, lengths, mode, m, p, fcode, fpar, tl, W, B, sx, sj, e, sta
             Vt[i, k] = V[i, k] + h * W_BDF * (A1[i, k] + A2[i, k])
             V3[i, k] = V2[i, k]
     if not _stage(t + h, hd, Xt, Vt, V2, V3, X3, lengths, mode, m, p, fcode, fpar, tl,
-                  W, B, sx, sj, stats):
-        return False, 1e300, stats[ST_REFRESH] != refreshes
+                  W, B, act, eta, sx, sj, e, stats):
+        return False, 1e300, stats[ST_REFRESH] + stats[ST_SWITCH] != changes
     EX, EV = W[W_EX], W[W_EV]
     for i in range(nb):
         for k in range(3):
@@ -243,7 +277,7 @@ def _step(t, h, X, V, lengths, mode, m, p, fcode, fpar, tl, W, B, sx, sj, e, sta
     _, l0, _ = payout(t + h, tl)
     err = _error_norm(X, X3, V3, EX, EV, lengths, l0, p, m, G, AR, KB, Dinv, C, Lo, hd, W[W_R],
                       W[W_FX], W[W_FV], e)
-    return True, err, stats[ST_REFRESH] != refreshes
+    return True, err, stats[ST_REFRESH] + stats[ST_SWITCH] != changes
 
 
 @njit(cache=True)
@@ -299,12 +333,13 @@ def locate_event(X, X2, X3, lengths, mode, t, h, tl):
 
 
 def workspace(nb):
-    """Work arrays ``(W, B)`` of :func:`advance_chain` for a chain of ``nb`` beads."""
-    return np.zeros((N_SLOTS, nb, 3)), np.zeros((N_BLOCKS, nb, 3, 3))
+    """Work arrays ``(W, B, act, eta)`` of :func:`advance_chain` for a chain of ``nb`` beads."""
+    return (np.zeros((N_SLOTS, nb, 3)), np.zeros((N_BLOCKS, nb, 3, 3)),
+            np.zeros((2, nb - 1), np.int64), np.ones(1))
 
 
 @njit(cache=True)
-def advance_chain(X, V, lengths, mode, t, t_end, h, p, fcode, fpar, tl, stats, W, B):
+def advance_chain(X, V, lengths, mode, t, t_end, h, p, fcode, fpar, tl, stats, W, B, act, eta):
     """Integrate the chain from t to t_end (or to the first remeshing need).
 
     Error control: a step is accepted when the filtered error of :func:`_step` is at
@@ -315,8 +350,8 @@ def advance_chain(X, V, lengths, mode, t, t_end, h, p, fcode, fpar, tl, stats, W
     (:func:`flip_modes`) and the integration restarts there with the force law of the
     new modes.  ``X``, ``V``, ``lengths[0]``, ``mode``, ``tl`` hold the state reached.
     A retried or redone step starts from the same state, so it reuses that state's
-    Jacobian (only the matrix is refactored for the new h).  ``W``, ``B``: the work
-    arrays of :func:`workspace`.
+    Jacobian (only the matrix is refactored for the new h).  ``W``, ``B``, ``act``,
+    ``eta``: the work arrays of :func:`workspace`.
 
     Returns
     -------
@@ -340,8 +375,8 @@ def advance_chain(X, V, lengths, mode, t, t_end, h, p, fcode, fpar, tl, stats, W
         trunc = hh >= t_end - t - tiny
         if trunc:
             hh = t_end - t
-        ok, err, stale = _step(t, hh, X, V, lengths, mode, m, p, fcode, fpar, tl, W, B, sx, sj, e,
-                               stats, fresh)
+        ok, err, stale = _step(t, hh, X, V, lengths, mode, m, p, fcode, fpar, tl, W, B, act, eta,
+                               sx, sj, e, stats, fresh)
         fresh = not stale
         if not ok or err > 1.0:
             stats[ST_REJECTED] += 1
@@ -360,8 +395,8 @@ def advance_chain(X, V, lengths, mode, t, t_end, h, p, fcode, fpar, tl, stats, W
             if jev >= 0 and theta < 1.0 - 1e-12:
                 hr = max(theta, thmin) * hh
                 stats[ST_REDO] += 1
-                ok, err, stale = _step(t, hr, X, V, lengths, mode, m, p, fcode, fpar, tl, W, B, sx,
-                                       sj, e, stats, fresh)
+                ok, err, stale = _step(t, hr, X, V, lengths, mode, m, p, fcode, fpar, tl, W, B, act,
+                                       eta, sx, sj, e, stats, fresh)
                 fresh = not stale
                 if not ok or err > 1.0:
                     stats[ST_REJECTED] += 1
