@@ -281,7 +281,7 @@ class LumpedModel(TetherModel):
             self._p[lk.P_FX:lk.P_FZ + 1] = force
             self._integrate(t_stop, velocity, acceleration, t0, tl)
         self._t = float(t_end)
-        if not self.masses()[0] > 0.0:
+        if not self._p[lk.P_M1] - self.rhoA * self._paid > 0.0:     # bead 0 of masses()
             raise SolverFailure(f"lumped model: the master's stored tether is used up at "
                                 f"t = {self._t:.6g} s (master mass m1 - rhoA P <= 0)")
 

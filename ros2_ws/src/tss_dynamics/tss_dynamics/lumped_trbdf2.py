@@ -70,8 +70,8 @@ def _newton(ti, hd, Xt, Vt, V, Xs, lengths, mode, m, p, fcode, fpar, tl, F, R, d
     for it).  Converged when the
     scaled RMS correction (velocities, and strains of the position change ``hd dV``),
     times ``rate / (1 - rate)`` (Hairer & Wanner IV.8), is below NEWTON_KAPPA; at the
-    first iteration with the rate of the previous solve (``eta``), so that a solve whose
-    matrix contracts well ends after one iteration.
+    first iteration with the rate of the previous solve (``eta``) and 0.1 NEWTON_KAPPA, so
+    that a solve whose matrix contracts well ends after one iteration.
     """
     G, H, AR, AV, KB = B[B_G], B[B_H], B[B_AR], B[B_AV], B[B_KB:B_KB + 2]
     Dinv, C, Lo = B[B_DINV], B[B_C], B[B_LO]
@@ -116,9 +116,11 @@ def _newton(ti, hd, Xt, Vt, V, Xs, lengths, mode, m, p, fcode, fpar, tl, F, R, d
             return False
         rate = norm / prev if it >= 1 else 0.5
         # at the first iteration the rate is not known yet: that of the last solve
-        # (eta[0] = rate / (1 - rate)), damped by ^0.8 (Hairer & Wanner IV.8, (8.12))
+        # (eta[0] = rate / (1 - rate)), damped by ^0.8 (Hairer & Wanner IV.8, (8.12)), and
+        # ten times stricter than the later stop (with NEWTON_KAPPA itself the slack time of
+        # abrupt_stop_1000m moved by 5 %, with 0.1 NEWTON_KAPPA by 3 %)
         first = it == 0 and (norm < 0.1 * NEWTON_KAPPA or (
-            switches == 0 and max(eta[0], 1e-16) ** 0.8 * norm < NEWTON_KAPPA))
+            switches == 0 and max(eta[0], 1e-16) ** 0.8 * norm < 0.1 * NEWTON_KAPPA))
         if it >= 1 and rate < 1.0 and rate / (1.0 - rate) * norm < NEWTON_KAPPA:
             eta[0] = rate / (1.0 - rate)
             first = True
