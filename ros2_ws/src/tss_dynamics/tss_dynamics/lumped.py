@@ -52,7 +52,8 @@ of the 7680 s abrupt-stop case: far beyond the 25 s that 300x real time allows.
 Instead a compiled TR-BDF2 (L-stable, stiffly accurate, order 2, embedded order 3,
 error estimate filtered through ``(I - d h J)^-1`` as Hosea & Shampine 1996; the
 integrator of MATLAB's ode23tb) in the second-order form, one block-tridiagonal solve
-per Newton iteration with the analytic Jacobian.  Each segment's force law is frozen
+per Newton iteration with the analytic Jacobian (simplified Newton, semismooth at the
+``max(0, .)`` kinks; :mod:`tss_dynamics.lumped_trbdf2`).  Each segment's force law is frozen
 over a step (taut or slack mode); a step in which any segment's strain crosses 0 is
 redone up to the crossing located on the dense output, the modes switch there and
 the integration restarts (event location).  Tolerances: the ``lumped`` section.
