@@ -62,6 +62,10 @@ from rclpy.clock import Clock, ClockType
 from rclpy.duration import Duration
 from rclpy.exceptions import InvalidParameterValueException
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+try:  # rclpy 7.1 releases from 2025 on (the pip wheels here); an older install spins in Python
+    from rclpy.experimental import EventsExecutor
+except ImportError:
+    EventsExecutor = None
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
 from std_msgs.msg import Header
@@ -336,6 +340,65 @@ writes a cProfile of its whole life in CPU seconds (``time.process_time``: block
 cost nothing), ``<node class>-<pid>.prof`` (read with ``pstats``)."""
 
 
+EXECUTOR_ENV = "TSS_EXECUTOR"
+"""Environment variable: the executor every node started through :func:`run_node` spins
+in, ``single`` (the default: rclpy's ``SingleThreadedExecutor``) or ``events`` (rclpy's
+C++ ``EventsExecutor``, :func:`make_executor`; experimental, see there)."""
+
+
+def make_executor(context, kind: str | None = None):
+    """The executor of a node's process: ``kind`` (default ``$TSS_EXECUTOR``, else
+    ``single``) ``single`` or ``events``.
+
+    rclpy's ``SingleThreadedExecutor`` rebuilds its wait set in Python (every subscription,
+    timer, service and event handler of the node) at each cycle and hands each
+    subscription one message per cycle: 150-300 µs a cycle on this machine, about a
+    third of the CPU time of the winch and of the recorder in a 10 000 s mission.  The
+    ``EventsExecutor`` (rclpy 7.1, ``rclpy.experimental``) is woken by the middleware's
+    own events and dispatches in C++; its one known difference for these nodes, an
+    exception raised in a future's done callback crashes the process, is why such
+    callbacks here end the run with :attr:`exit_code` instead of raising.  An rclpy
+    without it gets the ``SingleThreadedExecutor`` for ``events`` too.
+
+    ``events`` is opt-in: with it the recorder lost messages on a loaded machine
+    (``tests/test_faults.py::test_a_plan_slower_than_the_command_timeout_still_flies``
+    failed about one run in three: 127 of 302 ``/tss/tether/nodes`` recorded, the dynamics
+    node's publisher not acknowledged within 5 s while the other topics arrived whole),
+    and losing nothing is a guarantee of the mission; the run then fails loudly, but it
+    fails.  The cause (the executor's event queue against the recorder's batched takes,
+    :func:`take_pending`, is the first suspect) is not found yet.
+    """
+    kind = kind or os.environ.get(EXECUTOR_ENV) or "single"
+    if kind == "events":
+        return SingleThreadedExecutor(context=context) if EventsExecutor is None else EventsExecutor(context=context)
+    if kind == "single":
+        return SingleThreadedExecutor(context=context)
+    raise ValueError(f"{EXECUTOR_ENV}={kind!r}: use events or single")
+
+
+def spin(node, stop: list | None = None, executor=None, period_s: float = 0.1) -> None:
+    """Spin ``node`` until its context shuts down, a signal lands in ``stop`` or the node
+    sets ``exit_code`` (an int attribute, ``None`` while it runs: a callback that ends
+    the run says so there instead of raising through the executor); then
+    ``SystemExit(exit_code)``.  Exceptions raised in callbacks propagate."""
+    executor = executor or make_executor(node.context)
+    executor.add_node(node)
+    try:
+        while rclpy.ok(context=node.context) and not stop and getattr(node, "exit_code", None) is None:
+            executor.spin_once(timeout_sec=period_s)
+    finally:
+        _remove(executor, node)
+    code = getattr(node, "exit_code", None)
+    if code is not None:
+        raise SystemExit(code)
+
+
+def _remove(executor, node) -> None:
+    remove = getattr(executor, "remove_node", None)
+    if remove is not None:
+        remove(node)
+
+
 def run_node(node_class, args=None, name: str | None = None) -> int:
     """Create ``node_class()`` and spin it until shutdown; return the exit code
     (profiled into ``$TSS_PROFILE_DIR`` when that is set: :data:`PROFILE_ENV`)."""
@@ -371,10 +434,8 @@ def _run_node(node_class, args=None, name: str | None = None) -> int:
         node = node_class()
         if draining:
             spin_then_drain(node, stop)
-        elif own:
-            spin_until(node, stop)
         else:
-            rclpy.spin(node)
+            spin(node, stop)
     except SystemExit as exc:
         code = int(exc.code or 0)
     except ForeignTraffic as exc:
@@ -437,18 +498,6 @@ def flush_publishers(node, publishers, limit_s: float = ACK_LIMIT_S) -> int:
     return len(pending)
 
 
-def spin_until(node, stop: list) -> None:
-    """Spin ``node`` until a signal lands in ``stop`` (the node's context stays valid for
-    its ``on_shutdown``, which a signal handled by rclpy would have shut down)."""
-    executor = SingleThreadedExecutor(context=node.context)
-    executor.add_node(node)
-    try:
-        while not stop and rclpy.ok(context=node.context):
-            executor.spin_once(timeout_sec=0.1)
-    finally:
-        executor.remove_node(node)
-
-
 def spin_then_drain(node, stop: list, quiet_s: float = DRAIN_QUIET_S, limit_s: float = DRAIN_LIMIT_S) -> None:
     """Spin ``node`` until a signal lands in ``stop``, then take what its subscriptions
     still hold, for at most ``limit_s``.  Messages a publisher saw acknowledged are in
@@ -459,7 +508,7 @@ def spin_then_drain(node, stop: list, quiet_s: float = DRAIN_QUIET_S, limit_s: f
     and after waiting the whole ``quiet_s``.  Both are needed on a starved CPU, where one
     callback can take longer than ``quiet_s`` of wall time, and where the time source's
     own ``/clock`` callback handles a message the count does not see."""
-    executor = SingleThreadedExecutor(context=node.context)
+    executor = make_executor(node.context)
     executor.add_node(node)
     while not stop and rclpy.ok(context=node.context):
         executor.spin_once(timeout_sec=0.1)
@@ -471,7 +520,7 @@ def spin_then_drain(node, stop: list, quiet_s: float = DRAIN_QUIET_S, limit_s: f
         executor.spin_once(timeout_sec=quiet_s)
         if node.drain_count() == before and time.monotonic() - t0 >= quiet_s:
             break
-    executor.remove_node(node)
+    _remove(executor, node)
 
 
 def _exit_if_stuck(code: int, after_s: float = DESTROY_TIMEOUT_S) -> None:
