@@ -348,7 +348,7 @@ C++ ``EventsExecutor``, :func:`make_executor`; experimental, see there)."""
 
 def make_executor(context, kind: str | None = None):
     """The executor of a node's process: ``kind`` (default ``$TSS_EXECUTOR``, else
-    ``single``) ``single`` or ``events``.
+    ``events``) ``events`` or ``single``.
 
     rclpy's ``SingleThreadedExecutor`` rebuilds its wait set in Python (every subscription,
     timer, service and event handler of the node) at each cycle and hands each
@@ -358,17 +358,17 @@ def make_executor(context, kind: str | None = None):
     own events and dispatches in C++; its one known difference for these nodes, an
     exception raised in a future's done callback crashes the process, is why such
     callbacks here end the run with :attr:`exit_code` instead of raising.  An rclpy
-    without it gets the ``SingleThreadedExecutor`` for ``events`` too.
+    without it (a stock install older than the pip wheels) gets the
+    ``SingleThreadedExecutor`` for ``events`` too.
 
-    ``events`` is opt-in: with it the recorder lost messages on a loaded machine
-    (``tests/test_faults.py::test_a_plan_slower_than_the_command_timeout_still_flies``
-    failed about one run in three: 127 of 302 ``/tss/tether/nodes`` recorded, the dynamics
-    node's publisher not acknowledged within 5 s while the other topics arrived whole),
-    and losing nothing is a guarantee of the mission; the run then fails loudly, but it
-    fails.  The cause (the executor's event queue against the recorder's batched takes,
-    :func:`take_pending`, is the first suspect) is not found yet.
+    The messages once lost with ``events`` on a loaded machine (the slow-plan fault test,
+    one run in three) came from the shutdown path, not the executor: a node stopped under
+    rclpy's signal handler had its context shut down before its hook could wait for its
+    acknowledgements (:func:`run_node` now leaves the signals to such nodes); with that
+    fixed, that test and the lumped smoke mission passed 14 of 14 and 8 of 8 runs beside
+    two or three busy loops.
     """
-    kind = kind or os.environ.get(EXECUTOR_ENV) or "single"
+    kind = kind or os.environ.get(EXECUTOR_ENV) or "events"
     if kind == "events":
         return SingleThreadedExecutor(context=context) if EventsExecutor is None else EventsExecutor(context=context)
     if kind == "single":
