@@ -67,6 +67,29 @@ def read_table(path: Path) -> list[dict]:
     return pq.read_table(path).to_pylist()
 
 
+def test_a_rerun_with_a_bag_runs_again_while_the_first_result_is_held(tmp_path, client):
+    """The worst-run rerun (keep_bags: worst) follows its first run at once, when the
+    scheduler may still hold that run's result: the rerun is computed again and writes its
+    bag (under one Dask key per run it was handed the held result, without the bag, and the
+    sweep kept no bag at all)."""
+    from dask.distributed import wait
+
+    from tss_bringup.sweep_spec import expand
+
+    spec = mc_sweep(tmp_path)
+    task = expand(spec)[0]
+    held = sweep._submit(client, spec, [task], {})  # the first run, its future still held
+    wait(list(held))
+    (tmp_path / "out").mkdir()
+    journal = sweep.Journal(tmp_path / "out")
+    bag = tmp_path / "bag"
+    written, interrupted = sweep.run_tasks(client, spec, [task], journal, {task.key: str(bag)}, progress=False)
+    assert (written, interrupted) == (1, False)
+    row = journal.load()[task.key]
+    assert row["status"] == "ok" and row["bag"] == str(bag)
+    assert (bag / "metadata.yaml").is_file()
+
+
 def test_four_runs_on_two_workers_match_the_report_metrics(tmp_path, client):
     spec = mc_sweep(tmp_path, extra="keep_bags: {worst: 1, by: tension_n.master.overall.max}\n")
     res = sweep.run_sweep(spec, tmp_path / "out", client, progress=False)

@@ -30,6 +30,7 @@ import os
 import shutil
 import signal
 import sys
+import uuid
 from pathlib import Path
 
 import numpy as np
@@ -157,8 +158,11 @@ def _submit(client, spec, tasks: list, bags: dict) -> dict:
             if t.nominal_key not in plans:
                 plans[t.nominal_key] = client.submit(plan_task, t.doc, key=f"plan-{t.nominal_key}")
             plan = plans[t.nominal_key]
+        # a fresh key per submission: the scheduler may still hold an earlier future of the
+        # same run (the worst-run rerun with a bag follows its first run at once), and a
+        # reused key would hand back that result, without the bag
         f = client.submit(run_task, t.doc, t.draws, plan, bags.get(t.key), spec.series_points,
-                          spec.window_s, key=f"run-{t.key}")
+                          spec.window_s, key=f"run-{t.key}-{uuid.uuid4().hex[:8]}")
         futures[f] = t
     return futures
 
