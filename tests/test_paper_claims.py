@@ -127,8 +127,8 @@ def test_ancf_tether_is_slack_where_the_dumbbell_would_push(optimal):
     the last third of the deployment where the profile pushes, for at least 5 s between
     2000 s and the stop at 3000 s, and not before the dumbbell's first push after 2000 s
     (paper: slack from 2000 s to 2880 s).  How long it stays slack there is chaotic:
-    flying the same plan with its columns changed by a relative 1e-12 (what two processes
-    solving it may differ by) gives 11-71 s, first slack at 2839-2944 s, over 12 runs
+    flying the same plan with its columns changed by a relative 1e-12 (the plan moves that
+    much with the number of OpenBLAS threads) gives 11-71 s, first slack at 2839-2944 s, over 12 runs
     (``tools/plan_perturbation.py``, docs/slack-models.md), so only what every run
     shares is asserted: the smallest 11 s against 5 s, the earliest 2839 s against the
     push at 2765 s."""

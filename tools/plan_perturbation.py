@@ -2,7 +2,8 @@
 
 The slack that ``paper-5.2.1-optimal`` gathers near the end of its deployment is a
 sensitive quantity: two processes that solve the same plan may differ in its last digits
-(IPOPT's arithmetic depends on what the process solved before), and that alone moves the
+(with OpenBLAS on one thread, ``OMP_NUM_THREADS=1``, the cost is 1.1695613993218403
+instead of ...392), and that alone moves the
 slack time.  This tool solves the plan once, then flies it with every profile column
 multiplied by ``1 + eps * N(0, 1)`` (seed 0: unperturbed) and prints, per run and as a
 range, the slack time before 2000 s and between 2000 s and the stop at 3000 s, and the

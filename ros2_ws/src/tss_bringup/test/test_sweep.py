@@ -67,6 +67,20 @@ def read_table(path: Path) -> list[dict]:
     return pq.read_table(path).to_pylist()
 
 
+def test_a_local_cluster_leaves_the_environment_of_its_process_alone():
+    """Dask's nannies set their workers' thread limits (OMP_NUM_THREADS=1, ...) in the
+    process that starts them; ``open_client`` and ``close_client`` undo that, so a plan
+    solved later in the same process rounds as in any other (a single-threaded OpenBLAS
+    changed a plan's last digits, and with it a chaotic slack time)."""
+    before = dict(os.environ)
+    c = sweep.open_client(None, 1)
+    try:
+        assert dict(os.environ) == before
+    finally:
+        sweep.close_client(c)
+    assert dict(os.environ) == before
+
+
 def test_a_rerun_with_a_bag_runs_again_while_the_first_result_is_held(tmp_path, client):
     """The worst-run rerun (keep_bags: worst) follows its first run at once, when the
     scheduler may still hold that run's result: the rerun is computed again and writes its

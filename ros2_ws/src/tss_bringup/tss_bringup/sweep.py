@@ -130,13 +130,28 @@ def open_client(scheduler: str | None, workers: int, timeout_s: float = 10.0):
     # The worker processes inherit an ignored SIGINT: Ctrl-C in the terminal reaches the
     # whole process group, and only this process should act on it (stop, keep the rows,
     # close the cluster); workers that also caught it would each print a traceback.
+    # Dask's nannies run in this process and set their workers' pre-spawn variables
+    # (OMP_NUM_THREADS=1, OPENBLAS_NUM_THREADS=1, ...) in its own os.environ for good: a
+    # BLAS loaded later here (SciPy's, by the planner) would then run single-threaded and
+    # round differently, and every process started from here would inherit them.
     previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    environ = dict(os.environ)
     try:
         cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
                                dashboard_address=None, silence_logs=logging.ERROR)
     finally:
         signal.signal(signal.SIGINT, previous)
-    return Client(cluster)
+        restore_environ(environ)
+    client = Client(cluster)
+    client._tss_environ = environ  # a worker respawned after a crash sets them again
+    return client
+
+
+def restore_environ(environ: dict) -> None:
+    """Make ``os.environ`` equal to ``environ`` again (what a nanny added or changed)."""
+    for key in [k for k in os.environ if k not in environ]:
+        del os.environ[key]
+    os.environ.update(environ)
 
 
 def close_client(client) -> None:
@@ -144,6 +159,9 @@ def close_client(client) -> None:
     client.close()
     if cluster is not None:
         cluster.close()
+    environ = getattr(client, "_tss_environ", None)
+    if environ is not None:
+        restore_environ(environ)
 
 
 # ----------------------------------------------------------------------------- running
