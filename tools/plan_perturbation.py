@@ -28,24 +28,20 @@ import numpy as np
 from tss_bringup.analysis.bagdata import bag_metrics, load_bag
 from tss_bringup.analysis.transients import slack_before
 from tss_bringup.simulate import simulate
-from tss_common.profile import write_profile_csv
+from tss_common.profile import ATTRIBUTES, read_profile_csv, write_profile_csv
 from tss_common.scenario import load_scenario
 from tss_planner.planner import plan
 
 
 def perturb_csv(src: Path, dst: Path, eps: float, seed: int) -> None:
-    """Copy a profile CSV with every column but time scaled by ``1 + eps N(0, 1)``."""
-    rng = np.random.default_rng(seed)
-    out = []
-    for line in src.read_text().splitlines():
-        if not line or not line[0].isdigit():
-            out.append(line)
-            continue
-        nums = [float(v) for v in line.split(",")]
-        if seed:
-            nums = [nums[0]] + [x * (1.0 + eps * rng.standard_normal()) for x in nums[1:]]
-        out.append(",".join(repr(x) for x in nums))
-    dst.write_text("\n".join(out) + "\n")
+    """Copy a profile CSV with every column but time scaled by ``1 + eps N(0, 1)`` (drawn
+    row by row), written with every digit so that the change survives."""
+    profile = read_profile_csv(src)
+    if seed:
+        noise = np.random.default_rng(seed).standard_normal((len(profile), len(ATTRIBUTES) - 1))
+        profile = dataclasses.replace(profile, **{
+            a: getattr(profile, a) * (1.0 + eps * noise[:, j]) for j, a in enumerate(ATTRIBUTES[1:])})
+    write_profile_csv(dst, profile, digits=17)
 
 
 def fly(args) -> dict:
@@ -89,6 +85,9 @@ def main(argv=None) -> int:
                 rows.append(row)
     for key in ("slack_before_2000_s", "slack_2000_3000_s", "first_slack_after_2000_s"):
         vals = [r[key] for r in rows if r[key] is not None]
+        if not vals:
+            print(f"{key}: none in {len(rows)} runs (no slack after 2000 s before the end time)")
+            continue
         print(f"{key}: {min(vals):.0f} .. {max(vals):.0f} (median {np.median(vals):.0f}) "
               f"over {len(vals)} runs, eps = {a.eps:g}")
     return 1 if any(r["failure"] for r in rows) else 0

@@ -201,7 +201,7 @@ def _text(value) -> str:
     return " ".join(str(value).split())
 
 
-def write_profile_csv(path, result_or_profile) -> Path:
+def write_profile_csv(path, result_or_profile, digits: int = 12) -> Path:
     """Write a profile (or a :class:`~tss_planner.planner.PlanResult`'s) as CSV.
 
     Parameters
@@ -210,6 +210,8 @@ def write_profile_csv(path, result_or_profile) -> Path:
         Output file; parent folders are created.
     result_or_profile : Profile or PlanResult
         A result contributes its summary to the metadata.
+    digits : int
+        Significant digits of the samples (17 keeps every double exactly).
 
     Returns
     -------
@@ -227,7 +229,7 @@ def write_profile_csv(path, result_or_profile) -> Path:
     lines = [f"# {k}: {_text(v)}" for k, v in meta.items()]
     lines.append(HEADER)
     for row in profile.columns():
-        lines.append(",".join(f"{v:.12g}" for v in row))
+        lines.append(",".join(f"{v:.{digits}g}" for v in row))
     out = Path(path)
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text("\n".join(lines) + "\n")
