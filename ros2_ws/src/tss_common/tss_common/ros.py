@@ -342,8 +342,8 @@ cost nothing), ``<node class>-<pid>.prof`` (read with ``pstats``)."""
 
 EXECUTOR_ENV = "TSS_EXECUTOR"
 """Environment variable: the executor every node started through :func:`run_node` spins
-in, ``single`` (the default: rclpy's ``SingleThreadedExecutor``) or ``events`` (rclpy's
-C++ ``EventsExecutor``, :func:`make_executor`; experimental, see there)."""
+in, ``events`` (the default: rclpy's C++ ``EventsExecutor``, :func:`make_executor`) or
+``single`` (rclpy's ``SingleThreadedExecutor``)."""
 
 
 def make_executor(context, kind: str | None = None):
@@ -361,12 +361,11 @@ def make_executor(context, kind: str | None = None):
     without it (a stock install older than the pip wheels) gets the
     ``SingleThreadedExecutor`` for ``events`` too.
 
-    The messages once lost with ``events`` on a loaded machine (the slow-plan fault test,
-    one run in three) came from the shutdown path, not the executor: a node stopped under
-    rclpy's signal handler had its context shut down before its hook could wait for its
-    acknowledgements (:func:`run_node` now leaves the signals to such nodes); with that
-    fixed, that test and the lumped smoke mission passed 14 of 14 and 8 of 8 runs beside
-    two or three busy loops.
+    With ``events`` the slow-plan fault test once lost messages on a loaded machine, one
+    run in three.  Since the shutdown fix (a node stopped under rclpy's signal handler had
+    its context shut down before its hook could wait for its acknowledgements;
+    :func:`run_node` now leaves the signals to such nodes) that test and the lumped smoke
+    mission passed 14 of 14 and 8 of 8 runs beside two or three busy loops.
     """
     kind = kind or os.environ.get(EXECUTOR_ENV) or "events"
     if kind == "events":
