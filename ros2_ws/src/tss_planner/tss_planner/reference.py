@@ -23,6 +23,7 @@ import time
 import casadi as ca
 import numpy as np
 
+from tss_planner.blas_threads import pin_openblas_threads
 from tss_planner.problem import DeploymentProblem, running_cost, scaled_dynamics
 from tss_planner.transcription import DEFAULT_IPOPT_OPTIONS, Solution
 
@@ -129,6 +130,7 @@ def solve_reference(problem: DeploymentProblem, intervals: int = 1500, *,
     solver = ca.nlpsol("hermite_simpson_reference", "ipopt", nlp, opts)
     lbx, ubx, x0 = _bounds_and_guess(p, m)
     ng = 8 * m
+    pin_openblas_threads(1)
     res = solver(x0=x0, lbx=lbx, ubx=ubx, lbg=np.zeros(ng), ubg=np.zeros(ng))
     elapsed = time.perf_counter() - start
     stats = solver.stats()

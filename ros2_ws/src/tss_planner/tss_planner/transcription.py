@@ -18,6 +18,7 @@ from dataclasses import dataclass, field
 import casadi as ca
 import numpy as np
 
+from tss_planner.blas_threads import pin_openblas_threads
 from tss_planner.problem import DeploymentProblem
 
 DEFAULT_IPOPT_OPTIONS = {
@@ -149,6 +150,7 @@ class Program:
             The solution and the IPOPT wall time [s].
         """
         x0 = self.initial_point(guess)
+        pin_openblas_threads(1)     # the plan must not depend on the core count
         start = time.perf_counter()
         res = self.solver(x0=x0, p=self.par, lbx=self.lbx, ubx=self.ubx, lbg=self.lbg,
                           ubg=self.ubg)
