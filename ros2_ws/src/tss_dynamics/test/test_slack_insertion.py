@@ -6,14 +6,17 @@ the cubic at a split would hand it to the shorter new elements as a spurious sna
 (about 700 N on ``slack-ramp-from-rest``; the lumped-mass model of the same run, whose
 segments have no hidden interior, carries nothing there).  The split caps the nodal
 slopes at the largest strain the old element's Gauss points saw
-(:func:`tss_dynamics.tether.unstretch_slopes`).
+(:func:`tss_dynamics.tether.unstretch_slopes`); a stretch hidden *inside* the element,
+which lands between the nodes of the new elements, is cleared by turning the slopes of
+the new node and the next one (:func:`tss_dynamics.tether.relax_split_slopes`).
 """
 
 import numpy as np
 import pytest
 
 from tss_dynamics.element import gauss_legendre_01
-from tss_dynamics.tether import Layout, gauss_point_strains, split_winch_element, unstretch_slopes
+from tss_dynamics.tether import (Layout, gauss_point_strains, relax_split_slopes, split_winch_element,
+                                unstretch_slopes)
 
 GX, _ = gauss_legendre_01(5)
 
@@ -75,6 +78,73 @@ def test_no_spurious_snap_at_the_first_insertion_of_a_slack_deployment():
         t = round(t + 0.1, 10)
         m.advance(t, law.velocity(t - 0.1), 0.0)
     assert peak < 1.0  # newtons; the exact split gave 688 N
+
+
+# The first three elements of ``slack-ramp-from-rest`` at 924.9 s, just before the 5th
+# insertion (nodes 0..3: position, slope; a heap, every Gauss point of the 45 m winch
+# element compressed).
+HEAP_LENGTHS = np.array([44.980000000011806, 30.0, 30.0])
+HEAP_NODES = np.array([
+    [-8.2028061847784162e-01, 0.0, -1.9579190246800997e+00, -2.0935151988847231e-01, 0.0, -2.4515165227660232e-01],
+    [-2.5609974166776492e+01, 0.0, -3.0099429547015770e+01, -4.7773792576283947e-01, 0.0, -6.5237748072035928e-01],
+    [-3.6813500369320600e+01, 0.0, -4.6618494972283955e+01, 2.2115355194238590e-01, 0.0, 1.7905301096341353e-01],
+    [-2.2873319464350921e+01, 0.0, -2.7800174694252643e+01, 5.7143199697324565e-01, 0.0, 8.0238096071869824e-01],
+])
+
+
+def test_a_stretch_hidden_inside_a_slack_element_is_not_handed_on():
+    lay = Layout(4)
+    q = np.zeros(lay.size)
+    q[lay.node0:lay.node0 + 24] = HEAP_NODES.ravel()
+    seen = float(gauss_point_strains(lay, q, HEAP_LENGTHS, GX).max())
+    assert seen <= 0.0                                    # slack at every Gauss point
+    zeros = np.zeros_like(q)
+    new_lay, (nq, _, _), lengths = split_winch_element(lay, (q, zeros, zeros), HEAP_LENGTHS, 30.0, 0.0, 0.0)
+    unstretch_slopes(new_lay, nq, (0, 1), seen)
+    def worst(vec):
+        return max(gauss_point_strains(new_lay, vec, lengths, GX, e).max() for e in (0, 1, 2))
+    assert worst(nq) > 0.004             # the capped split still shows it: 0.43 %, 100 N at EA = 2.4e4 N
+    before = nq.copy()
+    assert relax_split_slopes(new_lay, nq, lengths, GX, seen)
+    assert worst(nq) <= 1e-6             # at most 0.024 N
+    slopes = [new_lay.node0 + 6 * k + 3 + i for k in (1, 2) for i in range(3)]
+    others = np.setdiff1d(np.arange(nq.size), slopes)
+    assert np.array_equal(nq[others], before[others])    # positions and other slopes untouched
+    assert np.linalg.norm(nq[slopes] - before[slopes]) < 0.1
+
+
+def test_a_taut_split_is_not_relaxed():
+    eps = 2e-4
+    lay, q = one_element(np.zeros(3), np.array([0.0, 0.0, 1.0 + eps]), np.array([0.0, 0.0, 45.0 * (1 + eps)]),
+                         np.array([0.0, 0.0, 1.0 + eps]))
+    lengths = np.array([45.0])
+    seen = float(gauss_point_strains(lay, q, lengths, GX).max())
+    zeros = np.zeros_like(q)
+    new_lay, (nq, _, _), new_lengths = split_winch_element(lay, (q, zeros, zeros), lengths, 30.0, 0.0, 0.0)
+    before = nq.copy()
+    assert not relax_split_slopes(new_lay, nq, new_lengths, GX, seen)
+    assert np.array_equal(nq, before)
+
+
+def test_no_spurious_snap_at_the_first_five_insertions_of_a_slack_deployment():
+    """Through 930 s of ``slack-ramp-from-rest`` (insertions at 325, 475, 625, 775 and
+    925 s) no Gauss point carries a newton: before the slopes were relaxed the
+    insertions at 625 and 925 s gave 266 N and 212 N (end tensions of 26 and 42 N in
+    the bag), where the lumped model of the same run stays below 5 mN."""
+    from tss_common.scenario import load_scenario
+    from tss_dynamics.deployment import make_law
+    from tss_dynamics.models import make_model
+
+    sc = load_scenario("slack-ramp-from-rest")
+    law = make_law(sc)
+    m = make_model(sc, "ancf", initial_velocity=law.velocity(0.0))
+    t, peak = 0.0, 0.0
+    while t < 930.0:
+        t = round(t + 0.1, 10)
+        m.advance(t, law.velocity(t - 0.1), (law.velocity(t) - law.velocity(t - 0.1)) / 0.1)
+        peak = max(peak, float(m.gauss_axial_forces().max()))
+    assert m.insertions == 5
+    assert peak < 1.0  # newtons
 
 
 def two_elements(r0, d0, r1, d1, r2, d2):

@@ -22,6 +22,7 @@ attachment multipliers, subsatellite body (:class:`Layout`).
 from __future__ import annotations
 
 import numpy as np
+from scipy.optimize import least_squares
 from tss_dynamics.jit import njit
 
 from tss_dynamics.banded import KV
@@ -315,6 +316,80 @@ def unstretch_slopes(layout: Layout, q, nodes, max_strain: float) -> int:
             q[b:b + 3] *= cap / norm
             changed += 1
     return changed
+
+
+SPLIT_STRAIN_TOLERANCE = 1e-6
+"""Strain [-] by which a Gauss point of the two elements of a split may exceed what the
+split element's own Gauss points saw before :func:`relax_split_slopes` acts (``EA`` times
+it: 0.024 N on the default tether); a taut split exceeds it by about 1e-8 and is left
+exactly as it is."""
+SLOPE_CHANGE_WEIGHT = 1e-4
+"""Weight of the slope change against the strain excess in :func:`relax_split_slopes` [-]:
+of the slopes that clear the excess, the one nearest the old is taken."""
+
+
+def relax_split_slopes(layout: Layout, q, lengths, gx, max_strain: float, node: int = 1) -> bool:
+    """Adjust the slopes ``r'`` of a newly inserted node and of the node after it so that
+    no Gauss point of the elements they bound is strained beyond ``max_strain`` (the
+    largest strain the split element's own Gauss points saw; a negative value counts as 0).
+
+    A long winch element in a slack heap is folded (``|r'|`` from near 0 to above 1
+    within it) and can hold a stretched region *between* its Gauss points, which no
+    quadrature point sees (``slack-ramp-from-rest`` at 625 s: +4.6 % strain between the
+    points of a 45 m element whose points are all compressed).  The exact split hands
+    that region to a Gauss point of a shorter element, and even with the nodal slopes
+    capped (:func:`unstretch_slopes`) one new point was at +1.1 % (266 N), and at 925 s
+    one at +2.6 % in the middle of the new element (212 N): spurious snaps where the
+    element carried nothing, which the lumped model of the same run does not have.  The
+    positions stay as they are; only the two slopes move, by the least that clears the
+    excess (``least_squares`` on the strain excesses plus :data:`SLOPE_CHANGE_WEIGHT`
+    times the slope change: 1.4 % and 5 % in those examples).  Nothing happens unless a
+    point exceeds ``max_strain`` by :data:`SPLIT_STRAIN_TOLERANCE`.
+
+    Parameters
+    ----------
+    layout : Layout
+        The layout after the split.
+    q : ndarray
+        System coordinates after the split, changed in place.
+    lengths : ndarray
+        Element lengths after the split [m].
+    gx : ndarray
+        Gauss points on ``[0, 1]``.
+    max_strain : float
+        Largest allowed Gauss-point strain [-].
+    node : int
+        The inserted node (1: between the new winch element and the new element).
+
+    Returns
+    -------
+    bool
+        Whether the slopes were changed.
+    """
+    cap = max(0.0, float(max_strain))
+    n_elements = layout.n_nodes - 1
+    elements = [e for e in (node - 1, node, node + 1) if 0 <= e < n_elements]
+    slots = [layout.node0 + NODE_DOF * k + 3 for k in (node, node + 1) if k < layout.n_nodes]
+
+    def strains():
+        return np.concatenate([gauss_point_strains(layout, q, lengths, gx, e) for e in elements])
+
+    if strains().max() <= cap + SPLIT_STRAIN_TOLERANCE:
+        return False
+    old = np.concatenate([q[b:b + 3] for b in slots])
+
+    def put(x):
+        for i, b in enumerate(slots):
+            q[b:b + 3] = x[3 * i:3 * i + 3]
+
+    def residual(x):
+        put(x)
+        return np.concatenate([np.maximum(0.0, strains() - cap), SLOPE_CHANGE_WEIGHT * (x - old)])
+
+    # central differences: a slope component that the strains depend on only through its
+    # square (out of plane, in a planar run) has a zero gradient and stays where it is
+    put(least_squares(residual, old, jac="3-point", xtol=1e-14, ftol=1e-14, gtol=1e-14).x)
+    return True
 
 
 def merge_winch_element(layout: Layout, vectors, lengths, v=0.0, tether=None,
