@@ -7,7 +7,7 @@ import sys
 
 import pytest
 
-from tss_planner.blas_threads import _thread_functions, loaded_openblas, pin_openblas_threads
+from tss_planner.blas_threads import loaded_openblas, openblas_thread_functions, pin_openblas_threads
 
 MAPS_LINES = [
     "7f00-7f10 r-xp 00000000 08:01 11 /usr/lib/libc.so.6",
@@ -37,9 +37,9 @@ def test_every_openblas_naming_of_the_thread_functions_is_found():
     for prefix, suffix in (("", ""), ("", "64_"), ("scipy_", ""), ("scipy_", "64_")):
         lib = FakeLibrary(f"{prefix}openblas_set_num_threads{suffix}",
                           f"{prefix}openblas_get_num_threads{suffix}")
-        assert _thread_functions(lib) == (f"{prefix}openblas_set_num_threads{suffix}",
+        assert openblas_thread_functions(lib) == (f"{prefix}openblas_set_num_threads{suffix}",
                                           f"{prefix}openblas_get_num_threads{suffix}")
-    assert _thread_functions(FakeLibrary("openblas_set_num_threads_local")) is None
+    assert openblas_thread_functions(FakeLibrary("openblas_set_num_threads_local")) is None
 
 
 def test_a_thread_count_below_one_is_refused():

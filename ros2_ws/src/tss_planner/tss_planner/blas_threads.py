@@ -65,7 +65,7 @@ def pin_openblas_threads(threads: int = 1) -> dict[str, int]:
             lib = ctypes.CDLL(path, mode=getattr(os, "RTLD_NOLOAD", 0) | ctypes.RTLD_GLOBAL)
         except OSError:
             continue
-        pair = _thread_functions(lib)
+        pair = openblas_thread_functions(lib)
         if pair is None:
             continue
         setter, getter = pair
@@ -77,7 +77,7 @@ def pin_openblas_threads(threads: int = 1) -> dict[str, int]:
     return done
 
 
-def _thread_functions(lib):
+def openblas_thread_functions(lib):
     """``(set, get)`` thread-count functions of an OpenBLAS library under the first name
     variant it exports (:data:`SYMBOL_PREFIXES`, :data:`SYMBOL_SUFFIXES`), or None."""
     for prefix in SYMBOL_PREFIXES:
