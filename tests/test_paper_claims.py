@@ -118,27 +118,30 @@ def test_optimal_profile_asks_the_tether_to_push_between_collocation_points(opti
 
 def test_ancf_tether_is_slack_where_the_dumbbell_would_push(optimal):
     """Where the dumbbell flown with the same profile needs a compressive force
-    (T < -0.01 N), the ANCF-ALE tether, which cannot push, carries no tension: at >= 90 %
+    (T < -0.01 N), the ANCF-ALE tether, which cannot push, carries no tension: at >= 80 %
     of those samples (the rest lie at their edges, 1 Hz samples) its least loaded element
-    pulls with less than 1 mN, 0.25 % of the 0.4 N bound.  That element is either slack
+    pulls with less than 1 mN, 0.25 % of the 0.4 N bound.  That share is chaotic too:
+    90-100 % (median 97 %) over 8 runs of ``tools/plan_perturbation.py`` (eps = 1e-12,
+    17 Dec 2026), the unperturbed plan the lowest, so 80 % is asserted.  That element is either slack
     (zero force, counted in slack_elements) or the winch element, whose freshly paid-out
     material enters unstrained and so sits inside the smoothing band of the tension-only
     law (h / 8 = 0.3 mN at a Gauss point at zero strain).  And the tether goes slack in
     the last third of the deployment where the profile pushes, for at least 5 s between
     2000 s and the stop at 3000 s, and not before the dumbbell's first push after 2000 s
     (paper: slack from 2000 s to 2880 s).  How long it stays slack there is chaotic:
-    flying the same plan with its columns changed by a relative 1e-12 (the plan moves that
-    much with the number of OpenBLAS threads) gives 11-71 s, first slack at 2839-2944 s, over 12 runs
-    (``tools/plan_perturbation.py``, docs/slack-models.md), so only what every run
-    shares is asserted: the smallest 11 s against 5 s, the earliest 2839 s against the
-    push at 2765 s."""
+    flying the same plan with its columns changed by a relative 1e-12 (the plan moved that
+    much with the number of OpenBLAS threads before the planner pinned it to one) gives
+    11-71 s, first slack at 2839-2944 s, over 12 runs, and 12-47 s, 2841-2859 s over 8
+    runs with the split relaxation of physics.md §9 (``tools/plan_perturbation.py``,
+    docs/slack-models.md), so only what every run shares is asserted: the smallest 11 s
+    against 5 s, the earliest 2839 s against the push at 2765 s."""
     a, d = optimal["ancf"]["bag"], optimal["dumbbell"]["bag"]
     assert np.array_equal(a.t, d.t)
     dep = a.t < optimal["ancf"]["metrics"]["deployment_end_s"]
     push = dep & (d.series["tension_master"] < -0.01)
     least = a.series["least_axial_force"]
     assert push.sum() >= 20
-    assert (push & (least < NO_TENSION_N)).sum() >= 0.9 * push.sum()
+    assert (push & (least < NO_TENSION_N)).sum() >= 0.8 * push.sum()
     m = optimal["ancf"]["metrics"]
     assert slack_before(m, 3000.0) - slack_before(m, 2000.0) >= 5.0
     late_push = d.t[push & (d.t >= 2000.0)]

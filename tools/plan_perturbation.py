@@ -2,13 +2,13 @@
 
 The slack that ``paper-5.2.1-optimal`` gathers near the end of its deployment is a
 sensitive quantity: two processes that solve the same plan may differ in its last digits
-(with OpenBLAS on one thread, ``OMP_NUM_THREADS=1``, the cost is 1.1695613993218403
-instead of ...392), and that alone moves the
-slack time.  This tool solves the plan once, then flies it with every profile column
+(before the planner pinned IPOPT's OpenBLAS to one thread, two threads gave a cost of
+...392 instead of 1.1695613993218403), and that alone moves the slack time.  This tool solves the plan once, then flies it with every profile column
 multiplied by ``1 + eps * N(0, 1)`` (seed 0: unperturbed) and prints, per run and as a
-range, the slack time before 2000 s and between 2000 s and the stop at 3000 s, and the
+range, the slack time before 2000 s and between 2000 s and the stop at 3000 s, the
 first slack sample after 2000 s (``tss_bringup.analysis.metrics`` slack intervals, 1 Hz
-samples).  ``tests/test_paper_claims.py`` asserts only what every member shares.
+samples) and the share of the samples where the dumbbell flown with the same plan would
+push at which the ANCF-ALE tether carries no tension.  ``tests/test_paper_claims.py`` asserts only what every member shares.
 
     ./tss shell -c "python tools/plan_perturbation.py --seeds 12 --eps 1e-12"
 """
@@ -26,7 +26,7 @@ from pathlib import Path
 import numpy as np
 
 from tss_bringup.analysis.bagdata import bag_metrics, load_bag
-from tss_bringup.analysis.transients import slack_before
+from tss_bringup.analysis.transients import NO_TENSION_N, slack_before
 from tss_bringup.simulate import simulate
 from tss_common.profile import ATTRIBUTES, read_profile_csv, write_profile_csv
 from tss_common.scenario import load_scenario
@@ -54,12 +54,26 @@ def fly(args) -> dict:
         sc.deployment, kind="profile", profile_file=str(profile)))
     bag = Path(work) / f"bag-{seed}"
     summary = simulate(sc, bag, "ancf", end)
-    m = bag_metrics(load_bag(bag))
+    ancf = load_bag(bag)
+    m = bag_metrics(ancf)
+    dumbbell_bag = Path(work) / f"bag-{seed}-dumbbell"
+    summary_d = simulate(sc, dumbbell_bag, "dumbbell", end)
+    dumbbell = load_bag(dumbbell_bag)
     late = [a for a, _ in m["slack"]["intervals"] if a >= 2000.0]
-    return {"seed": seed, "eps": eps, "failure": summary["failure"],
+    return {"seed": seed, "eps": eps, "failure": summary["failure"] or summary_d["failure"],
             "slack_before_2000_s": slack_before(m, 2000.0),
             "slack_2000_3000_s": slack_before(m, 3000.0) - slack_before(m, 2000.0),
-            "first_slack_after_2000_s": min(late) if late else None}
+            "first_slack_after_2000_s": min(late) if late else None,
+            "no_tension_where_pushing_pct": no_tension_where_pushing(ancf, dumbbell, m)}
+
+
+def no_tension_where_pushing(ancf, dumbbell, m) -> float:
+    """Per cent of the deployment samples where the dumbbell pushes (T < -0.01 N) at
+    which the ANCF-ALE tether's least loaded element pulls with less than
+    ``NO_TENSION_N`` (the paper-claims test's figure)."""
+    push = (ancf.t < m["deployment_end_s"]) & (dumbbell.series["tension_master"] < -0.01)
+    free = push & (ancf.series["least_axial_force"] < NO_TENSION_N)
+    return 100.0 * float(free.sum()) / max(1, int(push.sum()))
 
 
 def main(argv=None) -> int:
@@ -83,7 +97,8 @@ def main(argv=None) -> int:
             for row in pool.map(fly, jobs):
                 print(json.dumps(row), flush=True)
                 rows.append(row)
-    for key in ("slack_before_2000_s", "slack_2000_3000_s", "first_slack_after_2000_s"):
+    for key in ("slack_before_2000_s", "slack_2000_3000_s", "first_slack_after_2000_s",
+                "no_tension_where_pushing_pct"):
         vals = [r[key] for r in rows if r[key] is not None]
         if not vals:
             print(f"{key}: none in {len(rows)} runs (no slack after 2000 s before the end time)")
