@@ -11,7 +11,14 @@
        leaves this profile alone: with LOCALHOST, rmw_fastrtps_cpp 8.4 adds a transport
        of its own that binds 0.0.0.0 and the external interface;
      - late joiners were matched only after ~2.5 s with the defaults, hence the
-       announcements.
+       announcements;
+     - a reliable writer announces what it has sent every 0.1 s (heartbeat; the default
+       is 3 s): a sample lost on a loaded machine is repaired only after the next
+       heartbeat, and a reliable reader delivers nothing behind the gap until then, which
+       with the default outlasted the dynamics node's 2 s command timeout
+       (tests/test_faults.py::test_a_plan_slower_than_the_command_timeout_still_flies
+       failed in 3 of 28 runs beside two busy loops, always at t = 160 s with every
+       command recorded by the recorder).
      tests/test_faults.py checks the sockets a running mission binds. -->
 <profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <transport_descriptors>
@@ -55,4 +62,9 @@
       </defaultUnicastLocatorList>
     </rtps>
   </participant>
+  <data_writer profile_name="tss_writer" is_default_profile="true">
+    <times>
+      <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+    </times>
+  </data_writer>
 </profiles>
