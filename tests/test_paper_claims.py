@@ -39,7 +39,7 @@ import pytest
 from tss_bringup.analysis import metrics
 from tss_bringup.analysis.bagdata import bag_metrics, load_bag
 from tss_bringup.analysis.libration import libration_balance
-from tss_bringup.analysis.transients import NO_TENSION_N, rebound_height, slack_before
+from tss_bringup.analysis.transients import no_tension_share, pushing_samples, rebound_height, slack_before
 from tss_bringup.bagio import read_messages
 from tss_bringup.simulate import simulate
 from tss_common.physics import orbital_rate
@@ -137,11 +137,9 @@ def test_ancf_tether_is_slack_where_the_dumbbell_would_push(optimal):
     against 5 s, the earliest 2839 s against the push at 2765 s."""
     a, d = optimal["ancf"]["bag"], optimal["dumbbell"]["bag"]
     assert np.array_equal(a.t, d.t)
-    dep = a.t < optimal["ancf"]["metrics"]["deployment_end_s"]
-    push = dep & (d.series["tension_master"] < -0.01)
-    least = a.series["least_axial_force"]
+    push = pushing_samples(d.t, d.series["tension_master"], optimal["ancf"]["metrics"]["deployment_end_s"])
     assert push.sum() >= 20
-    assert (push & (least < NO_TENSION_N)).sum() >= 0.8 * push.sum()
+    assert no_tension_share(push, a.series["least_axial_force"]) >= 0.8
     m = optimal["ancf"]["metrics"]
     assert slack_before(m, 3000.0) - slack_before(m, 2000.0) >= 5.0
     late_push = d.t[push & (d.t >= 2000.0)]

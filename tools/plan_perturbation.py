@@ -26,7 +26,7 @@ from pathlib import Path
 import numpy as np
 
 from tss_bringup.analysis.bagdata import bag_metrics, load_bag
-from tss_bringup.analysis.transients import NO_TENSION_N, slack_before
+from tss_bringup.analysis.transients import no_tension_share, pushing_samples, slack_before
 from tss_bringup.simulate import simulate
 from tss_common.profile import ATTRIBUTES, read_profile_csv, write_profile_csv
 from tss_common.scenario import load_scenario
@@ -68,12 +68,10 @@ def fly(args) -> dict:
 
 
 def no_tension_where_pushing(ancf, dumbbell, m) -> float:
-    """Per cent of the deployment samples where the dumbbell pushes (T < -0.01 N) at
-    which the ANCF-ALE tether's least loaded element pulls with less than
-    ``NO_TENSION_N`` (the paper-claims test's figure)."""
-    push = (ancf.t < m["deployment_end_s"]) & (dumbbell.series["tension_master"] < -0.01)
-    free = push & (ancf.series["least_axial_force"] < NO_TENSION_N)
-    return 100.0 * float(free.sum()) / max(1, int(push.sum()))
+    """Per cent of the deployment samples where the dumbbell pushes at which the ANCF-ALE
+    tether carries no tension (the paper-claims test's and the reproduction's figure)."""
+    push = pushing_samples(ancf.t, dumbbell.series["tension_master"], m["deployment_end_s"])
+    return 100.0 * no_tension_share(push, ancf.series["least_axial_force"])
 
 
 def main(argv=None) -> int:

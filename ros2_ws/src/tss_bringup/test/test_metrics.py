@@ -265,3 +265,15 @@ def test_bad_input_is_refused_with_a_sentence():
         libration.libration_from_distance(t, t, t, 1.0, W_500KM)
     with pytest.raises(ValueError, match="fewer than two samples"):
         libration.libration_from_distance(t, t + 1.0, t, 4.0, W_500KM)
+
+
+def test_no_tension_share_counts_only_where_the_dumbbell_pushes_before_the_end():
+    from tss_bringup.analysis.transients import no_tension_share, pushing_samples
+
+    t = np.arange(6.0)
+    dumbbell = np.array([0.1, -0.02, -0.02, -0.005, -0.02, -0.02])   # pushes at 1, 2, 4, 5
+    least = np.array([0.5, 0.0, 0.002, 0.0, 0.0009, 0.0])
+    push = pushing_samples(t, dumbbell, 5.0)                         # 5 is after the end
+    assert push.tolist() == [False, True, True, False, True, False]
+    assert no_tension_share(push, least) == pytest.approx(2.0 / 3.0)  # 1 and 4 below 1 mN
+    assert no_tension_share(np.zeros(6, bool), least) == 0.0

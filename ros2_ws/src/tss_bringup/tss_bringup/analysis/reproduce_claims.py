@@ -18,8 +18,9 @@ import numpy as np
 from tss_bringup.analysis import metrics
 from tss_bringup.analysis.libration import libration_balance
 from tss_bringup.analysis.text import fmt_quantity
-from tss_bringup.analysis.transients import (NO_TENSION_N, SETTLE_FRACTION, SMALLER, attitude_angle_deg,
-                                             first_exceedance, settle_time, shortfalls, slack_before)
+from tss_bringup.analysis.transients import (SETTLE_FRACTION, SMALLER, attitude_angle_deg, first_exceedance,
+                                             no_tension_share, pushing_samples, settle_time, shortfalls,
+                                             slack_before)
 from tss_common.physics import orbital_rate
 from tss_common.scenario import load_scenario
 from tss_dynamics.analytic import cw_state, initial_relative_state, initial_separation_rate
@@ -302,14 +303,11 @@ def _cause_row(ancf, db, bounded, shortfall_classic: float) -> Row:
     td = ancf.metrics["deployment_end_s"]
     dep = db.t < td
     t_low = float(np.min(db.series["tension_master"][dep])) if np.any(dep) else math.nan
-    push = (ancf.t < td) & (on_grid(ancf, db, "tension_master") < -0.01)
+    push = pushing_samples(ancf.t, on_grid(ancf, db, "tension_master"), td)
     s = ancf.series
     slack = metrics.slack_mask(s["slack_elements"])
     frac = float(np.count_nonzero(push & slack) / max(np.count_nonzero(push), 1))
-    # no tension: the least loaded element pulls with < 1 mN (slack, or the winch element
-    # whose fresh unstrained material sits in the law's smoothing band)
-    untaut = push & (s["least_axial_force"] < NO_TENSION_N)
-    frac_free = float(np.count_nonzero(untaut) / max(np.count_nonzero(push), 1))
+    frac_free = no_tension_share(push, s["least_axial_force"])
     mb = bounded.metrics
     tb = mb["deployment_end_s"]
     sk = bounded.t >= tb

@@ -19,6 +19,8 @@ SETTLE_FRACTION = 0.10
 NO_TENSION_N = 1e-3
 """An element force below this carries no tension worth the name [N]: 0.25 % of the
 0.4 N bound, above the smoothing band's 0.3 mN."""
+PUSH_N = -0.01
+"""A rigid (dumbbell) tether force below this pushes [N]."""
 
 
 def settle_time(t, x, reference, t_start: float, fraction: float = SETTLE_FRACTION,
@@ -72,6 +74,22 @@ def shortfalls(t, deployed_length, distance, t_d: float) -> tuple[float, float]:
     short = np.asarray(deployed_length, dtype=float) - np.asarray(distance, dtype=float)
     windows = ((t >= t_d) & (t <= t_d + 1000.0), (t >= 7500.0) & (t <= 8500.0))
     return tuple(float(np.max(short[sel])) if np.any(sel) else math.nan for sel in windows)
+
+
+def pushing_samples(t, dumbbell_tension, t_end: float) -> np.ndarray:
+    """Mask of the samples before ``t_end`` [s] at which the dumbbell flown with the same
+    profile pushes (tension below :data:`PUSH_N`): a tether that cannot push must be
+    slack there."""
+    return (np.asarray(t, dtype=float) < t_end) & (np.asarray(dumbbell_tension, dtype=float) < PUSH_N)
+
+
+def no_tension_share(push, least_axial_force) -> float:
+    """Share [-] of the ``push`` samples at which the least loaded element pulls with less
+    than :data:`NO_TENSION_N` (slack, or the winch element whose fresh unstrained material
+    sits in the law's smoothing band); 0 without such samples."""
+    push = np.asarray(push, dtype=bool)
+    free = push & (np.asarray(least_axial_force, dtype=float) < NO_TENSION_N)
+    return float(np.count_nonzero(free) / max(np.count_nonzero(push), 1))
 
 
 def slack_before(m: dict, t_end: float) -> float:
