@@ -359,7 +359,8 @@ class AncfModel(TetherModel):
             if body.rigid:
                 self._bpar[k, BP_MEMORY:BP_MEMORY + 4] = (self.integrator.alpha
                                                           * self.qdd[off + 3:off + 7])
-        self._ngp_state = self._evaluate()[2]
+        _, phi, self._ngp_state = self._evaluate()
+        self.constraint_residual = self._constraint_max(phi)
 
     def _evaluate(self):
         """Force vector F, constraint residual and Gauss-point axial forces of the state."""
@@ -371,6 +372,10 @@ class AncfModel(TetherModel):
                               self._v, self._vd, (1.0, 0.0, 0.0, 1.0), False,
                               (fin, fout, phi, np.zeros((LDAB, 1)), ngp), self._ws_plain)
         return fout, phi, ngp
+
+    def _constraint_max(self, phi: np.ndarray) -> float:
+        """Largest constraint violation of a residual ``phi`` from :meth:`_evaluate` [m or 1]."""
+        return float(np.abs(phi[self._dyn == DOF_MULTIPLIER]).max())
 
     def _remesh(self, status: int):
         vecs = (self.q, self.qd, self.qdd)
@@ -393,9 +398,10 @@ class AncfModel(TetherModel):
         self.q, self.qd, self.qdd = vecs
         self._new_system()
         self._new_factor_storage()
-        fout, _, ngp = self._evaluate()
+        fout, phi, ngp = self._evaluate()
         self.fn = np.where(self._dyn == DOF_COORDINATE, fout, 0.0)
         self._ngp_state = ngp
+        self.constraint_residual = self._constraint_max(phi)
 
     # ------------------------------------------------------------------ TetherModel
     @property
@@ -480,10 +486,11 @@ class AncfModel(TetherModel):
         lay = self.layout
         nodes = lay.nodes(self.q)
         nodes_d = lay.nodes(self.qd)
-        fout, phi, ngp = self._evaluate()
         # element forces: the mean over the Gauss points, whose strains oscillate within
-        # an element that pulls as a whole; the end tensions are the end elements'
-        axial, _, slack = _element_forces(ngp)
+        # an element that pulls as a whole; the end tensions are the end elements'. The
+        # Gauss-point forces and the constraint residual are the integrator's at the
+        # accepted state (the same evaluation, not repeated here)
+        axial, _, slack = _element_forces(self._ngp_state)
         rm = self.q[lay.master:lay.master + 3].copy()
         rs = self.q[lay.sub:lay.sub + 3].copy()
         rel = rs - rm
@@ -500,7 +507,7 @@ class AncfModel(TetherModel):
             master=self._body_state(self.master, lay.master, rm),
             subsatellite=self._body_state(self.subsatellite, lay.sub, rs),
             newton_iterations=self.newton_iterations,
-            constraint_residual=float(np.abs(phi[self._dyn == DOF_MULTIPLIER]).max()),
+            constraint_residual=self.constraint_residual,
         )
 
     def probe(self) -> Probe:
