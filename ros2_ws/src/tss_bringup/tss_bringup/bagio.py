@@ -413,9 +413,11 @@ def read_messages_mcap(path, topics: Iterable[str] | None = None) -> Iterator[Ba
         raise _explain(f, exc) from None
 
 
-def iter_raw_messages(path, topics: Iterable[str] | None = None) -> Iterator[tuple[str, int, bytes]]:
-    """``(topic, log_time_ns, cdr_bytes)`` in log-time order (CRC-validated, not decoded),
-    of every topic or only of ``topics``."""
+def iter_raw_messages(path, topics: Iterable[str] | None = None,
+                      log_time_order: bool = True) -> Iterator[tuple[str, int, bytes]]:
+    """``(topic, log_time_ns, cdr_bytes)`` (CRC-validated, not decoded), of every topic or
+    only of ``topics``: in log-time order, or with ``log_time_order=False`` in the order
+    they were written (each topic's in its arrival order; no sort, less work)."""
     from mcap.reader import make_reader
 
     f = _mcap_file(path)
@@ -423,7 +425,7 @@ def iter_raw_messages(path, topics: Iterable[str] | None = None) -> Iterator[tup
         with open(f, "rb") as stream:
             reader = make_reader(stream, validate_crcs=True)
             for _, channel, message in reader.iter_messages(
-                    topics=list(topics) if topics is not None else None, log_time_order=True):
+                    topics=list(topics) if topics is not None else None, log_time_order=log_time_order):
                 yield channel.topic, message.log_time, message.data
     except Exception as exc:
         raise _explain(f, exc) from None

@@ -35,6 +35,7 @@ import re
 import signal
 import subprocess
 import sys
+import time
 import uuid
 from datetime import datetime
 from pathlib import Path
@@ -263,24 +264,32 @@ class Mission:
                 return line.split(marker, 1)[1].strip()
         return ""
 
-    def stop(self, name: str, timeout: float = 15.0) -> int:
-        p = self.procs.get(name)
-        if p is None:
-            return 0
-        if p.poll() is None:
-            p.send_signal(signal.SIGINT)
+    def stop(self, names: tuple, timeout: float = 15.0) -> dict:
+        """SIGINT to every named node still running, then wait for each (a node still
+        there after ``timeout`` s is killed); their exit codes (0 for one not started)."""
+        procs = {name: self.procs.get(name) for name in names}
+        for p in procs.values():
+            if p is not None and p.poll() is None:
+                p.send_signal(signal.SIGINT)
+        deadline = time.monotonic() + timeout
+        for p in procs.values():
+            if p is None:
+                continue
             try:
-                p.wait(timeout)
+                p.wait(max(0.0, deadline - time.monotonic()))
             except subprocess.TimeoutExpired:
                 p.kill()
                 p.wait()
-        return p.returncode
+        return {name: 0 if p is None else p.returncode for name, p in procs.items()}
 
     def stop_all(self) -> dict:
-        codes = {}
-        for name in ("winch", "planner", "dynamics", "recorder", "live"):
-            # the recorder first takes what is queued for it (tss_common.ros.spin_then_drain)
-            codes[name] = self.stop(name, RECORDER_STOP_S if name == "recorder" else NODE_STOP_S)
+        """Stop the nodes that publish what is recorded together (each waits until the
+        recorder has acknowledged its samples, :func:`tss_common.ros.flush_publishers`),
+        then the recorder (it first takes what is queued for it,
+        :func:`tss_common.ros.spin_then_drain`), then the live view."""
+        codes = self.stop(("winch", "planner", "dynamics"), NODE_STOP_S)
+        codes.update(self.stop(("recorder",), RECORDER_STOP_S))
+        codes.update(self.stop(("live",), NODE_STOP_S))
         return codes
 
 
@@ -307,7 +316,9 @@ def summarize(bag: Path, stats: Path, seen: dict | None = None) -> dict:
     final_length = peak = 0.0
     slack_events = 0
     was_slack = False
-    for topic, _, data in iter_raw_messages(bag, [topics.TETHER_STATE, topics.WINCH_COMMAND]):
+    # file order: each topic's messages as the recorder received them (no sort by log time)
+    for topic, _, data in iter_raw_messages(bag, [topics.TETHER_STATE, topics.WINCH_COMMAND],
+                                            log_time_order=False):
         if topic == topics.WINCH_COMMAND:
             if seen["first_command_velocity"] is None:
                 seen["first_command_velocity"] = cdr.winch_command_velocity(data)
@@ -361,7 +372,7 @@ def _fly(m: Mission, monitor: Monitor, caught: list) -> str:
             m.start(name)
     while not caught:
         try:
-            monitor.spin(0.2, caught)
+            monitor.spin(0.05, caught)
         except ForeignTraffic as exc:
             return f"foreign traffic: {exc}"
         failure = m.node_failure(monitor.plan_received)

@@ -49,6 +49,7 @@ from __future__ import annotations
 
 import json
 import os
+import signal
 import struct
 import sys
 import time
@@ -197,7 +198,11 @@ class RecorderNode(Node):
             self.guard.check_topic(topic)
         if self.failure:
             return
-        batch = [data] + take_pending(self.subs[topic])
+        self._write_batch(topic, [data] + take_pending(self.subs[topic]))
+
+    def _write_batch(self, topic: str, batch: list) -> None:
+        """Write the serialized messages ``batch`` of ``topic``, oldest first (see
+        :meth:`on_message`)."""
         if topic == self.clock_topic:
             stamped = [(self.clock_time(data), data) for data in batch]
         else:
@@ -229,11 +234,36 @@ class RecorderNode(Node):
         (:func:`tss_common.ros.spin_then_drain` drains until it stops changing)."""
         return sum(self.writer.counts.values()) + sum(len(q) for q in self.pending.values())
 
+    def drained(self) -> bool:
+        """True when nothing more can arrive: no publisher is left on any recorded topic
+        and every subscription's queue, taken here directly, is empty (the drain of
+        :func:`tss_common.ros.spin_then_drain` then ends without its quiet wait).
+
+        A publisher of the mission waits until the recorder has acknowledged its samples
+        before it goes (:func:`tss_common.ros.flush_publishers`), and an acknowledged sample
+        is in the subscription's queue; so once the graph shows no publisher, what is
+        queued is all there is.  A publisher that is still listed (one killed, until its
+        lease runs out) keeps this False."""
+        if self.failure:
+            return False
+        if any(self.count_publishers(sub.topic_name) for sub in self.subs.values()):
+            return False
+        taken = False
+        for topic, sub in list(self.subs.items()):
+            batch = take_pending(sub)
+            if batch:
+                taken = True
+                self._write_batch(topic, batch)
+        return not taken
+
     def on_shutdown(self) -> None:
         """Close the bag (also after SIGINT/SIGTERM) and say how it ended."""
         if self.writer.closed:
             return
-        if not self.failure and self.get_parameter("run_id").value and runner_died(self.parent):
+        # the runner stops a run with SIGINT; any other end (its death's SIGTERM, the
+        # executor's end) asks whether it is still there
+        asked = getattr(self, "stop_signal", 0) == signal.SIGINT
+        if not self.failure and self.get_parameter("run_id").value and not asked and runner_died(self.parent):
             self.failure = f"the mission runner (pid {self.parent}) died before the end of the run"
         if self.failure:
             self.writer.custom_data.update({"outcome": "failed", "failure": self.failure})

@@ -456,6 +456,7 @@ def _run_node(node_class, args=None, name: str | None = None) -> int:
         if node is not None:
             hook = getattr(node, "on_shutdown", None)
             if hook is not None:
+                node.stop_signal = stop[0] if stop else 0   # what the hook may ask: who stopped us
                 hook()
             _exit_if_stuck(code)
             node.destroy_node()
@@ -506,15 +507,22 @@ def spin_then_drain(node, stop: list, quiet_s: float = DRAIN_QUIET_S, limit_s: f
     finds nothing: a call that returned without a new message (``node.drain_count()``)
     and after waiting the whole ``quiet_s``.  Both are needed on a starved CPU, where one
     callback can take longer than ``quiet_s`` of wall time, and where the time source's
-    own ``/clock`` callback handles a message the count does not see."""
+    own ``/clock`` callback handles a message the count does not see.
+
+    A node that can tell when nothing more can arrive (a ``drained()`` method: no
+    publisher left and its queues empty, the recorder) ends the drain as soon as it says
+    so, without the quiet wait."""
     executor = make_executor(node.context)
     executor.add_node(node)
     while not stop and rclpy.ok(context=node.context):
         executor.spin_once(timeout_sec=0.1)
     for timer in list(node.timers):
         timer.cancel()
+    drained = getattr(node, "drained", None)
     end = time.monotonic() + limit_s
     while time.monotonic() < end and rclpy.ok(context=node.context):
+        if drained is not None and drained():
+            break
         before, t0 = node.drain_count(), time.monotonic()
         executor.spin_once(timeout_sec=quiet_s)
         if node.drain_count() == before and time.monotonic() - t0 >= quiet_s:
