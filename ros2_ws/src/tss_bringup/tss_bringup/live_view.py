@@ -29,7 +29,6 @@ message is the simulation time.
 from __future__ import annotations
 
 import math
-import sys
 import time
 
 from rclpy.node import Node
@@ -205,4 +204,4 @@ def main(args=None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    ros.exit_process(main())   # no interpreter teardown (tss_common.ros.exit_process)

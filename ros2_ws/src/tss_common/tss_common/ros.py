@@ -398,6 +398,24 @@ def _remove(executor, node) -> None:
         remove(node)
 
 
+def exit_process(code: int) -> None:
+    """End a node's process with ``code`` once :func:`run_node` has returned: flush the
+    standard streams and leave without the interpreter's teardown.
+
+    By then the node is destroyed, the context shut down and everything the node writes
+    (bag, statistics, log lines) is closed or flushed; what is left is the teardown of
+    the loaded modules, which for the dynamics node (NumPy, SciPy, Numba with LLVM) takes
+    0.5-0.6 s, on the mission's critical path between the last step and the summary.
+    Only for a module run as ``python -m``: an in-process caller of ``main()`` gets the
+    code back instead."""
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except (OSError, ValueError):
+            pass
+    os._exit(int(code))
+
+
 def run_node(node_class, args=None, name: str | None = None) -> int:
     """Create ``node_class()`` and spin it until shutdown; return the exit code
     (profiled into ``$TSS_PROFILE_DIR`` when that is set: :data:`PROFILE_ENV`)."""

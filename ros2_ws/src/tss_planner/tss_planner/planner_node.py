@@ -97,4 +97,4 @@ def main(args=None) -> int:
 
 
 if __name__ == "__main__":
-    raise SystemExit(main())
+    ros.exit_process(main())   # no interpreter teardown (tss_common.ros.exit_process)
