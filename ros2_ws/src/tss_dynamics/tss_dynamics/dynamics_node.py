@@ -71,6 +71,7 @@ from tss_common.scenario import load_scenario
 from tss_dynamics import cdr, convert, horizon
 from tss_dynamics.interface import SolverFailure
 from tss_dynamics.models import make_model, model_class
+from tss_dynamics.warm import load_kernels
 from tss_dynamics.winch import WinchLimiter
 
 TICK_BUDGET_S = 0.1
@@ -149,9 +150,21 @@ class DynamicsNode(Node):
             f"{self.period} s, lockstep={self.lockstep}, real_time_factor={self.rtf}")
         self.started = False
         model_class(self.model_name)  # its imports now, while the other nodes start, not after the first command
+        self._load_kernels()
         self.timer = self.create_timer(0.001, self.on_tick)
 
     # -- callbacks -----------------------------------------------------------------
+    def _load_kernels(self) -> None:
+        """The model's compiled kernels, loaded now (:func:`tss_dynamics.warm.load_kernels`)
+        while discovery runs in Fast DDS's threads; a model that cannot be built at rest is
+        left to the real build, which reports why."""
+        try:
+            took = load_kernels(self.scenario, self.model_name)
+        except (SolverFailure, ValueError, ArithmeticError) as exc:
+            self.get_logger().debug(f"kernels not preloaded: {exc}")
+            return
+        self.get_logger().debug(f"kernels loaded in {took:.2f} s")
+
     def on_command(self, msg: WinchCommand) -> None:
         """Store a single command or each period of a horizon (``WinchCommand.msg``), and
         every command message queued behind it (:meth:`_take_queued`)."""

@@ -40,6 +40,21 @@ def warm(stream=sys.stderr) -> float:
     return time.perf_counter() - t_all
 
 
+def load_kernels(scenario, model: str) -> float:
+    """Load the compiled kernels ``model`` flies ``scenario`` with (from the cache; about
+    2 s in a fresh process) by building a throwaway model at rest and stepping it one
+    control period and a snapshot; the wall time [s].
+
+    The dynamics node calls it once it is wired, so that the loading overlaps discovery
+    and the other nodes' start-up instead of following the first plan.  A scenario the
+    model refuses raises here as it would in the real build."""
+    t0 = time.perf_counter()
+    m = make_model(scenario, model, initial_velocity=0.0)
+    m.advance(m.t + scenario.winch.control_period_s, 0.0, 0.0)
+    m.snapshot()
+    return time.perf_counter() - t0
+
+
 def main(argv=None) -> int:
     args = sys.argv[1:] if argv is None else argv
     if "--if-needed" in args and is_cached():
