@@ -1,8 +1,11 @@
 """RunGuard's rule, on a stand-in graph: a publisher on a run topic belongs to the run
-only if it is in the run's namespace *and* carries the run's id in its node name."""
+only if it is in the run's namespace *and* carries the run's id in its node name; and
+exit_process, which ends a node's process."""
 
 from __future__ import annotations
 
+import subprocess
+import sys
 from types import SimpleNamespace
 
 import pytest
@@ -73,3 +76,22 @@ def test_the_per_message_check_looks_again_when_the_publisher_count_changes():
     node.publishers[topic].append((run_node_name("dynamics", OTHER), "/run_a"))
     with pytest.raises(ForeignTraffic, match="another mission run"):
         guard.check_topic("clock")
+
+
+# exit_process: a node's process ends with its code and its buffered output, without the
+# interpreter's teardown (no atexit handler runs)
+EXIT_SCRIPT = """
+import atexit, sys
+from tss_common.ros import exit_process
+atexit.register(lambda: print("teardown ran", flush=True))
+sys.stdout.write("last stdout line\\n")      # buffered: a pipe is not a terminal
+sys.stderr.write("last stderr line\\n")
+exit_process(3)
+"""
+
+
+def test_exit_process_keeps_the_code_and_the_buffered_output_and_skips_teardown():
+    done = subprocess.run([sys.executable, "-c", EXIT_SCRIPT], capture_output=True, text=True, timeout=60)
+    assert done.returncode == 3
+    assert done.stdout == "last stdout line\n"      # flushed; the atexit handler did not run
+    assert done.stderr == "last stderr line\n"
