@@ -185,14 +185,31 @@ class DynamicsNode(Node):
         if self.guard is not None:
             self.guard.check_topic(self.guard.topics[0])
         t = msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec
+        k0 = int(round(t / self.period))
+        if self._store_horizon(k0, msg.velocities, msg.accelerations):
+            return
         try:
-            periods = horizon.unpack(int(round(t / self.period)), msg.velocity, msg.acceleration,
-                                     msg.velocities, msg.accelerations)
+            periods = horizon.unpack(k0, msg.velocity, msg.acceleration, msg.velocities, msg.accelerations)
         except ValueError as exc:
             self.get_logger().error(f"winch command at t = {t:.3f} s ignored: {exc}")
             return
         for k, velocity, acceleration in periods:
             self._store_command(k, velocity, acceleration)
+
+    def _store_horizon(self, k0: int, velocities, accelerations) -> bool:
+        """Store a whole horizon from period ``k0`` at once when every period is new and the
+        limiter accepts every command (:meth:`WinchLimiter.accepts_all`: the verdicts of
+        :meth:`_store_command`, one by one, without its per-command Python work); False
+        otherwise (nothing stored: the caller goes period by period)."""
+        n = len(velocities)
+        if n == 0 or len(accelerations) != n or k0 < self.k or any(k in self.commands for k in range(k0, k0 + n)):
+            return False
+        v, a = [float(x) for x in velocities], [float(x) for x in accelerations]
+        if not self.limiter.accepts_all(v, a, self.period):
+            return False
+        self.commands.update(zip(range(k0, k0 + n), zip(v, a)))
+        self.limiter.accept_horizon((k0 + n - 1) * self.period, v, a, self.period)
+        return True
 
     def on_plan(self, msg: DeploymentProfile) -> None:
         """The first plan's velocity at t = 0 starts the model (re-plans are the winch's)."""
