@@ -163,8 +163,8 @@ def test_limiter_refuses_and_the_previous_command_holds(v, a, match):
 
 
 def test_horizon_check_gives_every_command_its_one_by_one_verdict():
-    """accepts_all is True exactly when check accepts each command of the horizon, at the
-    limits themselves, just past them and on non-finite values."""
+    """submit_horizon accepts exactly when check accepts each command of the horizon, at
+    the limits themselves, just past them and on non-finite values."""
     w = winch()
     lim = WinchLimiter(w, velocity=0.3)
     edge = [2.0, -1.0, 2.0 + 1e-15, -1.0 - 1e-15, 0.0, 1.95, float("nan"), float("inf"), 0.3]
@@ -175,18 +175,19 @@ def test_horizon_check_gives_every_command_its_one_by_one_verdict():
         v = np.array(rng.choice(edge, n) if rng.random() < 0.5 else rng.uniform(-1.2, 2.2, n))
         a = np.array(rng.choice(accel, n) if rng.random() < 0.5 else rng.uniform(-0.6, 0.6, n))
         one_by_one = all(lim.check(float(x), float(y), 0.1) == "" for x, y in zip(v, a))
-        assert lim.accepts_all(v, a, 0.1) == one_by_one, (v, a)
+        assert lim.submit_horizon(0.0, v, a, 0.1) == one_by_one, (v, a)
 
 
 def test_an_accepted_horizon_leaves_the_limiter_as_its_commands_one_by_one():
     v, a = np.array([0.4, 0.45, 0.5]), np.array([0.2, 0.3, -0.1])
     bulk, single = WinchLimiter(winch(), velocity=0.3), WinchLimiter(winch(), velocity=0.3)
-    assert bulk.accepts_all(v, a, 0.1)
-    bulk.accept_horizon(0.1 * 12, v, a, 0.1)
+    assert bulk.submit_horizon(0.1 * 12, v, a, 0.1)
     for i in range(3):
         single.submit(0.1 * (10 + i), float(v[i]), float(a[i]), 0.1)
     assert bulk.last == single.last and bulk.rejected == single.rejected == 0
     assert bulk.hold_velocity(1.3) == single.hold_velocity(1.3)
+    assert not bulk.submit_horizon(0.1 * 15, [0.5, 9.0], [0.0, 0.0], 0.1)   # refused: nothing changes
+    assert bulk.last == single.last and bulk.rejected == 0
 
 
 def test_refused_first_command_holds_the_initial_velocity():

@@ -198,17 +198,16 @@ class DynamicsNode(Node):
 
     def _store_horizon(self, k0: int, velocities, accelerations) -> bool:
         """Store a whole horizon from period ``k0`` at once when every period is new and the
-        limiter accepts every command (:meth:`WinchLimiter.accepts_all`: the verdicts of
+        limiter accepts every command (:meth:`WinchLimiter.submit_horizon`: the verdicts of
         :meth:`_store_command`, one by one, without its per-command Python work); False
         otherwise (nothing stored: the caller goes period by period)."""
         n = len(velocities)
-        if n == 0 or len(accelerations) != n or k0 < self.k or any(k in self.commands for k in range(k0, k0 + n)):
+        if n == 0 or k0 < self.k or any(k in self.commands for k in range(k0, k0 + n)):
             return False
         v, a = [float(x) for x in velocities], [float(x) for x in accelerations]
-        if not self.limiter.accepts_all(v, a, self.period):
+        if not self.limiter.submit_horizon((k0 + n - 1) * self.period, v, a, self.period):
             return False
         self.commands.update(zip(range(k0, k0 + n), zip(v, a)))
-        self.limiter.accept_horizon((k0 + n - 1) * self.period, v, a, self.period)
         return True
 
     def on_plan(self, msg: DeploymentProfile) -> None:

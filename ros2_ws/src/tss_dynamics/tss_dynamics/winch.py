@@ -164,13 +164,18 @@ class WinchLimiter:
         self.last = cmd
         return cmd
 
-    def accepts_all(self, velocities, accelerations, duration: float) -> bool:
-        """Whether :meth:`check` accepts every command ``(velocities[i], accelerations[i])``
-        of a horizon of periods of ``duration`` [s]: the same comparisons in the same
-        float64 arithmetic, so the same verdicts, in a few passes over the sequences.
+    def submit_horizon(self, t_last: float, velocities, accelerations, duration: float) -> bool:
+        """Accept a whole horizon at once if :meth:`check` accepts every command
+        ``(velocities[i], accelerations[i])`` of its periods of ``duration`` [s] (the same
+        comparisons in the same float64 arithmetic, so the same verdicts, in a few passes
+        over the sequences); its last command then becomes :attr:`last`, as :meth:`submit`
+        of each in turn would leave it.  False, with nothing changed, otherwise: the caller
+        then submits period by period (refusals are reported there).
 
         Parameters
         ----------
+        t_last : float
+            Start of the horizon's last period [s].
         velocities, accelerations : sequence of float
             Requested velocities [m/s] and feed-forward accelerations [m/s^2].
         duration : float
@@ -178,29 +183,15 @@ class WinchLimiter:
         """
         w = self.winch
         v, a, d = list(velocities), list(accelerations), float(duration)
-        if not (all(map(math.isfinite, v)) and all(map(math.isfinite, a))):
+        if not v or len(a) != len(v) or not (all(map(math.isfinite, v)) and all(map(math.isfinite, a))):
             return False      # (min and max are undefined with a NaN)
         end = [x + y * d for x, y in zip(v, a)]
-        return (max(map(abs, a)) <= w.acceleration_max_m_s2
+        if not (max(map(abs, a)) <= w.acceleration_max_m_s2
                 and w.velocity_min_m_s <= min(v) and max(v) <= w.velocity_max_m_s
-                and w.velocity_min_m_s <= min(end) and max(end) <= w.velocity_max_m_s)
-
-    def accept_horizon(self, t_last: float, velocities: np.ndarray, accelerations: np.ndarray,
-                       duration: float) -> None:
-        """Record a horizon that :meth:`accepts_all` accepted as applied (its last command
-        becomes :attr:`last`, as :meth:`submit` of each in turn would leave it).
-
-        Parameters
-        ----------
-        t_last : float
-            Start of its last period [s].
-        velocities, accelerations : sequence of float
-            Its commands [m/s], [m/s^2].
-        duration : float
-            Period length [s].
-        """
-        v, a = float(velocities[-1]), float(accelerations[-1])
-        self.last = WinchCommand(float(t_last), float(duration), v, a, v, a)
+                and w.velocity_min_m_s <= min(end) and max(end) <= w.velocity_max_m_s):
+            return False
+        self.last = WinchCommand(float(t_last), d, float(v[-1]), float(a[-1]), float(v[-1]), float(a[-1]))
+        return True
 
 
 class WinchController:
