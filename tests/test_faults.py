@@ -25,6 +25,10 @@ from rosproc import wait_until
 from tss_bringup.bagio import BagWriter, check_bag, custom_data, read_messages, recover_bag
 
 SHORT = {"base": "smoke", "model": "dumbbell", "end_time_s": 20.0}
+PACED = ("--real-time-factor", "50")
+"""For the 3000 s runs a test interrupts: 60 s of flight however fast the machine, so the
+test sees all four nodes before the run could end by itself (unpaced, a dumbbell flies
+3000 s in about 5 s, and a fast machine ended it before the test looked)."""
 SHORT_FINAL_M = 10.0 + 0.72 * 20.0 - 0.5 * 0.72 / 250.0 * 20.0 ** 2
 """smoke's table v = 0.72 (1 - t / 250) m/s integrated over 20 s from 10 m."""
 
@@ -144,10 +148,11 @@ def test_missions_forced_onto_one_domain_stop_with_an_error(tmp_path, ros_domain
 def test_no_node_outlives_its_runner_and_the_bag_is_closed(tmp_path, sig):
     scenario = write_scenario(tmp_path / "long.yaml", {**SHORT, "end_time_s": 3000.0})
     bag, stats = tmp_path / "bag", tmp_path / "bag.stats"
-    proc = start_mission(scenario, bag)
+    proc = start_mission(scenario, bag, *PACED)
     assert wait_until(lambda: (stats / "dynamics.log").is_file()
                       and "control periods" in (stats / "dynamics.log").read_text(), 60.0)
-    assert wait_until(lambda: len(node_pids(tmp_path)) == 4, 20.0), node_pids(tmp_path)
+    assert wait_until(lambda: len(node_pids(tmp_path)) == 4, 20.0), \
+        (node_pids(tmp_path), proc.poll(), node_logs(stats))
     pids = node_pids(tmp_path)
     time.sleep(1.0)  # let it fly a little
     proc.send_signal(sig)
@@ -427,7 +432,7 @@ def udp_bindings(pid: int) -> list[str]:
 def test_every_dds_socket_of_a_running_mission_is_on_loopback(tmp_path):
     scenario = write_scenario(tmp_path / "s.yaml", {**SHORT, "end_time_s": 3000.0})
     stats = tmp_path / "bag.stats"
-    proc = start_mission(scenario, tmp_path / "bag")
+    proc = start_mission(scenario, tmp_path / "bag", *PACED)
     try:
         assert wait_until(lambda: (stats / "dynamics.log").is_file()
                           and "control periods" in (stats / "dynamics.log").read_text(), 60.0)
