@@ -4,7 +4,8 @@ Run by ``./tss setup`` (tools/setup.sh) once per kernel-source version
 (:func:`tss_dynamics.jit.source_hash`), so that no later command spends its first
 minute compiling in silence.  Each model path a mission can take is stepped a few
 control periods (ANCF-ALE with point-mass and with rigid end bodies, the lumped
-model), which makes Numba compile and cache every kernel those paths call.
+model), through a node insertion, with the runner's watch on, which makes
+Numba compile and cache every kernel those paths call.
 """
 
 from __future__ import annotations
@@ -12,7 +13,10 @@ from __future__ import annotations
 import sys
 import time
 
+import numpy as np
+
 from tss_common.scenario import load_scenario
+from tss_dynamics import cdr
 from tss_dynamics.jit import cache_dir, is_cached, mark_cached
 from tss_dynamics.models import make_model
 
@@ -22,6 +26,40 @@ PATHS = (
     ("lumped", "lumped", {}),
 )
 """(label, model, scenario overrides of ``smoke``) of the paths compiled."""
+WARM_SPEED_M_S = 0.72
+"""Pay-out speed of the warm-up flights [m/s]."""
+WARM_PERIOD_LIMIT = 20_000
+"""Most control periods a warm-up flight spends waiting for a node insertion."""
+
+
+def fly_until(model, counter: str, period: float, velocity: float) -> None:
+    """Advance ``model`` one control period of ``period`` [s] at a time at the constant
+    winch ``velocity`` [m/s] until its ``counter`` attribute (e.g. ``insertions``)
+    grows, at most :data:`WARM_PERIOD_LIMIT` periods (a model without the counter flies
+    one period)."""
+    start = getattr(model, counter, None)
+    for _ in range(WARM_PERIOD_LIMIT if start is not None else 1):
+        model.advance((round(model.t / period) + 1) * period, velocity, 0.0)
+        if getattr(model, counter, start) != start:
+            return
+
+
+def warm_path(scenario, model_name: str):
+    """Fly ``scenario`` with ``model_name`` through every kernel a mission, ``simulate``
+    and the bench call: stepping with the runner's watch (:meth:`watch`, when the model
+    keeps one), a pay-out to the first node insertion, a snapshot with its node poses
+    encoded (:func:`tss_dynamics.cdr.tangent_quaternions`) and a probe; the model flown.
+    (A retrieval's first merge still compiles its kernel, about a second, in the run
+    that meets it.)"""
+    m = make_model(scenario, model_name, initial_velocity=WARM_SPEED_M_S)
+    if callable(getattr(m, "watch", None)):
+        m.watch()
+    period = scenario.winch.control_period_s
+    fly_until(m, "insertions", period, WARM_SPEED_M_S)
+    cdr.tangent_quaternions(np.asarray(m.snapshot().node_positions, dtype=float))
+    if callable(getattr(m, "probe", None)):
+        m.probe()
+    return m
 
 
 def warm(stream=sys.stderr) -> float:
@@ -30,11 +68,7 @@ def warm(stream=sys.stderr) -> float:
     for label, model, overrides in PATHS:
         t0 = time.perf_counter()
         print(f"[numba] compiling the {label} kernels into {cache_dir()} ...", file=stream, flush=True)
-        sc = load_scenario("smoke", overrides or None)
-        m = make_model(sc, model, initial_velocity=0.72)
-        for k in range(1, 4):
-            m.advance(k * sc.winch.control_period_s, 0.72, -0.72 / 250.0)
-        m.snapshot()
+        warm_path(load_scenario("smoke", overrides or None), model)
         print(f"[numba]   {label}: {time.perf_counter() - t0:.1f} s", file=stream, flush=True)
     mark_cached()
     return time.perf_counter() - t_all
@@ -43,7 +77,7 @@ def warm(stream=sys.stderr) -> float:
 def load_kernels(scenario, model: str) -> float:
     """Load the compiled kernels ``model`` flies ``scenario`` with (from the cache; about
     2 s in a fresh process) by building a throwaway model at rest and stepping it one
-    control period and a snapshot; the wall time [s].
+    control period and a snapshot, whose node poses it encodes; the wall time [s].
 
     The dynamics node calls it once it is wired, so that the loading overlaps discovery
     and the other nodes' start-up instead of following the first plan.  A scenario the
@@ -51,7 +85,7 @@ def load_kernels(scenario, model: str) -> float:
     t0 = time.perf_counter()
     m = make_model(scenario, model, initial_velocity=0.0)
     m.advance(m.t + scenario.winch.control_period_s, 0.0, 0.0)
-    m.snapshot()
+    cdr.tangent_quaternions(np.asarray(m.snapshot().node_positions, dtype=float))
     return time.perf_counter() - t0
 
 
