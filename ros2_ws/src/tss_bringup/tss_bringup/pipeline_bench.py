@@ -38,6 +38,7 @@ from tss_bringup.mission import run_mission
 from tss_bringup.planning import make_law, resolve_deployment
 from tss_bringup.simulate import simulate
 from tss_common.scenario import SettingsError, load_scenario
+from tss_dynamics.horizon import command_horizon_s, period_count, periods_per_horizon
 from tss_dynamics.models import make_model
 from tss_dynamics.winch import WinchController
 
@@ -55,7 +56,8 @@ def fly_core(scenario, end_time: float | None = None) -> dict:
     """Time the model alone over the scenario: ``{"core_s", "elements", "sim_seconds"}``.
 
     The commands are those of :class:`~tss_dynamics.winch.WinchController` for the
-    scenario's law, one per control period, as the runner and the winch node send them.
+    scenario's law, one per control period, computed a horizon (``winch.horizon_s``) at
+    a time as the runner and the winch node compute them.
     """
     law = make_law(scenario)
     end = float(scenario.end_time_s if end_time is None else end_time)
@@ -63,9 +65,12 @@ def fly_core(scenario, end_time: float | None = None) -> dict:
     def drive(model, t_end):
         controller = WinchController(law, scenario.winch)
         period = controller.period
-        k = 0
+        per = periods_per_horizon(command_horizon_s(scenario.winch), period)
+        n, k, cmds = period_count(t_end, period), 0, []
         while model.t < t_end - 1e-9 * period:
-            cmd = controller.command(k, end_time=t_end)
+            if k % per == 0:
+                cmds = controller.horizon(k, min(k + per, n), end_time=t_end)
+            cmd = cmds[k % per]
             model.advance(min((k + 1) * period, t_end), cmd.velocity_at(model.t), cmd.acceleration)
             k += 1
         return model

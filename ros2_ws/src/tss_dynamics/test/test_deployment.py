@@ -190,6 +190,35 @@ def test_an_accepted_horizon_leaves_the_limiter_as_its_commands_one_by_one():
     assert bulk.last == single.last and bulk.rejected == 0
 
 
+def _hermite_law() -> ProfileLaw:
+    """A cubic-Hermite profile through 40 random knots over 0-300 s, some beyond the limits."""
+    rng = np.random.default_rng(11)
+    t = np.concatenate([[0.0], np.sort(rng.uniform(1.0, 299.0, 38)), [300.0]])
+    return ProfileLaw(t, rng.uniform(-1.3, 2.3, t.size), rng.uniform(-0.4, 0.4, t.size))
+
+
+@pytest.mark.parametrize("law, refusals", [
+    (ConstantLaw(0.35), False), (TableLaw([[0.0, 0.72], [250.0, 0.0]]), False),
+    (TableLaw([[0.0, 0.0], [10.0, 1.9], [12.0, 9.0], [30.0, -3.0]]), True), (_hermite_law(), True)],
+    ids=["constant", "table", "table-refused", "hermite-refused"])
+def test_a_horizon_of_commands_is_the_commands_one_by_one(law, refusals):
+    """WinchController.horizon: the same commands, bit for bit (refusals and holds
+    included), and the same limiter state as command() period by period, for horizons of
+    1, 7 and 10 periods up to an end time that cuts the last period short."""
+    end = 297.05
+    n = math.ceil(end / 0.1 - 1e-9)
+    for per in (1, 7, 10):
+        bulk, single = WinchController(law, winch()), WinchController(law, winch())
+        got = []
+        for k0 in range(0, n, per):
+            got += bulk.horizon(k0, min(k0 + per, n), end_time=end)
+        want = [single.command(k, end_time=end) for k in range(n)]
+        assert got == want
+        assert bulk.limiter.last == single.limiter.last and bulk.limiter.rejected == single.limiter.rejected
+    assert want[-1].duration == pytest.approx(0.05)
+    assert (single.limiter.rejected > 0) == refusals
+
+
 def test_refused_first_command_holds_the_initial_velocity():
     lim = WinchLimiter(winch(), velocity=0.3)
     cmd = lim.submit(0.0, 9.0, 0.0, 0.1)

@@ -389,6 +389,12 @@ class FeedbackController(WinchController):
         lo, hi = tension_acceleration_bounds(self._mass, self._w, *self._state, *self._tension)
         return min(max(a, lo), hi) if lo <= hi else a
 
+    def horizon(self, k0: int, k1: int, end_time: float | None = None) -> list:
+        """:meth:`command` of each period in turn: each request starts where the last
+        applied command ended (:attr:`WinchLimiter.last`), so none is known before its
+        predecessor is applied."""
+        return [self.command(k, end_time) for k in range(k0, k1)]
+
     def requested(self, k: int) -> tuple[float, float]:
         t0, t1 = k * self.period, (k + 1) * self.period
         if self.mode == "feedback" and t0 - self._last_state_t > self.settings.state_timeout_s:

@@ -135,8 +135,7 @@ def _horizon_commands(controller, k: int, periods: int, t_final: float, summary,
     n_periods = period_count(t_final, controller.period)
     end = horizon_periods_of(horizon_index(k, periods), periods, n_periods).stop
     out = {}
-    for kk in range(k, max(end, k + 1)):
-        cmd = controller.command(kk, end_time=t_final)
+    for kk, cmd in zip(range(k, max(end, k + 1)), controller.horizon(k, max(end, k + 1), t_final)):
         if not cmd.accepted:
             summary.rejected_commands += 1
             if len(summary.rejections) < 100:

@@ -231,3 +231,27 @@ class WinchController:
         duration = self.period if end_time is None else min(self.period, end_time - t0)
         v, a = self.requested(k)
         return self.limiter.submit(t0, v, a, duration)
+
+    def horizon(self, k0: int, k1: int, end_time: float | None = None) -> list[WinchCommand]:
+        """The applied commands of periods ``k0 .. k1 - 1``: what :meth:`command` of each
+        in turn returns (the same floats, refusals and :attr:`WinchLimiter.last`), with
+        the law evaluated at the horizon's ``k1 - k0 + 1`` period boundaries in one call
+        and the full-length periods checked in one :meth:`WinchLimiter.submit_horizon`.
+        A horizon with a refusal, and any period shortened by ``end_time``, goes through
+        :meth:`command` period by period (which reports the refusals)."""
+        if k1 <= k0:
+            return []
+        p = self.period
+        t = (np.arange(k0, k1 + 1, dtype=float) * p).tolist()
+        v = np.asarray(self.law.velocity(np.asarray(t)), dtype=float)
+        vel = v[:-1].tolist()
+        acc = ((v[1:] - v[:-1]) / p).tolist()
+        full = k1 - k0
+        if end_time is not None:
+            full = next((i for i in range(k1 - k0) if end_time - t[i] < p), k1 - k0)
+        out = []
+        if full and self.limiter.submit_horizon(t[full - 1], vel[:full], acc[:full], p):
+            out = [WinchCommand(tk, p, vk, ak, vk, ak) for tk, vk, ak in zip(t[:full], vel, acc)]
+        else:
+            full = 0
+        return out + [self.command(k, end_time) for k in range(k0 + full, k1)]

@@ -396,19 +396,19 @@ class WinchNode(Node):
 
     def _horizon_commands(self, m: int) -> list:
         """The applied commands of horizon m, in period order; refusals logged (hold sent)."""
-        cmds = []
-        for k in horizon.horizon_periods_of(m, self.horizon, self.n_periods):
-            cmd = self.controller.command(k)
-            if not cmd.accepted:
-                self.refused += 1
-                self.first_refusal = self.first_refusal or f"t = {cmd.t:.3f} s: {cmd.reason}"
-                self.get_logger().error(
-                    f"command for t = {cmd.t:.3f} s refused ({cmd.reason}); sending hold "
-                    f"velocity {cmd.velocity:.6g} m/s instead")
+        periods = horizon.horizon_periods_of(m, self.horizon, self.n_periods)
+        cmds = self.controller.horizon(periods.start, periods.stop)
+        for cmd in cmds:
+            if cmd.accepted:   # the limiter accepted it as sent
+                continue
+            self.refused += 1
+            self.first_refusal = self.first_refusal or f"t = {cmd.t:.3f} s: {cmd.reason}"
+            self.get_logger().error(
+                f"command for t = {cmd.t:.3f} s refused ({cmd.reason}); sending hold "
+                f"velocity {cmd.velocity:.6g} m/s instead")
             unsafe = self.controller.limiter.check(cmd.velocity, cmd.acceleration, cmd.duration)
             if unsafe:  # the hold itself would break a limit: never sent
                 self._fail(f"internal error: the command for t = {cmd.t:.3f} s breaks a limit ({unsafe})")
-            cmds.append(cmd)
         return cmds
 
     def _publish_horizon(self, m: int, cmds: list) -> None:
