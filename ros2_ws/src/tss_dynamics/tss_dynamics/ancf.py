@@ -206,6 +206,7 @@ class AncfModel(TetherModel):
         self._kinds = np.array([self.master.kind, self.subsatellite.kind], dtype=np.int64)
         self._bpar = np.vstack([self.master.parameters(), self.subsatellite.parameters()])
         # the disturbance at t = 0, so that the initial accelerations are consistent with it
+        self._disturbed = scenario.dispersion.disturbance.active
         self._bpar[1, BP_FORCE:BP_FORCE + 3] = disturbance_spans(
             scenario.dispersion.disturbance, scenario.orbit.altitude_m, 0.0, 0.0)[0][1]
         ctl = plain(controls(self.integrator, ts.insert_length_m, ts.merge_length_m,
@@ -437,6 +438,9 @@ class AncfModel(TetherModel):
                            + self._ctl_tail)
         self._v = float(velocity)
         self._vd = float(acceleration)
+        if not self._disturbed:   # the force stays zero: one piece, no spans to build
+            self._integrate(t_end, velocity, acceleration, t_cmd)
+            return
         for t_stop, force in disturbance_spans(self.scenario.dispersion.disturbance,
                                                self.scenario.orbit.altitude_m, t_cmd, t_end):
             self._bpar[1, BP_FORCE:BP_FORCE + 3] = force

@@ -150,6 +150,7 @@ class LumpedModel(TetherModel):
         self.EJ = ts.bending_stiffness_n_m2 if ts.bending else 0.0
         p[lk.P_EJ] = self.EJ
         self._p = p
+        self._disturbed = scenario.dispersion.disturbance.active   # else its force stays 0
         self._t = 0.0
         self._v = v0
         self._paid = 0.0
@@ -277,10 +278,13 @@ class LumpedModel(TetherModel):
         check_advance(self._t, t_end, velocity, acceleration, _TIME_EPS)
         t0 = self._t
         tl = np.array([t0, float(velocity), float(acceleration), t0, self.lengths[0], self._paid])
-        for t_stop, force in disturbance_spans(self.scenario.dispersion.disturbance,
-                                               self.scenario.orbit.altitude_m, t0, t_end):
-            self._p[lk.P_FX:lk.P_FZ + 1] = force
-            self._integrate(t_stop, velocity, acceleration, t0, tl)
+        if not self._disturbed:   # the force stays zero: one piece, no spans to build
+            self._integrate(t_end, velocity, acceleration, t0, tl)
+        else:
+            for t_stop, force in disturbance_spans(self.scenario.dispersion.disturbance,
+                                                   self.scenario.orbit.altitude_m, t0, t_end):
+                self._p[lk.P_FX:lk.P_FZ + 1] = force
+                self._integrate(t_stop, velocity, acceleration, t0, tl)
         self._t = float(t_end)
         if not self._p[lk.P_M1] - self.rhoA * self._paid > 0.0:     # bead 0 of masses()
             raise SolverFailure(f"lumped model: the master's stored tether is used up at "
