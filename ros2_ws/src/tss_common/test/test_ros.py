@@ -10,7 +10,8 @@ from types import SimpleNamespace
 
 import pytest
 
-from tss_common.ros import UNKNOWN_NODE, ForeignTraffic, RunGuard, node_run_id, run_node_name
+from tss_common.ros import (TOPIC_CHECK_INTERVAL_S, UNKNOWN_NODE, ForeignTraffic, RunGuard, node_run_id,
+                            run_node_name)
 
 RUN, OTHER = "0123456789ab", "fedcba987654"
 
@@ -68,14 +69,16 @@ def test_a_publisher_of_another_run_or_namespace_is_foreign(publisher, foreign):
 
 
 def test_the_per_message_check_looks_again_when_the_publisher_count_changes():
+    """... at most once per TOPIC_CHECK_INTERVAL_S of wall time per topic."""
     topic = "/run_a/clock"
     node = Graph(run_node_name("winch_controller", RUN), "/run_a",
                  {topic: [(run_node_name("dynamics", RUN), "/run_a")]})
     guard = RunGuard(node, ["clock"])
-    guard.check_topic("clock")  # the first look: all of the run
+    guard.check_topic("clock", now=100.0)  # the first look: all of the run
     node.publishers[topic].append((run_node_name("dynamics", OTHER), "/run_a"))
+    guard.check_topic("clock", now=100.0 + 0.5 * TOPIC_CHECK_INTERVAL_S)  # not looked at yet
     with pytest.raises(ForeignTraffic, match="another mission run"):
-        guard.check_topic("clock")
+        guard.check_topic("clock", now=100.0 + TOPIC_CHECK_INTERVAL_S)
 
 
 # exit_process: a node's process ends with its code and its buffered output, without the

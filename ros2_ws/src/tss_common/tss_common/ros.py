@@ -48,6 +48,7 @@ without ROS, but this module's).
 from __future__ import annotations
 
 import ctypes
+import math
 import os
 import re
 import signal
@@ -252,6 +253,11 @@ def die_with_parent(parent_pid: int, sig: int = signal.SIGTERM) -> bool:
     return ok
 
 
+TOPIC_CHECK_INTERVAL_S = 0.02
+"""Least wall time between two looks of :meth:`RunGuard.check_topic` at one topic [s]
+(a foreign publisher is still named within it, and by the guard's timer in any case)."""
+
+
 class ForeignTraffic(RuntimeError):
     """Another run's node is on the graph, or a foreign node publishes on a run topic."""
 
@@ -274,6 +280,7 @@ class RunGuard:
         self.run_id = node_run_id(node.get_name())
         self.topics: list[str] = []
         self._counts: dict[str, int] = {}
+        self._next_look: dict[str, float] = {}   # wall time of check_topic's next look, per topic
         for topic in topics:
             self.add(topic)
 
@@ -300,9 +307,16 @@ class RunGuard:
                                          f"{self.domain()}); two runs on one domain need two namespaces (--namespace)")
             self._counts[topic] = self.node.count_publishers(topic) if known else None
 
-    def check_topic(self, topic: str) -> None:
+    def check_topic(self, topic: str, now: float | None = None) -> None:
         """Cheap per-message check: the full graph check when ``topic``'s publisher count
-        changed (``topic`` as :meth:`add` resolved it, or as the node names it)."""
+        changed (``topic`` as :meth:`add` resolved it, or as the node names it), looked
+        at no more than once per :data:`TOPIC_CHECK_INTERVAL_S` of wall time ``now``
+        (default ``time.monotonic()``) per topic: a graph query costs about as much as
+        recording the message, and a recorder or dynamics node takes thousands a second."""
+        now = time.monotonic() if now is None else now
+        if now < self._next_look.get(topic, -math.inf):
+            return
+        self._next_look[topic] = now + TOPIC_CHECK_INTERVAL_S
         if not topic.startswith("/"):
             topic = self.node.resolve_topic_name(topic)
         if self.node.count_publishers(topic) != self._counts.get(topic):
