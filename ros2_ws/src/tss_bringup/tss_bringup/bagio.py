@@ -198,14 +198,16 @@ class BagWriter:
         """
         if topic in self._topics:
             return
-        store = typestore()
-        if msgtype not in store.fielddefs:
-            raise BagError(f"unknown message type {msgtype!r} for topic {topic}")
         if msgtype not in self._schemas:
+            # an installed definition names a known type; the typestore (about 0.5 s to
+            # build, in a recorder's start) is asked only about a type given with its text
             try:
-                definition = definition or message_definition(msgtype)
+                installed = message_definition(msgtype)
             except DefinitionNotFound as exc:
-                raise BagError(f"topic {topic}: {exc}") from None
+                if not definition or msgtype not in typestore().fielddefs:
+                    raise BagError(f"unknown message type {msgtype!r} for topic {topic} ({exc})") from None
+                installed = definition
+            definition = definition or installed
             self._schemas[msgtype] = self._writer.register_schema(
                 name=msgtype, encoding="ros2msg", data=definition.encode())
         qos = [qos_profile(latched=latched)] if qos is None else list(qos)
