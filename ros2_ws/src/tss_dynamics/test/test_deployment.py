@@ -178,6 +178,15 @@ def test_horizon_check_gives_every_command_its_one_by_one_verdict():
         assert lim.submit_horizon(0.0, v, a, 0.1) == one_by_one, (v, a)
 
 
+def test_the_array_check_gives_each_command_the_verdict_of_check():
+    lim = WinchLimiter(winch(), velocity=0.3)
+    edge = [2.0, -1.0, 2.0 + 1e-15, -1.0 - 1e-15, 0.0, 1.95, 1.96, float("nan"), float("inf"), -0.97]
+    accel = [0.5, -0.5, 0.5 + 1e-15, 0.0, 0.49, -0.3, 0.3, float("-inf"), float("nan")]
+    v, a = (np.array(x).ravel() for x in np.meshgrid(edge, accel))
+    for d in (0.1, 0.05, 0.0):
+        assert lim.accepts(v, a, d).tolist() == [lim.check(float(x), float(y), d) == "" for x, y in zip(v, a)]
+
+
 def test_an_accepted_horizon_leaves_the_limiter_as_its_commands_one_by_one():
     v, a = np.array([0.4, 0.45, 0.5]), np.array([0.2, 0.3, -0.1])
     bulk, single = WinchLimiter(winch(), velocity=0.3), WinchLimiter(winch(), velocity=0.3)

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import logging
 import math
-from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -23,9 +23,9 @@ from tss_dynamics.deployment import DeploymentLaw, make_law
 LOG = logging.getLogger(__name__)
 
 
-@dataclass(frozen=True)
-class WinchCommand:
-    """One command of the winch, valid over ``[t, t + duration)``.
+class WinchCommand(NamedTuple):
+    """One command of the winch, valid over ``[t, t + duration)`` (immutable; a named
+    tuple, which builds in a seventh of a frozen dataclass's time: a run makes 100 000).
 
     Attributes
     ----------
@@ -164,13 +164,31 @@ class WinchLimiter:
         self.last = cmd
         return cmd
 
+    def accepts(self, velocities, accelerations, duration: float = 0.0) -> np.ndarray:
+        """:meth:`check`'s verdicts on arrays of commands, True where acceptable: the same
+        comparisons in the same float64 arithmetic (``v + a duration`` at the end).
+
+        Parameters
+        ----------
+        velocities, accelerations : array_like of float
+            Requested velocities [m/s] and feed-forward accelerations [m/s^2].
+        duration : float
+            Period length [s].
+        """
+        w = self.winch
+        v, a = np.asarray(velocities, dtype=float), np.asarray(accelerations, dtype=float)
+        with np.errstate(invalid="ignore", over="ignore"):
+            end = v + a * float(duration)
+            return (np.isfinite(v) & np.isfinite(a) & (np.abs(a) <= w.acceleration_max_m_s2)
+                    & (v >= w.velocity_min_m_s) & (v <= w.velocity_max_m_s)
+                    & (end >= w.velocity_min_m_s) & (end <= w.velocity_max_m_s))
+
     def submit_horizon(self, t_last: float, velocities, accelerations, duration: float) -> bool:
-        """Accept a whole horizon at once if :meth:`check` accepts every command
-        ``(velocities[i], accelerations[i])`` of its periods of ``duration`` [s] (the same
-        comparisons in the same float64 arithmetic, so the same verdicts, in a few passes
-        over the sequences); its last command then becomes :attr:`last`, as :meth:`submit`
-        of each in turn would leave it.  False, with nothing changed, otherwise: the caller
-        then submits period by period (refusals are reported there).
+        """Accept a whole horizon at once if :meth:`accepts` accepts every command
+        ``(velocities[i], accelerations[i])`` of its periods of ``duration`` [s]; its last
+        command then becomes :attr:`last`, as :meth:`submit` of each in turn would leave
+        it.  False, with nothing changed, otherwise: the caller then submits period by
+        period (refusals are reported there).
 
         Parameters
         ----------
@@ -181,17 +199,15 @@ class WinchLimiter:
         duration : float
             Period length [s].
         """
-        w = self.winch
         v, a, d = list(velocities), list(accelerations), float(duration)
-        if not v or len(a) != len(v) or not (all(map(math.isfinite, v)) and all(map(math.isfinite, a))):
-            return False      # (min and max are undefined with a NaN)
-        end = [x + y * d for x, y in zip(v, a)]
-        if not (max(map(abs, a)) <= w.acceleration_max_m_s2
-                and w.velocity_min_m_s <= min(v) and max(v) <= w.velocity_max_m_s
-                and w.velocity_min_m_s <= min(end) and max(end) <= w.velocity_max_m_s):
+        if not v or len(a) != len(v) or not self.accepts(v, a, d).all():
             return False
         self.last = WinchCommand(float(t_last), d, float(v[-1]), float(a[-1]), float(v[-1]), float(a[-1]))
         return True
+
+
+LAW_BLOCK = 2048
+"""Control periods whose boundary velocities :meth:`WinchController.horizon` evaluates at once."""
 
 
 class WinchController:
@@ -208,6 +224,7 @@ class WinchController:
         self.law = law
         self.period = float(winch.control_period_s)
         self.limiter = WinchLimiter(winch, velocity=float(law.velocity(0.0)))
+        self._block = None   # (law, first period, velocities at its boundaries): _boundary_velocities
 
     @classmethod
     def from_scenario(cls, scenario) -> "WinchController":
@@ -232,26 +249,43 @@ class WinchController:
         v, a = self.requested(k)
         return self.limiter.submit(t0, v, a, duration)
 
+    def _block_of(self, k0: int, k1: int) -> tuple:
+        """``(first period, t, v, a, refused)`` of a block of at least :data:`LAW_BLOCK`
+        periods holding ``k0 .. k1 - 1``: per period its start ``k P`` [s], the law's
+        velocity there [m/s], the secant acceleration [m/s^2] (lists), and the number
+        of full-length periods :meth:`WinchLimiter.accepts` refuses before it (one more
+        entry).  Evaluated in one law call per block (numpy on a horizon of ten points
+        costs more than ten scalar calls); a new :attr:`law` starts afresh."""
+        blk = self._block
+        if blk is None or blk[0] is not self.law or not (blk[1] <= k0 and k1 <= blk[1] + len(blk[2])):
+            start = (k0 // LAW_BLOCK) * LAW_BLOCK
+            t = np.arange(start, max(k1, start + LAW_BLOCK) + 1, dtype=float) * self.period
+            v = np.asarray(self.law.velocity(t), dtype=float)
+            a = (v[1:] - v[:-1]) / self.period
+            refused = np.concatenate([[0], np.cumsum(~self.limiter.accepts(v[:-1], a, self.period))])
+            blk = self._block = (self.law, start, t[:-1].tolist(), v[:-1].tolist(), a.tolist(),
+                                 refused.tolist())
+        return blk[1:]
+
     def horizon(self, k0: int, k1: int, end_time: float | None = None) -> list[WinchCommand]:
         """The applied commands of periods ``k0 .. k1 - 1``: what :meth:`command` of each
         in turn returns (the same floats, refusals and :attr:`WinchLimiter.last`), with
-        the law evaluated at the horizon's ``k1 - k0 + 1`` period boundaries in one call
-        and the full-length periods checked in one :meth:`WinchLimiter.submit_horizon`.
-        A horizon with a refusal, and any period shortened by ``end_time``, goes through
-        :meth:`command` period by period (which reports the refusals)."""
+        the law evaluated and the limits checked a block of periods at a time
+        (:meth:`_block_of`).  A horizon with a refusal, and any period shortened by
+        ``end_time``, goes through :meth:`command` period by period (which reports the
+        refusals)."""
         if k1 <= k0:
             return []
         p = self.period
-        t = (np.arange(k0, k1 + 1, dtype=float) * p).tolist()
-        v = np.asarray(self.law.velocity(np.asarray(t)), dtype=float)
-        vel = v[:-1].tolist()
-        acc = ((v[1:] - v[:-1]) / p).tolist()
-        full = k1 - k0
-        if end_time is not None:
-            full = next((i for i in range(k1 - k0) if end_time - t[i] < p), k1 - k0)
+        start, t, v, a, refused = self._block_of(k0, k1)
+        i0, i1 = k0 - start, k1 - start
+        full = i1
+        if end_time is not None and end_time - t[i1 - 1] < p:   # starts increase: the last first
+            full = next(i for i in range(i0, i1) if end_time - t[i] < p)
         out = []
-        if full and self.limiter.submit_horizon(t[full - 1], vel[:full], acc[:full], p):
-            out = [WinchCommand(tk, p, vk, ak, vk, ak) for tk, vk, ak in zip(t[:full], vel, acc)]
+        if full > i0 and refused[full] == refused[i0]:
+            out = [WinchCommand(t[i], p, v[i], a[i], v[i], a[i]) for i in range(i0, full)]
+            self.limiter.last = out[-1]
         else:
-            full = 0
-        return out + [self.command(k, end_time) for k in range(k0 + full, k1)]
+            full = i0
+        return out + [self.command(k, end_time) for k in range(start + full, k1)]
