@@ -10,7 +10,7 @@ from rclpy.signals import SignalHandlerOptions
 from tss_msgs.msg import DeploymentProfile, TetherState
 
 from tss_bringup.progress import Progress
-from tss_common.ros import LATCHED_QOS, RunGuard, qos, run_node_name, take_pending
+from tss_common.ros import LATCHED_QOS, RunGuard, make_executor, qos, run_node_name, take_pending
 from tss_dynamics import cdr
 
 
@@ -36,7 +36,10 @@ class Monitor:
                                                        raw=True)
         self.node.create_subscription(DeploymentProfile, "tss/plan", self.on_plan, LATCHED_QOS)
         self.guard = RunGuard(self.node, ["tss/winch/command", "tss/tether/state", "clock"]) if run_id else None
-        self.executor = rclpy.executors.SingleThreadedExecutor(context=self.ctx)
+        # the nodes' executor (events: dispatched in C++), not the SingleThreadedExecutor,
+        # which rebuilt its wait set for each of the 10 000 states of a default run (7 s
+        # of the runner's CPU, on a machine the nodes share)
+        self.executor = make_executor(self.ctx)
         self.executor.add_node(self.node)
 
     def on_plan(self, msg) -> None:
