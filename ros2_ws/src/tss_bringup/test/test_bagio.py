@@ -13,7 +13,7 @@ from rosgraph_msgs.msg import Clock
 from rclpy.serialization import serialize_message
 from tss_msgs.msg import DeploymentProfile, SatelliteState, TetherState
 
-from tss_bringup.bagio import (BagError, BagWriter, bag_topics, read_messages,
+from tss_bringup.bagio import (BagError, BagWriter, bag_topics, iter_raw_messages, read_messages,
                                read_messages_mcap, recover_bag)
 
 serialize = serialize_message
@@ -284,3 +284,30 @@ def test_bag_info_prints_the_ros2_bag_info_layout(tmp_path, capsys):
     assert lines[i][19:] == "Topic: /clock | Type: rosgraph_msgs/msg/Clock | Count: 11 | Serialization Format: cdr"
     assert lines[i + 1] == " " * 19 + ("Topic: /tss/plan | Type: tss_msgs/msg/DeploymentProfile | Count: 0 | "
                                        "Serialization Format: cdr")
+
+
+def test_the_file_order_reader_returns_what_the_mcap_reader_does(bag, tmp_path):
+    """iter_raw_messages(log_time_order=False) walks the file itself (bagscan): the same
+    messages, bytes and log times in the same order as the mcap reader's file order, for
+    all topics and for a selection; a damaged file is refused as clearly."""
+    from mcap.reader import make_reader
+
+    mcap = next(bag.glob("*.mcap"))
+    for topics in (None, ["/tss/tether/state", "/clock"], ["/tss/plan"], ["/nope"]):
+        with open(mcap, "rb") as f:
+            want = [(c.topic, m.log_time, m.data) for _, c, m in make_reader(f, validate_crcs=True)
+                    .iter_messages(topics=topics, log_time_order=False)]
+        got = list(iter_raw_messages(bag, topics, log_time_order=False))
+        assert got == want and (topics == ["/nope"]) == (not got)
+    assert len(list(iter_raw_messages(bag, ["/clock"], log_time_order=False))) == N
+    damaged = tmp_path / "damaged"
+    shutil.copytree(bag, damaged)
+    data = next(damaged.glob("*.mcap")).read_bytes()
+    pos = 8                                   # the first chunk record: one byte of its data flipped
+    while data[pos] != 0x06:
+        pos += 9 + int.from_bytes(data[pos + 1:pos + 9], "little")
+    flip = pos + 9 + int.from_bytes(data[pos + 1:pos + 9], "little") - 3
+    for cut in (data[: len(data) // 2], data[:flip] + bytes([data[flip] ^ 0xFF]) + data[flip + 1:]):
+        next(damaged.glob("*.mcap")).write_bytes(cut)
+        with pytest.raises(BagError, match="cannot be read"):
+            list(iter_raw_messages(damaged, log_time_order=False))

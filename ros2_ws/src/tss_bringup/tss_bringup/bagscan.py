@@ -118,6 +118,60 @@ def _chunk_records(body: bytes) -> bytes | None:
     return data
 
 
+def _chunk_messages(records: bytes, channels: dict):
+    """``(topic, log_time_ns, data)`` of the message records of a record stream whose
+    channel ``channels`` maps to a topic (``None``: not wanted), in stream order; a
+    channel record found on the way is added (its topic, or ``None`` when
+    ``channels["wanted"]`` leaves it out)."""
+    wanted, unpack, pos, end = channels["wanted"], struct.unpack_from, 0, len(records)
+    while pos + 9 <= end:
+        op, n = unpack("<BQ", records, pos)
+        if op == OP_MESSAGE:
+            cid, _, log_t = unpack("<HIQ", records, pos + 9)
+            topic = channels.get(cid)
+            if topic is not None:
+                yield topic, log_t, records[pos + 31:pos + 9 + n]
+        elif op == OP_CHANNEL:
+            cid, _ = unpack("<HH", records, pos + 9)
+            topic, _ = _string(records, pos + 13)
+            channels[cid] = topic if wanted is None or topic in wanted else None
+        pos += 9 + n
+
+
+def file_order_messages(path, topics=None):
+    """``(topic, log_time_ns, data)`` of the messages of ``topics`` (all by default) in
+    the order they were written, every chunk's CRC checked: the strict, fast reader of
+    an intact file (one pass, no record objects; the ``mcap`` reader builds one per
+    record of every topic).
+
+    Raises
+    ------
+    ValueError
+        Naming the first damage (no magic bytes, a damaged chunk, truncation before the
+        end of the data section); :func:`scan_mcap` reads past damage.
+    """
+    buf = Path(path).read_bytes()
+    if not buf.startswith(MAGIC):
+        raise ValueError("the file does not start with the MCAP magic bytes")
+    channels = {"wanted": None if topics is None else set(topics)}
+    pos = len(MAGIC)
+    while pos + 9 <= len(buf):
+        op, n = struct.unpack_from("<BQ", buf, pos)
+        if n > len(buf) - pos - 9:
+            break
+        if op == OP_CHUNK:
+            records = _chunk_records(buf[pos + 9:pos + 9 + n])
+            if records is None:
+                raise ValueError(f"the chunk at byte {pos} fails its CRC or does not decompress")
+            yield from _chunk_messages(records, channels)
+        elif op in (OP_CHANNEL, OP_MESSAGE):
+            yield from _chunk_messages(buf[pos:pos + 9 + n], channels)
+        elif op == OP_DATA_END:
+            return
+        pos += 9 + n
+    raise ValueError(f"truncated at byte {pos}: the data section does not end")
+
+
 def _resync(buf: bytes, pos: int) -> int | None:
     """Offset of the next chunk record with a valid CRC after ``pos``, or ``None``."""
     while True:
