@@ -207,7 +207,7 @@ class WinchLimiter:
 
 
 LAW_BLOCK = 2048
-"""Control periods whose boundary velocities :meth:`WinchController.horizon` evaluates at once."""
+"""Control periods whose commands :meth:`WinchController.horizon` evaluates and checks at once."""
 
 
 class WinchController:
@@ -224,7 +224,7 @@ class WinchController:
         self.law = law
         self.period = float(winch.control_period_s)
         self.limiter = WinchLimiter(winch, velocity=float(law.velocity(0.0)))
-        self._block = None   # (law, first period, velocities at its boundaries): _boundary_velocities
+        self._block = None   # the block of periods of _block_of: (law, first period, lists)
 
     @classmethod
     def from_scenario(cls, scenario) -> "WinchController":
