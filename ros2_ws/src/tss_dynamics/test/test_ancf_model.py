@@ -162,3 +162,14 @@ def test_model_factory_and_bench_cli():
     assert res["elements"] == 20 and res["dt"] == 0.05 and res["steps"] == 40
     with pytest.raises(ValueError, match="unknown benchmark case"):
         bench.case_setup("nope")
+
+
+def test_a_newton_failure_from_a_slack_tether_says_so_and_names_the_lumped_model():
+    """slack_clause, the end of ANCF-ALE's Newton-failure message: nothing for a taut
+    tether; the slack count, the distance against the length and the model to use."""
+    from tss_dynamics.interface import Probe, slack_clause
+
+    assert slack_clause(Probe(10.0, 36.0, 35.99, 0.02, 0)) == ""
+    clause = slack_clause(Probe(241.9, 36.0, 20.27, 0.0, 2))
+    assert clause.startswith("; the tether was slack (2 element(s) at zero force")
+    assert "20.27 m apart for 36 m paid out" in clause and "--model lumped" in clause

@@ -66,7 +66,7 @@ from tss_dynamics.dispersion import disturbance_spans
 from tss_dynamics.element import gauss_legendre_01, tether_parameters
 from tss_dynamics.integrator import HHTAlpha, controls
 from tss_dynamics.interface import (BodyState, Probe, Snapshot, SolverFailure, TetherModel,
-                                    check_advance, relative_angles)
+                                    check_advance, relative_angles, slack_clause)
 from tss_dynamics.jit import njit
 from tss_dynamics.kernel_entry import assemble_system_entry, hht_steps_entry, plain
 from tss_dynamics.kernel_inputs import (ST_ITERS, ST_JACOBIANS, ST_PHI, ST_PIVOTED, ST_REJECTED,
@@ -477,7 +477,8 @@ class AncfModel(TetherModel):
                     raise SolverFailure(
                         f"Newton did not converge (or a tether slope kept jumping) at "
                         f"t = {self._t:.6g} s even with the step halved to {h:.3g} s "
-                        f"(integrator.min_step_s = {self.integrator.min_step} s)") from None
+                        f"(integrator.min_step_s = {self.integrator.min_step} s)"
+                        + slack_clause(self.probe())) from None
             elif status == STATUS_RETRIEVED:
                 raise SolverFailure(f"the tether is fully retrieved at t = {self._t:.6g} s "
                                     f"(deployed length {self.deployed_length:.4g} m)")

@@ -132,6 +132,18 @@ class Probe:
     slack_elements: int
 
 
+def slack_clause(probe: Probe) -> str:
+    """What an ANCF-ALE Newton failure adds about the state it failed from: ``''`` for a
+    taut tether, else how slack it was and the model that flies such phases (issue 12:
+    not every slack phase is resolved yet)."""
+    if probe.slack_elements <= 0:
+        return ""
+    return (f"; the tether was slack ({probe.slack_elements} element(s) at zero force, the "
+            f"satellites {probe.distance:.4g} m apart for {probe.deployed_length:.4g} m paid out), "
+            f"a phase ANCF-ALE does not always resolve yet: the lumped model (--model lumped) "
+            f"flies it")
+
+
 def probe_of(s: Snapshot) -> Probe:
     """The :class:`Probe` of a snapshot (the one definition of its ``tension``)."""
     tension = max(float(s.tension_master), float(s.tension_subsatellite),
