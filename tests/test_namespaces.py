@@ -27,8 +27,12 @@ def lengths(bag) -> list[tuple[float, float]]:
             for m in read_messages(bag, ["/tss/tether/state"])]
 
 
-def graph_topics(domain: int) -> set[str]:
-    """The topics a fresh node on ``domain`` discovers (published by someone)."""
+ROOT_TOPICS = ("/tss/tether/state", "/tss/winch/command", "/clock")
+
+
+def graph_topics(domain: int) -> tuple[set[str], dict]:
+    """The topics a fresh node on ``domain`` discovers (published by someone), and the
+    publishers (node name) of each of :data:`ROOT_TOPICS` it sees."""
     import rclpy
 
     ctx = rclpy.Context()
@@ -42,7 +46,9 @@ def graph_topics(domain: int) -> set[str]:
             return {"/run_a/tss/tether/state", "/run_a/clock", "/run_b/tss/winch/command"} <= seen
 
         wait_until(both_seen, 60.0, step=0.2)
-        return seen
+        root = {t: [f"{i.node_namespace.rstrip('/')}/{i.node_name}" for i in node.get_publishers_info_by_topic(t)]
+                for t in ROOT_TOPICS if t in seen}
+        return seen, root
     finally:
         ctx.try_shutdown()
 
@@ -59,7 +65,7 @@ def test_two_missions_in_two_namespaces_share_a_domain(tmp_path, ros_domain):
         assert wait_until(lambda: log_a.is_file() and "control periods" in log_a.read_text(), 120.0), \
             node_logs(tmp_path / "bag_a.stats")
         pb = start_mission(b, tmp_path / "bag_b", "--domain-id", d, "--namespace", "/run_b")
-        topics = graph_topics(ros_domain)  # while a flies (it cannot end before it is stopped)
+        topics, root = graph_topics(ros_domain)  # while a flies (it cannot end before it is stopped)
         cb, ob, eb = finish(pb, timeout=600.0)
         assert pa.poll() is None, "run a ended on its own: the two runs did not overlap"
     finally:
@@ -68,9 +74,12 @@ def test_two_missions_in_two_namespaces_share_a_domain(tmp_path, ros_domain):
             pb.kill()
     ca, oa, ea = finish(pa, timeout=120.0)
 
-    # on the wire: each run's topics under its namespace, none at the root
+    # on the wire: each run's topics under its namespace, none of theirs at the root (the
+    # domain is reserved, but a node of a SIGKILLed runner elsewhere, whose domain the
+    # kernel freed with it, may still be leaving it: a foreign node is not these runs')
     assert {"/run_a/tss/tether/state", "/run_a/clock", "/run_b/tss/winch/command"} <= topics, sorted(topics)
-    assert not {"/tss/tether/state", "/tss/winch/command", "/clock"} & topics, sorted(topics)
+    ours = [(t, n) for t, names in root.items() for n in names if oa["run_id"] in n or ob["run_id"] in n]
+    assert not ours, root
     # b ran to its end, a until it was interrupted; neither saw the other
     assert cb == 0, (ob.get("failure"), eb[-2000:])
     assert ca == 130 and oa["failure"].startswith("interrupted by SIGINT"), (oa.get("failure"), ea[-2000:])
