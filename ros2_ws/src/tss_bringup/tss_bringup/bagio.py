@@ -200,8 +200,8 @@ class BagWriter:
         if topic in self._topics:
             return
         if msgtype not in self._schemas:
-            # an installed definition names a known type; the typestore (about 0.5 s to
-            # build, in a recorder's start) is asked only about a type given with its text
+            # an installed definition names a known type; the typestore (0.17 s to build,
+            # in a recorder's start) is asked only about a type given with its text
             try:
                 installed = message_definition(msgtype)
             except DefinitionNotFound as exc:

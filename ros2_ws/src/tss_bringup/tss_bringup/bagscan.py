@@ -118,12 +118,12 @@ def _chunk_records(body: bytes) -> bytes | None:
     return data
 
 
-def _chunk_messages(records: bytes, channels: dict):
-    """``(topic, log_time_ns, data)`` of the message records of a record stream whose
-    channel ``channels`` maps to a topic (``None``: not wanted), in stream order; a
-    channel record found on the way is added (its topic, or ``None`` when
-    ``channels["wanted"]`` leaves it out)."""
-    wanted, unpack, pos, end = channels["wanted"], struct.unpack_from, 0, len(records)
+def _stream_messages(records: bytes, channels: dict, wanted: set | None):
+    """``(topic, log_time_ns, data)`` of the message records of a record stream (a
+    chunk's content, or one record outside chunks) whose channel ``channels`` maps to a
+    topic, in stream order; a channel record found on the way is added to ``channels``
+    (its topic, or ``None`` when ``wanted`` leaves it out)."""
+    unpack, pos, end = struct.unpack_from, 0, len(records)
     while pos + 9 <= end:
         op, n = unpack("<BQ", records, pos)
         if op == OP_MESSAGE:
@@ -153,7 +153,8 @@ def file_order_messages(path, topics=None):
     buf = Path(path).read_bytes()
     if not buf.startswith(MAGIC):
         raise ValueError("the file does not start with the MCAP magic bytes")
-    channels = {"wanted": None if topics is None else set(topics)}
+    wanted = None if topics is None else set(topics)
+    channels: dict = {}   # channel id -> its topic, None when not wanted
     pos = len(MAGIC)
     while pos + 9 <= len(buf):
         op, n = struct.unpack_from("<BQ", buf, pos)
@@ -163,9 +164,9 @@ def file_order_messages(path, topics=None):
             records = _chunk_records(buf[pos + 9:pos + 9 + n])
             if records is None:
                 raise ValueError(f"the chunk at byte {pos} fails its CRC or does not decompress")
-            yield from _chunk_messages(records, channels)
+            yield from _stream_messages(records, channels, wanted)
         elif op in (OP_CHANNEL, OP_MESSAGE):
-            yield from _chunk_messages(buf[pos:pos + 9 + n], channels)
+            yield from _stream_messages(buf[pos:pos + 9 + n], channels, wanted)
         elif op == OP_DATA_END:
             return
         pos += 9 + n

@@ -134,8 +134,8 @@ def _horizon_commands(controller, k: int, periods: int, t_final: float, summary,
     streams them; refusals are counted and reported here."""
     n_periods = period_count(t_final, controller.period)
     end = horizon_periods_of(horizon_index(k, periods), periods, n_periods).stop
-    out = {}
-    for kk, cmd in zip(range(k, max(end, k + 1)), controller.horizon(k, max(end, k + 1), t_final)):
+    out, stop = {}, max(end, k + 1)
+    for kk, cmd in zip(range(k, stop), controller.horizon(k, stop, t_final)):
         if not cmd.accepted:
             summary.rejected_commands += 1
             if len(summary.rejections) < 100:

@@ -32,31 +32,34 @@ WARM_PERIOD_LIMIT = 20_000
 """Most control periods a warm-up flight spends waiting for a node insertion."""
 
 
-def fly_until(model, counter: str, period: float, velocity: float) -> None:
+def fly_to_first_insertion(model, period: float, velocity: float) -> None:
     """Advance ``model`` one control period of ``period`` [s] at a time at the constant
-    winch ``velocity`` [m/s] until its ``counter`` attribute (e.g. ``insertions``)
-    grows, at most :data:`WARM_PERIOD_LIMIT` periods (a model without the counter flies
-    one period)."""
-    start = getattr(model, counter, None)
-    for _ in range(WARM_PERIOD_LIMIT if start is not None else 1):
+    winch ``velocity`` [m/s] until it inserts a node, at most :data:`WARM_PERIOD_LIMIT`
+    periods."""
+    start = model.insertions
+    for _ in range(WARM_PERIOD_LIMIT):
         model.advance((round(model.t / period) + 1) * period, velocity, 0.0)
-        if getattr(model, counter, start) != start:
+        if model.insertions != start:
             return
+
+
+def encode_poses(model) -> None:
+    """A snapshot of ``model`` with its node poses encoded as the output messages encode
+    them (:func:`tss_dynamics.cdr.tangent_quaternions`, a kernel of its own)."""
+    cdr.tangent_quaternions(np.asarray(model.snapshot().node_positions, dtype=float))
 
 
 def warm_path(scenario, model_name: str):
     """Fly ``scenario`` with ``model_name`` through every kernel a mission, ``simulate``
     and the bench call: stepping with the runner's watch (:meth:`watch`, when the model
     keeps one), a pay-out to the first node insertion, a snapshot with its node poses
-    encoded (:func:`tss_dynamics.cdr.tangent_quaternions`) and a probe; the model flown.
-    (A retrieval's first merge still compiles its kernel, about a second, in the run
-    that meets it.)"""
+    encoded (:func:`encode_poses`) and a probe; the model flown.  (A retrieval's first
+    merge still compiles its kernel, about a second, in the run that meets it.)"""
     m = make_model(scenario, model_name, initial_velocity=WARM_SPEED_M_S)
     if callable(getattr(m, "watch", None)):
         m.watch()
-    period = scenario.winch.control_period_s
-    fly_until(m, "insertions", period, WARM_SPEED_M_S)
-    cdr.tangent_quaternions(np.asarray(m.snapshot().node_positions, dtype=float))
+    fly_to_first_insertion(m, scenario.winch.control_period_s, WARM_SPEED_M_S)
+    encode_poses(m)
     if callable(getattr(m, "probe", None)):
         m.probe()
     return m
@@ -85,7 +88,7 @@ def load_kernels(scenario, model: str) -> float:
     t0 = time.perf_counter()
     m = make_model(scenario, model, initial_velocity=0.0)
     m.advance(m.t + scenario.winch.control_period_s, 0.0, 0.0)
-    cdr.tangent_quaternions(np.asarray(m.snapshot().node_positions, dtype=float))
+    encode_poses(m)
     return time.perf_counter() - t0
 
 
