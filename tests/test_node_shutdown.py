@@ -74,3 +74,37 @@ def test_a_signal_leaves_the_shutdown_hook_a_live_context(tmp_path, ros_domain):
     assert result["context_ok"] is True, log
     assert result["pending"] == 0, log
     assert result["sent"] >= 50
+
+
+def test_the_planner_ends_on_sigint_and_dumps_its_stacks_on_request(tmp_path, ros_domain):
+    """The planner node (no shutdown hook) handles its signals as every node does: SIGUSR1
+    writes its threads' Python stacks into its log and it goes on serving (what the
+    mission runner asks of a node that has not ended in time, before it kills it), and
+    SIGINT then ends it with code 0 within its spin period, not after the runner's 15 s
+    (a planner under rclpy's own handler once hung there until it was killed)."""
+    log = tmp_path / "planner.log"
+    cmd = [sys.executable, "-m", "tss_planner.planner_node", "--ros-args", "-p", "scenario:=smoke"]
+    with open(log, "w") as out:
+        p = subprocess.Popen(cmd, env=node_env(ros_domain), stdout=out, stderr=subprocess.STDOUT)
+    try:
+        deadline = time.monotonic() + 60.0
+        while "serving" not in log.read_text():
+            assert p.poll() is None, log.read_text()
+            assert time.monotonic() < deadline, "the planner did not start within 60 s"
+            time.sleep(0.05)
+        p.send_signal(signal.SIGUSR1)
+        deadline = time.monotonic() + 10.0
+        while "Current thread" not in log.read_text():
+            assert p.poll() is None, log.read_text()
+            assert time.monotonic() < deadline, "no stack dump within 10 s"
+            time.sleep(0.05)
+        assert "in spin" in log.read_text()          # the main thread's stack, in the loop
+        t0 = time.monotonic()
+        p.send_signal(signal.SIGINT)
+        rc = p.wait(30.0)
+        took = time.monotonic() - t0
+    finally:
+        if p.poll() is None:
+            p.kill()
+    assert rc == 0, log.read_text()
+    assert took < 5.0, (took, log.read_text())

@@ -48,7 +48,7 @@ from tss_bringup.mission_nodes import NODE_NAMES, NODES
 from tss_bringup.monitor import Monitor
 from tss_bringup.outcome import MissionError, judge, planned_final_length, preflight
 from tss_common import topics
-from tss_common.ros import FOREIGN_TRAFFIC_EXIT, ForeignTraffic, run_node_name
+from tss_common.ros import FOREIGN_TRAFFIC_EXIT, STACK_DUMP_SIGNAL, ForeignTraffic, run_node_name
 from tss_common.settings import SettingsError
 from tss_dynamics import cdr, dispersion
 from tss_dynamics.models import MISSION_MODELS
@@ -186,6 +186,21 @@ RECORDER_STOP_S = 45.0
 """The same for the recorder, which drains its queues (up to 20 s) and closes the bag [s]."""
 
 
+STACK_DUMP_WAIT_S = 1.0
+"""Wall time a node that has not ended in time gets to write its stacks before the kill [s]."""
+
+
+def dump_stacks(proc: subprocess.Popen) -> None:
+    """Ask a node that did not end after SIGINT for every thread's Python stack in its log
+    (:data:`tss_common.ros.STACK_DUMP_SIGNAL`), so that the failure that follows can be
+    read from the log, and give it :data:`STACK_DUMP_WAIT_S` to write it."""
+    try:
+        proc.send_signal(STACK_DUMP_SIGNAL)
+        proc.wait(STACK_DUMP_WAIT_S)
+    except (OSError, subprocess.TimeoutExpired):
+        pass
+
+
 def describe_exit(code: int) -> str:
     return f"was killed by signal {-code}" if code < 0 else f"exited with code {code}"
 
@@ -266,7 +281,8 @@ class Mission:
 
     def stop(self, names: tuple, timeout: float = 15.0) -> dict:
         """SIGINT to every named node still running, then wait for each (a node still
-        there after ``timeout`` s is killed); their exit codes (0 for one not started)."""
+        there after ``timeout`` s writes its threads' stacks into its log,
+        :func:`dump_stacks`, and is killed); their exit codes (0 for one not started)."""
         procs = {name: self.procs.get(name) for name in names}
         for p in procs.values():
             if p is not None and p.poll() is None:
@@ -278,6 +294,7 @@ class Mission:
             try:
                 p.wait(max(0.0, deadline - time.monotonic()))
             except subprocess.TimeoutExpired:
+                dump_stacks(p)
                 p.kill()
                 p.wait()
         return {name: 0 if p is None else p.returncode for name, p in procs.items()}

@@ -14,16 +14,20 @@ is read once, when the node starts, so they are read-only unless a caller says
 otherwise: setting one on a running node is refused instead of silently doing nothing.
 
 **Node main.**  :func:`run_node` is the one ``main()`` of every node: init, spin, clean
-shutdown, exit code.  rclpy's own signal handlers turn SIGINT and SIGTERM into a context
-shutdown, which wakes the executor even while it blocks in ``rcl_wait``; the node's
-``on_shutdown()`` (if it has one: the recorder closes its bag, the winch writes its
-statistics) runs on the way out in every case.  A bad scenario or parameter is one line
-on stderr and exit code 2; a node that ends its run with ``SystemExit(code)`` exits with
-that code; a node that finds another run's traffic (:class:`ForeignTraffic`) says so and
-exits with code 3.  A node with a ``drain_count()`` method (the recorder) handles SIGINT
-and SIGTERM itself: it first takes every message still queued for it
-(:func:`spin_then_drain`), so that a recorder stopped after the last publisher went
-loses nothing.
+shutdown, exit code.  Every node handles SIGINT and SIGTERM itself (rclpy's handlers are
+not installed): a signal lands in a list that the spin loop reads every 0.1 s, and the
+node leaves its loop, runs its ``on_shutdown()`` (if it has one: the recorder closes its
+bag, the winch writes its statistics) while its context is still valid, and ends, all in
+the main thread.  (rclpy's handlers shut the context down from a thread of their own
+while the main thread tears the node down; a planner stopped that way once hung until
+the runner killed it.)  SIGUSR1 dumps every thread's Python stack into the node's log
+(:mod:`faulthandler`): the runner sends it to a node that has not ended in time, before
+it kills it.  A bad scenario or parameter is one line on stderr and exit code 2; a node
+that ends its run with ``SystemExit(code)`` exits with that code; a node that finds
+another run's traffic (:class:`ForeignTraffic`) says so and exits with code 3.  A node
+with a ``drain_count()`` method (the recorder) first takes every message still queued
+for it (:func:`spin_then_drain`), so that a recorder stopped after the last publisher
+went loses nothing.
 
 **Run isolation.**  A mission runner starts every node of one run on a ROS domain of
 its own (normally), in the run's namespace (``--namespace``, the root one by default:
@@ -37,7 +41,7 @@ topics.  Two runs in different namespaces share no topic, so they may share a do
 (Publishers, not mere nodes: the participant of a runner killed a moment ago lingers on
 the graph until its lease expires, but publishes nothing.)  A node started by the
 mission runner (environment ``TSS_RUNNER_PID``) gets SIGTERM from the kernel when the
-runner dies, however it dies (SIGKILL included: :func:`die_with_parent`); rclpy turns
+runner dies, however it dies (SIGKILL included: :func:`die_with_parent`); it turns
 SIGTERM into a clean shutdown, so the recorder still closes its bag and no node outlives
 its mission.
 
@@ -48,6 +52,7 @@ without ROS, but this module's).
 from __future__ import annotations
 
 import ctypes
+import faulthandler
 import math
 import os
 import re
@@ -344,6 +349,10 @@ DRAIN_QUIET_S = 0.3
 """Wall time without a new message after which a stopping node's queues count as drained [s]."""
 DRAIN_LIMIT_S = 20.0
 """Longest a stopping node drains its queues [s]."""
+STACK_DUMP_SIGNAL = signal.SIGUSR1
+"""Signal on which a node writes every thread's Python stack to stderr, its log, and
+goes on (:mod:`faulthandler`; the mission runner sends it to a node that has not ended
+in time after SIGINT, before it kills it)."""
 DESTROY_TIMEOUT_S = 5.0
 """Wall time the teardown of a node may take before the process exits regardless [s]."""
 
@@ -450,15 +459,14 @@ def _run_node(node_class, args=None, name: str | None = None) -> int:
     if runner:
         die_with_parent(int(runner))
     draining = hasattr(node_class, "drain_count")
-    # the node's own handlers when it drains or has a shutdown hook: a signal asks for a
-    # stop, and the context stays valid for the drain and the hook (rclpy's handler shuts
-    # it down first, so a hook could no longer wait for its messages to be acknowledged)
-    own = draining or hasattr(node_class, "on_shutdown")
+    # the node's own handlers: a signal asks for a stop, and the context stays valid for
+    # the drain and the shutdown hook (rclpy's handler shuts it down first, from its own
+    # thread, so a hook could no longer wait for its messages to be acknowledged)
     stop: list[int] = []
-    if own:
-        for sig in (signal.SIGINT, signal.SIGTERM):
-            signal.signal(sig, lambda signum, frame: stop.append(signum))
-    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO if own else SignalHandlerOptions.ALL)
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, lambda signum, frame: stop.append(signum))
+    faulthandler.register(STACK_DUMP_SIGNAL, all_threads=True)
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
     node = None
     code = 0
     try:
@@ -479,11 +487,6 @@ def _run_node(node_class, args=None, name: str | None = None) -> int:
         code = 2
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
-    except Exception:
-        if rclpy.ok():
-            raise
-        # SIGINT/SIGTERM during start-up shut the context down under the constructor
-        print(f"{name or node_class.__name__}: stopped by a signal while starting", file=sys.stderr)
     finally:
         if node is not None:
             hook = getattr(node, "on_shutdown", None)
