@@ -8,14 +8,15 @@ segments have no hidden interior, carries nothing there).  The split caps the no
 slopes at the largest strain the old element's Gauss points saw
 (:func:`tss_dynamics.tether.unstretch_slopes`); a stretch hidden *inside* the element,
 which lands between the nodes of the new elements, is cleared by turning the slopes of
-the new node and the next one (:func:`tss_dynamics.tether.relax_split_slopes`).
+the new node and the next one (:func:`tss_dynamics.tether.relax_slopes`); a merge
+relaxes the exit slope and the next one the same way.
 """
 
 import numpy as np
 import pytest
 
 from tss_dynamics.element import gauss_legendre_01
-from tss_dynamics.tether import (Layout, gauss_point_strains, relax_split_slopes, split_winch_element,
+from tss_dynamics.tether import (Layout, gauss_point_strains, relax_slopes, split_winch_element,
                                 unstretch_slopes)
 
 GX, _ = gauss_legendre_01(5)
@@ -105,7 +106,7 @@ def test_a_stretch_hidden_inside_a_slack_element_is_not_handed_on():
         return max(gauss_point_strains(new_lay, vec, lengths, GX, e).max() for e in (0, 1, 2))
     assert worst(nq) > 0.004             # the capped split still shows it: 0.43 %, 100 N at EA = 2.4e4 N
     before = nq.copy()
-    assert relax_split_slopes(new_lay, nq, lengths, GX, seen)
+    assert relax_slopes(new_lay, nq, lengths, GX, seen)
     assert worst(nq) <= 1e-6             # at most 0.024 N
     slopes = [new_lay.node0 + 6 * k + 3 + i for k in (1, 2) for i in range(3)]
     others = np.setdiff1d(np.arange(nq.size), slopes)
@@ -122,7 +123,7 @@ def test_a_taut_split_is_not_relaxed():
     zeros = np.zeros_like(q)
     new_lay, (nq, _, _), new_lengths = split_winch_element(lay, (q, zeros, zeros), lengths, 30.0, 0.0, 0.0)
     before = nq.copy()
-    assert not relax_split_slopes(new_lay, nq, new_lengths, GX, seen)
+    assert not relax_slopes(new_lay, nq, new_lengths, GX, seen)
     assert np.array_equal(nq, before)
 
 
@@ -178,6 +179,41 @@ def test_merging_a_slack_winch_element_hands_on_no_hidden_stretch():
     assert gauss_point_strains(new_lay, capped, new_lengths, GX).max() <= 1e-12
 
 
+def test_merging_a_folded_winch_element_hides_no_stretch_inside_the_merged_element():
+    """A merge during a retrieval into a heap (issue 12's reversal case at 10 m elements:
+    +31 % inside the merged cubic, 7.2 kN at a Gauss point, the nodes then whipped at
+    470 m/s): a 1 m winch element folded back behind the exit and a compressed 10 m
+    neighbour, slack at every Gauss point of both.  The merged cubic through the outer
+    nodes is stretched by 27 % between its nodes, where capping the two nodal slopes
+    cannot reach; relaxing the slopes (``relax``, :func:`relax_slopes` from node 0) brings
+    every Gauss point back to what the old elements saw, the positions untouched."""
+    from tss_common.scenario import TetherSettings
+    from tss_dynamics.element import tether_parameters
+    from tss_dynamics.kernel_inputs import TetherParams
+    from tss_dynamics.tether import SPLIT_STRAIN_TOLERANCE, merge_winch_element
+
+    lay, q = two_elements(np.zeros(3), np.array([-0.516, 0.0, -0.773]),
+                          np.array([0.095, 0.0, 0.412]), np.array([-0.124, 0.0, 0.704]),
+                          np.array([0.327, 0.0, 7.117]), np.array([-0.776, 0.0, -0.2]))
+    lengths = np.array([1.0, 10.0])
+    seen = max(gauss_point_strains(lay, q, lengths, GX, k).max() for k in (0, 1))
+    assert seen <= 0.0                                   # slack at every Gauss point
+    tp, ti = tether_parameters(TetherSettings())
+    tether = TetherParams(tp, ti, GX, gauss_legendre_01(5)[1])
+    zeros = np.zeros_like(q)
+    new_lay, (capped, _, _), new_lengths = merge_winch_element(
+        lay, (q, zeros, zeros), lengths, tether=tether, conserve_momentum=False,
+        max_strain=float(seen))
+    assert gauss_point_strains(new_lay, capped, new_lengths, GX).max() > 0.2
+    _, (relaxed, _, _), _ = merge_winch_element(
+        lay, (q, zeros, zeros), lengths, tether=tether, conserve_momentum=False,
+        max_strain=float(seen), relax=True)
+    assert gauss_point_strains(new_lay, relaxed, new_lengths, GX).max() <= SPLIT_STRAIN_TOLERANCE
+    b = new_lay.node0
+    for k in range(new_lay.n_nodes):                    # the positions stay where they were
+        np.testing.assert_array_equal(relaxed[b + 6 * k:b + 6 * k + 3], capped[b + 6 * k:b + 6 * k + 3])
+
+
 def test_merging_a_uniformly_stretched_taut_tether_leaves_the_slopes():
     from tss_dynamics.tether import merge_winch_element
 
@@ -193,3 +229,13 @@ def test_merging_a_uniformly_stretched_taut_tether_leaves_the_slopes():
     _, (capped, _, _), _ = merge_winch_element(lay, (q, zeros, zeros), lengths,
                                                conserve_momentum=False, max_strain=float(seen))
     assert np.array_equal(plain, capped)
+    from tss_common.scenario import TetherSettings
+    from tss_dynamics.element import tether_parameters
+    from tss_dynamics.kernel_inputs import TetherParams
+
+    tp, ti = tether_parameters(TetherSettings())
+    tether = TetherParams(tp, ti, GX, gauss_legendre_01(5)[1])
+    _, (relaxed, _, _), _ = merge_winch_element(lay, (q, zeros, zeros), lengths, tether=tether,
+                                                conserve_momentum=False, max_strain=float(seen),
+                                                relax=True)
+    assert np.array_equal(plain, relaxed)               # a taut merge is left exactly as it is

@@ -78,7 +78,7 @@ from tss_dynamics.satellite import make_body
 from tss_dynamics.step_control import StepController
 from tss_dynamics.tether import (MIN_WINCH_LENGTH_M, Layout, chain_integrals, chain_workspace,
                                  gauss_point_strains, initial_lengths, merge_winch_element,
-                                 relax_split_slopes, split_winch_element, unstretch_slopes)
+                                 relax_slopes, split_winch_element, unstretch_slopes)
 
 _TIME_EPS = 1e-9
 _CTL_WINCH = Controls._fields.index("t_cmd")
@@ -386,14 +386,15 @@ class AncfModel(TetherModel):
                                                      self._ts.element_length_m, self._v, self._vd)
             unstretch_slopes(lay, vecs[0], (0, 1), seen)
             if not self._ts.tension_ignored:    # no axial force, no spurious snap
-                relax_split_slopes(lay, vecs[0], lengths, self._gx, seen)
+                relax_slopes(lay, vecs[0], lengths, self._gx, seen)
             self.insertions += 1
         else:
             seen = max(float(gauss_point_strains(self.layout, self.q, self.lengths, self._gx,
                                                  k).max()) for k in (0, 1))
             lay, vecs, lengths = merge_winch_element(
                 self.layout, vecs, self.lengths, self._v, self._tether,
-                conserve_momentum=not self._ts.tension_ignored, max_strain=seen)
+                conserve_momentum=not self._ts.tension_ignored, max_strain=seen,
+                relax=not self._ts.tension_ignored)
             self.merges += 1
         self.layout, self.lengths = lay, lengths
         self.q, self.qd, self.qdd = vecs

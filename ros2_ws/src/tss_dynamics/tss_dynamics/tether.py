@@ -320,18 +320,19 @@ def unstretch_slopes(layout: Layout, q, nodes, max_strain: float) -> int:
 
 SPLIT_STRAIN_TOLERANCE = 1e-6
 """Strain [-] by which a Gauss point of the two elements of a split may exceed what the
-split element's own Gauss points saw before :func:`relax_split_slopes` acts (``EA`` times
+split (or merged) elements' own Gauss points saw before :func:`relax_slopes` acts (``EA`` times
 it: 0.024 N on the default tether); a taut split exceeds it by about 1e-8 and is left
 exactly as it is."""
 SLOPE_CHANGE_WEIGHT = 1e-4
-"""Weight of the slope change against the strain excess in :func:`relax_split_slopes` [-]:
+"""Weight of the slope change against the strain excess in :func:`relax_slopes` [-]:
 of the slopes that clear the excess, the one nearest the old is taken."""
 
 
-def relax_split_slopes(layout: Layout, q, lengths, gx, max_strain: float, node: int = 1) -> bool:
-    """Adjust the slopes ``r'`` of a newly inserted node and of the node after it so that
-    no Gauss point of the elements they bound is strained beyond ``max_strain`` (the
-    largest strain the split element's own Gauss points saw; a negative value counts as 0).
+def relax_slopes(layout: Layout, q, lengths, gx, max_strain: float, node: int = 1) -> bool:
+    """Adjust the slopes ``r'`` of a node and of the node after it (after a split: the
+    inserted node; after a merge: the winch exit, ``node = 0``) so that no Gauss point of
+    the elements they bound is strained beyond ``max_strain`` (the largest strain the
+    replaced elements' own Gauss points saw; a negative value counts as 0).
 
     A long winch element in a slack heap is folded (``|r'|`` from near 0 to above 1
     within it) and can hold a stretched region *between* its Gauss points, which no
@@ -340,7 +341,10 @@ def relax_split_slopes(layout: Layout, q, lengths, gx, max_strain: float, node: 
     that region to a Gauss point of a shorter element, and even with the nodal slopes
     capped (:func:`unstretch_slopes`) one new point was at +1.1 % (266 N), and at 925 s
     one at +2.6 % in the middle of the new element (212 N): spurious snaps where the
-    element carried nothing, which the lumped model of the same run does not have.  The
+    element carried nothing, which the lumped model of the same run does not have.  A
+    merge of a folded 1 m winch element with its compressed 10 m neighbour did the same
+    inside the merged cubic (+31 %, 7.2 kN at a Gauss point; the nodes then whipped at
+    470 m/s and Newton failed), with both nodal slopes already capped.  The
     positions stay as they are; only the two slopes move, by the least that clears the
     excess (``least_squares`` on the strain excesses plus :data:`SLOPE_CHANGE_WEIGHT`
     times the slope change: 1.4 % and 5 % in those examples).  Nothing happens unless a
@@ -359,7 +363,8 @@ def relax_split_slopes(layout: Layout, q, lengths, gx, max_strain: float, node: 
     max_strain : float
         Largest allowed Gauss-point strain [-].
     node : int
-        The inserted node (1: between the new winch element and the new element).
+        The first node whose slope may move (1 after a split: the inserted node between
+        the new winch element and the new element; 0 after a merge).
 
     Returns
     -------
@@ -393,7 +398,7 @@ def relax_split_slopes(layout: Layout, q, lengths, gx, max_strain: float, node: 
 
 
 def merge_winch_element(layout: Layout, vectors, lengths, v=0.0, tether=None,
-                        conserve_momentum=True, max_strain=None):
+                        conserve_momentum=True, max_strain=None, relax=False):
     """Merge the winch element with its neighbour by removing node 1.
 
     The merged cubic goes through node 0 and node 2; the tether's mass is kept exactly.
@@ -424,6 +429,9 @@ def merge_winch_element(layout: Layout, vectors, lengths, v=0.0, tether=None,
     conserve_momentum : bool
     max_strain : float, optional
         Cap of the merged element's nodal slopes, ``|r'| - 1`` [-].
+    relax : bool
+        Also relax the slopes against the Gauss-point strains (needs ``max_strain`` and
+        ``tether``).
 
     Returns
     -------
@@ -438,6 +446,8 @@ def merge_winch_element(layout: Layout, vectors, lengths, v=0.0, tether=None,
     new_layout = layout.resized(layout.n_nodes - 1)
     if max_strain is not None:
         unstretch_slopes(new_layout, out[0], (0, 1), max_strain)
+        if relax and tether is not None:
+            relax_slopes(new_layout, out[0], new_lengths, tether.gx, max_strain, node=0)
     if conserve_momentum and tether is not None:
         q, qd = vectors[0], vectors[1]
         b = layout.node0
