@@ -15,11 +15,19 @@ relaxes the exit slope and the next one the same way.
 import numpy as np
 import pytest
 
-from tss_dynamics.element import gauss_legendre_01
+from tss_common.scenario import TetherSettings
+from tss_dynamics.element import gauss_legendre_01, tether_parameters
+from tss_dynamics.kernel_inputs import TetherParams
 from tss_dynamics.tether import (Layout, gauss_point_strains, relax_slopes, split_winch_element,
                                 unstretch_slopes)
 
-GX, _ = gauss_legendre_01(5)
+GX, GW = gauss_legendre_01(5)
+
+
+def default_tether() -> TetherParams:
+    """The default tether's kernel parameters with the 5 Gauss points."""
+    tp, ti = tether_parameters(TetherSettings())
+    return TetherParams(tp, ti, GX, GW)
 
 
 def one_element(r0, d0, r1, d1):
@@ -187,9 +195,6 @@ def test_merging_a_folded_winch_element_hides_no_stretch_inside_the_merged_eleme
     nodes is stretched by 27 % between its nodes, where capping the two nodal slopes
     cannot reach; relaxing the slopes (``relax``, :func:`relax_slopes` from node 0) brings
     every Gauss point back to what the old elements saw, the positions untouched."""
-    from tss_common.scenario import TetherSettings
-    from tss_dynamics.element import tether_parameters
-    from tss_dynamics.kernel_inputs import TetherParams
     from tss_dynamics.tether import SPLIT_STRAIN_TOLERANCE, merge_winch_element
 
     lay, q = two_elements(np.zeros(3), np.array([-0.516, 0.0, -0.773]),
@@ -198,8 +203,7 @@ def test_merging_a_folded_winch_element_hides_no_stretch_inside_the_merged_eleme
     lengths = np.array([1.0, 10.0])
     seen = max(gauss_point_strains(lay, q, lengths, GX, k).max() for k in (0, 1))
     assert seen <= 0.0                                   # slack at every Gauss point
-    tp, ti = tether_parameters(TetherSettings())
-    tether = TetherParams(tp, ti, GX, gauss_legendre_01(5)[1])
+    tether = default_tether()
     zeros = np.zeros_like(q)
     new_lay, (capped, _, _), new_lengths = merge_winch_element(
         lay, (q, zeros, zeros), lengths, tether=tether, conserve_momentum=False,
@@ -229,12 +233,7 @@ def test_merging_a_uniformly_stretched_taut_tether_leaves_the_slopes():
     _, (capped, _, _), _ = merge_winch_element(lay, (q, zeros, zeros), lengths,
                                                conserve_momentum=False, max_strain=float(seen))
     assert np.array_equal(plain, capped)
-    from tss_common.scenario import TetherSettings
-    from tss_dynamics.element import tether_parameters
-    from tss_dynamics.kernel_inputs import TetherParams
-
-    tp, ti = tether_parameters(TetherSettings())
-    tether = TetherParams(tp, ti, GX, gauss_legendre_01(5)[1])
+    tether = default_tether()
     _, (relaxed, _, _), _ = merge_winch_element(lay, (q, zeros, zeros), lengths, tether=tether,
                                                 conserve_momentum=False, max_strain=float(seen),
                                                 relax=True)
