@@ -104,3 +104,45 @@ def test_bending_measure_is_regular_at_a_folded_slope_and_geometric_at_unit_stre
         _, ga, gb = _bending(a, b)
         assert ga[i] == pytest.approx(fd_a, abs=1e-8)
         assert gb[i] == pytest.approx(fd_b, abs=1e-8)
+
+
+# issue 12's reversal case: a pay-out to 45 m at 0.72 m/s, a reversal within 1.5 s that
+# snaps the tether (33 N), then a retrieval at 0.05 m/s into a heap (the subsatellite
+# drifts back to 2 m from the master, L - d up to 26 m of 36 m) and out to a last snap
+REVERSAL = {"end_time_s": 600.0,
+            "deployment": {"kind": "table",
+                           "table": [[0.0, 0.72], [48.7, 0.72], [50.24, -0.05], [600.0, -0.05]]}}
+
+
+def _reversal_record(model_name):
+    from tss_dynamics import runner
+    from tss_dynamics.models import make_model
+
+    sc = load_scenario("smoke", dict(REVERSAL, model=model_name))
+    model = make_model(sc)
+    rows = []
+    summary = runner.run(sc, model=model, on_snapshot=lambda s: rows.append(
+        (s.t, s.deployed_length - s.distance, float(np.max(s.axial_force, initial=0.0)))))
+    return summary, model, np.array(rows)
+
+
+def test_a_retrieval_into_a_heap_flies_as_the_lumped_model():
+    """The reversal case ran into a Newton failure at 241.9 s (30 m elements): a folded
+    winch element's Gauss point turning taut at 0.29 /s switches the damping force
+    ``c eps_dot`` = 570 N on within a strain of 1e-7.  A step that fails so at the
+    smallest step is taken once more without the damping (``AncfModel._undamped_step``,
+    physics.md §9).  Reference: the lumped model of the same case (beads and
+    tension-only springs, converged: 26.08 / 26.06 / 26.05 m of largest shortfall at
+    30 / 10 / 5 m beads): the largest shortfall within 1 %, the last snap within 3 s,
+    and no spurious heap force (a chord gate of the damping, tried instead, gave 1-90 N
+    in the heap)."""
+    ancf, model, a = _reversal_record("ancf")
+    lumped, _, b = _reversal_record("lumped")
+    assert ancf.success and lumped.success, (ancf.message, lumped.message)
+    assert a[-1, 0] == pytest.approx(600.0)
+    assert 0 < model.undamped_steps <= 10          # a last resort, a few steps of ~1e-5 s
+    assert a[:, 1].max() == pytest.approx(b[:, 1].max(), rel=0.01)
+    heap = (a[:, 0] > 100.0) & (a[:, 0] < 500.0)
+    assert a[heap, 2].max() < 0.1 and b[heap, 2].max() < 1e-3
+    last_snap = [r[(r[:, 0] > 500.0) & (r[:, 2] > 1.0), 0].min() for r in (a, b)]
+    assert abs(last_snap[0] - last_snap[1]) <= 3.0

@@ -51,6 +51,7 @@ counts elements with ``N = 0`` at one or more Gauss points.
 
 from __future__ import annotations
 
+import logging
 import math
 
 import numpy as np
@@ -70,7 +71,7 @@ from tss_dynamics.interface import (BodyState, Probe, Snapshot, SolverFailure, T
 from tss_dynamics.jit import njit
 from tss_dynamics.kernel_entry import assemble_system_entry, hht_steps_entry, plain
 from tss_dynamics.kernel_inputs import (ST_ITERS, ST_JACOBIANS, ST_PHI, ST_PIVOTED, ST_REJECTED,
-                                        ST_STEPS, STATUS_FAILED, STATUS_INSERT, STATUS_MERGE,
+                                        ST_STEPS, STATUS_FAILED, TP_C, STATUS_INSERT, STATUS_MERGE,
                                         STATUS_RETRIEVED, Controls, Factorisation, Field, State,
                                         System, TetherParams)
 from tss_dynamics.orbit import Orbit
@@ -81,6 +82,7 @@ from tss_dynamics.tether import (MIN_WINCH_LENGTH_M, Layout, chain_integrals, ch
                                  relax_slopes, split_winch_element, unstretch_slopes)
 
 _TIME_EPS = 1e-9
+LOG = logging.getLogger(__name__)
 _CTL_WINCH = Controls._fields.index("t_cmd")
 """Slot of the winch law ``(t_cmd, v_cmd, a_cmd)`` in :class:`~tss_dynamics.kernel_inputs.Controls`."""
 
@@ -234,6 +236,7 @@ class AncfModel(TetherModel):
         self.constraint_residual = 0.0
         self.insertions = 0
         self.merges = 0
+        self.undamped_steps = 0
         self._watch = None
         self._build_initial_state(v0)
 
@@ -453,40 +456,92 @@ class AncfModel(TetherModel):
         while t_end - self._t > _TIME_EPS:
             remaining = t_end - self._t
             h, n, nrun = ctl.plan(remaining)
-            t0 = self._t
-            ngp = self._ngp_state
-            state = (self.q, self.qd, self.qdd, self.fn, self.lengths, ngp)    # a plain State
-            status = hht_steps_entry(self._sys_plain, state, t0, h, nrun, self._ctl_plain,
-                                     self._fac_plain, self._stats)
-            done = int(self._stats[ST_STEPS])
-            self._t = t_end if done == n else t0 + done * h
-            self._v = velocity + acceleration * (self._t - t_cmd)
-            self.steps += done
-            self.newton_iterations += int(self._stats[ST_ITERS])
-            self.jacobian_evaluations += int(self._stats[ST_JACOBIANS])
-            self.pivoted_factorisations += int(self._stats[ST_PIVOTED])
-            self.rejected_steps += int(self._stats[ST_REJECTED])
-            self._stats[ST_ITERS] = self._stats[ST_JACOBIANS] = self._stats[ST_PIVOTED] = 0.0
-            self._stats[ST_REJECTED] = 0.0
-            if done:
-                self.constraint_residual = float(self._stats[ST_PHI])
+            status, done = self._steps(h, nrun, t_end if nrun == n else None, velocity,
+                                       acceleration, t_cmd)
             ctl.accepted(done)
             if status == STATUS_FAILED:
                 try:
                     ctl.failed(h)
                 except ValueError:
-                    raise SolverFailure(
-                        f"Newton did not converge (or a tether slope kept jumping) at "
-                        f"t = {self._t:.6g} s even with the step halved to {h:.3g} s "
-                        f"(integrator.min_step_s = {self.integrator.min_step} s)"
-                        + slack_clause(self.probe())) from None
-            elif status == STATUS_RETRIEVED:
+                    status = self._undamped_step(h, t_end if n - done == 1 else None,
+                                                 velocity, acceleration, t_cmd)
+            if status == STATUS_RETRIEVED:
                 raise SolverFailure(f"the tether is fully retrieved at t = {self._t:.6g} s "
                                     f"(deployed length {self.deployed_length:.4g} m)")
-            elif status in (STATUS_INSERT, STATUS_MERGE):
+            if status in (STATUS_INSERT, STATUS_MERGE):
                 self._remesh(status)
         if self._watch is not None:
             self._watch_now()
+
+    def _steps(self, h, nrun, t_last, velocity, acceleration, t_cmd) -> tuple[int, int]:
+        """Up to ``nrun`` HHT steps of ``h`` [s] from the current state (the kernel), and
+        the counters; ``t_last`` [s] is the time the last of them ends on (the period's
+        end, set exactly) or None.  Returns the kernel's status and the steps taken."""
+        t0 = self._t
+        ngp = self._ngp_state
+        state = (self.q, self.qd, self.qdd, self.fn, self.lengths, ngp)    # a plain State
+        status = hht_steps_entry(self._sys_plain, state, t0, h, nrun, self._ctl_plain,
+                                 self._fac_plain, self._stats)
+        done = int(self._stats[ST_STEPS])
+        self._t = t_last if (t_last is not None and done == nrun) else t0 + done * h
+        self._v = velocity + acceleration * (self._t - t_cmd)
+        self.steps += done
+        self.newton_iterations += int(self._stats[ST_ITERS])
+        self.jacobian_evaluations += int(self._stats[ST_JACOBIANS])
+        self.pivoted_factorisations += int(self._stats[ST_PIVOTED])
+        self.rejected_steps += int(self._stats[ST_REJECTED])
+        self._stats[ST_ITERS] = self._stats[ST_JACOBIANS] = self._stats[ST_PIVOTED] = 0.0
+        self._stats[ST_REJECTED] = 0.0
+        if done:
+            self.constraint_residual = float(self._stats[ST_PHI])
+        return status, done
+
+    def _undamped_step(self, h, t_last, velocity, acceleration, t_cmd) -> int:
+        """The last resort of a step that failed at the smallest step ``h`` [s]: the same
+        step once more with the tether's damping off (physics.md §9, "undamped rescue
+        steps").
+
+        Under the gated law a slack point that turns taut at a strain rate ``eps_dot``
+        switches ``c eps_dot`` on within a strain of ``slack_smoothing_strain``: in a
+        folded element of a heaped tether, hundreds of newtons that no step resolves,
+        while the same tether undamped flies on.  One step of ``integrator.min_step_s``
+        order without the damping gives up an impulse of at most ``c eps_dot h`` at those
+        points.  Counted in :attr:`undamped_steps`, with a warning at the first.
+
+        Returns
+        -------
+        int
+            The kernel's status after the step.
+
+        Raises
+        ------
+        SolverFailure
+            The undamped step failed too, or the tether has no damping to drop.
+        """
+        c = float(self._tp[TP_C])
+        status = STATUS_FAILED
+        if c > 0.0 and not self._ts.tension_ignored:
+            self._tp[TP_C] = 0.0        # in place: the kernels read this array
+            self._fac.jinfo[0] = 0.0    # the kept Jacobian holds the damping
+            try:
+                status, done = self._steps(h, 1, t_last, velocity, acceleration, t_cmd)
+            finally:
+                self._tp[TP_C] = c
+                self._fac.jinfo[0] = 0.0
+            if status != STATUS_FAILED:
+                self._control.accepted(done)
+                if self.undamped_steps == 0:
+                    LOG.warning("t = %.6g s: a step of %.3g s taken without the tether's damping, "
+                                "as a last resort (a slack point snapping taut switches c eps_dot "
+                                "on faster than any step resolves)", self._t, h)
+                self.undamped_steps += 1
+                return status
+        raise SolverFailure(
+            f"Newton did not converge (or a tether slope kept jumping) at "
+            f"t = {self._t:.6g} s even with the step halved to {h:.3g} s "
+            f"(integrator.min_step_s = {self.integrator.min_step} s)"
+            + (", nor without the tether's damping" if c > 0.0 else "")
+            + slack_clause(self.probe()))
 
     def snapshot(self) -> Snapshot:
         lay = self.layout
