@@ -10,7 +10,7 @@ import pytest
 from tss_common.scenario import load_scenario
 from tss_dynamics.models import MISSION_MODELS, make_model
 from tss_dynamics import cdr
-from tss_dynamics.ancf import peak_and_slack, watch_state
+from tss_dynamics.ancf_figures import peak_and_slack, watch_state
 from tss_dynamics.element import interpolate_node
 from tss_dynamics.warm import PATHS, load_kernels, warm_path
 

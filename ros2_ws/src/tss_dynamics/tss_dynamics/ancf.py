@@ -64,11 +64,11 @@ from tss_dynamics.banded import LDAB
 from tss_dynamics.body_kernels import BP_FORCE, BP_MEMORY
 from tss_dynamics.deployment import initial_pay_out_velocity
 from tss_dynamics.dispersion import disturbance_spans
+from tss_dynamics.ancf_figures import element_forces, peak_and_slack, watch_state
 from tss_dynamics.element import gauss_legendre_01, tether_parameters
 from tss_dynamics.integrator import HHTAlpha, controls
 from tss_dynamics.interface import (BodyState, Probe, Snapshot, SolverFailure, TetherModel,
                                     check_advance, relative_angles, slack_clause)
-from tss_dynamics.jit import njit
 from tss_dynamics.kernel_entry import assemble_system_entry, hht_steps_entry, plain
 from tss_dynamics.kernel_inputs import (ST_ITERS, ST_JACOBIANS, ST_PHI, ST_PIVOTED, ST_REJECTED,
                                         ST_STEPS, STATUS_FAILED, TP_C, STATUS_INSERT, STATUS_MERGE,
@@ -85,74 +85,6 @@ _TIME_EPS = 1e-9
 LOG = logging.getLogger(__name__)
 _CTL_WINCH = Controls._fields.index("t_cmd")
 """Slot of the winch law ``(t_cmd, v_cmd, a_cmd)`` in :class:`~tss_dynamics.kernel_inputs.Controls`."""
-
-
-@njit(cache=True)
-def _mean_force(ngp, k):
-    """Mean of element ``k``'s Gauss-point axial forces [N]."""
-    acc = 0.0
-    for j in range(ngp.shape[1]):
-        acc += ngp[k, j]
-    return acc / ngp.shape[1]
-
-
-@njit(cache=True)
-def element_forces(ngp, axial):
-    """Element axial forces, the mean of each element's Gauss-point forces, into ``axial``
-    [N]; returns the largest of them [N] and the number ``<= 0`` (slack, as
-    :func:`~tss_dynamics.interface.slack_count`)."""
-    peak = -np.inf
-    slack = 0
-    for k in range(ngp.shape[0]):
-        axial[k] = _mean_force(ngp, k)
-        peak = max(peak, axial[k])
-        slack += axial[k] <= 0.0
-    return peak, slack
-
-
-@njit(cache=True)
-def peak_and_slack(ngp):
-    """:func:`element_forces`' largest element force [N] and slack count without the
-    forces themselves (the same arithmetic, no array: the runner's per-period probe)."""
-    peak = -np.inf
-    slack = 0
-    for k in range(ngp.shape[0]):
-        axial = _mean_force(ngp, k)
-        peak = max(peak, axial)
-        slack += axial <= 0.0
-    return peak, slack
-
-
-WATCH_FIELDS = ("peak_tension", "peak_tension_time", "slack", "slack_events", "t",
-                "deployed_length", "distance")
-"""The entries of :meth:`AncfModel.watch`'s array."""
-
-
-@njit(cache=True)
-def watch_state(ngp, q, lengths, master, sub, t, w):
-    """Update a run's figures ``w`` (:data:`WATCH_FIELDS`) with the state at ``t`` [s]:
-    the largest element force seen [N] and when [s] (the first of equal ones), whether
-    an element is slack now (1, 0; -1 before the first state), the taut -> slack
-    transitions, and the time [s], deployed length [m] and satellite distance [m] of
-    this state; from the Gauss-point forces ``ngp`` [N] as :func:`peak_and_slack`."""
-    peak, slack = peak_and_slack(ngp)
-    if peak > w[0]:
-        w[0] = peak
-        w[1] = t
-    now = 1.0 if slack > 0 else 0.0
-    if w[2] == 0.0 and now == 1.0:
-        w[3] += 1.0
-    w[2] = now
-    w[4] = t
-    total = 0.0
-    for k in range(lengths.shape[0]):
-        total += lengths[k]
-    w[5] = total
-    d2 = 0.0
-    for i in range(3):
-        x = q[sub + i] - q[master + i]
-        d2 += x * x
-    w[6] = math.sqrt(d2)
 
 
 def _element_forces(ngp: np.ndarray) -> tuple[np.ndarray, float, int]:
@@ -581,7 +513,7 @@ class AncfModel(TetherModel):
         return Probe(self._t, float(self.lengths.sum()), _norm3(rel), peak, slack)
 
     def watch(self) -> np.ndarray:
-        """Keep a run's summary figures from now on: the array :data:`WATCH_FIELDS`,
+        """Keep a run's summary figures from now on: the array :data:`~tss_dynamics.ancf_figures.WATCH_FIELDS`,
         updated with the current state and at the end of every :meth:`advance` (one
         kernel call, no probe), the peak and slack as :meth:`probe` finds them; length
         and distance summed in the kernel (equal to the probe's to round-off)."""
