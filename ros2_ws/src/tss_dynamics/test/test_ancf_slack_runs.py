@@ -140,7 +140,9 @@ def test_a_retrieval_into_a_heap_flies_as_the_lumped_model():
     lumped, _, b = _reversal_record("lumped")
     assert ancf.success and lumped.success, (ancf.message, lumped.message)
     assert a[-1, 0] == pytest.approx(600.0)
-    assert 0 < model.undamped_steps <= 10          # a last resort, a few steps of ~1e-5 s
+    # a last resort, a few steps of ~1e-5 s (3 here; none under the stock Ubuntu numpy,
+    # scipy and numba, whose rounding flies the case past the failure by itself)
+    assert model.undamped_steps <= 10
     assert a[:, 1].max() == pytest.approx(b[:, 1].max(), rel=0.01)
     heap = (a[:, 0] > 100.0) & (a[:, 0] < 500.0)
     assert a[heap, 2].max() < 0.1 and b[heap, 2].max() < 1e-3
