@@ -18,7 +18,6 @@ after it closed its bag (a recorder that dies ends the launch too).
 """
 
 import signal
-import uuid
 
 from launch import LaunchDescription
 from launch.actions import DeclareLaunchArgument, EmitEvent, OpaqueFunction, RegisterEventHandler
@@ -41,9 +40,10 @@ def mission_nodes(context):
     """The mission's nodes, from the launch arguments (``OpaqueFunction`` body)."""
     from tss_bringup.mission import check_namespace, mission_setup, node_identity
     from tss_bringup.mission_nodes import EXECUTABLES, START_ORDER
+    from tss_common.ros import new_run_id
 
     args = {name: LaunchConfiguration(name).perform(context) for name in ARGUMENTS}
-    run_id = uuid.uuid4().hex[:12]
+    run_id = new_run_id()
     namespace = check_namespace(args["namespace"])
     _, _, stats, params = mission_setup(args["scenario"], args["bag"], objective=args["objective"],
                                         model=args["model"], run_id=run_id)

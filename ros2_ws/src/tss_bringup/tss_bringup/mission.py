@@ -36,7 +36,6 @@ import signal
 import subprocess
 import sys
 import time
-import uuid
 from datetime import datetime
 from pathlib import Path
 
@@ -48,7 +47,8 @@ from tss_bringup.mission_nodes import NODE_NAMES, NODES
 from tss_bringup.monitor import Monitor
 from tss_bringup.outcome import MissionError, judge, planned_final_length, preflight
 from tss_common import topics
-from tss_common.ros import FOREIGN_TRAFFIC_EXIT, STACK_DUMP_SIGNAL, ForeignTraffic, run_node_name
+from tss_common.ros import (FOREIGN_TRAFFIC_EXIT, STACK_DUMP_SIGNAL, ForeignTraffic, new_run_id,
+                            run_node_name)
 from tss_common.settings import SettingsError
 from tss_dynamics import cdr, dispersion
 from tss_dynamics.models import MISSION_MODELS
@@ -88,8 +88,11 @@ def _yaml_value(v) -> str:
 
 
 def write_params_file(path: Path, params: dict) -> Path:
-    """A ``--params-file`` for any node name (``/**``), values written verbatim."""
-    path.write_text(yaml.safe_dump({"/**": {"ros__parameters": dict(params)}}, default_flow_style=False))
+    """A ``--params-file`` for any node name (``/**``), values written verbatim: strings
+    double-quoted, as rcl's parser would otherwise read ``1e3`` or ``2024`` as numbers."""
+    lines = ["/**:", "  ros__parameters:"]
+    lines += [f"    {k}: {_yaml_value(v)}" for k, v in params.items()]
+    path.write_text("\n".join(lines) + "\n")
     return path
 
 
@@ -417,7 +420,7 @@ def run_mission(scenario_name: str, bag: Path, *, objective: str = "", model: st
     SettingsError, MissionError
         Before any node starts: a bad scenario, or a bag path in use.
     """
-    run_id = uuid.uuid4().hex[:12]
+    run_id = new_run_id()
     namespace = check_namespace(namespace)
     scenario, bag, stats, params = mission_setup(
         scenario_name, bag, objective=objective, model=model, timeout_s=timeout_s,

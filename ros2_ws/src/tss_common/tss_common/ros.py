@@ -56,6 +56,7 @@ import faulthandler
 import math
 import os
 import re
+import secrets
 import signal
 import sys
 import threading
@@ -219,6 +220,14 @@ _PR_SET_PDEATHSIG = 1
 UNKNOWN_NODE = "_NODE_NAME_UNKNOWN_"
 """What the graph names the node of an endpoint whose node information has not arrived
 (checked again at the next look)."""
+
+
+def new_run_id() -> str:
+    """A fresh mission run id: 12 lowercase hex digits that start with a letter other than
+    ``e``, so that no parameter parser reads it as a number (``55233222e300`` is a double
+    and ``123456789012`` an integer to rcl's YAML parser, which then refuses the string
+    parameter)."""
+    return secrets.choice("abcdf") + secrets.token_hex(6)[1:]
 
 
 def run_node_name(role: str, run_id: str) -> str:
