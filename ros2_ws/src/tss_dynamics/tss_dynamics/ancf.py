@@ -488,7 +488,8 @@ class AncfModel(TetherModel):
         rs = self.q[lay.sub:lay.sub + 3].copy()
         rel = rs - rm
         theta, phi_ang = relative_angles(rel)
-        arc = np.concatenate([[0.0], np.cumsum(self.lengths)])
+        arc = np.zeros(len(self.lengths) + 1)
+        np.cumsum(self.lengths, out=arc[1:])
         return Snapshot(
             t=self._t, model=self.name, deployed_length=self.deployed_length,
             deployment_velocity=self._v, distance=_norm3(rel),

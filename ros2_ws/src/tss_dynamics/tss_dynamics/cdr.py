@@ -135,8 +135,8 @@ def clock_ns(ns: int) -> bytes:
 
 class Template:
     """The bytes of one message with the places of its variable fields (a :class:`Writer`'s
-    marks): another message of the same layout (same sequence lengths and strings) is a
-    copy of these bytes and one array store per variable run, the same bytes the
+    marks): another message of the same layout (same sequence lengths and strings) is one
+    ``struct`` pack of the constant stretches and the new values, the same bytes the
     :class:`Writer` would write field by field.
 
     Parameters
@@ -145,29 +145,47 @@ class Template:
         Writes one message of the layout into the (marking) writer it is given.
     """
 
-    __slots__ = ("data", "floats", "ints")
+    __slots__ = ("data", "_struct", "_plan", "_tail")
 
     def __init__(self, write):
         marks: list = []
         w = Writer(marks)
         write(w)
         self.data = w.bytes()
-        self.floats = [(off // 8, off // 8 + count) for kind, off, count in marks if kind == "f"]
-        self.ints = [(off // 4, off // 4 + count) for kind, off, count in marks if kind == "i"]
+        fmt, plan, pos, done = ["<"], [], 0, 0
+        runs = {"f": 0, "i": 0}
+        for kind, off, count in marks:           # in writing order, which is offset order
+            start = off + len(HEAD)
+            const = self.data[pos:start] if start > pos else None
+            if const is not None:
+                fmt.append(f"{len(const)}s")
+                done += 1
+            fmt.append(f"{count}{'d' if kind == 'f' else 'I'}")
+            done += count
+            plan.append((const, kind == "f", runs[kind], done))
+            runs[kind] += 1
+            pos = start + count * (8 if kind == "f" else 4)
+        self._tail = self.data[pos:] if pos < len(self.data) else None
+        if self._tail is not None:
+            fmt.append(f"{len(self._tail)}s")
+        self._struct = struct.Struct("".join(fmt))
+        self._plan = tuple(plan)
 
     def fill(self, floats, ints) -> bytes:
-        """The message with ``floats`` (one sequence per ``float64`` run, in writing order)
-        and ``ints`` (one per varying ``uint32`` run) in place."""
-        buf = bytearray(self.data)
-        size = len(buf) - len(HEAD)
-        f64 = np.frombuffer(buf, "<f8", size // 8, len(HEAD))
-        for (a, b), v in zip(self.floats, floats, strict=True):
-            f64[a:b] = v
-        u32 = np.frombuffer(buf, "<u4", size // 4, len(HEAD))
-        for (a, b), v in zip(self.ints, ints, strict=True):
-            u32[a:b] = v
-        del f64, u32
-        return bytes(buf)
+        """The message with ``floats`` (one sequence or array per ``float64`` run, in
+        writing order) and ``ints`` (one sequence per varying ``uint32`` run) in place."""
+        args: list = []
+        for const, is_float, k, done in self._plan:
+            if const is not None:
+                args.append(const)
+            v = floats[k] if is_float else ints[k]
+            args.extend(v.ravel().tolist() if isinstance(v, np.ndarray) else v)
+            if len(args) != done:
+                raise ValueError(f"a {'float64' if is_float else 'uint32'} run of this layout "
+                                 f"has another length ({len(args) - done:+d} values)")
+        if self._tail is not None:
+            args.append(self._tail)
+        return self._struct.pack(*args)
 
 
 _TEMPLATES: dict = {}
@@ -189,8 +207,12 @@ def _stamp(ns: int) -> tuple[int, int]:
     return ns // 1_000_000_000, ns % 1_000_000_000
 
 
-def _flat(a) -> np.ndarray:
-    return np.asarray(a, dtype=float).reshape(-1)
+def _values(*parts) -> list:
+    """The float values of ``parts`` (arrays of any shape, or sequences), in order, as one list."""
+    out: list = []
+    for p in parts:
+        out.extend(np.asarray(p, dtype=float).ravel().tolist())
+    return out
 
 
 def write_winch_command(w: Writer, t: float, velocity: float, acceleration: float,
@@ -243,8 +265,9 @@ def tether_state(s) -> bytes:
     tpl = _template(key, lambda w: write_tether_state(w, s))
     return tpl.fill(((s.deployed_length, s.deployment_velocity, s.distance, s.in_plane_angle,
                       in_plane_angle_rate(s), s.out_of_plane_angle),
-                     _flat(s.node_positions), _flat(s.node_velocities), _flat(s.node_arc_length),
-                     _flat(s.axial_force), (s.tension_master, s.tension_subsatellite)),
+                     _values(s.node_positions), _values(s.node_velocities),
+                     _values(s.node_arc_length), _values(s.axial_force),
+                     (s.tension_master, s.tension_subsatellite)),
                     (_stamp(time_ns(s.t)), (int(s.slack_elements),)))
 
 
@@ -263,7 +286,7 @@ def tangent_quaternions(p: np.ndarray) -> np.ndarray:
     """
     p = np.ascontiguousarray(p, dtype=float)
     q = np.empty((len(p), 4))
-    _tangent_kernel()(p, q)
+    _tangent_kernel()(p, q, 0)
     return q
 
 
@@ -280,7 +303,8 @@ def _tangent_kernel():
     return _COMPILED["tangent"]
 
 
-def _tangent_quaternions(p, q):
+def _tangent_quaternions(p, q, c):
+    """Write node i's tangent quaternion into ``q[i, c:c + 4]``."""
     n = p.shape[0]
     for i in range(n):
         if n < 2:
@@ -289,21 +313,26 @@ def _tangent_quaternions(p, q):
             a, b = min(i + 1, n - 1), max(i - 1, 0)
             d0, d1, d2 = p[a, 0] - p[b, 0], p[a, 1] - p[b, 1], p[a, 2] - p[b, 2]
         norm = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
-        q[i, 0], q[i, 1], q[i, 2], q[i, 3] = 0.0, 0.0, 0.0, 1.0
+        q[i, c], q[i, c + 1], q[i, c + 2], q[i, c + 3] = 0.0, 0.0, 0.0, 1.0
         if norm == 0.0:
             continue
-        c = d0 / norm
-        if c < -1.0 + 1e-12:
-            q[i, 2], q[i, 3] = 1.0, 0.0
+        cos = d0 / norm
+        if cos < -1.0 + 1e-12:
+            q[i, c + 2], q[i, c + 3] = 1.0, 0.0
             continue
-        w = math.sqrt(0.5 * (1.0 + c))
+        w = math.sqrt(0.5 * (1.0 + cos))
         half = 0.5 / w
-        q[i, 1], q[i, 2], q[i, 3] = -(d2 / norm) * half, (d1 / norm) * half, w
+        q[i, c + 1], q[i, c + 2], q[i, c + 3] = -(d2 / norm) * half, (d1 / norm) * half, w
 
 
 def _pose_block(p: np.ndarray) -> np.ndarray:
     """``(n, 7)`` poses of the nodes at ``p``: position and tangent quaternion."""
-    return np.hstack([p, tangent_quaternions(p)]) if len(p) else np.zeros((0, 7))
+    p = np.ascontiguousarray(p, dtype=float)
+    out = np.empty((len(p), 7))
+    out[:, :3] = p
+    if len(p):
+        _tangent_kernel()(p, out, 3)
+    return out
 
 
 def write_node_poses(w: Writer, s) -> None:
@@ -317,7 +346,7 @@ def node_poses(s) -> bytes:
     """``geometry_msgs/PoseArray`` of the tether nodes (orientation along the tangent)."""
     p = np.asarray(s.node_positions, dtype=float)
     tpl = _template(("PoseArray", len(p)), lambda w: write_node_poses(w, s))
-    return tpl.fill((_pose_block(p).reshape(-1),), (_stamp(time_ns(s.t)),))
+    return tpl.fill((_pose_block(p),), (_stamp(time_ns(s.t)),))
 
 
 def _pose(w: Writer, position, q) -> None:
@@ -380,6 +409,7 @@ def write_markers(w: Writer, s, sizes: dict) -> None:
 
 _STRIP_POSE = ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0))
 _STRIP_SCALE = (0.5, 0.0, 0.0)
+_STRIP_POSE_VALUES = _STRIP_POSE[0] + _STRIP_POSE[1]
 
 
 def markers(s, sizes: dict) -> bytes:
@@ -390,13 +420,13 @@ def markers(s, sizes: dict) -> bytes:
     key = ("MarkerArray", len(s.node_positions), s.slack_elements > 0, m.name, b.name, sm, sb)
     tpl = _template(key, lambda w: write_markers(w, s, sizes))
     stamp = _stamp(time_ns(s.t))
-    return tpl.fill((_STRIP_POSE[0] + _STRIP_POSE[1], _STRIP_SCALE, _flat(s.node_positions),
+    return tpl.fill((_STRIP_POSE_VALUES, _STRIP_SCALE, _values(s.node_positions),
                      _pose_values(m), (sm, sm, sm), _NONE, _pose_values(b), (sb, sb, sb), _NONE),
                     (stamp, stamp, stamp))
 
 
-def _pose_values(b) -> np.ndarray:
-    return np.concatenate((_flat(b.position), _flat(b.orientation_xyzw)))
+def _pose_values(b) -> list:
+    return _values(b.position, b.orientation_xyzw)
 
 
 def write_satellite_state(w: Writer, t: float, b) -> None:
@@ -411,7 +441,7 @@ def write_satellite_state(w: Writer, t: float, b) -> None:
 def satellite_state(t: float, b) -> bytes:
     """``tss_msgs/SatelliteState`` of one :class:`~tss_dynamics.interface.BodyState`."""
     tpl = _template(("SatelliteState", b.name), lambda w: write_satellite_state(w, t, b))
-    return tpl.fill((_pose_values(b), np.concatenate((_flat(b.velocity), _flat(b.angular_velocity)))),
+    return tpl.fill((_pose_values(b), _values(b.velocity, b.angular_velocity)),
                     (_stamp(time_ns(t)),))
 
 

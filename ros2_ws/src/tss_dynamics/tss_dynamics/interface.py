@@ -205,10 +205,11 @@ def relative_angles(rel: np.ndarray) -> tuple[float, float]:
     (theta, phi) : tuple of float
         [rad]; both 0 for a zero vector.
     """
-    d = float(np.linalg.norm(rel))
+    x, y, z = np.asarray(rel, dtype=float).tolist()
+    d = math.sqrt(x * x + y * y + z * z)
     if d == 0.0:
         return 0.0, 0.0
-    return math.atan2(rel[0], rel[2]), math.asin(max(-1.0, min(1.0, rel[1] / d)))
+    return math.atan2(x, z), math.asin(max(-1.0, min(1.0, y / d)))
 
 
 def in_plane_angle_rate(snapshot: "Snapshot") -> float:
