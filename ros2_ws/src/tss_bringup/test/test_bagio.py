@@ -4,6 +4,10 @@ validation; damaged bags must be reported clearly and be recoverable."""
 
 import math
 import shutil
+import signal
+import subprocess
+import sys
+import time
 
 import pytest
 
@@ -13,8 +17,9 @@ from rosgraph_msgs.msg import Clock
 from rclpy.serialization import serialize_message
 from tss_msgs.msg import DeploymentProfile, SatelliteState, TetherState
 
-from tss_bringup.bagio import (BagError, BagWriter, bag_topics, iter_raw_messages, read_messages,
-                               read_messages_mcap, recover_bag)
+from tss_bringup.bag_process import BATCH, BagWriterProcess
+from tss_bringup.bagio import (BagError, BagWriter, bag_topics, custom_data, iter_raw_messages,
+                               read_messages, read_messages_mcap, recover_bag)
 
 serialize = serialize_message
 
@@ -68,10 +73,10 @@ def profile():
 N = 300
 
 
-@pytest.fixture
-def bag(tmp_path):
-    path = tmp_path / "roundtrip"
-    with BagWriter(path, chunk_size=4096) as w:
+def write_roundtrip(path, writer=BagWriter):
+    """The round-trip bag: every type the missions record, N instants."""
+    w = writer(path, chunk_size=4096)
+    try:
         w.add_topic("/tss/tether/state", "tss_msgs/msg/TetherState")
         w.add_topic("/tss/subsatellite/state", "tss_msgs/msg/SatelliteState")
         w.add_topic("/tss/plan", "tss_msgs/msg/DeploymentProfile", latched=True)
@@ -87,7 +92,14 @@ def bag(tmp_path):
             pa.header.frame_id = "orbital"
             pa.poses = [Pose() for _ in range(3)]
             w.write("/tss/tether/nodes", t, serialize(pa))
+    finally:
+        w.close()
     return path
+
+
+@pytest.fixture(params=[BagWriter, BagWriterProcess], ids=["in-process", "child-process"])
+def bag(tmp_path, request):
+    return write_roundtrip(tmp_path / "roundtrip", request.param)
 
 
 def _check_tether(got, i):
@@ -311,3 +323,51 @@ def test_the_file_order_reader_returns_what_the_mcap_reader_does(bag, tmp_path):
         next(damaged.glob("*.mcap")).write_bytes(cut)
         with pytest.raises(BagError, match="cannot be read"):
             list(iter_raw_messages(damaged, log_time_order=False))
+
+
+def test_the_child_process_writes_the_in_process_bag_byte_for_byte(tmp_path):
+    """BagWriterProcess makes the same calls on a BagWriter of its own: the same file."""
+    a = write_roundtrip(tmp_path / "in" / "b", BagWriter)
+    b = write_roundtrip(tmp_path / "child" / "b", BagWriterProcess)
+    assert (b / "b_0.mcap").read_bytes() == (a / "b_0.mcap").read_bytes()
+    assert (b / "metadata.yaml").read_text() == (a / "metadata.yaml").read_text()
+
+
+def test_the_child_process_reports_its_errors_and_keeps_the_bag(bag, tmp_path):
+    with pytest.raises(BagError, match="not empty"):
+        BagWriterProcess(bag)                  # refused at once, as in process
+    w = BagWriterProcess(tmp_path / "x", custom_data={"scenario": "s"})
+    w.add_topic("/clock", "rosgraph_msgs/msg/Clock")
+    with pytest.raises(BagError, match="add_topic"):
+        w.write("/nope", 0, b"")
+    for i in range(3):
+        w.write("/clock", i, serialize(Clock(clock=Time(sec=i))))
+    w.add_topic("/bad", "tss_msgs/msg/Nope")   # the child's BagWriter refuses it
+    w.custom_data["model"] = "m"
+    with pytest.raises(BagError, match="unknown message type"):
+        w.close()
+    assert [m.log_time_ns for m in read_messages(tmp_path / "x")] == [0, 1, 2]
+    assert custom_data(tmp_path / "x") == {"scenario": "s"}   # as it stood before the error
+
+
+def test_a_killed_parent_leaves_a_readable_bag(tmp_path):
+    """The child finishes the bag with everything it received when its parent dies."""
+    script = f"""
+import os, signal
+from rosgraph_msgs.msg import Clock
+from rclpy.serialization import serialize_message
+from tss_bringup.bag_process import BATCH, BagWriterProcess
+w = BagWriterProcess({str(tmp_path / 'k')!r}, custom_data={{"scenario": "killed"}})
+w.add_topic("/clock", "rosgraph_msgs/msg/Clock")
+for i in range(3 * BATCH + 5):
+    w.write("/clock", i, serialize_message(Clock()))
+os.kill(os.getpid(), signal.SIGKILL)
+"""
+    proc = subprocess.run([sys.executable, "-c", script], timeout=60)
+    assert proc.returncode == -signal.SIGKILL
+    deadline = time.monotonic() + 30
+    while not (tmp_path / "k" / "metadata.yaml").exists() and time.monotonic() < deadline:
+        time.sleep(0.05)
+    got = [m.log_time_ns for m in read_messages_mcap(tmp_path / "k")]
+    assert got == list(range(len(got))) and 3 * BATCH - 4 <= len(got) < 3 * BATCH + 5
+    assert custom_data(tmp_path / "k") == {"scenario": "killed"}

@@ -135,6 +135,13 @@ class _Topic:
     count: int = 0
 
 
+def check_new_bag_dir(path: Path) -> None:
+    """Create the bag directory ``path``, refusing one that exists and is not empty."""
+    if path.exists() and any(path.iterdir()):
+        raise BagError(f"bag directory {path} exists and is not empty; choose a new name")
+    path.mkdir(parents=True, exist_ok=True)
+
+
 class BagWriter:
     """Write a rosbag2 MCAP bag from serialized messages.
 
@@ -150,9 +157,7 @@ class BagWriter:
 
     def __init__(self, path, *, chunk_size: int = 256 * 1024, custom_data: dict | None = None):
         self.path = Path(path)
-        if self.path.exists() and any(self.path.iterdir()):
-            raise BagError(f"bag directory {self.path} exists and is not empty; choose a new name")
-        self.path.mkdir(parents=True, exist_ok=True)
+        check_new_bag_dir(self.path)
         self.mcap_path = self.path / f"{self.path.name}_0.mcap"
         self._file = open(self.mcap_path, "wb")
         self._writer = Writer(self._file, chunk_size=chunk_size, compression=CompressionType.ZSTD,

@@ -9,7 +9,8 @@ encoded from the snapshot arrays by :mod:`tss_dynamics.cdr`, the bytes the dynam
 node publishes; the winch commands go one message per horizon of
 ``winch.horizon_s`` of control periods and ``/clock`` at every horizon start and
 state instant (:mod:`tss_dynamics.horizon`), as on the ROS graph; log time =
-simulation time.
+simulation time.  The bag is written by a child process
+(:class:`~tss_bringup.bag_process.BagWriterProcess`), beside the simulation.
 """
 
 from __future__ import annotations
@@ -25,7 +26,7 @@ import numpy as np
 
 from rclpy.serialization import serialize_message
 
-from tss_bringup.bagio import BagWriter
+from tss_bringup.bag_process import BagWriterProcess
 from tss_bringup.planning import make_law, replanner, resolve_deployment
 from tss_bringup.progress import Progress
 from tss_common import ros
@@ -91,9 +92,9 @@ def simulate(scenario, bag_path: Path, model_name: str | None = None, end_time: 
     scenario, plan_msg = resolve_deployment(scenario, bag_path.parent / f"{bag_path.name}-plan.csv")
     scenario = dataclasses.replace(scenario, model=model_name)
     law = make_law(scenario)
-    writer = BagWriter(bag_path, custom_data={"scenario": scenario.name, "model": model_name,
-                                              "producer": "tss simulate",
-                                              **dispersion.custom_data(scenario, law.velocity(0.0))})
+    writer = BagWriterProcess(bag_path, custom_data={"scenario": scenario.name, "model": model_name,
+                                                     "producer": "tss simulate",
+                                                     **dispersion.custom_data(scenario, law.velocity(0.0))})
     try:
         for topic, msgtype in ros.TOPICS.items():
             if topic == ros.PLAN and plan_msg is None:
