@@ -489,7 +489,7 @@ class AncfModel(TetherModel):
         rel = rs - rm
         theta, phi_ang = relative_angles(rel)
         arc = np.zeros(len(self.lengths) + 1)
-        np.cumsum(self.lengths, out=arc[1:])
+        self.lengths.cumsum(out=arc[1:])
         return Snapshot(
             t=self._t, model=self.name, deployed_length=self.deployed_length,
             deployment_velocity=self._v, distance=_norm3(rel),
