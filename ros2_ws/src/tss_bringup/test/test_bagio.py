@@ -18,6 +18,7 @@ from rclpy.serialization import serialize_message
 from tss_msgs.msg import DeploymentProfile, SatelliteState, TetherState
 
 from tss_bringup.bag_process import BATCH, BagWriterProcess
+from tss_common import topics as ros_topics
 from tss_bringup.bagio import (BagError, BagWriter, bag_topics, custom_data, iter_raw_messages,
                                read_messages, read_messages_mcap, recover_bag)
 
@@ -333,6 +334,36 @@ def test_the_child_process_writes_the_in_process_bag_byte_for_byte(tmp_path):
     assert (b / "metadata.yaml").read_text() == (a / "metadata.yaml").read_text()
 
 
+def test_snapshots_written_by_the_child_are_the_dynamics_node_bytes(tmp_path):
+    """write_snapshot: the child encodes the packed snapshots into the messages
+    cdr.snapshot_messages gives in process (what the dynamics node publishes): the same file."""
+    from tss_dynamics import cdr, convert
+    from tss_dynamics.models import make_model
+    from tss_common.scenario import load_scenario
+
+    model = make_model(load_scenario("smoke"), "ancf", initial_velocity=0.72)
+    snaps = []
+    for t in (1.0, 2.0, 3.0):
+        model.advance(t, 0.72, 0.0)
+        snaps.append(model.snapshot())
+    sizes = convert.SATELLITE_MARKER_SIZE_M
+    for name, writer in (("by-hand", BagWriter), ("in", BagWriter), ("child", BagWriterProcess)):
+        w = writer(tmp_path / name / "s")
+        for topic in cdr.SNAPSHOT_TOPICS:
+            w.add_topic(topic, ros_topics.TOPICS[topic])
+        for snap in snaps:
+            ns = int(snap.t * 1e9)
+            if name == "by-hand":
+                for topic, data in cdr.snapshot_messages(snap, sizes):
+                    w.write(topic, ns, data)
+            else:
+                w.write_snapshot(ns, snap, sizes)
+        w.close()
+        assert w.counts == {t: 3 for t in cdr.SNAPSHOT_TOPICS}
+    files = {name: (tmp_path / name / "s" / "s_0.mcap").read_bytes() for name in ("by-hand", "in", "child")}
+    assert files["child"] == files["in"] == files["by-hand"]
+
+
 def test_the_child_process_reports_its_errors_and_keeps_the_bag(bag, tmp_path):
     with pytest.raises(BagError, match="not empty"):
         BagWriterProcess(bag)                  # refused at once, as in process
@@ -353,7 +384,7 @@ def test_the_child_process_reports_its_errors_and_keeps_the_bag(bag, tmp_path):
 def test_a_killed_parent_leaves_a_readable_bag(tmp_path):
     """The child finishes the bag with everything it received when its parent dies."""
     script = f"""
-import os, signal
+import os, signal, time
 from rosgraph_msgs.msg import Clock
 from rclpy.serialization import serialize_message
 from tss_bringup.bag_process import BATCH, BagWriterProcess
@@ -361,6 +392,9 @@ w = BagWriterProcess({str(tmp_path / 'k')!r}, custom_data={{"scenario": "killed"
 w.add_topic("/clock", "rosgraph_msgs/msg/Clock")
 for i in range(3 * BATCH + 5):
     w.write("/clock", i, serialize_message(Clock()))
+while not w._batches.empty():   # the full batches are in the pipe, not the last calls
+    time.sleep(0.01)
+time.sleep(0.2)
 os.kill(os.getpid(), signal.SIGKILL)
 """
     proc = subprocess.run([sys.executable, "-c", script], timeout=60)
@@ -369,5 +403,5 @@ os.kill(os.getpid(), signal.SIGKILL)
     while not (tmp_path / "k" / "metadata.yaml").exists() and time.monotonic() < deadline:
         time.sleep(0.05)
     got = [m.log_time_ns for m in read_messages_mcap(tmp_path / "k")]
-    assert got == list(range(len(got))) and 3 * BATCH - 4 <= len(got) < 3 * BATCH + 5
+    assert got == list(range(len(got))) and 3 * BATCH - 2 <= len(got) < 3 * BATCH + 5   # the queued tail is lost
     assert custom_data(tmp_path / "k") == {"scenario": "killed"}

@@ -7,6 +7,8 @@ and on edge cases (a tangent along -x, a zero tangent, one node, a slack tether)
 
 from __future__ import annotations
 
+import pickle
+
 import numpy as np
 import pytest
 from rclpy.serialization import deserialize_message, serialize_message
@@ -119,3 +121,27 @@ def test_summary_scalars_read_back_from_rclpy_serialisation(n):
     assert cdr.leading_time_ns(serialize_message(clock)) == (2**31 - 1 - n) * 10**9 + 999_999_999 - n
     with pytest.raises(ValueError, match="not plain CDR"):
         cdr.tether_state_figures(b"\x00\x07\x00\x00" + serialize_message(msg)[4:])
+
+
+def test_a_packed_snapshot_unpacks_bit_for_bit():
+    """pack_snapshot / unpack_snapshot (how simulate hands snapshots to its bag process)
+    give back every field, arrays bit for bit (NaN and -0.0 too), and the same messages."""
+    from tss_dynamics.interface import pack_snapshot, unpack_snapshot
+
+    sc = load_scenario("smoke")
+    m = make_model(sc, "ancf", initial_velocity=0.72)
+    m.advance(20.0, 0.72, -0.72 / 250.0)
+    line = np.array([[0.0, 0.0, 0.0], [-1.0, 0.0, float("nan")], [-0.0, 1e-300, 2.0]])
+    for snap in (m.snapshot(), synthetic(line, slack=2), synthetic(np.zeros((0, 3)))):
+        back = unpack_snapshot(pickle.loads(pickle.dumps(pack_snapshot(snap))))
+        for name, want in vars(snap).items():
+            got = getattr(back, name)
+            pairs = ([(getattr(got, k), v) for k, v in vars(want).items()]
+                     if isinstance(want, BodyState) else [(got, want)])
+            for g, w in pairs:
+                if isinstance(w, np.ndarray):
+                    assert g.shape == w.shape and g.tobytes() == np.asarray(w, float).tobytes(), name
+                else:
+                    assert g == w and type(g) is type(w), name
+        sizes = convert.SATELLITE_MARKER_SIZE_M
+        assert cdr.snapshot_messages(back, sizes) == cdr.snapshot_messages(snap, sizes)

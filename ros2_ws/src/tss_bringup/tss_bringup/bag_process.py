@@ -2,12 +2,13 @@
 overlaps the simulation instead of adding to it.
 
 The ``mcap`` writer's per-message Python work (about 20 us a message, seven messages
-per output instant of a default run) is the largest single cost ``./tss simulate`` adds
-to the core.  :class:`BagWriterProcess` takes the same calls as a ``BagWriter``
-(:meth:`add_topic`, :meth:`write`, ``custom_data``, :meth:`close`, ``counts``), queues
-them and sends them in batches through a pipe to ``python -m tss_bringup.bag_process``,
-which makes the same calls, in the same order, on a ``BagWriter`` of its own: the bag
-is the one the parent would have written itself, byte for byte.
+per output instant of a default run) and the state messages' CDR were the largest
+costs ``./tss simulate`` added to the core.  :class:`BagWriterProcess` takes the same
+calls as a ``BagWriter`` (:meth:`add_topic`, :meth:`write`, :meth:`write_snapshot`,
+``custom_data``, :meth:`close`, ``counts``), queues them and sends them in batches
+through a pipe to ``python -m tss_bringup.bag_process``, which makes the same calls, in
+the same order, on a ``BagWriter`` of its own: the bag is the one the parent would have
+written itself, byte for byte.
 
 Failures:
 
@@ -16,7 +17,8 @@ Failures:
   :class:`~tss_bringup.bagio.BagError` at the parent's next write or at :meth:`close`,
   with the child's message; the child still closes what it wrote;
 - a parent that dies without closing leaves the child to finish the bag with everything
-  it received (an end of input is a close), so the bag is readable;
+  it received (an end of input is a close), so the bag is readable (what the parent
+  still held is lost);
 - the child ignores SIGINT: a Ctrl-C reaches the parent, whose ``finally`` closes the bag.
 """
 
@@ -24,16 +26,23 @@ from __future__ import annotations
 
 import os
 import pickle
+import queue
 import select
 import signal
 import subprocess
 import sys
+import threading
 from pathlib import Path
 
 from tss_bringup.bagio import BagError, BagWriter, check_new_bag_dir
+from tss_dynamics import cdr
+from tss_dynamics.interface import pack_snapshot, unpack_snapshot
 
 BATCH = 256
 """Calls queued before a batch goes to the child (a default run's batch is ~200 kB)."""
+MAX_BATCHES = 64
+"""Batches the parent holds for the child before a write waits (the child starts, imports
+and loads its kernels for a second or two while the simulation is already running)."""
 
 
 class BagWriterProcess:
@@ -59,9 +68,13 @@ class BagWriterProcess:
         self._queue: list = []
         self._error: str | None = None
         self._replied = False
+        self._pipe_gone = False
         self.closed = False
         self._proc = subprocess.Popen([sys.executable, "-m", __name__], stdin=subprocess.PIPE,
                                       stdout=subprocess.PIPE, env=os.environ.copy())
+        self._batches: queue.Queue = queue.Queue(MAX_BATCHES)
+        self._pump = threading.Thread(target=self._pump_batches, name="bag-pipe", daemon=True)
+        self._pump.start()
         self._call("__init__", str(self.path), chunk_size, dict(self.custom_data))
         self._send()
 
@@ -82,6 +95,21 @@ class BagWriterProcess:
         if len(self._queue) >= BATCH:
             self._send()
 
+    def write_snapshot(self, log_time_ns: int, snapshot, sizes: dict) -> None:
+        """As :meth:`BagWriter.write_snapshot <tss_bringup.bagio.BagWriter.write_snapshot>`:
+        the snapshot goes packed (:func:`~tss_dynamics.interface.pack_snapshot`) and the
+        child encodes its messages, so that their CDR overlaps the simulation too."""
+        if self.closed:
+            raise BagError(f"bag {self.path} is closed")
+        missing = [t for t in cdr.SNAPSHOT_TOPICS if t not in self._counts]
+        if missing:
+            raise BagError(f"topics {missing} were not declared with add_topic()")
+        self._queue.append(("snapshot", (int(log_time_ns), pack_snapshot(snapshot), sizes)))
+        for topic in cdr.SNAPSHOT_TOPICS:
+            self._counts[topic] += 1
+        if len(self._queue) >= BATCH:
+            self._send()
+
     @property
     def counts(self) -> dict[str, int]:
         """Messages written per topic."""
@@ -98,10 +126,8 @@ class BagWriterProcess:
             self._send()
         except BagError:
             pass                          # kept in self._error
-        try:
-            self._proc.stdin.close()
-        except OSError:
-            pass
+        self._batches.put(None)           # the pump sends what is left, then closes the pipe
+        self._pump.join()
         reply = self._take_reply(block=True)
         self._proc.stdout.close()
         self._proc.wait()
@@ -118,17 +144,32 @@ class BagWriterProcess:
         self._queue.append((name, args))
 
     def _send(self) -> None:
+        """Hand the queued calls to the pump thread; raise the child's error if there is one."""
         batch, self._queue = self._queue, []
         self._take_reply(block=False)
-        if self._error is None:
-            try:
-                pickle.dump(batch, self._proc.stdin, protocol=pickle.HIGHEST_PROTOCOL)
-                self._proc.stdin.flush()
-            except OSError:
-                self._take_reply(block=True)
-                self._error = self._error or f"the bag writer process for {self.path} has gone"
+        if self._pipe_gone and self._error is None:
+            self._take_reply(block=True)
+            self._error = self._error or f"the bag writer process for {self.path} has gone"
         if self._error:
             raise BagError(self._error)
+        self._batches.put(batch)
+
+    def _pump_batches(self) -> None:
+        """The pump thread: pickle each batch into the child's pipe (the writes release
+        the GIL, so the simulation goes on while the child reads); close the pipe at the end."""
+        stdin = self._proc.stdin
+        while (batch := self._batches.get()) is not None:
+            if self._pipe_gone:
+                continue
+            try:
+                pickle.dump(batch, stdin, protocol=pickle.HIGHEST_PROTOCOL)
+                stdin.flush()
+            except OSError:
+                self._pipe_gone = True
+        try:
+            stdin.close()
+        except OSError:
+            pass
 
     def _take_reply(self, block: bool) -> dict | None:
         """Read the child's reply if there is one (or wait for it): an ``error`` is kept."""
@@ -160,6 +201,8 @@ def serve(inp, out) -> int:
             for name, args in batch:
                 if name == "write":
                     writer.write(*args)
+                elif name == "snapshot":
+                    writer.write_snapshot(args[0], unpack_snapshot(args[1]), args[2])
                 elif name == "add_topic":
                     writer.add_topic(args[0], args[1], **args[2])
                 elif name == "__init__":

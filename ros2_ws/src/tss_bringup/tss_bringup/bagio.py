@@ -34,6 +34,7 @@ from rosbags.rosbag2.metadata import dump_qos_v9, parse_qos
 from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 
 from tss_bringup.bagscan import file_order_messages, scan_mcap
+from tss_dynamics import cdr
 from tss_bringup.msgdefs import DefinitionNotFound, message_definition, share_dirs, type_hash
 
 MSG_PACKAGES = ("tss_msgs",)
@@ -255,6 +256,13 @@ class BagWriter:
             self.start_ns = log_time_ns
         if log_time_ns > self.end_ns:
             self.end_ns = log_time_ns
+
+    def write_snapshot(self, log_time_ns: int, snapshot, sizes: dict) -> None:
+        """Append the state messages of one model snapshot (:func:`tss_dynamics.cdr.snapshot_messages`,
+        the bytes the dynamics node publishes; ``sizes``: satellite marker edge per body
+        name [m]) at ``log_time_ns``."""
+        for topic, data in cdr.snapshot_messages(snapshot, sizes):
+            self.write(topic, log_time_ns, data)
 
     def write_message(self, topic: str, log_time_ns: int, msg: Any) -> None:
         """Serialize a rosbags message object with the typestore and append it."""

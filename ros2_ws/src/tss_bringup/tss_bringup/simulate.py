@@ -119,8 +119,7 @@ def simulate(scenario, bag_path: Path, model_name: str | None = None, end_time: 
 
         def on_snapshot(snap):
             ns = convert.time_ns(snap.t)
-            for topic, data in cdr.snapshot_messages(snap, sizes):
-                writer.write(topic, ns, data)
+            writer.write_snapshot(ns, snap, sizes)
             write_clock(ns)
 
         def on_replan(t, new_law):  # published on /tss/plan as the winch node does

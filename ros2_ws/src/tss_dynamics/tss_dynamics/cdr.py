@@ -445,8 +445,14 @@ def satellite_state(t: float, b) -> bytes:
                     (_stamp(time_ns(t)),))
 
 
+SNAPSHOT_TOPICS = (topics.TETHER_STATE, topics.TETHER_NODES, topics.TETHER_MARKERS,
+                   topics.MASTER_STATE, topics.SUBSATELLITE_STATE)
+"""The topics of :func:`snapshot_messages`, in its order."""
+
+
 def snapshot_messages(s, sizes: dict) -> list[tuple[str, bytes]]:
-    """(topic, CDR bytes) for one snapshot, in the order of :func:`convert.snapshot_messages`."""
+    """(topic, CDR bytes) for one snapshot, in the order of :func:`convert.snapshot_messages`
+    (:data:`SNAPSHOT_TOPICS`)."""
     return [
         (topics.TETHER_STATE, tether_state(s)),
         (topics.TETHER_NODES, node_poses(s)),

@@ -106,6 +106,39 @@ class Snapshot:
     constraint_residual: float = 0.0
 
 
+def _packed_array(a) -> tuple:
+    a = np.ascontiguousarray(a, dtype=float)
+    return a.shape, a.tobytes()
+
+
+def _unpacked_array(packed: tuple) -> np.ndarray:
+    shape, data = packed
+    return np.frombuffer(data, dtype=float).reshape(shape).copy()
+
+
+def _packed_body(b: BodyState) -> tuple:
+    return (b.name, _packed_array(b.position), _packed_array(b.velocity),
+            _packed_array(b.orientation_xyzw), _packed_array(b.angular_velocity))
+
+
+def pack_snapshot(s: Snapshot) -> tuple:
+    """A :class:`Snapshot` as a tuple of scalars, strings and bytes (its arrays as float64
+    bytes and shapes), which pickles about ten times faster than the dataclass and its
+    arrays do; :func:`unpack_snapshot` gives the snapshot back, equal bit for bit."""
+    return (s.t, s.model, s.deployed_length, s.deployment_velocity, s.distance,
+            s.in_plane_angle, s.out_of_plane_angle, _packed_array(s.node_positions),
+            _packed_array(s.node_velocities), _packed_array(s.node_arc_length),
+            _packed_array(s.axial_force), s.tension_master, s.tension_subsatellite,
+            s.slack_elements, _packed_body(s.master), _packed_body(s.subsatellite),
+            s.newton_iterations, s.constraint_residual)
+
+
+def unpack_snapshot(p: tuple) -> Snapshot:
+    """The :class:`Snapshot` of a :func:`pack_snapshot` tuple."""
+    bodies = [BodyState(b[0], *(_unpacked_array(a) for a in b[1:])) for b in p[14:16]]
+    return Snapshot(*p[:7], *(_unpacked_array(a) for a in p[7:11]), *p[11:14], *bodies, *p[16:])
+
+
 @dataclass(frozen=True)
 class Probe:
     """The few figures of a state the runner samples at every control period.
