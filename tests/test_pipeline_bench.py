@@ -25,6 +25,8 @@ def test_pipeline_walls_and_ratios(module_domain):
     assert res["simulate_ratio"] == pytest.approx(res["simulate_s"] / res["core_s"], rel=1e-12)
     assert res["mission_ratio"] == pytest.approx(res["mission_s"] / res["core_s"], rel=1e-12)
     assert res["mission_cpu_ratio"] == pytest.approx(res["mission_cpu_s"] / res["core_cpu_s"], rel=1e-12)
+    assert 0.0 < res["simulate_model_s"] < res["simulate_s"]   # the model's share of simulate
+    assert res["simulate_model_ratio"] == pytest.approx(res["simulate_s"] / res["simulate_model_s"], rel=1e-12)
     assert res["mission_cpu_s"] > 0.0  # the node processes are counted
     cpu = res["mission_node_cpu_s"]    # each node's own figure, within the mission's total
     assert set(cpu) == {"dynamics", "winch", "recorder"} and min(cpu.values()) > 0.0, cpu

@@ -46,18 +46,9 @@ and loads its kernels for a second or two while the simulation is already runnin
 
 
 class BagWriterProcess:
-    """Write a bag through a child process; the arguments are :class:`~tss_bringup.bagio.BagWriter`'s.
-
-    Parameters
-    ----------
-    path : str or Path
-        Bag directory to create; it must not exist yet (or be empty).
-    chunk_size : int
-        Uncompressed chunk size [bytes].
-    custom_data : dict, optional
-        ``custom_data`` of ``metadata.yaml``; the parent's dict (``self.custom_data``), as
-        it stands at :meth:`close`, is what the bag gets.
-    """
+    """Write a bag through a child process; the arguments are :class:`~tss_bringup.bagio.BagWriter`'s
+    (``path``, ``chunk_size``, ``custom_data``). ``custom_data`` is the parent's dict, as it
+    stands at :meth:`close`."""
 
     def __init__(self, path, *, chunk_size: int = 256 * 1024, custom_data: dict | None = None):
         self.path = Path(path)

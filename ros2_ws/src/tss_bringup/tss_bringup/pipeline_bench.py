@@ -115,6 +115,8 @@ def pipeline(name: str = "default", end_time: float | None = None, domain_id: in
         ``scenario``, ``core_s``, ``simulate_s``, ``mission_s`` [s], ``simulate_ratio``,
         ``mission_ratio`` [-], ``elements`` (at the end), ``sim_seconds`` [s],
         ``plan_s`` [s], the CPU seconds ``*_cpu_s`` and ratios ``*_cpu_ratio``,
+        ``simulate_model_s`` (the wall ``simulate`` spent in the model's ``advance``) and
+        ``simulate_model_ratio`` (``simulate_s`` over it),
         ``mission_stepping_s`` (the dynamics node's wall from its first to its last
         period) and ``mission_dynamics_cpu_s`` [s], ``mission_node_cpu_s`` (the CPU seconds
         of the dynamics, winch and recorder processes, from their statistics files; the
@@ -137,6 +139,7 @@ def pipeline(name: str = "default", end_time: float | None = None, domain_id: in
         t0, c0 = time.perf_counter(), _cpu()
         sim = simulate(scenario, work / "simulate")
         out["simulate_s"], out["simulate_cpu_s"] = time.perf_counter() - t0, _cpu() - c0
+        out["simulate_model_s"] = float(sim["model_wall_s"])
         t0, c0 = time.perf_counter(), _cpu()
         mis = run_mission(str(path), work / "mission", domain_id=domain_id, show_progress=False)
         out["mission_s"], out["mission_cpu_s"] = time.perf_counter() - t0, _cpu() - c0
@@ -146,6 +149,7 @@ def pipeline(name: str = "default", end_time: float | None = None, domain_id: in
     out["simulate_ratio"] = out["simulate_s"] / out["core_s"]
     out["mission_ratio"] = out["mission_s"] / out["core_s"]
     out["simulate_cpu_ratio"] = out["simulate_cpu_s"] / out["core_cpu_s"]
+    out["simulate_model_ratio"] = out["simulate_s"] / out["simulate_model_s"]
     out["mission_cpu_ratio"] = out["mission_cpu_s"] / out["core_cpu_s"]
     nodes = mis.get("nodes", {})
     dyn = nodes.get("dynamics", {})
@@ -172,6 +176,9 @@ def table(res: dict) -> str:
         head += "; load average " + " / ".join(f"{x:.1f}" for x in res["load_average"]) + " (1, 5, 15 min)"
     lines = [head, f"  {'path':10s} {'wall [s]':>10s} {'x core':>8s} {'CPU [s]':>10s} {'x core':>8s}"]
     lines += [f"  {n:10s} {w:10.2f} {r:8.2f} {c:10.2f} {rc:8.2f}" for n, w, r, c, rc in rows]
+    lines.append(f"  simulate: the model advanced for {res['simulate_model_s']:.2f} s of its {res['simulate_s']:.2f} s "
+                 f"wall ({res['simulate_model_ratio']:.2f} x: what the outputs and commands add, measured in "
+                 f"the same run, so the host's speed cancels)")
     lines.append(f"  mission: the dynamics node stepped for {res['mission_stepping_s']:.2f} s wall "
                  f"({res['mission_stepping_s'] / res['core_s']:.2f} x core) using {res['mission_dynamics_cpu_s']:.2f} s "
                  f"CPU in all, waiting {res['mission_command_waits']} times for a command; the rest of the wall is "

@@ -76,6 +76,9 @@ class RunSummary:
         Commands refused by the limiter (never applied).
     wall_time_s : float
         Wall-clock duration of the run [s].
+    model_wall_s : float
+        Wall-clock time spent in the model's ``advance`` [s]: ``wall_time_s`` over it is
+        what the run's outputs and commands add to the model, measured in the same run.
     """
 
     scenario: str
@@ -94,6 +97,7 @@ class RunSummary:
     snapshots: int = 0
     rejected_commands: int = 0
     wall_time_s: float = 0.0
+    model_wall_s: float = 0.0
     rejections: list = field(default_factory=list)
     """The refused :class:`~tss_dynamics.winch.WinchCommand` objects (first 100)."""
     controller_events: list = field(default_factory=list)
@@ -197,6 +201,12 @@ class _Outputs:
         if self.on_snapshot is not None:
             self.on_snapshot(snap)
 
+    def advance(self, t: float, cmd) -> None:
+        """The model to ``t`` under ``cmd``, its wall time counted in ``model_wall_s``."""
+        t0 = time.perf_counter()
+        self.model.advance(t, cmd.velocity_at(self.model.t), cmd.acceleration)
+        self.summary.model_wall_s += time.perf_counter() - t0
+
     def fly_period(self, cmd, t1: float, is_last: bool) -> None:
         """Advance the model to ``t1`` under ``cmd``, stopping at each output instant
         inside the period; the period's end is emitted when it is an output instant or
@@ -205,10 +215,10 @@ class _Outputs:
         while self.j * self.out_dt < t1 - tol:
             t_out = self.j * self.out_dt
             if t_out > model.t + tol:
-                model.advance(t_out, cmd.velocity_at(model.t), cmd.acceleration)
+                self.advance(t_out, cmd)
                 self.emit()
             self.j += 1
-        model.advance(t1, cmd.velocity_at(model.t), cmd.acceleration)
+        self.advance(t1, cmd)
         on_output = abs(self.j * self.out_dt - t1) <= tol
         if on_output:
             self.j += 1
