@@ -71,9 +71,9 @@ from tss_dynamics.interface import (BodyState, Probe, Snapshot, SolverFailure, T
                                     check_advance, relative_angles, slack_clause)
 from tss_dynamics.kernel_entry import assemble_system_entry, hht_steps_entry, plain
 from tss_dynamics.kernel_inputs import (ST_ITERS, ST_JACOBIANS, ST_PHI, ST_PIVOTED, ST_REJECTED,
-                                        ST_STEPS, STATUS_FAILED, TP_C, STATUS_INSERT, STATUS_MERGE,
-                                        STATUS_RETRIEVED, Controls, Factorisation, Field, State,
-                                        System, TetherParams)
+                                        ST_STEPS, STATUS_FAILED, STATUS_INSERT, STATUS_MERGE,
+                                        STATUS_RETRIEVED, TP_C, Controls, Factorisation, Field,
+                                        State, System, TetherParams)
 from tss_dynamics.orbit import Orbit
 from tss_dynamics.satellite import make_body
 from tss_dynamics.step_control import StepController
