@@ -74,8 +74,25 @@ def profile():
 N = 300
 
 
-def write_roundtrip(path, writer=BagWriter):
-    """The round-trip bag: every type the missions record, N instants."""
+def roundtrip_records() -> list:
+    """(topic, log time [ns], CDR bytes) of the round-trip bag: every type the missions
+    record, N instants. Serialised once per call: rclpy's buffers carry uninitialised
+    padding, so two serialisations of one message may differ in those bytes."""
+    records = [("/tss/plan", 0, serialize(profile()))]
+    for i in range(N):
+        t = i * 100_000_000
+        pa = PoseArray()
+        pa.header.frame_id = "orbital"
+        pa.poses = [Pose() for _ in range(3)]
+        records += [("/clock", t, serialize(Clock(clock=Time(sec=i // 10, nanosec=(i % 10) * 100_000_000)))),
+                    ("/tss/tether/state", t, serialize(tether_state(i))),
+                    ("/tss/subsatellite/state", t, serialize(satellite_state(i))),
+                    ("/tss/tether/nodes", t, serialize(pa))]
+    return records
+
+
+def write_roundtrip(path, writer=BagWriter, records=None):
+    """The round-trip bag written by ``writer`` (``records``: default :func:`roundtrip_records`)."""
     w = writer(path, chunk_size=4096)
     try:
         w.add_topic("/tss/tether/state", "tss_msgs/msg/TetherState")
@@ -83,16 +100,8 @@ def write_roundtrip(path, writer=BagWriter):
         w.add_topic("/tss/plan", "tss_msgs/msg/DeploymentProfile", latched=True)
         w.add_topic("/clock", "rosgraph_msgs/msg/Clock")
         w.add_topic("/tss/tether/nodes", "geometry_msgs/msg/PoseArray")
-        w.write("/tss/plan", 0, serialize(profile()))
-        for i in range(N):
-            t = i * 100_000_000
-            w.write("/clock", t, serialize(Clock(clock=Time(sec=i // 10, nanosec=(i % 10) * 100_000_000))))
-            w.write("/tss/tether/state", t, serialize(tether_state(i)))
-            w.write("/tss/subsatellite/state", t, serialize(satellite_state(i)))
-            pa = PoseArray()
-            pa.header.frame_id = "orbital"
-            pa.poses = [Pose() for _ in range(3)]
-            w.write("/tss/tether/nodes", t, serialize(pa))
+        for topic, t, data in (roundtrip_records() if records is None else records):
+            w.write(topic, t, data)
     finally:
         w.close()
     return path
@@ -328,8 +337,9 @@ def test_the_file_order_reader_returns_what_the_mcap_reader_does(bag, tmp_path):
 
 def test_the_child_process_writes_the_in_process_bag_byte_for_byte(tmp_path):
     """BagWriterProcess makes the same calls on a BagWriter of its own: the same file."""
-    a = write_roundtrip(tmp_path / "in" / "b", BagWriter)
-    b = write_roundtrip(tmp_path / "child" / "b", BagWriterProcess)
+    records = roundtrip_records()
+    a = write_roundtrip(tmp_path / "in" / "b", BagWriter, records)
+    b = write_roundtrip(tmp_path / "child" / "b", BagWriterProcess, records)
     assert (b / "b_0.mcap").read_bytes() == (a / "b_0.mcap").read_bytes()
     assert (b / "metadata.yaml").read_text() == (a / "metadata.yaml").read_text()
 
