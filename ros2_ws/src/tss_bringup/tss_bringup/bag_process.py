@@ -77,29 +77,13 @@ class BagWriterProcess:
 
     def write(self, topic: str, log_time_ns: int, data: bytes, publish_time_ns: int | None = None) -> None:
         """As :meth:`BagWriter.write <tss_bringup.bagio.BagWriter.write>`; queued, sent in batches."""
-        if self.closed:
-            raise BagError(f"bag {self.path} is closed")
-        if topic not in self._counts:
-            raise BagError(f"topic {topic} was not declared with add_topic()")
-        self._queue.append(("write", (topic, int(log_time_ns), bytes(data), publish_time_ns)))
-        self._counts[topic] += 1
-        if len(self._queue) >= BATCH:
-            self._send()
+        self._enqueue(("write", (topic, int(log_time_ns), bytes(data), publish_time_ns)), (topic,))
 
     def write_snapshot(self, log_time_ns: int, snapshot, sizes: dict) -> None:
         """As :meth:`BagWriter.write_snapshot <tss_bringup.bagio.BagWriter.write_snapshot>`:
         the snapshot goes packed (:func:`~tss_dynamics.interface.pack_snapshot`) and the
         child encodes its messages, so that their CDR overlaps the simulation too."""
-        if self.closed:
-            raise BagError(f"bag {self.path} is closed")
-        missing = [t for t in cdr.SNAPSHOT_TOPICS if t not in self._counts]
-        if missing:
-            raise BagError(f"topics {missing} were not declared with add_topic()")
-        self._queue.append(("snapshot", (int(log_time_ns), pack_snapshot(snapshot), sizes)))
-        for topic in cdr.SNAPSHOT_TOPICS:
-            self._counts[topic] += 1
-        if len(self._queue) >= BATCH:
-            self._send()
+        self._enqueue(("snapshot", (int(log_time_ns), pack_snapshot(snapshot), sizes)), cdr.SNAPSHOT_TOPICS)
 
     @property
     def counts(self) -> dict[str, int]:
@@ -133,6 +117,20 @@ class BagWriterProcess:
     # ---- the pipe -------------------------------------------------------------------
     def _call(self, name: str, *args) -> None:
         self._queue.append((name, args))
+
+    def _enqueue(self, item: tuple, topics) -> None:
+        """Queue one write call carrying a message on each of ``topics``: refused on a
+        closed bag or an undeclared topic, counted, and sent once a batch is full."""
+        if self.closed:
+            raise BagError(f"bag {self.path} is closed")
+        missing = [t for t in topics if t not in self._counts]
+        if missing:
+            raise BagError(f"topics {missing} were not declared with add_topic()")
+        self._queue.append(item)
+        for topic in topics:
+            self._counts[topic] += 1
+        if len(self._queue) >= BATCH:
+            self._send()
 
     def _send(self) -> None:
         """Hand the queued calls to the pump thread; raise the child's error if there is one."""

@@ -1,6 +1,7 @@
 """The winch-command horizon protocol (tss_dynamics.horizon) and the runner's horizons:
 which periods a message covers, when /clock is due, and that the offline runner hands
-out the same commands per horizon as per period; the ANCF probe equals its snapshot."""
+out the same commands per horizon as per period; each model's probe equals its
+snapshot's."""
 
 from __future__ import annotations
 
@@ -48,12 +49,20 @@ def test_runner_horizons_carry_the_per_period_commands(periods):
         assert [round(c.t / period) for c in h] == list(range(k0, k0 + len(h)))
 
 
-def test_ancf_probe_is_its_snapshots_probe():
-    # every control period of 70 s of the smoke pay-out, through an element insertion
+@pytest.mark.parametrize("model", ["ancf", "lumped", "dumbbell"])
+def test_probe_is_the_snapshots_probe(model):
+    # every control period of 70 s of the smoke pay-out, through an element insertion,
+    # then 30 s of a winch stopped abruptly at full speed (the tether goes slack)
     sc = load_scenario("smoke")
-    m = make_model(sc, "ancf", initial_velocity=0.72)
-    for k in range(700):
+    m = make_model(sc, model, initial_velocity=0.72)
+    slack = []
+    for k in range(1000):
         t = 0.1 * k
-        m.advance(t + 0.1, 0.72 * (1.0 - t / 250.0), -0.72 / 250.0)
-        assert m.probe() == probe_of(m.snapshot()), k
-    assert m.insertions >= 1 and math.isfinite(m.probe().tension)
+        v, a = (0.72 * (1.0 - t / 250.0), -0.72 / 250.0) if k < 700 else (0.0, 0.0)
+        m.advance(t + 0.1, v, a)
+        probe = m.probe()
+        assert probe == probe_of(m.snapshot()), k
+        slack.append(probe.slack_elements)
+    assert math.isfinite(m.probe().tension)
+    if model != "dumbbell":   # the rigid reference has no elements to insert or slacken
+        assert m.insertions >= 1 and sum(n > 0 for n in slack[700:]) >= 100

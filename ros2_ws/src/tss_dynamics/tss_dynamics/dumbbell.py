@@ -93,7 +93,7 @@ from tss_dynamics.analytic import (check_point_masses, field_parameters, free_st
                                    initial_centre_of_mass, initial_separation_rate,
                                    point_mass_snapshot, relative_from_angles)
 from tss_dynamics.dispersion import disturbance_force
-from tss_dynamics.interface import Snapshot, SolverFailure, TetherModel
+from tss_dynamics.interface import Probe, Snapshot, SolverFailure, TetherModel, make_probe
 
 _STAGES = 12
 _A = np.ascontiguousarray(_DOP853.A[:_STAGES, :_STAGES], dtype=np.float64)
@@ -534,6 +534,14 @@ class DumbbellModel(TetherModel):
     def relative_state(self) -> tuple[np.ndarray, np.ndarray]:
         """Master→subsatellite position [m] and velocity [m/s] now."""
         return relative_from_angles(*self._y)
+
+    def probe(self) -> Probe:
+        """:meth:`snapshot`'s probe without the snapshot: one straight element carrying
+        :attr:`tension` (the runner probes every control period)."""
+        tension = self.tension
+        r, _ = self.relative_state()
+        return make_probe(self._t, self._winch_length, float(np.linalg.norm(r)), tension, tension,
+                          np.array([tension]))
 
     def snapshot(self) -> Snapshot:
         r, v = self.relative_state()

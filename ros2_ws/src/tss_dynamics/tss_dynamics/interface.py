@@ -177,11 +177,29 @@ def slack_clause(probe: Probe) -> str:
             f"flies it")
 
 
+def make_probe(t: float, deployed_length: float, distance: float, tension_master: float,
+               tension_subsatellite: float, axial_force: np.ndarray) -> Probe:
+    """A :class:`Probe` from a state's figures (the one definition of its ``tension`` and,
+    through :func:`slack_count`, of its slack count).
+
+    Parameters
+    ----------
+    t, deployed_length, distance : float
+        As :class:`Probe` [s, m, m].
+    tension_master, tension_subsatellite : float
+        End tensions [N].
+    axial_force : ndarray, shape (n,)
+        Element axial forces [N].
+    """
+    tension = max(float(tension_master), float(tension_subsatellite),
+                  float(axial_force.max()) if axial_force.size else -math.inf)
+    return Probe(t, deployed_length, distance, tension, slack_count(axial_force))
+
+
 def probe_of(s: Snapshot) -> Probe:
-    """The :class:`Probe` of a snapshot (the one definition of its ``tension``)."""
-    tension = max(float(s.tension_master), float(s.tension_subsatellite),
-                  float(s.axial_force.max()) if s.axial_force.size else -math.inf)
-    return Probe(s.t, s.deployed_length, s.distance, tension, s.slack_elements)
+    """The :class:`Probe` of a snapshot (:func:`make_probe` of its fields)."""
+    return make_probe(s.t, s.deployed_length, s.distance, s.tension_master,
+                      s.tension_subsatellite, s.axial_force)
 
 
 def check_advance(t_now: float, t_end: float, velocity: float, acceleration: float,

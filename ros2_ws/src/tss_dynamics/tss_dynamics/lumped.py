@@ -81,8 +81,8 @@ from tss_dynamics import lumped_trbdf2 as lt
 from tss_dynamics.deployment import initial_pay_out_velocity
 from tss_dynamics.dispersion import disturbance_spans
 from tss_dynamics.lumped_bending import bending_forces
-from tss_dynamics.interface import (BodyState, Snapshot, SolverFailure, TetherModel,
-                                    check_advance, relative_angles, slack_count)
+from tss_dynamics.interface import (BodyState, Probe, Snapshot, SolverFailure, TetherModel,
+                                    check_advance, make_probe, relative_angles, slack_count)
 from tss_dynamics.orbit import Orbit
 from tss_dynamics.tether import MIN_WINCH_LENGTH_M, initial_lengths
 
@@ -363,6 +363,12 @@ class LumpedModel(TetherModel):
         self.merges += 1
 
     # ------------------------------------------------------------------ output
+    def probe(self) -> Probe:
+        """:meth:`snapshot`'s probe from the segment forces and the end beads only."""
+        n = self.axial_forces()
+        return make_probe(self._t, self.deployed_length, float(np.linalg.norm(self.X[-1] - self.X[0])),
+                          n[0], n[-1], n)
+
     def snapshot(self) -> Snapshot:
         n = self.axial_forces()
         rel = self.X[-1] - self.X[0]
