@@ -2,10 +2,13 @@
 
 Rigid satellites with 0.2 m attachment offsets, flown offline by
 ``tss_bringup.simulate.simulate`` with the ANCF-ALE tether.  The scenarios run to
-10 000 s; here they end at ``END_53_S`` = 4500 s: the tumbling under the optimal profile
-starts during the deployment, and 1500 s of station keeping show the improved run's
-attitudes only oscillating.  Its own module (not ``test_paper_claims``) so that a
-parallel ``./tss test`` flies these runs beside the Sec. 5.2 ones.
+10 000 s; here they end at ``END_53_S``: the tumbling under the optimal profile starts
+during the deployment (the subsatellite is turned beyond 90 deg by 3000 s, the master by
+3363 s; 18 Dec 2026), so its run ends 600 s into station keeping, at 3600 s; 1500 s of
+station keeping show the improved run's attitudes only oscillating, to 4500 s.  (The
+optimal run's slack station keeping costs about 10x the wall time of the taut one per
+simulated second.)  Its own module (not ``test_paper_claims``) so that a parallel
+``./tss test`` flies these runs beside the Sec. 5.2 ones.
 """
 
 from __future__ import annotations
@@ -20,15 +23,15 @@ from tss_common.scenario import load_scenario
 
 pytestmark = pytest.mark.long_module
 
-END_53_S = 4500.0
-"""End of the shortened Sec. 5.3 runs [s] (scenarios: 10 000 s)."""
+END_53_S = {"paper-5.3-optimal": 3600.0, "paper-5.3-improved": 4500.0}
+"""End of each shortened Sec. 5.3 run [s] (scenarios: 10 000 s)."""
 
 
 def attitude_pair(tmp_path_factory) -> dict:
     out = {}
-    for name in ("paper-5.3-optimal", "paper-5.3-improved"):
+    for name, end_s in END_53_S.items():
         path = tmp_path_factory.mktemp(name) / "ancf"
-        summary = simulate(load_scenario(name), path, "ancf", END_53_S)
+        summary = simulate(load_scenario(name), path, "ancf", end_s)
         assert not summary["failure"], summary["failure"]
         out[name] = load_bag(path)
     return out
