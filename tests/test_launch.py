@@ -14,6 +14,7 @@ import types
 from pathlib import Path
 
 import pytest
+import yaml
 
 from tss_bringup.mission import mission_setup, node_identity
 from tss_bringup.mission_nodes import NODES, START_ORDER
@@ -90,6 +91,12 @@ def launch(mod, **args):
     return nodes, handlers
 
 
+def params_of(node) -> dict:
+    """The parameters a launched node gets: its one parameter file, read back."""
+    (path,) = node.kwargs["parameters"]
+    return yaml.safe_load(Path(path).read_text())["/**"]["ros__parameters"]
+
+
 def node_name(node) -> str:
     (name,) = [n for n in NODES if entry_points()[(node.kwargs["package"], node.kwargs["executable"])] == NODES[n]]
     return name
@@ -100,27 +107,34 @@ def test_launch_starts_the_runners_nodes_with_its_parameters(launch_file, scenar
     bag = tmp_path / "bag"
     nodes, _ = launch(launch_file, scenario=scenario, bag=str(bag))
     assert [node_name(n) for n in nodes] == list(START_ORDER)
-    run_id = nodes[0].kwargs["parameters"][0]["run_id"]
+    run_id = params_of(nodes[0])["run_id"]
     assert len(run_id) == 12
-    # the runner's parameters for this scenario (run_mission's defaults), node for node
+    # the runner's parameters for this scenario (run_mission's defaults), node for node,
+    # in the file the runner writes for it (read, then removed: the runner's set-up
+    # refuses a statistics directory that holds files)
+    got = {node_name(n): params_of(n) for n in nodes}
+    paths = {node_name(n): n.kwargs["parameters"] for n in nodes}
+    for path in paths.values():
+        Path(path[0]).unlink()
     _, _, stats, want = mission_setup(scenario, bag, run_id=run_id)
+    for name in got:
+        assert paths[name] == [str(stats / f"{name}.params.yaml")]
+        assert got[name] == want[name], name
     for node in nodes:
-        assert node.kwargs["parameters"] == [want[node_name(node)]], node_name(node)
         ident = node_identity(node_name(node), run_id)
         assert {k: node.kwargs[k] for k in ident} == ident
         assert ident["namespace"] == "/" and ident["name"].endswith(f"_run_{run_id}")
     assert stats.is_dir()  # where the nodes write their statistics
-    got = {node_name(n): n.kwargs["parameters"][0] for n in nodes}
     assert got["recorder"]["scenario"] == scenario and got["recorder"]["model"]
 
 
 def test_winch_source_model_and_objective_follow_the_arguments(launch_file, tmp_path):
     nodes, _ = launch(launch_file, scenario="smoke", bag=str(tmp_path / "a"), model="dumbbell")
-    got = {node_name(n): n.kwargs["parameters"][0] for n in nodes}
+    got = {node_name(n): params_of(n) for n in nodes}
     assert got["winch"]["source"] == "scenario"  # smoke flies its table, not a plan
     assert got["dynamics"]["model"] == got["recorder"]["model"] == "dumbbell"
     nodes, _ = launch(launch_file, scenario="paper-5.2.2-improved", bag=str(tmp_path / "b"), objective="optimal")
-    got = {node_name(n): n.kwargs["parameters"][0] for n in nodes}
+    got = {node_name(n): params_of(n) for n in nodes}
     assert (got["winch"]["source"], got["winch"]["objective"]) == ("planner", "optimal")
 
 
@@ -150,7 +164,7 @@ def test_the_namespace_argument_is_the_runners(launch_file, tmp_path):
     """``namespace:=`` gives the nodes the namespace (and names, and clock remapping)
     the runner's ``--namespace`` gives; a bad one stops the launch before any node."""
     nodes, _ = launch(launch_file, scenario="smoke", bag=str(tmp_path / "a"), namespace="fleet/run_a")
-    run_id = nodes[0].kwargs["parameters"][0]["run_id"]
+    run_id = params_of(nodes[0])["run_id"]
     for node in nodes:
         ident = node_identity(node_name(node), run_id, "/fleet/run_a")
         assert {k: node.kwargs[k] for k in ident} == ident
@@ -172,3 +186,17 @@ def test_namespaces_are_checked_and_made_absolute(given, want):
             check_namespace(given)
     else:
         assert check_namespace(given) == want
+
+
+def test_a_number_like_scenario_name_reaches_the_nodes_as_a_string(launch_file, tmp_path, monkeypatch):
+    """A user's scenario named ``1e3`` (``TSS_SCENARIO_PATH``): the parameter files quote
+    it, so rcl reads a string; the dict launch_ros would dump with PyYAML would not."""
+    (tmp_path / "mine").mkdir()
+    (tmp_path / "mine" / "1e3.yaml").write_text("base: smoke\n")
+    monkeypatch.setenv("TSS_SCENARIO_PATH", str(tmp_path / "mine"))
+    nodes, _ = launch(launch_file, scenario="1e3", bag=str(tmp_path / "bag"))
+    for node in nodes:
+        (path,) = node.kwargs["parameters"]
+        assert params_of(node)["scenario"] == "1e3"
+        assert 'scenario: "1e3"' in Path(path).read_text()
+    assert yaml.dump({"scenario": "1e3"}) == "scenario: 1e3\n"   # unquoted: rcl's double 1000.0

@@ -11,6 +11,10 @@ winch source (the planner for ``deployment.kind: plan``, else the scenario's own
 model, timeouts, node names ``<role>_run_<id>``, namespace (``namespace:=NS`` puts the
 topics under ``/NS``; none by default: ``/tss/...`` and ``/clock``), the ``/clock:=clock``
 remapping of sim time (:func:`tss_bringup.mission.node_identity`) and bag ``custom_data``.
+Each node gets the runner's own parameter file, ``<bag>.stats/<node>.params.yaml``
+(:func:`tss_bringup.mission.write_params_file`, strings double-quoted), not a dict:
+launch_ros writes a dict with PyYAML, which leaves a string such as ``1e3`` unquoted, and
+rcl reads that back as a number.
 
 When the dynamics reaches the scenario's end time, the winch controller, the planner
 and the recorder get SIGINT; the launch shuts down once the recorder has exited, i.e.
@@ -38,7 +42,7 @@ ARGUMENTS = {
 
 def mission_nodes(context):
     """The mission's nodes, from the launch arguments (``OpaqueFunction`` body)."""
-    from tss_bringup.mission import check_namespace, mission_setup, node_identity
+    from tss_bringup.mission import check_namespace, mission_setup, node_identity, write_params_file
     from tss_bringup.mission_nodes import EXECUTABLES, START_ORDER
     from tss_common.ros import new_run_id
 
@@ -48,8 +52,9 @@ def mission_nodes(context):
     _, _, stats, params = mission_setup(args["scenario"], args["bag"], objective=args["objective"],
                                         model=args["model"], run_id=run_id)
     stats.mkdir(parents=True, exist_ok=True)
+    files = {name: str(write_params_file(stats / f"{name}.params.yaml", params[name])) for name in START_ORDER}
     nodes = {name: Node(package=EXECUTABLES[name][0], executable=EXECUTABLES[name][1],
-                        **node_identity(name, run_id, namespace), parameters=[params[name]], output="screen")
+                        **node_identity(name, run_id, namespace), parameters=[files[name]], output="screen")
              for name in START_ORDER}
     stop = [EmitEvent(event=SignalProcess(signal_number=signal.SIGINT,
                                           process_matcher=matches_action(nodes[name])))
