@@ -5,9 +5,9 @@ Rigid satellites with 0.2 m attachment offsets, flown offline by
 10 000 s; here they end at ``END_53_S``: the tumbling under the optimal profile starts
 during the deployment (the subsatellite is turned beyond 90 deg by 3000 s, the master by
 3363 s; 18 Dec 2026), so its run ends 600 s into station keeping, at 3600 s; 1500 s of
-station keeping show the improved run's attitudes only oscillating, to 4500 s.  (The
-optimal run's slack station keeping costs about 10x the wall time of the taut one per
-simulated second.)  Its own module (not ``test_paper_claims``) so that a parallel
+station keeping show the improved run's attitudes only oscillating, to 4500 s.  (To
+4500 s the optimal run took 169 s of wall against the improved run's 16.5 s, its slack
+station keeping most of it.)  Its own module (not ``test_paper_claims``) so that a parallel
 ``./tss test`` flies these runs beside the Sec. 5.2 ones.
 """
 
